@@ -5,10 +5,10 @@
 //! eq. 38 with `InBand::HoldLoad`, ±8.7 V) on the paper's trapezoid move,
 //! in one hardware task bound to TIM9's update interrupt at 40 Hz.
 //!
-//! - PWM: TIM1 CH1–CH4 at 20 kHz (PA8–PA11), one per motor, through
+//! - PWM: TIM4 CH1–CH4 at 20 kHz (PB6–PB9), one per motor, through
 //!   sph-hal's [`SignMagnitude`] bridge with a direction pin (PB12–PB15),
 //!   scaled by the 12 V motor supply ([`SUPPLY_V`]).
-//! - Encoders: TIM2–TIM5 in encoder mode (×4), read each period through
+//! - Encoders: TIM1, TIM2, TIM3, TIM5 in encoder mode (×4), read each period through
 //!   sph-hal's [`QuadratureCount`] (wraps extended to `i64` counts).
 //! - Log: defmt over RTT (probe-rs), once a second: the worst task time in
 //!   cycles and each motor's reference, count and voltage.
@@ -33,6 +33,8 @@ pub const SUPPLY_V: f32 = 12.0;
 pub const PWM_HZ: u32 = 20_000;
 /// Control rate, Hz (Ts = 25 ms).
 pub const TICK_HZ: u32 = 40;
+/// Counting rate of the tick timer TIM9, Hz (divides its 100 MHz clock).
+pub const TICK_CLOCK_HZ: u32 = 10_000;
 /// HSE crystal of the Black Pill, Hz.
 pub const HSE_HZ: u32 = 25_000_000;
 /// Core clock, Hz.
@@ -46,14 +48,14 @@ mod app {
     use cortex_m::peripheral::DWT;
     use sph_hal::{ChannelError, DriveError, MotorChannel};
     use stm32f4xx_hal::gpio::{AnyPin, Output, PC13};
-    use stm32f4xx_hal::pac::{TIM1, TIM9};
+    use stm32f4xx_hal::pac::{TIM4, TIM9};
     use stm32f4xx_hal::prelude::*;
     use stm32f4xx_hal::qei::Qei;
     use stm32f4xx_hal::rcc::Config;
-    use stm32f4xx_hal::timer::{CounterHz, ErasedChannel, Event, Flag};
+    use stm32f4xx_hal::timer::{Counter, ErasedChannel, Event, Flag};
 
-    /// One motor's H-bridge: a TIM1 channel and a direction pin.
-    pub type Bridge = SignMagnitude<ErasedChannel<TIM1>, AnyPin<Output>>;
+    /// One motor's H-bridge: a TIM4 channel and a direction pin.
+    pub type Bridge = SignMagnitude<ErasedChannel<TIM4>, AnyPin<Output>>;
 
     #[shared]
     struct Shared {}
@@ -62,7 +64,7 @@ mod app {
     struct Local {
         /// `None` if the configuration was refused (outputs stay at 0).
         robot: Option<Robot<Bridge, QeiCounter>>,
-        timer: CounterHz<TIM9>,
+        timer: Counter<TIM9, TICK_CLOCK_HZ>,
         led: PC13<Output>,
     }
 
@@ -83,13 +85,13 @@ mod app {
         let gpioc = dp.GPIOC.split(&mut rcc);
         let led = gpioc.pc13.into_push_pull_output();
 
-        // PWM: TIM1 CH1–CH4 on PA8–PA11, duty 0 until the first command.
-        let (_pwm, (c1, c2, c3, c4)) = dp.TIM1.pwm_hz(PWM_HZ.Hz(), &mut rcc);
+        // PWM: TIM4 CH1–CH4 on PB6–PB9, duty 0 until the first command.
+        let (_pwm, (c1, c2, c3, c4)) = dp.TIM4.pwm_hz(PWM_HZ.Hz(), &mut rcc);
         let mut pwm = [
-            c1.with(gpioa.pa8).erase(),
-            c2.with(gpioa.pa9).erase(),
-            c3.with(gpioa.pa10).erase(),
-            c4.with(gpioa.pa11).erase(),
+            c1.with(gpiob.pb6).erase(),
+            c2.with(gpiob.pb7).erase(),
+            c3.with(gpiob.pb8).erase(),
+            c4.with(gpiob.pb9).erase(),
         ];
         for p in &mut pwm {
             p.set_duty(0);
@@ -106,10 +108,18 @@ mod app {
         ];
         let [d1, d2, d3, d4] = dir;
 
-        // Encoders: A/B on CH1/CH2 of TIM2 (PA15/PB3), TIM3 (PA6/PA7),
-        // TIM4 (PB6/PB7), TIM5 (PA0/PA1); internal pull-ups for open-
+        // Encoders: A/B on CH1/CH2 of TIM1 (PA8/PA9), TIM2 (PA15/PB3),
+        // TIM3 (PA6/PA7), TIM5 (PA0/PA1); internal pull-ups for open-
         // collector Hall sensors.
-        let e1 = QeiCounter::Tim2(Qei::new(
+        let e1 = QeiCounter::Tim1(Qei::new(
+            dp.TIM1,
+            (
+                gpioa.pa8.into_alternate().internal_pull_up(true),
+                gpioa.pa9.into_alternate().internal_pull_up(true),
+            ),
+            &mut rcc,
+        ));
+        let e2 = QeiCounter::Tim2(Qei::new(
             dp.TIM2,
             (
                 gpioa.pa15.into_alternate().internal_pull_up(true),
@@ -117,19 +127,11 @@ mod app {
             ),
             &mut rcc,
         ));
-        let e2 = QeiCounter::Tim3(Qei::new(
+        let e3 = QeiCounter::Tim3(Qei::new(
             dp.TIM3,
             (
                 gpioa.pa6.into_alternate().internal_pull_up(true),
                 gpioa.pa7.into_alternate().internal_pull_up(true),
-            ),
-            &mut rcc,
-        ));
-        let e3 = QeiCounter::Tim4(Qei::new(
-            dp.TIM4,
-            (
-                gpiob.pb6.into_alternate().internal_pull_up(true),
-                gpiob.pb7.into_alternate().internal_pull_up(true),
             ),
             &mut rcc,
         ));
@@ -170,9 +172,10 @@ mod app {
             }
         };
 
-        // The 25 ms task: TIM9 update at 40 Hz.
-        let mut timer = dp.TIM9.counter_hz(&mut rcc);
-        if timer.start(TICK_HZ.Hz()).is_err() {
+        // The 25 ms task: TIM9 counting at 10 kHz (100 MHz / 10 000), an
+        // update every 250 counts: exactly 25 ms.
+        let mut timer = dp.TIM9.counter::<TICK_CLOCK_HZ>(&mut rcc);
+        if timer.start((1000 / TICK_HZ).millis()).is_err() {
             defmt::error!("TIM9 cannot run at {} Hz", TICK_HZ);
         }
         timer.listen(Event::Update);
