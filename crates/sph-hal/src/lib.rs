@@ -26,6 +26,11 @@
 //! infinite command sets the zero output and returns
 //! [`DriveError::NonFiniteVolts`].
 //!
+//! Keep the controller's output limit (SP-H's ±8.7 V) at or below the
+//! supply: SP-H's models are fed the controller's voltage, so a bridge that
+//! saturates first makes them predict motion the motor never got.
+//! [`ChannelStep::output_v`] shows what the duty really represents.
+//!
 //! The difference of two counter readings is taken modulo 2ⁿ as a signed
 //! number, so it is right while the counter moves less than half its range
 //! between two reads: < 32 768 counts per period for a 16-bit counter

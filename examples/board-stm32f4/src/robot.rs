@@ -7,7 +7,9 @@
 
 use sph_core::kinematics::Mecanum;
 use sph_core::trajectory::BodyMove;
-use sph_core::{Drive, Encoder, FaultStatus, FrictionParams, InBand, Scheme, SmithConfig, SpH};
+use sph_core::{
+    Drive, Encoder, Error, FaultStatus, FrictionParams, InBand, Reason, Scheme, SmithConfig, SpH,
+};
 use sph_hal::{ChannelError, ChannelStep, CountSource, MotorChannel, MotorOutput};
 
 /// Sample period, s (the paper's Ts = 25 ms; the timer task runs at 40 Hz).
@@ -108,10 +110,18 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
     /// channels' present counts (taken as 0).
     ///
     /// # Errors
-    /// A controller or trajectory parameter sph-core refuses.
+    /// A controller or trajectory parameter sph-core refuses, or a bridge
+    /// supply (`supply_v`) below the controller's output limit: the bridge
+    /// would saturate first and the models would be fed voltages the motor
+    /// never saw.
     pub fn new(channels: [MotorChannel<O, S>; 4]) -> sph_core::Result<Self> {
         let [c0, c1, c2, c3] = channels;
-        let motor = |channel| -> sph_core::Result<Motor<O, S>> {
+        let limit_v = SmithConfig::paper_exact().output_limit_v;
+        let motor = |channel: MotorChannel<O, S>| -> sph_core::Result<Motor<O, S>> {
+            let supply_v = channel.output().scale().supply_v() as f64;
+            if supply_v < limit_v {
+                return Err(Error::new("supply_v", Reason::OutOfRange, supply_v));
+            }
             let (ctl, drive) = controller()?;
             Ok(Motor {
                 channel,
