@@ -45,7 +45,7 @@ fn median_wall_s(s: &Scenario, log: Option<&Path>, n: usize) -> f64 {
 
 fn paper_run(c: &mut Criterion) {
     let s = Scenario::paper();
-    let simulated_s = sph_sim::sim::duration_s(&s).expect("duration");
+    let simulated_s = s.duration_s().expect("duration");
     let log = log_path();
     let mut g = c.benchmark_group("paper_run");
     g.bench_function("sp-h/no-log", |b| b.iter(|| one_run(&s, None)));

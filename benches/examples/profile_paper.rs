@@ -39,7 +39,7 @@ fn main() {
             .rmse_mm;
     }
     let wall = t0.elapsed().as_secs_f64() / n.max(1) as f64;
-    let sim = sph_sim::sim::duration_s(&s).expect("duration");
+    let sim = s.duration_s().expect("duration");
     println!(
         "{n} paper runs: {:.3} ms per run, {:.0}x real time, rmse {:.4} mm",
         wall * 1e3,

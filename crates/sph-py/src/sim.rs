@@ -1,10 +1,8 @@
 //! The robot simulator of `sph-sim`: `sph.Scenario`, `sph.simulate`,
-//! `sph.read_log` and the Monte Carlo `sph.sweep` (in Rust, on every core,
-//! the GIL released).
+//! `sph.read_log` and the Monte Carlo `sph.sweep` (sph-sim's sweep engine,
+//! on every core, the GIL released). Glue only: no draws or runner here.
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
@@ -13,6 +11,7 @@ use pyo3::exceptions::{
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use sph_sim::sweep::{available_threads, Range, SweepSpec, SweepTable};
 use sph_sim::{Metrics, RunResult, Scenario as SimScenario, Series};
 
 use crate::error::param_err;
@@ -316,7 +315,7 @@ impl Scenario {
     /// Simulated time of a run (motion plus hold), s.
     #[getter]
     fn duration_s(&self) -> PyResult<f64> {
-        sph_sim::sim::duration_s(&self.inner).sim()
+        self.inner.duration_s().sim()
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
@@ -435,142 +434,56 @@ pub fn read_log<'py>(py: Python<'py>, path: &Bound<'py, PyAny>) -> PyResult<Boun
     Ok(out)
 }
 
-/// SplitMix64: a small, fast, well-mixed generator; one stream per sample
-/// so a sweep's draws do not depend on the number of threads.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform in [lo, hi].
-    fn range(&mut self, (lo, hi): (f64, f64)) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
-
-/// What a sweep varies.
-#[derive(Debug, Clone, Copy)]
-struct SweepSpec {
-    seed: u64,
-    slope_deg: Option<(f64, f64)>,
-    payload_kg: Option<(f64, f64)>,
-    motor_spread: f64,
-    delay_spread_s: f64,
-}
-
-/// The parameters of one sample.
-#[derive(Debug, Clone, Copy)]
-struct Draw {
-    slope_deg: f64,
-    payload_kg: f64,
-    scales: [[f64; 4]; 5],
-    delay_offset_s: [f64; 4],
-}
-
-impl SweepSpec {
-    fn draw(&self, base: &SimScenario, i: usize) -> (SimScenario, Draw) {
-        let mut rng = SplitMix(self.seed ^ (i as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
-        let mut s = base.clone();
-        if let Some(r) = self.slope_deg {
-            s.terrain.slope_deg = rng.range(r);
+/// The columns of a sweep's table as the raw dict of `sph.SweepResult`:
+/// `n`, `seed`, `scenario`, `schemes`, `parameters` ({name: array of shape
+/// (n,) or (n, 4)}), `metrics` ({scheme: {metric: array (n,)}}),
+/// `failures` ([(run, scheme, reason)]).
+fn table_dict<'py>(
+    py: Python<'py>,
+    spec: &SweepSpec,
+    t: &SweepTable,
+) -> PyResult<Bound<'py, PyDict>> {
+    let params = PyDict::new(py);
+    for c in &t.parameters {
+        if c.width == 1 {
+            params.set_item(&c.name, PyArray1::from_slice(py, &c.values))?;
+        } else {
+            let a = Array2::from_shape_vec((t.runs, c.width), c.values.clone())
+                .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            params.set_item(&c.name, a.into_pyarray(py))?;
         }
-        if let Some(r) = self.payload_kg {
-            s.robot.payload_kg = rng.range(r);
-        }
-        let sp = &mut s.spread;
-        let fields = [
-            &mut sp.torque_constant_scale,
-            &mut sp.rotor_inertia_scale,
-            &mut sp.viscous_scale,
-            &mut sp.stiction_scale,
-            &mut sp.coulomb_scale,
-        ];
-        let mut scales = [[1.0; 4]; 5];
-        for (f, out) in fields.into_iter().zip(scales.iter_mut()) {
-            for (x, o) in f.iter_mut().zip(out.iter_mut()) {
-                if self.motor_spread > 0.0 {
-                    *x *= rng.range((1.0 - self.motor_spread, 1.0 + self.motor_spread));
-                }
-                *o = *x;
-            }
-        }
-        let mut delay = [0.0; 4];
-        for (x, o) in sp.delay_offset_s.iter_mut().zip(delay.iter_mut()) {
-            if self.delay_spread_s > 0.0 {
-                *x += rng.range((-self.delay_spread_s, self.delay_spread_s));
-            }
-            *o = *x;
-        }
-        let d = Draw {
-            slope_deg: s.terrain.slope_deg,
-            payload_kg: s.robot.payload_kg,
-            scales,
-            delay_offset_s: delay,
-        };
-        (s, d)
     }
-}
-
-/// The numeric metrics a sweep returns, in order.
-const SWEEP_METRICS: [&str; 11] = [
-    "sse_mm",
-    "rmse_mm",
-    "max_error_mm",
-    "hold_band_mm",
-    "saturated_fraction",
-    "slope_estimate_deg",
-    "along_track_sse_mm",
-    "encoder_sse_mm",
-    "yaw_sse_deg",
-    "hold_breakaways",
-    "duration_s",
-];
-
-fn metric_values(m: &Metrics) -> [f64; 11] {
-    [
-        m.sse_mm,
-        m.rmse_mm,
-        m.max_error_mm,
-        m.hold_band_mm,
-        m.saturated_fraction,
-        m.slope_estimate_deg.unwrap_or(f64::NAN),
-        m.along_track_sse_mm,
-        m.encoder_sse_mm,
-        m.yaw_sse_deg,
-        m.hold_breakaways as f64,
-        m.duration_s,
-    ]
-}
-
-/// One sample's outcome: its draw, and per scheme the metrics or the error.
-type Outcome = (Draw, Vec<Result<[f64; 11], String>>);
-
-/// A range argument `(lo, hi)` with `lo <= hi`, both finite.
-fn range_arg(name: &str, r: Option<(f64, f64)>) -> PyResult<Option<(f64, f64)>> {
-    match r {
-        Some((lo, hi)) if !(lo.is_finite() && hi.is_finite() && lo <= hi) => Err(param_err(
-            name,
-            "must be (lo, hi) with lo <= hi, both finite",
-            lo,
-            format!("{name} = ({lo}, {hi}) must be (lo, hi) with lo <= hi, both finite"),
-        )),
-        r => Ok(r),
+    let metrics = PyDict::new(py);
+    for m in &t.metrics {
+        let d = PyDict::new(py);
+        for (name, col) in Metrics::NUMERIC.iter().zip(&m.columns) {
+            d.set_item(name, PyArray1::from_slice(py, col))?;
+        }
+        metrics.set_item(&m.scheme, d)?;
     }
+    let failures = PyList::empty(py);
+    for f in &t.failures {
+        failures.append((f.run, &f.scheme, &f.reason))?;
+    }
+    let out = PyDict::new(py);
+    out.set_item("n", t.runs)?;
+    out.set_item("seed", spec.seed)?;
+    out.set_item(
+        "scenario",
+        Scenario {
+            inner: spec.scenario.clone(),
+        },
+    )?;
+    out.set_item("schemes", &spec.schemes)?;
+    out.set_item("parameters", params)?;
+    out.set_item("metrics", metrics)?;
+    out.set_item("failures", failures)?;
+    Ok(out)
 }
 
-/// A Monte Carlo sweep of `scenario` over `n` random draws, run in Rust on
-/// `threads` threads (default: every core) with the GIL released.
+/// A Monte Carlo sweep of `scenario` over `n` random draws, run by
+/// sph-sim's sweep engine (`sph_sim::sweep`) on `threads` threads
+/// (default: every core) with the GIL released.
 ///
 /// Each draw takes the slope uniformly in `slope_deg` = (lo, hi) degrees
 /// and the payload in `payload_kg` = (lo, hi) kg (None: the scenario's),
@@ -594,154 +507,17 @@ pub fn sweep<'py>(
     #[pyo3(from_py_with = crate::util::float)] delay_spread_s: f64,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let base = Scenario::from_any(scenario)?;
-    let schemes = schemes.unwrap_or_else(|| vec![base.controller.scheme.clone()]);
-    if schemes.is_empty() {
-        return Err(param_err(
-            "schemes",
-            "must not be empty",
-            0.0,
-            "schemes is empty".to_string(),
-        ));
+    let mut spec = SweepSpec::new(Scenario::from_any(scenario)?, n);
+    spec.seed = seed;
+    if let Some(s) = schemes {
+        spec.schemes = s;
     }
-    if !(motor_spread.is_finite() && (0.0..1.0).contains(&motor_spread)) {
-        return Err(param_err(
-            "motor_spread",
-            "must be in [0, 1)",
-            motor_spread,
-            format!("motor_spread = {motor_spread} must be in [0, 1)"),
-        ));
-    }
-    if !(delay_spread_s.is_finite() && delay_spread_s >= 0.0) {
-        return Err(param_err(
-            "delay_spread_s",
-            sph_core::Reason::Negative.as_str(),
-            delay_spread_s,
-            format!("delay_spread_s = {delay_spread_s} must be >= 0"),
-        ));
-    }
-    let spec = SweepSpec {
-        seed,
-        slope_deg: range_arg("slope_deg", slope_deg)?,
-        payload_kg: range_arg("payload_kg", payload_kg)?,
-        motor_spread,
-        delay_spread_s,
-    };
-    // Refuse bad inputs up front: the extremes of every range must validate,
-    // and every scheme name must be known.
-    if n > 0 {
-        let (s, _) = spec.draw(&base, 0);
-        for name in &schemes {
-            sph_sim::sim::motor_scheme(&s, name).sim()?;
-        }
-    }
-    for (slope, payload) in [(0, 0), (1, 1)] {
-        let mut s = base.clone();
-        if let Some(r) = spec.slope_deg {
-            s.terrain.slope_deg = if slope == 0 { r.0 } else { r.1 };
-        }
-        if let Some(r) = spec.payload_kg {
-            s.robot.payload_kg = if payload == 0 { r.0 } else { r.1 };
-        }
-        s.validate().sim()?;
-    }
-    let threads = threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .clamp(1, n.max(1));
-    let names = schemes.clone();
-    let base_out = base.clone();
-    let outcomes: Vec<Option<Outcome>> = py.detach(move || {
-        let next = AtomicUsize::new(0);
-        let slots: Mutex<Vec<Option<Outcome>>> = Mutex::new(vec![None; n]);
-        std::thread::scope(|sc| {
-            for _ in 0..threads {
-                sc.spawn(|| loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= n {
-                        break;
-                    }
-                    let (s, d) = spec.draw(&base, i);
-                    let res = names
-                        .iter()
-                        .map(|name| {
-                            sph_sim::simulate(&s, Some(name))
-                                .map(|r| metric_values(&r.metrics))
-                                .map_err(|e| e.to_string())
-                        })
-                        .collect();
-                    if let Ok(mut v) = slots.lock() {
-                        if let Some(slot) = v.get_mut(i) {
-                            *slot = Some((d, res));
-                        }
-                    }
-                });
-            }
-        });
-        slots.into_inner().unwrap_or_default()
-    });
-    // Assemble the arrays.
-    let out = PyDict::new(py);
-    let params = PyDict::new(py);
-    let col = |f: &dyn Fn(&Draw) -> f64| -> Vec<f64> {
-        outcomes
-            .iter()
-            .map(|o| o.as_ref().map_or(f64::NAN, |(d, _)| f(d)))
-            .collect()
-    };
-    params.set_item("slope_deg", col(&|d| d.slope_deg).into_pyarray(py))?;
-    params.set_item("payload_kg", col(&|d| d.payload_kg).into_pyarray(py))?;
-    let per_motor = |f: &dyn Fn(&Draw) -> [f64; 4]| -> Array2<f64> {
-        let mut a = Array2::from_elem((n, 4), f64::NAN);
-        for (i, o) in outcomes.iter().enumerate() {
-            if let Some((d, _)) = o {
-                for (j, x) in f(d).iter().enumerate() {
-                    a[[i, j]] = *x;
-                }
-            }
-        }
-        a
-    };
-    let scale_names = [
-        "torque_constant_scale",
-        "rotor_inertia_scale",
-        "viscous_scale",
-        "stiction_scale",
-        "coulomb_scale",
-    ];
-    for (k, name) in scale_names.iter().enumerate() {
-        params.set_item(name, per_motor(&|d| d.scales[k]).into_pyarray(py))?;
-    }
-    params.set_item(
-        "delay_offset_s",
-        per_motor(&|d| d.delay_offset_s).into_pyarray(py),
-    )?;
-    let metrics = PyDict::new(py);
-    let failures = PyList::empty(py);
-    for (j, name) in schemes.iter().enumerate() {
-        let m = PyDict::new(py);
-        for (k, metric) in SWEEP_METRICS.iter().enumerate() {
-            let v: Vec<f64> = outcomes
-                .iter()
-                .map(|o| match o.as_ref().and_then(|(_, r)| r.get(j)) {
-                    Some(Ok(vals)) => vals[k],
-                    _ => f64::NAN,
-                })
-                .collect();
-            m.set_item(metric, v.into_pyarray(py))?;
-        }
-        metrics.set_item(name, m)?;
-        for (i, o) in outcomes.iter().enumerate() {
-            if let Some(Err(e)) = o.as_ref().and_then(|(_, r)| r.get(j)) {
-                failures.append((i, name, e))?;
-            }
-        }
-    }
-    out.set_item("n", n)?;
-    out.set_item("seed", seed)?;
-    out.set_item("scenario", Scenario { inner: base_out })?;
-    out.set_item("schemes", schemes)?;
-    out.set_item("parameters", params)?;
-    out.set_item("metrics", metrics)?;
-    out.set_item("failures", failures)?;
-    Ok(out)
+    spec.slope_deg = slope_deg.map(|(lo, hi)| Range::new(lo, hi));
+    spec.payload_kg = payload_kg.map(|(lo, hi)| Range::new(lo, hi));
+    spec.motor_spread = motor_spread;
+    spec.delay_spread_s = delay_spread_s;
+    spec.validate().sim()?;
+    let threads = threads.unwrap_or_else(available_threads);
+    let table = py.detach(|| spec.run(threads, None)).sim()?;
+    table_dict(py, &spec, &table)
 }

@@ -5,16 +5,26 @@
 //! would drive them; the paper's slope experiment (Section 7); MCAP logs;
 //! and the `sph-sim` command line.
 //!
-//! - [`Scenario`]: robot, motors, terrain, trajectory, controller, friction
-//!   compensator — TOML in and out, partial files over the `paper` defaults.
-//! - [`physics`]: the plant (rigid chassis, perfect grip, per-wheel
-//!   stick/slip, exact continuous delays, RK4 with event location).
-//! - [`run`] / [`compare`]: the closed loop; [`RunResult`] holds the
-//!   [`Metrics`] and every signal as `Vec<f64>` ([`Series`]).
-//! - [`log`]: MCAP writer and reader ([`read_log`]).
+//! A library first: the `sph-sim` binary (clap, indicatif) is behind the
+//! default `cli` feature; `default-features = false` gives the library alone.
+//!
+//! | module | idea |
+//! |---|---|
+//! | [`scenario`] | robot, motors, terrain, trajectory, controller, friction compensator — TOML in and out, partial files over the `paper` defaults; what a scenario implies (move, duration, controller, drive) |
+//! | [`names`] | the name sets: wheels, schemes, in-band rules, `open-loop` |
+//! | [`physics`] | the plant (rigid chassis, perfect grip, per-wheel stick/slip, exact continuous delays, RK4 with event location) |
+//! | [`robot_model`] | the plant's parameters from a scenario |
+//! | [`sim`] | the closed loop through `Scheme::step_counts`, and the open-loop step tests; [`RunResult`] |
+//! | [`metrics`], [`series`] | the figures of merit; every signal as `Vec<f64>` |
+//! | [`log`] | the one atomic MCAP writer (robot runs, linear curves) and the reader ([`read_log`]) |
+//! | [`sweep`] | Monte Carlo: spec, counter-based draws, parallel runner, columnar result |
+//! | [`linear`], [`robustness`] | the paper's Section 6 (Fig. 5–7) on the linear plant |
+//! | [`identify`], [`tune`] | Section 4.2: A, B, L and friction from a log, and the tuned configuration |
+//!
+//! [`run`] / [`compare`] run one or several schemes, optionally logging.
 //!
 //! **Units and frames.** Motor angles are motor-shaft radians (`x = R·θ/n`,
-//! `shared/design/model.md` §1); voltages in V at the servo-amplifier input;
+//! docs/frames-and-units.md); voltages in V at the servo-amplifier input;
 //! positions in m (metrics in mm); time in s. Wheels are ordered FL, FR, BL,
 //! BR ([`WHEEL_NAMES`]).
 //!
@@ -38,25 +48,25 @@ pub mod identify;
 pub mod linear;
 pub mod log;
 pub mod metrics;
+pub mod names;
 pub mod physics;
+pub mod robot_model;
 pub mod robustness;
 pub mod scenario;
 pub mod series;
 pub mod sim;
+pub mod sweep;
 pub mod tune;
 
 pub use error::{Error, Result};
 pub use log::{read_log, Channel, Log, LoggedRun};
 pub use metrics::{Metrics, PaperFigure, PAPER_FIGURES};
+pub use names::{OPEN_LOOP, WHEEL_NAMES};
 pub use scenario::{
     ExcitationSpec, InBandChoice, ModelPreset, ModelSource, ModelSpec, Scenario, BUILTIN_NAMES,
 };
 pub use series::{ChassisSeries, MotorSeries, Series};
 pub use sim::{simulate, RunResult};
-
-/// Wheel (and motor) names, in sph's order: front-left, front-right,
-/// back-left, back-right (paper eq. 2).
-pub const WHEEL_NAMES: [&str; 4] = ["fl", "fr", "bl", "br"];
 
 /// Runs `scheme` (default: the scenario's `controller.scheme`) on
 /// `scenario`; with `log`, writes the run to that MCAP file.

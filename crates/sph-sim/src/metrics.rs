@@ -10,7 +10,8 @@ use sph_core::kinematics::Mecanum;
 use sph_core::plant::GRAVITY_M_S2;
 
 use crate::error::Result;
-use crate::scenario::{in_band_name, Scenario};
+use crate::names::{in_band_str, OPEN_LOOP};
+use crate::scenario::Scenario;
 use crate::series::Series;
 
 /// Length of the window at the end of the hold for `hold_band_mm` and the
@@ -85,21 +86,83 @@ pub struct Metrics {
     pub duration_s: f64,
 }
 
+impl Metrics {
+    /// Names of the numeric metrics, in the order of [`Metrics::numeric`]
+    /// (the keys of `sph-sim run --json` that hold numbers).
+    pub const NUMERIC: [&'static str; 11] = [
+        "sse_mm",
+        "rmse_mm",
+        "max_error_mm",
+        "hold_band_mm",
+        "saturated_fraction",
+        "slope_estimate_deg",
+        "along_track_sse_mm",
+        "encoder_sse_mm",
+        "yaw_sse_deg",
+        "hold_breakaways",
+        "duration_s",
+    ];
+
+    /// The numeric metrics in [`Metrics::NUMERIC`] order (a missing slope
+    /// estimate is NaN, the break-away count a float).
+    pub fn numeric(&self) -> [f64; 11] {
+        [
+            self.sse_mm,
+            self.rmse_mm,
+            self.max_error_mm,
+            self.hold_band_mm,
+            self.saturated_fraction,
+            self.slope_estimate_deg.unwrap_or(f64::NAN),
+            self.along_track_sse_mm,
+            self.encoder_sse_mm,
+            self.yaw_sse_deg,
+            self.hold_breakaways as f64,
+            self.duration_s,
+        ]
+    }
+
+    /// The metrics of a run of `scheme` on the scenario `scenario` with the
+    /// in-band rule `friction`, from their [`Metrics::numeric`] values
+    /// (the inverse of `numeric`).
+    pub fn from_numeric(scheme: &str, scenario: &str, friction: &str, v: [f64; 11]) -> Metrics {
+        Metrics {
+            scheme: scheme.to_string(),
+            scenario: scenario.to_string(),
+            friction: friction.to_string(),
+            sse_mm: v[0],
+            rmse_mm: v[1],
+            max_error_mm: v[2],
+            hold_band_mm: v[3],
+            saturated_fraction: v[4],
+            slope_estimate_deg: (!v[5].is_nan()).then_some(v[5]),
+            along_track_sse_mm: v[6],
+            encoder_sse_mm: v[7],
+            yaw_sse_deg: v[8],
+            hold_breakaways: v[9] as u64,
+            duration_s: v[10],
+        }
+    }
+}
+
+/// The in-band rule `scheme` runs with on `scenario` (`zero`, `hold-last`,
+/// `hold-load`), or `none` without a compensator (an open-loop run has none).
+pub fn friction_rule(scenario: &Scenario, scheme: &str) -> &'static str {
+    if scenario.friction.enabled && scheme != OPEN_LOOP {
+        in_band_str(scenario.friction.in_band.resolve(scheme))
+    } else {
+        "none"
+    }
+}
+
 /// Computes the metrics of `series`, a run of `scheme` on `scenario`.
 /// An empty series gives zeros; signals of unequal lengths are an error.
 pub fn compute(scenario: &Scenario, scheme: &str, series: &Series) -> Result<Metrics> {
     series.check()?;
     let n = series.len();
-    // An open-loop run has no compensator.
-    let friction = if scenario.friction.enabled && scheme != crate::sim::OPEN_LOOP {
-        in_band_name(scenario.friction.in_band.resolve(scheme)).to_string()
-    } else {
-        "none".to_string()
-    };
     let mut m = Metrics {
         scheme: scheme.to_string(),
         scenario: scenario.name.clone(),
-        friction,
+        friction: friction_rule(scenario, scheme).to_string(),
         sse_mm: 0.0,
         rmse_mm: 0.0,
         max_error_mm: 0.0,
@@ -153,7 +216,7 @@ pub fn compute(scenario: &Scenario, scheme: &str, series: &Series) -> Result<Met
         m.along_track_sse_mm = 1e3 * (ex * dx + ey * dy) / len;
     }
     m.yaw_sse_deg = (c.ref_yaw_rad[n - 1] - c.yaw_rad[n - 1]).to_degrees();
-    let motion_end = crate::sim::body_move(scenario).map_or(0.0, |mv| mv.motion_s());
+    let motion_end = scenario.body_move().map_or(0.0, |mv| mv.motion_s());
     m.hold_breakaways = series
         .motors
         .iter()
@@ -297,6 +360,20 @@ mod tests {
         // An estimate beyond any slope gives null.
         let m = compute(&sc, "sp-h", &synthetic(0.0, 0, [-100.0; 4])).unwrap();
         assert_eq!(m.slope_estimate_deg, None);
+    }
+
+    #[test]
+    fn numeric_names_are_the_json_keys_in_order() {
+        let m = compute(&Scenario::paper(), "sp-h", &synthetic(0.002, 27, [0.0; 4])).unwrap();
+        let j = serde_json::to_value(&m).unwrap();
+        for (name, x) in Metrics::NUMERIC.iter().zip(m.numeric()) {
+            assert_eq!(j[name].as_f64(), Some(x), "{name}");
+        }
+        // Every JSON key is a numeric metric, or one of the three names.
+        let n = j.as_object().unwrap().len();
+        assert_eq!(n, Metrics::NUMERIC.len() + 3);
+        let back = Metrics::from_numeric(&m.scheme, &m.scenario, &m.friction, m.numeric());
+        assert_eq!(back, m);
     }
 
     #[test]

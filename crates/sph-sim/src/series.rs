@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::WHEEL_NAMES;
+use crate::names::WHEEL_NAMES;
 
 /// One motor's signals. Angles are motor-shaft rad.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -42,6 +42,41 @@ pub struct MotorSeries {
     pub terminal_v: Vec<f64>,
     /// 1 while the wheel is held by stiction, else 0.
     pub stuck: Vec<f64>,
+}
+
+/// One motor at one sample: one value of each [`MotorSeries`] signal.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct MotorSample {
+    /// Reference θ*, rad.
+    pub reference_rad: f64,
+    /// Encoder counts.
+    pub counts: i64,
+    /// Measured angle, rad.
+    pub measured_rad: f64,
+    /// Predicted delay-free output, rad.
+    pub prediction_rad: f64,
+    /// Model error, rad.
+    pub model_error_rad: f64,
+    /// H output, V.
+    pub h_v: f64,
+    /// Controller voltage `V_r`, V.
+    pub command_v: f64,
+    /// Friction-compensated voltage `V_c`, V.
+    pub compensated_v: f64,
+    /// Applied voltage, V.
+    pub applied_v: f64,
+    /// Linear-equivalent voltage, V.
+    pub linear_v: f64,
+    /// Disturbance estimate `d̂`, V.
+    pub disturbance_estimate_v: f64,
+    /// True angle, rad.
+    pub angle_rad: f64,
+    /// True speed, rad/s.
+    pub speed_rad_s: f64,
+    /// Terminal voltage, V.
+    pub terminal_v: f64,
+    /// Held by stiction.
+    pub stuck: bool,
 }
 
 /// The chassis' signals, world (plane) frame unless noted.
@@ -132,6 +167,30 @@ impl MotorSeries {
         ]
     }
 
+    /// Appends one sample.
+    pub fn push(&mut self, s: &MotorSample) {
+        let row = [
+            s.reference_rad,
+            s.counts as f64,
+            s.measured_rad,
+            s.prediction_rad,
+            s.model_error_rad,
+            s.h_v,
+            s.command_v,
+            s.compensated_v,
+            s.applied_v,
+            s.linear_v,
+            s.disturbance_estimate_v,
+            s.angle_rad,
+            s.speed_rad_s,
+            s.terminal_v,
+            if s.stuck { 1.0 } else { 0.0 },
+        ];
+        for (f, x) in self.fields_mut().into_iter().zip(row) {
+            f.push(x);
+        }
+    }
+
     /// The fields in [`MOTOR_FIELDS`] order, mutable.
     pub fn fields_mut(&mut self) -> [&mut Vec<f64>; 15] {
         [
@@ -170,6 +229,25 @@ impl ChassisSeries {
         ]
     }
 
+    /// Appends one sample: pose `[x_m, y_m, yaw_rad]`, body velocity
+    /// `[vx_m_s, vy_m_s, yaw_rate_rad_s]`, reference pose.
+    pub fn push(&mut self, pose: [f64; 3], velocity: [f64; 3], reference: [f64; 3]) {
+        let row = [
+            pose[0],
+            pose[1],
+            pose[2],
+            velocity[0],
+            velocity[1],
+            velocity[2],
+            reference[0],
+            reference[1],
+            reference[2],
+        ];
+        for (f, x) in self.fields_mut().into_iter().zip(row) {
+            f.push(x);
+        }
+    }
+
     /// The fields in [`CHASSIS_FIELDS`] order, mutable.
     pub fn fields_mut(&mut self) -> [&mut Vec<f64>; 9] {
         [
@@ -187,6 +265,19 @@ impl ChassisSeries {
 }
 
 impl Series {
+    /// Room for `n` more samples in every signal.
+    pub fn reserve(&mut self, n: usize) {
+        self.time_s.reserve(n);
+        for m in &mut self.motors {
+            for f in m.fields_mut() {
+                f.reserve(n);
+            }
+        }
+        for f in self.chassis.fields_mut() {
+            f.reserve(n);
+        }
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.time_s.len()

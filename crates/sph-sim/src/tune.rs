@@ -20,8 +20,8 @@ use sph_core::{Encoder, Plant, SmithConfig};
 use crate::error::{Error, Result};
 use crate::identify::{identify, MotorIdentification};
 use crate::log::{Log, LoggedRun};
+use crate::names::WHEEL_NAMES;
 use crate::series::Series;
-use crate::WHEEL_NAMES;
 
 /// Margin of the friction compensator's minimum kick `V_f^min` above the
 /// identified stiction voltage, V (the paper: 0.85 V → 0.9 V).
@@ -132,7 +132,7 @@ pub fn identify_log(log: &Log, scheme: Option<&str>) -> Result<Identified> {
             }
             [only] => only,
             _ => log
-                .run(crate::sim::OPEN_LOOP)
+                .run(crate::names::OPEN_LOOP)
                 .ok_or_else(|| Error::Identify {
                     motor: "log".to_string(),
                     reason: format!(

@@ -42,6 +42,24 @@ fn fig5_json_and_mcap() {
 }
 
 #[test]
+fn fig7_json_has_every_robust_scheme_and_fig6_text_one_line_each() {
+    let out = bin().args(["paper", "fig7", "--json"]).output().unwrap();
+    assert!(out.status.success());
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        j["curves"].as_array().unwrap().len(),
+        sph_sim::robustness::ROBUST_SCHEMES.len()
+    );
+    let out = bin().args(["paper", "fig6"]).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("sp-impact") && text.lines().count() == 7,
+        "{text}"
+    );
+}
+
+#[test]
 fn fig7_text_and_refusals() {
     let out = bin().args(["paper", "fig7"]).output().unwrap();
     assert!(out.status.success());

@@ -278,7 +278,7 @@ fn fig5_curves_round_trip_through_mcap() {
     let dir = std::env::temp_dir().join(format!("sph-sim-mcap-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("fig5.mcap");
-    sph_sim::linear::write_mcap(&path, &runs).unwrap();
+    sph_sim::log::write_linear_log(&path, &runs).unwrap();
     let bytes = std::fs::read(&path).unwrap();
     let mut counts = std::collections::BTreeMap::<String, usize>::new();
     let mut last_output = std::collections::BTreeMap::<String, f64>::new();
@@ -295,21 +295,4 @@ fn fig5_curves_round_trip_through_mcap() {
         assert_eq!(last_output[&topic], *r.output_rad.last().unwrap());
     }
     std::fs::remove_dir_all(&dir).unwrap();
-}
-
-#[test]
-fn paper_entry_point() {
-    use sph_sim::linear::{paper, LinearFigure};
-    let j: serde_json::Value =
-        serde_json::from_str(&paper(LinearFigure::Fig7, true, None).unwrap()).unwrap();
-    assert_eq!(j["curves"].as_array().unwrap().len(), ROBUST_SCHEMES.len());
-    let text = paper(LinearFigure::Fig6, false, None).unwrap();
-    assert!(text.contains("sp-impact") && text.lines().count() == 7);
-    assert!(LinearFigure::from_name("fig8").is_none());
-    assert!(paper(
-        LinearFigure::Fig7,
-        false,
-        Some(std::path::Path::new("x.mcap"))
-    )
-    .is_err());
 }

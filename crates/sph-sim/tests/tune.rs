@@ -123,7 +123,7 @@ fn identify_scenario_log_recovers_the_robot_and_its_config_tunes_sp_h() {
     let applied = Scenario::paper().with_file(&cfg_path).unwrap();
     assert_eq!(applied.model, tuned.model);
     // ... the controller is built on the identified model with the paper's gains ...
-    let cfg = sph_sim::sim::smith_config(&tuned).unwrap();
+    let cfg = tuned.smith_config().unwrap();
     assert_eq!(cfg.model.a, mean("a"));
     let kp = mean("b") * mean("b") / (4.0 * mean("a"));
     assert!((cfg.gains.kp - kp).abs() < 1e-12 * kp);

@@ -1,0 +1,191 @@
+//! The command line: every command, its arguments and their help.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+use sph_sim::{Result, Scenario};
+
+/// The four-motor Mecanum robot on a slope, controlled by sph-core's schemes.
+///
+/// Without a command: `sph-sim compare paper` — the earlier scheme (sp-pid)
+/// and SP-H on the paper's 15° ramp, beside the paper's figures, logged to
+/// paper.mcap.
+#[derive(Parser)]
+#[command(name = "sph-sim", version, args_conflicts_with_subcommands = true)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Option<Command>,
+    /// Without a command: `compare paper` with these options.
+    #[command(flatten)]
+    pub(crate) default: DefaultArgs,
+}
+
+/// The options of `compare` that also apply without a command (no
+/// positional scenario there: a bare word is a command, e.g. the reserved
+/// `paper`).
+#[derive(Args)]
+pub(crate) struct DefaultArgs {
+    /// Override a scenario key (repeatable), e.g. --set terrain.slope_deg=10
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub(crate) set: Vec<String>,
+    /// Schemes, comma-separated [default: sp-pid,sp-h].
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
+    pub(crate) schemes: Vec<String>,
+    /// MCAP log of all runs [default: paper.mcap].
+    #[arg(long, value_name = "FILE.mcap")]
+    pub(crate) out: Option<PathBuf>,
+    /// Write no log.
+    #[arg(long, conflicts_with = "out")]
+    pub(crate) no_log: bool,
+    /// Print {"runs": [...]}.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+#[derive(Subcommand)]
+pub(crate) enum Command {
+    /// Run one scheme on a scenario.
+    Run(RunArgs),
+    /// Run several schemes on a scenario, side by side.
+    Compare(CompareArgs),
+    /// Print a built-in scenario as TOML (without NAME: list them).
+    Scenario {
+        /// Built-in scenario name.
+        name: Option<String>,
+    },
+    /// Vary one scenario key over values, for each scheme.
+    Sweep(SweepArgs),
+    /// List the control schemes.
+    Schemes,
+    /// Identify A, B, L and the friction voltages of every motor from a
+    /// log of open-loop step tests (`sph-sim run identify --out id.mcap`),
+    /// least squares beside the paper's eq. 10; optionally write a tuned
+    /// SP-H configuration.
+    Identify(IdentifyArgs),
+    /// The paper's linear figures (Section 6): the Fig. 5/6 tables (nominal
+    /// linear loop, step / ramp input disturbance, all six schemes) and the
+    /// Fig. 7 robustness margins (J = 4·J0).
+    Paper(PaperArgs),
+}
+
+/// `sph-sim paper <fig5|fig6|fig7>`.
+#[derive(Args)]
+pub(crate) struct PaperArgs {
+    /// fig5 (step disturbance), fig6 (ramp disturbance) or fig7 (margins).
+    #[arg(value_enum)]
+    pub(crate) figure: Figure,
+    /// Print {"runs": [...]} (fig5/fig6) or {"curves": [...]} (fig7).
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// fig5/fig6: write the curves to this MCAP file.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub(crate) out: Option<PathBuf>,
+}
+
+/// The figures of `sph-sim paper`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub(crate) enum Figure {
+    /// Fig. 5: step input disturbance of 2 V at 2 s.
+    Fig5,
+    /// Fig. 6: ramp input disturbance of 1 V/s from 2 s.
+    Fig6,
+    /// Fig. 7: smallest Φ/|Δ| for J = 4·J0.
+    Fig7,
+}
+
+#[derive(Args)]
+pub(crate) struct Source {
+    /// Built-in scenario name or TOML file.
+    #[arg(value_name = "SCENARIO|FILE", default_value = "paper")]
+    pub(crate) scenario: String,
+    /// Apply a partial scenario file over it (repeatable), e.g. the
+    /// controller configuration of `sph-sim identify --write-config`.
+    #[arg(long = "config", value_name = "FILE.toml")]
+    pub(crate) config: Vec<PathBuf>,
+    /// Override a scenario key (repeatable), e.g. --set terrain.slope_deg=10
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub(crate) set: Vec<String>,
+}
+
+impl Source {
+    pub(crate) fn load(&self) -> Result<Scenario> {
+        let mut s = Scenario::load(&self.scenario)?;
+        for c in &self.config {
+            s = s.with_file(c)?;
+        }
+        if self.set.is_empty() {
+            Ok(s)
+        } else {
+            s.with_assignments(&self.set)
+        }
+    }
+}
+
+#[derive(Args)]
+pub(crate) struct IdentifyArgs {
+    /// An sph MCAP log (e.g. from `sph-sim run identify --out id.mcap`).
+    pub(crate) log: PathBuf,
+    /// The run to identify [default: the log's only run, or `open-loop`].
+    #[arg(long, value_name = "SCHEME")]
+    pub(crate) run: Option<String>,
+    /// Print {"run": ..., "motors": [{"motor": "fl", "a": ..., ...}], "mean": {...}}.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Write the tuned controller configuration (TOML) to this file.
+    #[arg(long, value_name = "FILE.toml")]
+    pub(crate) write_config: Option<PathBuf>,
+    /// Controller sample time of the written configuration, s.
+    #[arg(long, value_name = "S", default_value_t = 0.025)]
+    pub(crate) ts: f64,
+}
+
+#[derive(Args)]
+pub(crate) struct RunArgs {
+    #[command(flatten)]
+    pub(crate) source: Source,
+    /// Scheme [default: the scenario's controller.scheme].
+    #[arg(long, value_name = "NAME")]
+    pub(crate) scheme: Option<String>,
+    /// Write the run to this MCAP file.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub(crate) out: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+#[derive(Args)]
+pub(crate) struct CompareArgs {
+    #[command(flatten)]
+    pub(crate) source: Source,
+    /// Schemes, comma-separated [default: sp-pid,sp-h].
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
+    pub(crate) schemes: Vec<String>,
+    /// MCAP log of all runs [default: <scenario>.mcap].
+    #[arg(long, value_name = "FILE.mcap")]
+    pub(crate) out: Option<PathBuf>,
+    /// Write no log.
+    #[arg(long, conflicts_with = "out")]
+    pub(crate) no_log: bool,
+    /// Print {"runs": [...]}.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+#[derive(Args)]
+pub(crate) struct SweepArgs {
+    #[command(flatten)]
+    pub(crate) source: Source,
+    /// The key to vary, e.g. terrain.slope_deg.
+    #[arg(long, value_name = "KEY")]
+    pub(crate) key: String,
+    /// Its values, comma-separated (TOML values).
+    #[arg(long, value_name = "V1,V2,...", value_delimiter = ',', required = true)]
+    pub(crate) values: Vec<String>,
+    /// Schemes, comma-separated [default: sp-pid,sp-h].
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
+    pub(crate) schemes: Vec<String>,
+    /// Print {"key": ..., "runs": [...]}.
+    #[arg(long)]
+    pub(crate) json: bool,
+}

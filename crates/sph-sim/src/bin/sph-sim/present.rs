@@ -1,0 +1,110 @@
+//! The text the commands print: headers and tables.
+
+use std::fmt::Write as _;
+
+use sph_sim::linear::LinearTable;
+use sph_sim::metrics::paper_figure;
+use sph_sim::robustness::RobustnessTable;
+use sph_sim::{RunResult, Scenario};
+
+/// True if `s` is the paper's physical setup (whatever its controller).
+fn is_paper_setup(s: &Scenario) -> bool {
+    let p = Scenario::paper();
+    s.terrain == p.terrain
+        && s.robot == p.robot
+        && s.motor == p.motor
+        && s.spread == p.spread
+        && s.trajectory == p.trajectory
+        && s.controller.ts_s == p.controller.ts_s
+}
+
+/// `name: description`.
+pub(crate) fn print_header(o: &mut String, s: &Scenario) {
+    let _ = writeln!(o, "{}: {}", s.name, s.description);
+}
+
+/// The metrics table of `runs` (beside the paper's figures on its setup).
+pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
+    let paper = is_paper_setup(s);
+    let _ = write!(
+        o,
+        "{:8} {:10} {:>8} {:>8} {:>8} {:>10} {:>9} {:>7} {:>9}",
+        "scheme",
+        "in-band",
+        "SSE mm",
+        "RMSE mm",
+        "max mm",
+        "band mm",
+        "restarts",
+        "sat %",
+        "slope °"
+    );
+    if paper {
+        let _ = write!(o, " │ {:>9} {:>10}", "paper SSE", "paper RMSE");
+    }
+    let _ = writeln!(o);
+    for r in runs {
+        let m = &r.metrics;
+        let _ = write!(
+            o,
+            "{:8} {:10} {:>8.2} {:>8.2} {:>8.2} {:>10.2} {:>9} {:>7.1} {:>9}",
+            m.scheme,
+            m.friction,
+            m.sse_mm,
+            m.rmse_mm,
+            m.max_error_mm,
+            m.hold_band_mm,
+            m.hold_breakaways,
+            100.0 * m.saturated_fraction,
+            m.slope_estimate_deg
+                .map_or("-".to_string(), |x| format!("{x:.1}")),
+        );
+        if paper {
+            match paper_figure(&m.scheme) {
+                Some(f) => {
+                    let _ = write!(o, " │ {:>9.2} {:>10.2}", f.sse_mm, f.rmse_mm);
+                }
+                None => {
+                    let _ = write!(o, " │ {:>9} {:>10}", "-", "-");
+                }
+            }
+        }
+        let _ = writeln!(o);
+    }
+    if paper {
+        let _ = writeln!(o,
+            "SSE: position error at the end of the hold; band: largest error over its last second; \
+             restarts: wheel break-aways during the hold; ±2 pulses = 1.6 mm."
+        );
+    }
+}
+
+/// The Fig. 5/6 table: a fixed-width line per scheme.
+pub(crate) fn linear_table(t: &LinearTable) -> String {
+    let mut s =
+        String::from("scheme       sse_rad   peak_error_rad  iae_rad_s  settling_s  drift_rad_s\n");
+    for r in &t.runs {
+        let settle = r
+            .settling_s
+            .map_or_else(|| "-".to_string(), |v| format!("{v:.3}"));
+        let _ = writeln!(
+            s,
+            "{:<10} {:>10.4} {:>14.4} {:>10.4} {:>11} {:>12.4}",
+            r.scheme, r.sse_rad, r.peak_error_rad, r.iae_rad_s, settle, r.drift_rad_s
+        );
+    }
+    s
+}
+
+/// The Fig. 7 table: a fixed-width line per scheme.
+pub(crate) fn margins_table(t: &RobustnessTable) -> String {
+    let mut s = String::from("scheme      min_margin  omega_at_min_rad_s\n");
+    for c in &t.curves {
+        let _ = writeln!(
+            s,
+            "{:<10} {:>11.4} {:>19.4}",
+            c.scheme, c.min_margin, c.omega_at_min_rad_s
+        );
+    }
+    s
+}

@@ -1,0 +1,127 @@
+//! The plant `θ(s) = A/(s(s+B))` in continuous time, advanced in closed
+//! form under an input `u0 + ρ·t` (see the module table in [`super`]).
+
+/// `g_k(x) = Σ_j (−x)^j/(j+k)!` for `k = 1, 2, 3`, accurate for all `x ≥ 0`.
+fn g(k: u32, x: f64) -> f64 {
+    if x < 1.0 {
+        // 24 terms: truncation < 1/27! for x < 1.
+        let mut fact = 1.0;
+        for i in 1..=k {
+            fact *= i as f64;
+        }
+        let mut term = 1.0 / fact;
+        let mut sum = 0.0;
+        for j in 0..24 {
+            sum += term;
+            term *= -x / (j as f64 + k as f64 + 1.0);
+        }
+        sum
+    } else {
+        let em = (-x).exp_m1(); // e^(−x) − 1
+        match k {
+            1 => -em / x,
+            2 => (x + em) / (x * x),
+            _ => (x * x / 2.0 - x - em) / (x * x * x),
+        }
+    }
+}
+
+/// The plant `A/(s(s+B))` in continuous time: angle (rad) and velocity (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExactPlant {
+    /// Gain A, rad/(V·s²).
+    pub a: f64,
+    /// Pole B, 1/s.
+    pub b: f64,
+    /// Angle θ, rad.
+    pub theta_rad: f64,
+    /// Velocity ω, rad/s.
+    pub omega_rad_s: f64,
+}
+
+impl ExactPlant {
+    /// At rest at θ = 0.
+    pub fn new(a: f64, b: f64) -> Self {
+        ExactPlant {
+            a,
+            b,
+            theta_rad: 0.0,
+            omega_rad_s: 0.0,
+        }
+    }
+
+    /// The state after `tau_s` (≥ 0) under the input `u0_v + rho_v_s·t`.
+    pub fn peek(&self, tau_s: f64, u0_v: f64, rho_v_s: f64) -> (f64, f64) {
+        if tau_s <= 0.0 {
+            return (self.theta_rad, self.omega_rad_s);
+        }
+        let x = self.b * tau_s;
+        let e1 = tau_s * g(1, x);
+        let e2 = tau_s * tau_s * g(2, x);
+        let e3 = tau_s * tau_s * tau_s * g(3, x);
+        let w = (-x).exp() * self.omega_rad_s + self.a * (u0_v * e1 + rho_v_s * e2);
+        let th = self.theta_rad + e1 * self.omega_rad_s + self.a * (u0_v * e2 + rho_v_s * e3);
+        (th, w)
+    }
+
+    /// Advances by `tau_s` under the input `u0_v + rho_v_s·t`.
+    pub fn advance(&mut self, tau_s: f64, u0_v: f64, rho_v_s: f64) {
+        let (th, w) = self.peek(tau_s, u0_v, rho_v_s);
+        self.theta_rad = th;
+        self.omega_rad_s = w;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix4, Vector4};
+
+    /// Independent truth: the matrix exponential of `[θ, ω, u, ρ]` with
+    /// `u̇ = ρ`.
+    fn expm(a: f64, b: f64, tau: f64, x: [f64; 2], u0: f64, rho: f64) -> [f64; 2] {
+        #[rustfmt::skip]
+        let m = Matrix4::new(
+            0.0, 1.0, 0.0, 0.0,
+            0.0, -b, a, 0.0,
+            0.0, 0.0, 0.0, 1.0,
+            0.0, 0.0, 0.0, 0.0,
+        ) * tau;
+        let y = m.exp() * Vector4::new(x[0], x[1], u0, rho);
+        [y[0], y[1]]
+    }
+
+    #[test]
+    fn closed_forms_match_the_matrix_exponential() {
+        for &(a, b) in &[
+            (1631.32, 19.97),
+            (407.83, 4.9925),
+            (500.0, 0.0),
+            (100.0, 300.0),
+        ] {
+            for &tau in &[1e-6, 0.001, 0.0039, 0.025, 0.3] {
+                let mut p = ExactPlant::new(a, b);
+                p.theta_rad = 0.7;
+                p.omega_rad_s = -3.0;
+                let (th, w) = p.peek(tau, 1.3, -2.1);
+                let t = expm(a, b, tau, [0.7, -3.0], 1.3, -2.1);
+                let rel = |x: f64, y: f64| (x - y).abs() / y.abs().max(1e-3);
+                assert!(
+                    rel(th, t[0]) < 1e-12,
+                    "a={a} b={b} tau={tau}: {th} {}",
+                    t[0]
+                );
+                assert!(rel(w, t[1]) < 1e-12, "a={a} b={b} tau={tau}: {w} {}", t[1]);
+            }
+        }
+    }
+
+    #[test]
+    fn series_and_closed_form_agree_at_the_switch() {
+        for k in 1..=3 {
+            let lo = g(k, 1.0 - 1e-12);
+            let hi = g(k, 1.0 + 1e-12);
+            assert!((lo - hi).abs() < 1e-11, "g{k}: {lo} {hi}");
+        }
+    }
+}

@@ -1,0 +1,45 @@
+//! MCAP logs: readable by Foxglove and the `mcap` Python package; read back
+//! by [`read_log`].
+//!
+//! **Layout.** Messages are JSON with JSON-Schema schemas, zstd-compressed
+//! chunks, log time = simulated time (ns from the start). Every run's topics
+//! sit under `/<scheme>/` (a `run` file holds one run, a `compare` file one
+//! per scheme):
+//!
+//! | topic | schema | content, one message per controller sample |
+//! |---|---|---|
+//! | `/<scheme>/motor/<fl\|fr\|bl\|br>` | `sph.MotorSample` | reference, counts, measured angle, prediction, model error, H output, controller / compensated / applied / linear voltage, disturbance estimate, true angle and speed, terminal voltage, stuck |
+//! | `/<scheme>/chassis/pose` | `foxglove.PoseInFrame` | pose in frame `slope` (the 3D panel draws it) |
+//! | `/<scheme>/chassis/reference_pose` | `foxglove.PoseInFrame` | reference pose |
+//! | `/<scheme>/chassis/velocity` | `sph.ChassisVelocity` | body-frame velocities |
+//! | `/<scheme>/chassis/state` | `sph.ChassisState` | exact pose, reference and position error |
+//!
+//! `/tf` holds one `foxglove.FrameTransform` from `world` (z up) to the
+//! tilted `slope` frame. One metadata record `sph-sim.run` per run stores
+//! the scheme, the scenario as TOML (which reproduces the run:
+//! `Scenario::from_toml_str` then `run`), and the metrics.
+//!
+//! **Atomicity.** The file is written under a temporary name in the same
+//! directory and renamed only after the MCAP footer is written and synced:
+//! a run that fails leaves no file that looks complete.
+//!
+//! The linear figures' curves (`sph-sim paper fig5 --out`) go through the
+//! same writer: [`write_linear_log`].
+//!
+//! | file | idea |
+//! |---|---|
+//! | `mcap_file` | the one atomic MCAP writer |
+//! | `schemas` | the JSON Schemas of the messages |
+//! | `run` | robot runs as MCAP |
+//! | `linear` | the linear loop's curves as MCAP |
+//! | `read` | reading a log back |
+
+mod linear;
+mod mcap_file;
+mod read;
+mod run;
+mod schemas;
+
+pub use linear::write_linear_log;
+pub use read::{read_log, Channel, Log, LoggedRun};
+pub use run::{run_topics, write_log, RUN_METADATA};

@@ -1,0 +1,160 @@
+//! Robot runs as MCAP: per run, one `sph-sim.run` metadata record (scheme,
+//! scenario as TOML, metrics) and the topics under `/<scheme>/`; `/tf` tilts
+//! the `slope` frame under `world` once.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde_json::{json, Map, Value};
+
+use super::mcap_file::{ns, write_atomically, McapFile};
+use super::schemas;
+use crate::error::Result;
+use crate::names::WHEEL_NAMES;
+use crate::series::MOTOR_FIELDS;
+use crate::sim::RunResult;
+
+/// Name of the per-run metadata record.
+pub const RUN_METADATA: &str = "sph-sim.run";
+
+/// Topic suffixes of a run, under `/<scheme>`.
+pub fn run_topics() -> Vec<String> {
+    let mut t: Vec<String> = WHEEL_NAMES.iter().map(|w| format!("motor/{w}")).collect();
+    for c in ["pose", "reference_pose", "velocity", "state"] {
+        t.push(format!("chassis/{c}"));
+    }
+    t
+}
+
+fn stamp(t_s: f64) -> Value {
+    let n = ns(t_s);
+    json!({"sec": n / 1_000_000_000, "nsec": n % 1_000_000_000})
+}
+
+fn pose_msg(t_s: f64, x: f64, y: f64, yaw: f64) -> Value {
+    let (s, c) = (0.5 * yaw).sin_cos();
+    json!({
+        "timestamp": stamp(t_s),
+        "frame_id": "slope",
+        "pose": {"position": {"x": x, "y": y, "z": 0.0},
+                 "orientation": {"x": 0.0, "y": 0.0, "z": s, "w": c}}
+    })
+}
+
+/// The schema ids of a run log.
+struct Schemas {
+    motor: u16,
+    pose: u16,
+    velocity: u16,
+    state: u16,
+}
+
+/// Writes `runs` to one MCAP file at `path` (atomically: temporary name,
+/// then rename).
+pub fn write_log(path: &Path, runs: &[&RunResult]) -> Result<()> {
+    for r in runs {
+        r.series.check()?;
+    }
+    write_atomically(path, |f| {
+        let motor = f.schema("sph.MotorSample", &schemas::motor_schema())?;
+        let pose = f.schema("foxglove.PoseInFrame", &schemas::pose_schema())?;
+        let tf = f.schema("foxglove.FrameTransform", &schemas::transform_schema())?;
+        let ids = Schemas {
+            motor,
+            pose,
+            velocity: f.schema("sph.ChassisVelocity", &schemas::velocity_schema())?,
+            state: f.schema("sph.ChassisState", &schemas::state_schema())?,
+        };
+        // The tilted plane, once, at t = 0 (the first run's terrain).
+        if let Some(first) = runs.first() {
+            let ch = f.channel(tf, "/tf")?;
+            let t = &first.scenario.terrain;
+            let (a, b) = (t.slope_deg.to_radians(), t.ascent_heading_deg.to_radians());
+            let (sa, ca) = (0.5 * a).sin_cos();
+            let msg = json!({
+                "timestamp": stamp(0.0), "parent_frame_id": "world", "child_frame_id": "slope",
+                "translation": {"x": 0.0, "y": 0.0, "z": 0.0},
+                "rotation": {"x": b.sin() * sa, "y": -b.cos() * sa, "z": 0.0, "w": ca}
+            });
+            f.json(ch, 0, 0.0, &msg)?;
+        }
+        for run in runs {
+            write_run(f, &ids, run)?;
+        }
+        Ok(())
+    })
+}
+
+fn write_run(f: &mut McapFile, ids: &Schemas, run: &RunResult) -> Result<()> {
+    let scheme = &run.metrics.scheme;
+    let prefix = format!("/{scheme}");
+    let mut meta = BTreeMap::new();
+    meta.insert("scheme".to_string(), scheme.clone());
+    meta.insert("scenario".to_string(), run.scenario.name.clone());
+    meta.insert("prefix".to_string(), prefix.clone());
+    meta.insert("scenario_toml".to_string(), run.scenario.to_toml()?);
+    meta.insert("metrics_json".to_string(), f.to_json(&run.metrics)?);
+    meta.insert(
+        "sph_sim_version".to_string(),
+        env!("CARGO_PKG_VERSION").to_string(),
+    );
+    f.metadata(RUN_METADATA, meta)?;
+
+    let mut motor_ch = [0u16; 4];
+    for (i, wname) in WHEEL_NAMES.iter().enumerate() {
+        motor_ch[i] = f.channel(ids.motor, &format!("{prefix}/motor/{wname}"))?;
+    }
+    let pose_ch = f.channel(ids.pose, &format!("{prefix}/chassis/pose"))?;
+    let ref_ch = f.channel(ids.pose, &format!("{prefix}/chassis/reference_pose"))?;
+    let vel_ch = f.channel(ids.velocity, &format!("{prefix}/chassis/velocity"))?;
+    let st_ch = f.channel(ids.state, &format!("{prefix}/chassis/state"))?;
+
+    let s = &run.series;
+    let c = &s.chassis;
+    let err = s.position_error_mm();
+    for k in 0..s.len() {
+        let t = s.time_s[k];
+        let seq = k as u32;
+        for (i, m) in s.motors.iter().enumerate() {
+            let mut o = Map::new();
+            o.insert("t_s".into(), json!(t));
+            for (name, v) in MOTOR_FIELDS.iter().zip(m.fields()) {
+                let x = v[k];
+                let val = if *name == "counts" || *name == "stuck" {
+                    json!(x as i64)
+                } else {
+                    json!(x)
+                };
+                o.insert((*name).into(), val);
+            }
+            f.json(motor_ch[i], seq, t, &Value::Object(o))?;
+        }
+        f.json(
+            pose_ch,
+            seq,
+            t,
+            &pose_msg(t, c.x_m[k], c.y_m[k], c.yaw_rad[k]),
+        )?;
+        f.json(
+            ref_ch,
+            seq,
+            t,
+            &pose_msg(t, c.ref_x_m[k], c.ref_y_m[k], c.ref_yaw_rad[k]),
+        )?;
+        f.json(
+            vel_ch,
+            seq,
+            t,
+            &json!({"t_s": t, "vx_m_s": c.vx_m_s[k], "vy_m_s": c.vy_m_s[k], "yaw_rate_rad_s": c.yaw_rate_rad_s[k]}),
+        )?;
+        f.json(
+            st_ch,
+            seq,
+            t,
+            &json!({"t_s": t, "x_m": c.x_m[k], "y_m": c.y_m[k], "yaw_rad": c.yaw_rad[k],
+                    "ref_x_m": c.ref_x_m[k], "ref_y_m": c.ref_y_m[k], "ref_yaw_rad": c.ref_yaw_rad[k],
+                    "error_mm": err[k]}),
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,114 @@
+//! The name sets sph-sim uses, each defined once: wheels, the control
+//! schemes and the friction compensator's in-band rules (sph-core's), the
+//! open-loop run's scheme name, and the [`name_set!`] macro that gives the
+//! scenario's own choices (`friction.in_band`, `controller.model`,
+//! `model.source`) their `as_str`, `FromStr` and `ALL`.
+//!
+//! The CLI, the logs, the series, the sweep and the Python bindings spell
+//! these names through this module only.
+
+use sph_core::InBand;
+
+use crate::error::{Error, Result};
+
+/// Wheel (and motor) names, in sph's order: front-left, front-right,
+/// back-left, back-right (paper eq. 2).
+pub const WHEEL_NAMES: [&str; 4] = ["fl", "fr", "bl", "br"];
+
+/// Scheme name under which an open-loop (`excitation.enabled`) run is
+/// reported and logged (`/open-loop/...` topics).
+pub const OPEN_LOOP: &str = "open-loop";
+
+/// The control schemes sph-core builds by name (`sp`, `sp-h`, `sp-pid`, ...).
+pub fn scheme_names() -> &'static [&'static str] {
+    sph_core::SCHEME_NAMES
+}
+
+/// `name` if it is one of [`scheme_names`], else [`Error::UnknownScheme`].
+pub fn check_scheme(name: &str) -> Result<&str> {
+    if scheme_names().contains(&name) {
+        Ok(name)
+    } else {
+        Err(Error::UnknownScheme {
+            name: name.to_string(),
+            known: scheme_names().join(", "),
+        })
+    }
+}
+
+/// The spelling of an in-band rule of sph-core's compensator (`zero`,
+/// `hold-last`, `hold-load`), as scenarios, metrics and logs write it.
+pub fn in_band_str(rule: InBand) -> &'static str {
+    match rule {
+        InBand::Zero => "zero",
+        InBand::HoldLast => "hold-last",
+        InBand::HoldLoad => "hold-load",
+    }
+}
+
+/// Gives a fieldless enum whose values are spelled in a scenario (under the
+/// dotted `key`) its registry: `ALL`, `NAMES`, `KEY`, `as_str`, `Display`
+/// and a `FromStr` whose error names the key and the accepted spellings.
+macro_rules! name_set {
+    ($ty:ident, $key:literal, { $($variant:ident => $name:literal),+ $(,)? }) => {
+        impl $ty {
+            /// Every value, in declaration order.
+            pub const ALL: &'static [$ty] = &[$($ty::$variant),+];
+            /// The spellings of [`Self::ALL`], in the same order.
+            pub const NAMES: &'static [&'static str] = &[$($name),+];
+            /// The scenario key these values are given under.
+            pub const KEY: &'static str = $key;
+
+            /// The spelling of this value.
+            pub const fn as_str(self) -> &'static str {
+                match self {
+                    $($ty::$variant => $name),+
+                }
+            }
+        }
+
+        impl core::fmt::Display for $ty {
+            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+
+        impl core::str::FromStr for $ty {
+            type Err = $crate::error::Error;
+
+            fn from_str(s: &str) -> $crate::error::Result<Self> {
+                $ty::ALL
+                    .iter()
+                    .copied()
+                    .find(|v| v.as_str() == s)
+                    .ok_or_else(|| {
+                        $crate::error::Error::key(
+                            $key,
+                            format!("`{s}` is not one of {}", $ty::NAMES.join(", ")),
+                        )
+                    })
+            }
+        }
+    };
+}
+pub(crate) use name_set;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_in_band_rule_has_a_distinct_spelling() {
+        let all = [InBand::Zero, InBand::HoldLast, InBand::HoldLoad];
+        let names: Vec<&str> = all.iter().map(|r| in_band_str(*r)).collect();
+        assert_eq!(names, ["zero", "hold-last", "hold-load"]);
+    }
+
+    #[test]
+    fn unknown_schemes_name_the_known_ones() {
+        assert_eq!(check_scheme("sp-h").unwrap(), "sp-h");
+        let e = check_scheme("pid").unwrap_err();
+        assert!(e.to_string().contains("unknown scheme `pid`"), "{e}");
+        assert!(e.to_string().contains("sp-h"), "{e}");
+    }
+}

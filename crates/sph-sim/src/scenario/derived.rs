@@ -1,0 +1,168 @@
+//! What a scenario implies, as methods of [`Scenario`]: the reference move
+//! and its length, the geometry and encoder, and each motor's controller
+//! and drive exactly as firmware builds them from the same numbers.
+
+use sph_core::kinematics::Mecanum;
+use sph_core::trajectory::{BodyMove, Trapezoid};
+use sph_core::{AnyScheme, Drive, Encoder, FrictionParams, MotorPhysics, Plant, SmithConfig};
+
+use super::{ModelPreset, ModelSource, Scenario};
+use crate::error::{Error, Result};
+use crate::names::check_scheme;
+
+/// Capacity of each controller's delay line, samples (`⌈L0/Ts⌉ ≤ 8`: down
+/// to `Ts = 6.8 ms` with the paper's delay).
+pub const DELAY_LINE: usize = 8;
+
+/// The scheme type every motor runs.
+pub type MotorScheme = AnyScheme<f64, DELAY_LINE>;
+
+impl Scenario {
+    /// Total robot mass (robot + payload), kg.
+    pub fn total_mass_kg(&self) -> f64 {
+        self.robot.mass_kg + self.robot.payload_kg
+    }
+
+    /// The reference move: a trapezoid of `trajectory.distance_m` along
+    /// `trajectory.heading_deg` (body frame), a rotation, then the hold.
+    pub fn body_move(&self) -> Result<BodyMove> {
+        let t = &self.trajectory;
+        let tr = Trapezoid::new(t.distance_m, t.v_max_m_s, t.a_max_m_s2, 0.0)
+            .map_err(|e| Error::core("trajectory", e))?;
+        let rot = Trapezoid::new(
+            t.rotation_deg.to_radians(),
+            t.yaw_rate_max_deg_s.to_radians(),
+            t.yaw_accel_max_deg_s2.to_radians(),
+            0.0,
+        )
+        .map_err(|e| Error::core("trajectory", e))?;
+        BodyMove::new(tr, t.heading_deg.to_radians(), rot, t.hold_s)
+            .map_err(|e| Error::core("trajectory", e))
+    }
+
+    /// How long a closed-loop run lasts (motion + hold), s. (An open-loop
+    /// run lasts [`ExcitationSpec::duration_s`](super::ExcitationSpec::duration_s).)
+    pub fn duration_s(&self) -> Result<f64> {
+        Ok(self.body_move()?.total_s())
+    }
+
+    /// The Mecanum geometry: half wheel base and track, wheel radius, gear.
+    pub fn kinematics(&self) -> Result<Mecanum> {
+        Mecanum::new(
+            self.robot.lx_m,
+            self.robot.ly_m,
+            self.motor.wheel_radius_m,
+            self.motor.gear_ratio,
+        )
+        .map_err(|e| Error::core("robot", e))
+    }
+
+    /// Each motor's encoder (`motor.counts_per_turn`, truncating).
+    pub fn encoder(&self) -> Result<Encoder> {
+        Encoder::new(self.motor.counts_per_turn).map_err(|e| Error::core("motor", e))
+    }
+
+    /// One encoder pulse as chassis travel along a wheel, mm
+    /// (`R·(2π/counts)/n`: 0.796 mm on the paper's robot).
+    pub fn pulse_mm(&self) -> Result<f64> {
+        let m = &self.motor;
+        Ok(1e3 * m.wheel_radius_m * self.encoder()?.rad_per_count() / m.gear_ratio)
+    }
+
+    /// The design each motor's controller is built from: the model of
+    /// `model.source` (the nominal motor at `controller.model_mass_kg`, or the
+    /// identified `model.a`, `model.b`, `model.delay_s`), with the model delay
+    /// of `controller.model`, the paper's tuning (double pole at −B0/2,
+    /// λ = `model.lambda_s`, Tustin H), output limit `motor.saturation_v`.
+    pub fn smith_config(&self) -> Result<SmithConfig> {
+        let m = &self.motor;
+        let c = &self.controller;
+        let plant = match self.model.source {
+            ModelSource::Physics => {
+                let physics = MotorPhysics::new(
+                    m.torque_constant_nm_per_v,
+                    m.rotor_inertia_kg_m2,
+                    m.viscous_nm_s_per_rad,
+                    m.gear_ratio,
+                    m.wheel_radius_m,
+                )
+                .map_err(|e| Error::core("motor", e))?;
+                let delay = match c.model {
+                    ModelPreset::Exact => m.delay_s,
+                    ModelPreset::Paper => 2.0 * c.ts_s,
+                };
+                physics
+                    .plant(c.model_mass_kg, delay)
+                    .map_err(|e| Error::core("controller", e))?
+            }
+            ModelSource::Identified => {
+                let delay = match c.model {
+                    ModelPreset::Exact => self.model.delay_s,
+                    ModelPreset::Paper => 2.0 * c.ts_s,
+                };
+                Plant::new(self.model.a, self.model.b, delay)
+                    .map_err(|e| Error::core("model", e))?
+            }
+        };
+        let mut cfg =
+            SmithConfig::exact(plant, c.ts_s).map_err(|e| Error::core("controller", e))?;
+        cfg.lambda_s = self.model.lambda_s;
+        cfg.output_limit_v = m.saturation_v;
+        Ok(cfg)
+    }
+
+    /// One motor's controller running `scheme`, as firmware builds it.
+    pub fn motor_scheme(&self, scheme: &str) -> Result<MotorScheme> {
+        check_scheme(scheme)?;
+        MotorScheme::by_name(scheme, &self.smith_config()?)
+            .map_err(|e| Error::core("controller", e))
+    }
+
+    /// The friction compensator's parameters for `scheme` (eq. 38, the
+    /// in-band rule resolved for it; the band converted from pulses to
+    /// rad), or `None` with `friction.enabled = false`.
+    pub fn friction_params(&self, scheme: &str) -> Result<Option<FrictionParams>> {
+        let f = &self.friction;
+        let enc = self.encoder()?;
+        Ok(f.enabled.then(|| FrictionParams {
+            min_v: f.min_v,
+            coulomb_v: f.coulomb_v,
+            band_rad: f.band_pulses * enc.rad_per_count(),
+            in_band: f.in_band.resolve(scheme),
+        }))
+    }
+
+    /// One motor's drive for `scheme`: friction compensator and saturation.
+    pub fn motor_drive(&self, scheme: &str) -> Result<Drive<f64>> {
+        Drive::new(self.friction_params(scheme)?, self.motor.saturation_v)
+            .map_err(|e| Error::core("friction", e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_run_lasts_its_motion_and_hold() {
+        // 1 m at 0.1 m/s with 0.2 m/s²: two 0.5-s ramps and 9.5 s of
+        // cruise (10.5 s), then the 3-s hold.
+        let s = Scenario::paper();
+        assert!((s.duration_s().unwrap() - 13.5).abs() < 1e-9);
+        assert!((s.pulse_mm().unwrap() - 0.7958).abs() < 1e-4);
+        assert!((s.total_mass_kg() - 7.08).abs() < 1e-12);
+    }
+
+    #[test]
+    fn controllers_are_built_from_the_scenario() {
+        let s = Scenario::paper();
+        let cfg = s.smith_config().unwrap();
+        assert_eq!(cfg.output_limit_v, 8.7);
+        assert_eq!(cfg.model.delay_s, s.motor.delay_s);
+        let p = s.friction_params("sp-pid").unwrap().unwrap();
+        assert_eq!(p.in_band, sph_core::InBand::Zero);
+        assert!((p.band_rad - std::f64::consts::PI).abs() < 1e-15);
+        assert!(s.motor_scheme("nope").is_err());
+        assert!(s.motor_scheme("sp-h").is_ok());
+    }
+}
