@@ -149,6 +149,18 @@ impl SweepSpec {
         self.prepare().map(|_| ())
     }
 
+    /// The scenario run `run` runs, exactly as the sweep builds it (the
+    /// spec validated first), or why it is refused.
+    pub fn scenario(&self, run: usize) -> Result<Scenario> {
+        if run >= self.runs {
+            return Err(Error::key(
+                "run",
+                format!("{run} is not below the sweep's {} runs", self.runs),
+            ));
+        }
+        self.prepare()?.draw(run).scenario
+    }
+
     /// The validated spec, with what drawing needs resolved.
     pub(crate) fn prepare(&self) -> Result<Prepared<'_>> {
         if self.schemes.is_empty() {
