@@ -41,6 +41,7 @@ pub mod metrics;
 pub mod physics;
 pub mod robustness;
 pub mod scenario;
+mod scenario_plant;
 pub mod series;
 pub mod sim;
 pub mod tune;

@@ -1,0 +1,373 @@
+//! Friction: the wheels' modes (stuck, slipping forward or backward), the
+//! static friction that holds a chassis at rest, and the choice of modes
+//! at an event (the compliant-limit rule of the module docs).
+
+// Small dense matrices are clearest with index loops.
+#![allow(clippy::needless_range_loop)]
+
+use super::linalg::solve;
+use super::robot::Robot;
+use super::{AT_REST_RAD_S, NULL_TWIST};
+
+/// What a wheel's friction is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WheelMode {
+    /// At rest, held by stiction.
+    Stuck,
+    /// Turning (or just released) forward: kinetic friction `+F_k`.
+    Forward,
+    /// Turning (or just released) backward: kinetic friction `−F_k`.
+    Backward,
+}
+
+impl WheelMode {
+    pub(super) fn sign(self) -> f64 {
+        match self {
+            WheelMode::Stuck => 0.0,
+            WheelMode::Forward => 1.0,
+            WheelMode::Backward => -1.0,
+        }
+    }
+}
+
+impl Robot {
+    /// The friction limit a stuck wheel may use (with a relative tolerance
+    /// so that a just-accepted mode is not rejected by rounding).
+    pub(super) fn stiction_bound(&self, i: usize) -> f64 {
+        self.model.motors[i].stiction_nm * (1.0 + 1e-9) + 1e-15
+    }
+
+    /// Static friction holding the chassis at rest under `q`, and whether it
+    /// is admissible: `Kᵀf = q`, `f = f_p + t·(1,1,−1,−1)`, choosing the
+    /// admissible `t` nearest the minimum-norm solution.
+    pub(super) fn rest_friction(&self, q: &[f64; 3]) -> ([f64; 4], bool) {
+        let mut a = [[0.0; 5]; 5];
+        let mut b = [0.0; 5];
+        for r in 0..3 {
+            for c in 0..3 {
+                a[r][c] = (0..4).map(|i| self.k[i][r] * self.k[i][c]).sum();
+            }
+            b[r] = q[r];
+        }
+        if !solve(&mut a, &mut b, 3) {
+            return ([f64::NAN; 4], false);
+        }
+        let mut fp = [0.0; 4];
+        for (i, fi) in fp.iter_mut().enumerate() {
+            *fi = self.k[i][0] * b[0] + self.k[i][1] * b[1] + self.k[i][2] * b[2];
+        }
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for i in 0..4 {
+            let s = self.stiction_bound(i);
+            let (mut t0, mut t1) = ((-s - fp[i]) / NULL_TWIST[i], (s - fp[i]) / NULL_TWIST[i]);
+            if t0 > t1 {
+                std::mem::swap(&mut t0, &mut t1);
+            }
+            lo = lo.max(t0);
+            hi = hi.min(t1);
+        }
+        let ok = lo <= hi;
+        let t = if ok {
+            0.0f64.clamp(lo, hi)
+        } else {
+            0.5 * (lo + hi)
+        };
+        let mut f = fp;
+        for i in 0..4 {
+            f[i] += t * NULL_TWIST[i];
+        }
+        (f, ok)
+    }
+
+    /// Removes the velocity components that turn the wheels in `mask`,
+    /// in the kinetic-energy metric (an inelastic impulse, negligible after
+    /// event location).
+    pub(super) fn project(&mut self, mask: [bool; 4]) {
+        let rows: Vec<usize> = (0..4).filter(|&i| mask[i]).collect();
+        if rows.is_empty() {
+            return;
+        }
+        if rows.len() >= 3 {
+            self.x.vel = [0.0; 3];
+            return;
+        }
+        let m = rows.len();
+        // y = M⁻¹ K_zᵀ (3×m); S = K_z y (m×m); λ = S⁻¹ K_z v; v −= y λ.
+        let mut y = [[0.0; 2]; 3];
+        for (c, &i) in rows.iter().enumerate() {
+            for (r, yr) in y.iter_mut().enumerate() {
+                yr[c] = (0..3).map(|k| self.mb_inv[r][k] * self.k[i][k]).sum();
+            }
+        }
+        let w = self.wheel_speeds(&self.x.vel);
+        let mut a = [[0.0; 5]; 5];
+        let mut b = [0.0; 5];
+        for (r, &i) in rows.iter().enumerate() {
+            for c in 0..m {
+                a[r][c] = (0..3).map(|k| self.k[i][k] * y[k][c]).sum();
+            }
+            b[r] = w[i];
+        }
+        if solve(&mut a, &mut b, m) {
+            for (r, yr) in y.iter().enumerate() {
+                self.x.vel[r] -= (0..m).map(|c| yr[c] * b[c]).sum::<f64>();
+            }
+        }
+    }
+
+    /// Chooses the wheels' modes (model docs): every wheel at rest (stuck,
+    /// within `AT_REST_RAD_S`, or flagged in `at_rest`) is assigned stuck,
+    /// forward or backward; the first self-consistent assignment with the
+    /// most stuck wheels wins.
+    pub(super) fn resolve(&mut self, at_rest: [bool; 4]) {
+        let w = self.wheel_speeds(&self.x.vel);
+        let mut z = [false; 4];
+        for i in 0..4 {
+            z[i] = at_rest[i] || self.modes[i] == WheelMode::Stuck || w[i].abs() <= AT_REST_RAD_S;
+        }
+        if !z.iter().any(|&b| b) {
+            return;
+        }
+        self.project(z);
+        let w = self.wheel_speeds(&self.x.vel);
+        let zi: Vec<usize> = (0..4).filter(|&i| z[i]).collect();
+        let mut base = self.modes;
+        for i in 0..4 {
+            if !z[i] {
+                base[i] = if w[i] > 0.0 {
+                    WheelMode::Forward
+                } else {
+                    WheelMode::Backward
+                };
+            }
+        }
+        if let Some(modes) = self.release_most_violated(base, &z) {
+            self.set_modes(modes);
+            return;
+        }
+        let n = zi.len();
+        let total = 3usize.pow(n as u32);
+        let mut best: Option<(f64, [WheelMode; 4])> = None;
+        let mut chosen = None;
+        'levels: for n_stuck in (0..=n).rev() {
+            for code in 0..total {
+                let mut modes = base;
+                let mut c = code;
+                let mut stuck_here = 0;
+                for &i in &zi {
+                    modes[i] = match c % 3 {
+                        0 => {
+                            stuck_here += 1;
+                            WheelMode::Stuck
+                        }
+                        1 => WheelMode::Forward,
+                        _ => WheelMode::Backward,
+                    };
+                    c /= 3;
+                }
+                if stuck_here != n_stuck {
+                    continue;
+                }
+                let violation = self.violation(&modes, &z);
+                if violation <= 0.0 {
+                    chosen = Some(modes);
+                    break 'levels;
+                }
+                if best.is_none_or(|(v, _)| violation < v) {
+                    best = Some((violation, modes));
+                }
+            }
+        }
+        let modes = match (chosen, best) {
+            (Some(m), _) => m,
+            (None, Some((_, m))) => {
+                self.fallbacks += 1;
+                m
+            }
+            (None, None) => base,
+        };
+        self.set_modes(modes);
+    }
+
+    pub(super) fn set_modes(&mut self, modes: [WheelMode; 4]) {
+        self.modes = modes;
+        let mut stuck = [false; 4];
+        for i in 0..4 {
+            stuck[i] = modes[i] == WheelMode::Stuck;
+        }
+        self.project(stuck);
+    }
+
+    /// The compliant-limit choice: start with every wheel at rest stuck;
+    /// while some stuck wheel needs more friction than it has, release the
+    /// most overloaded ones (ties together, so symmetric loads break away
+    /// symmetrically), each slipping the way its friction was pushing.
+    /// With all four stuck the static friction is spread as evenly as the
+    /// kinematics allow (the Chebyshev point of the one-parameter family),
+    /// and at least two wheels go (three stuck wheels fix the chassis).
+    /// `None` if the result is not self-consistent.
+    pub(super) fn release_most_violated(
+        &self,
+        base: [WheelMode; 4],
+        z: &[bool; 4],
+    ) -> Option<[WheelMode; 4]> {
+        let mut modes = base;
+        for i in 0..4 {
+            if z[i] {
+                modes[i] = WheelMode::Stuck;
+            }
+        }
+        for _ in 0..4 {
+            let stuck: Vec<usize> = (0..4).filter(|&i| modes[i] == WheelMode::Stuck).collect();
+            if stuck.is_empty() {
+                break;
+            }
+            let (f, ok) = if stuck.len() == 4 {
+                let q = self.free_force(&self.x, &modes);
+                let (_, ok) = self.rest_friction(&q);
+                (self.even_rest_friction(&q), ok)
+            } else {
+                let (acc, f) = self.accel(&self.x, &modes);
+                if !acc.iter().all(|a| a.is_finite()) {
+                    return None;
+                }
+                let ok = stuck.iter().all(|&i| f[i].abs() <= self.stiction_bound(i));
+                (f, ok)
+            };
+            if ok {
+                break;
+            }
+            let ratio = |i: usize| f[i].abs() / self.stiction_bound(i);
+            let mut order = stuck.clone();
+            order.sort_by(|&a, &b| ratio(b).total_cmp(&ratio(a)));
+            let top = ratio(order[0]);
+            let mut release: Vec<usize> = order
+                .iter()
+                .copied()
+                .filter(|&i| ratio(i) >= top * (1.0 - 1e-9))
+                .collect();
+            if stuck.len() == 4 && release.len() < 2 {
+                release.push(order[1]);
+            }
+            for i in release {
+                modes[i] = if f[i] >= 0.0 {
+                    WheelMode::Forward
+                } else {
+                    WheelMode::Backward
+                };
+            }
+        }
+        (self.violation(&modes, z) <= 0.0).then_some(modes)
+    }
+
+    /// Static friction holding the chassis at rest under `q` with the
+    /// largest load ratio `|f_i|/F_s,i` as small as possible.
+    pub(super) fn even_rest_friction(&self, q: &[f64; 3]) -> [f64; 4] {
+        let (f0, _) = self.rest_friction(q);
+        // f(t) = f0 + t·w; minimise max |f_i(t)|/s_i over the breakpoints.
+        let s: Vec<f64> = (0..4).map(|i| self.stiction_bound(i)).collect();
+        let worst = |t: f64| {
+            (0..4)
+                .map(|i| (f0[i] + t * NULL_TWIST[i]).abs() / s[i])
+                .fold(0.0, f64::max)
+        };
+        let mut cands = vec![0.0];
+        for i in 0..4 {
+            cands.push(-f0[i] / NULL_TWIST[i]);
+            for j in 0..4 {
+                // (f0_i + t w_i)/s_i = ±(f0_j + t w_j)/s_j
+                for sign in [1.0, -1.0] {
+                    let den = NULL_TWIST[i] / s[i] - sign * NULL_TWIST[j] / s[j];
+                    if den != 0.0 {
+                        cands.push((sign * f0[j] / s[j] - f0[i] / s[i]) / den);
+                    }
+                }
+            }
+        }
+        let t = cands
+            .into_iter()
+            .filter(|t| t.is_finite())
+            .min_by(|a, b| worst(*a).total_cmp(&worst(*b)))
+            .unwrap_or(0.0);
+        let mut f = f0;
+        for i in 0..4 {
+            f[i] += t * NULL_TWIST[i];
+        }
+        f
+    }
+
+    /// How far `modes` is from consistent (≤ 0: consistent).
+    pub(super) fn violation(&self, modes: &[WheelMode; 4], z: &[bool; 4]) -> f64 {
+        let stuck = modes.iter().filter(|m| **m == WheelMode::Stuck).count();
+        if stuck == 3 {
+            // Three stuck wheels fix the chassis, so the fourth is at rest
+            // too: that case is "all four stuck".
+            return f64::INFINITY;
+        }
+        if stuck == 4 {
+            let q = self.free_force(&self.x, modes);
+            let (f, ok) = self.rest_friction(&q);
+            if ok {
+                return -1.0;
+            }
+            return (0..4)
+                .map(|i| (f[i].abs() - self.stiction_bound(i)) / self.stiction_bound(i))
+                .fold(f64::NEG_INFINITY, f64::max)
+                .max(1e-300);
+        }
+        let (acc, f) = self.accel(&self.x, modes);
+        if !acc.iter().all(|a| a.is_finite()) {
+            return f64::INFINITY;
+        }
+        let wdot = self.wheel_speeds(&acc);
+        let mut worst = f64::NEG_INFINITY;
+        for i in 0..4 {
+            let v = match modes[i] {
+                WheelMode::Stuck => (f[i].abs() - self.stiction_bound(i)) / self.stiction_bound(i),
+                m if z[i] => {
+                    // Released from rest: must accelerate the way it is assumed to slip.
+                    let a = m.sign() * wdot[i];
+                    if a > 0.0 {
+                        -1.0
+                    } else {
+                        1.0 - a
+                    }
+                }
+                _ => -1.0,
+            };
+            worst = worst.max(v);
+        }
+        worst
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use sph_core::kinematics::Mecanum;
+
+    use super::super::model::{MotorModel, RobotModel};
+    use super::NULL_TWIST;
+
+    #[test]
+    fn null_twist_is_in_the_null_space_of_k_transpose() {
+        let motor = MotorModel {
+            torque_constant_nm_per_v: 1e-3,
+            rotor_inertia_kg_m2: 1e-6,
+            viscous_nm_s_per_rad: 1e-5,
+            stiction_nm: 1e-3,
+            coulomb_nm: 5e-4,
+            saturation_v: 10.0,
+            delay_s: 0.05,
+        };
+        for (lx, ly) in [(0.1, 0.1), (0.12, 0.07)] {
+            let kin = Mecanum::new(lx, ly, 0.038, 75.0).unwrap();
+            let k = RobotModel::new(3.8, 0.05, kin, [motor; 4], 0.0, 0.0)
+                .unwrap()
+                .wheel_matrix();
+            for c in 0..3 {
+                let s: f64 = (0..4).map(|i| k[i][c] * NULL_TWIST[i]).sum();
+                assert!(s.abs() < 1e-9, "{s}");
+            }
+        }
+    }
+}

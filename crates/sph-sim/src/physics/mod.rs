@@ -1,0 +1,98 @@
+//! The plant: a rigid Mecanum chassis on an inclined plane, four motors,
+//! each with its own continuous input delay, saturation, viscous and
+//! Coulomb friction and stiction, under perfect grip.
+//!
+//! One file per idea:
+//!
+//! | file | idea |
+//! |---|---|
+//! | `model.rs` | the parameters ([`RobotModel`], [`MotorModel`]), the wheel matrix `K`, gravity |
+//! | `dynamics.rs` | the forces and the constrained acceleration in given wheel modes |
+//! | `friction.rs` | the wheel modes ([`WheelMode`]): which wheels stick or slip, rest friction |
+//! | `integrate.rs` | the integrator: steps, event location |
+//! | `robot.rs` | the simulated robot ([`Robot`]): delayed commands, `advance_to` |
+//! | `linalg.rs` | the small dense linear solve |
+//!
+//! # Model
+//!
+//! **Coordinates.** World (plane) pose `(x, y, ψ)`; body-frame velocity
+//! `v = (u, w, r)` (forward m/s, left m/s, yaw rate rad/s). Perfect grip ties
+//! the motor-shaft speeds to the chassis by the Mecanum inverse kinematics
+//! (docs/frames-and-units.md), `ω = K·v` with `K` the 4×3 matrix of
+//! [`Mecanum::inverse`](sph_core::kinematics::Mecanum::inverse) (rows FL,
+//! FR, BL, BR, entries `±n/R`, `±n·l/R`).
+//!
+//! **Dynamics.** Each motor (eq. 3–4, motor frame) delivers to its wheel
+//! `τ_i = K_m,i·V_i − ν_i·ω_i − f_i − J_m,i·ω̇_i`; by virtual work the four
+//! wheel torques act on the chassis as the generalised force `Kᵀτ`. With
+//! the rigid body's Newton–Euler equations in the body frame this gives
+//!
+//! ```text
+//! (M_rb + Kᵀ·J_m·K)·v̇ = Kᵀ(K_m∘V − ν∘ω − f) + M·(r·w, −r·u, 0) + F_g(ψ)
+//! ```
+//!
+//! with `M_rb = diag(M, M, I_z)` and `F_g` gravity along the slope,
+//! `−M·g·sin α·(cos(β−ψ), sin(β−ψ), 0)` in the body frame (β the ascent
+//! heading). For straight travel along x with four identical motors the
+//! first row, multiplied by `R/(4n)`, is exactly eq. 7 in the motor frame:
+//! `(J_m + M·R²/(4n²))·θ̈ + ν·θ̇ + f + R·M·g·sin α/(4n) = K_m·V`.
+//! (The rotors' gyroscopic torques are out of the plane and taken by the
+//! ground.) The payload is a point mass at the centre: it adds to `M`, not
+//! to `I_z`.
+//!
+//! **Friction: per-wheel stick/slip, event-driven.** Each motor's friction
+//! acts on the *net* torque at its shaft (drive minus its share of the
+//! slope load). A wheel is either *slipping* (`f_i = F_k,i·sign`, sign fixed
+//! until its speed crosses zero) or *stuck* (`ω_i = 0` is a constraint and
+//! `f_i` is the constraint force, allowed while `|f_i| ≤ F_s,i`). Because
+//! any three rows of `K` are independent, three stuck wheels stop the
+//! chassis: then **the chassis sticks as a whole**, and it stays at rest as
+//! long as *some* distribution of static friction over the four wheels
+//! within their limits balances the net force (`Kᵀf = Q` has a one-parameter
+//! family of solutions `f = f_p + t·(1, 1, −1, −1)`; rest holds while the
+//! interval of admissible `t` is non-empty). With two wheels stuck the
+//! chassis moves in the one direction they allow (diagonal travel keeps the
+//! idle pair stuck), with one in a plane.
+//!
+//! Transitions are events, located by bisection of the RK4 step to 1 ps:
+//! a slipping wheel's speed crossing zero, or a stuck wheel's required
+//! friction reaching its limit. At an event, and whenever a delayed voltage
+//! switches while a wheel is at rest, the wheels at rest are assigned
+//! stuck / slipping forward / slipping backward. The rigid friction problem
+//! can have several self-consistent answers (a symmetric load just above
+//! break-away also admits "pivot about one side"), so sph takes the one a
+//! very stiff compliant contact would reach: all at-rest wheels stuck, then
+//! release the most overloaded wheels (ties together), each slipping the
+//! way its friction pushed, until the rest hold; it must then be
+//! self-consistent (released wheels accelerate the way their kinetic
+//! friction assumes). If it is not, the first consistent assignment with
+//! the most stuck wheels is used. No `sign(ω)` chatter, no regularisation
+//! band.
+//!
+//! **Delay.** The voltage commanded at `t_k` reaches motor `i` at
+//! `t_k + L_i` exactly: integration segments end at every switch instant
+//! (the input switches mid-sample).
+//!
+//! **Integrator.** Classical RK4 with a fixed step of at most `h_max`
+//! between switch instants; in every segment the steps are equal. While
+//! the chassis is stuck nothing moves and no step is taken.
+
+mod dynamics;
+mod friction;
+mod integrate;
+mod linalg;
+mod model;
+mod robot;
+
+pub use friction::WheelMode;
+pub use model::{MotorModel, RobotModel};
+pub use robot::Robot;
+
+/// Speed below which a wheel counts as at rest for mode resolution, rad/s.
+const AT_REST_RAD_S: f64 = 1e-9;
+/// Time resolution of event location, s.
+const EVENT_RESOLUTION_S: f64 = 1e-12;
+/// Upper bound on events in one [`Robot::advance_to`] call.
+const MAX_EVENTS_PER_CALL: u64 = 100_000;
+/// Null vector of `Kᵀ`: the internal "twist" of the four wheels.
+const NULL_TWIST: [f64; 4] = [1.0, 1.0, -1.0, -1.0];

@@ -1,0 +1,198 @@
+//! The simulated robot: its state, the delayed voltage commands, and
+//! [`Robot::advance_to`], which integrates between them.
+
+// Small dense matrices are clearest with index loops.
+#![allow(clippy::needless_range_loop)]
+
+use std::collections::VecDeque;
+
+use super::dynamics::State;
+use super::friction::WheelMode;
+use super::linalg::solve;
+use super::model::RobotModel;
+use super::MAX_EVENTS_PER_CALL;
+use crate::error::{Error, Result};
+
+/// The simulated robot. Drive it with [`command`](Robot::command) once per
+/// controller sample and [`advance_to`](Robot::advance_to) in between.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    pub(super) model: RobotModel,
+    pub(super) k: [[f64; 3]; 4],
+    pub(super) mb: [[f64; 3]; 3],
+    pub(super) mb_inv: [[f64; 3]; 3],
+    pub(super) x: State,
+    pub(super) modes: [WheelMode; 4],
+    pub(super) t_s: f64,
+    pub(super) volts: [f64; 4],
+    pub(super) pending: [VecDeque<(f64, f64)>; 4],
+    pub(super) h_max_s: f64,
+    pub(super) events: u64,
+    pub(super) fallbacks: u64,
+}
+
+impl Robot {
+    /// At rest at the origin, all voltages zero; RK4 steps of at most
+    /// `h_max_s` (> 0).
+    pub fn new(model: RobotModel, h_max_s: f64) -> Result<Self> {
+        if !(h_max_s.is_finite() && h_max_s > 0.0) {
+            return Err(Error::key("sim.substeps", "gives a non-positive step"));
+        }
+        let k = model.wheel_matrix();
+        let mut mb = [[0.0; 3]; 3];
+        mb[0][0] = model.mass_kg;
+        mb[1][1] = model.mass_kg;
+        mb[2][2] = model.yaw_inertia_kg_m2;
+        for (i, row) in k.iter().enumerate() {
+            let j_m = model.motors[i].rotor_inertia_kg_m2;
+            for a in 0..3 {
+                for b in 0..3 {
+                    mb[a][b] += row[a] * j_m * row[b];
+                }
+            }
+        }
+        let mut mb_inv = [[0.0; 3]; 3];
+        for (c, col) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+            .iter()
+            .enumerate()
+        {
+            let mut a = [[0.0; 5]; 5];
+            let mut b = [0.0; 5];
+            for r in 0..3 {
+                a[r][..3].copy_from_slice(&mb[r]);
+                b[r] = col[r];
+            }
+            if !solve(&mut a, &mut b, 3) {
+                return Err(Error::key("robot", "singular mass matrix"));
+            }
+            for r in 0..3 {
+                mb_inv[r][c] = b[r];
+            }
+        }
+        let mut robot = Robot {
+            model,
+            k,
+            mb,
+            mb_inv,
+            x: State::default(),
+            modes: [WheelMode::Stuck; 4],
+            t_s: 0.0,
+            volts: [0.0; 4],
+            pending: Default::default(),
+            h_max_s,
+            events: 0,
+            fallbacks: 0,
+        };
+        robot.resolve([true; 4]);
+        Ok(robot)
+    }
+
+    /// The parameters.
+    pub fn model(&self) -> &RobotModel {
+        &self.model
+    }
+
+    /// Simulated time, s.
+    pub fn time_s(&self) -> f64 {
+        self.t_s
+    }
+
+    /// World (plane) pose: x (m), y (m), yaw (rad).
+    pub fn pose(&self) -> [f64; 3] {
+        self.x.pose
+    }
+
+    /// Body-frame velocity: forward (m/s), left (m/s), yaw rate (rad/s).
+    pub fn body_velocity(&self) -> [f64; 3] {
+        self.x.vel
+    }
+
+    /// True motor-shaft angles, rad.
+    pub fn motor_angles_rad(&self) -> [f64; 4] {
+        self.x.theta
+    }
+
+    /// True motor-shaft speeds, rad/s.
+    pub fn motor_speeds_rad_s(&self) -> [f64; 4] {
+        let mut w = self.wheel_speeds(&self.x.vel);
+        for (wi, m) in w.iter_mut().zip(&self.modes) {
+            if *m == WheelMode::Stuck {
+                *wi = 0.0;
+            }
+        }
+        w
+    }
+
+    /// Voltages at the motor terminals now (delayed, saturated), V.
+    pub fn terminal_voltages_v(&self) -> [f64; 4] {
+        self.volts
+    }
+
+    /// What each wheel's friction is doing.
+    pub fn wheel_modes(&self) -> [WheelMode; 4] {
+        self.modes
+    }
+
+    /// Stick/slip events so far.
+    pub fn event_count(&self) -> u64 {
+        self.events
+    }
+
+    /// Mode resolutions that found no fully consistent assignment (the least
+    /// inconsistent was used); 0 in every case tried.
+    pub fn fallback_count(&self) -> u64 {
+        self.fallbacks
+    }
+
+    /// Commands `volts_v` (V, FL, FR, BL, BR) now: each reaches its motor
+    /// after that motor's delay, saturated.
+    pub fn command(&mut self, volts_v: [f64; 4]) {
+        for (i, v) in volts_v.iter().enumerate() {
+            let v = if v.is_finite() { *v } else { 0.0 };
+            let sat = self.model.motors[i].saturation_v;
+            self.pending[i]
+                .push_back((self.t_s + self.model.motors[i].delay_s, v.clamp(-sat, sat)));
+        }
+        self.apply_due();
+    }
+
+    /// Integrates to `t_end_s` (≥ the current time).
+    pub fn advance_to(&mut self, t_end_s: f64) -> Result<()> {
+        if !(t_end_s.is_finite() && t_end_s >= self.t_s) {
+            return Err(Error::Simulation {
+                t_s: self.t_s,
+                reason: format!("cannot advance to {t_end_s} s"),
+            });
+        }
+        let mut budget = MAX_EVENTS_PER_CALL;
+        loop {
+            self.apply_due();
+            if self.t_s >= t_end_s {
+                return Ok(());
+            }
+            let next = self
+                .pending
+                .iter()
+                .filter_map(|q| q.front().map(|p| p.0))
+                .fold(t_end_s, f64::min);
+            self.integrate_until(next, &mut budget)?;
+        }
+    }
+
+    fn apply_due(&mut self) {
+        let mut changed = false;
+        for i in 0..4 {
+            while let Some(&(t, v)) = self.pending[i].front() {
+                if t > self.t_s {
+                    break;
+                }
+                self.pending[i].pop_front();
+                changed |= self.volts[i] != v;
+                self.volts[i] = v;
+            }
+        }
+        if changed {
+            self.resolve([false; 4]);
+        }
+    }
+}
