@@ -13,7 +13,7 @@
 //! | [`scenario`] | robot, motors, terrain, trajectory, controller, friction compensator — TOML in and out, partial files over the `paper` defaults; what a scenario implies (move, duration, controller, drive) |
 //! | [`names`] | the name sets: wheels, schemes, in-band rules, `open-loop` |
 //! | [`physics`] | the plant (rigid chassis, perfect grip, per-wheel stick/slip, exact continuous delays, RK4 with event location) |
-//! | [`robot_model`] | the plant's parameters from a scenario |
+//! | `robot_model` | the plant's parameters from a scenario ([`Scenario::robot_model`]) |
 //! | [`sim`] | the closed loop through `Scheme::step_counts`, and the open-loop step tests; [`RunResult`] |
 //! | [`metrics`], [`series`] | the figures of merit; every signal as `Vec<f64>` |
 //! | [`log`] | the one atomic MCAP writer (robot runs, linear curves) and the reader ([`read_log`]) |
@@ -50,7 +50,7 @@ pub mod log;
 pub mod metrics;
 pub mod names;
 pub mod physics;
-pub mod robot_model;
+mod robot_model;
 pub mod robustness;
 pub mod scenario;
 pub mod series;

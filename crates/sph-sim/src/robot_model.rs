@@ -6,33 +6,36 @@ use crate::error::Result;
 use crate::physics::{MotorModel, RobotModel};
 use crate::scenario::Scenario;
 
-/// The plant of `s` (validated first): total mass, yaw inertia, geometry,
-/// four motors (nominal × `spread`, torques from the friction voltages
-/// through each `K_m`), slope and its heading in rad.
-pub fn robot_model(s: &Scenario) -> Result<RobotModel> {
-    s.validate()?;
-    let m = &s.motor;
-    let sp = &s.spread;
-    let motor = |i: usize| {
-        let km = m.torque_constant_nm_per_v * sp.torque_constant_scale[i];
-        MotorModel {
-            torque_constant_nm_per_v: km,
-            rotor_inertia_kg_m2: m.rotor_inertia_kg_m2 * sp.rotor_inertia_scale[i],
-            viscous_nm_s_per_rad: m.viscous_nm_s_per_rad * sp.viscous_scale[i],
-            stiction_nm: km * m.stiction_v * sp.stiction_scale[i],
-            coulomb_nm: km * m.coulomb_v * sp.coulomb_scale[i],
-            saturation_v: m.saturation_v,
-            delay_s: m.delay_s + sp.delay_offset_s[i],
-        }
-    };
-    Ok(RobotModel {
-        mass_kg: s.total_mass_kg(),
-        yaw_inertia_kg_m2: s.robot.yaw_inertia_kg_m2,
-        kinematics: s.kinematics()?,
-        motors: [motor(0), motor(1), motor(2), motor(3)],
-        slope_rad: s.terrain.slope_deg.to_radians(),
-        ascent_heading_rad: s.terrain.ascent_heading_deg.to_radians(),
-    })
+impl Scenario {
+    /// The plant of this scenario (validated first): total mass, yaw
+    /// inertia, geometry, four motors (nominal × `spread`, torques from the
+    /// friction voltages through each `K_m`), slope and its heading in rad.
+    pub fn robot_model(&self) -> Result<RobotModel> {
+        let s = self;
+        s.validate()?;
+        let m = &s.motor;
+        let sp = &s.spread;
+        let motor = |i: usize| {
+            let km = m.torque_constant_nm_per_v * sp.torque_constant_scale[i];
+            MotorModel {
+                torque_constant_nm_per_v: km,
+                rotor_inertia_kg_m2: m.rotor_inertia_kg_m2 * sp.rotor_inertia_scale[i],
+                viscous_nm_s_per_rad: m.viscous_nm_s_per_rad * sp.viscous_scale[i],
+                stiction_nm: km * m.stiction_v * sp.stiction_scale[i],
+                coulomb_nm: km * m.coulomb_v * sp.coulomb_scale[i],
+                saturation_v: m.saturation_v,
+                delay_s: m.delay_s + sp.delay_offset_s[i],
+            }
+        };
+        Ok(RobotModel {
+            mass_kg: s.total_mass_kg(),
+            yaw_inertia_kg_m2: s.robot.yaw_inertia_kg_m2,
+            kinematics: s.kinematics()?,
+            motors: [motor(0), motor(1), motor(2), motor(3)],
+            slope_rad: s.terrain.slope_deg.to_radians(),
+            ascent_heading_rad: s.terrain.ascent_heading_deg.to_radians(),
+        })
+    }
 }
 
 #[cfg(test)]
@@ -43,7 +46,7 @@ mod tests {
     fn spread_scales_each_motor() {
         let mut s = Scenario::builtin("uneven").unwrap();
         s.motor.delay_s = 0.05;
-        let m = robot_model(&s).unwrap();
+        let m = s.robot_model().unwrap();
         let p = Scenario::paper();
         let km = p.motor.torque_constant_nm_per_v;
         assert!((m.motors[0].torque_constant_nm_per_v - 1.1 * km).abs() < 1e-15);

@@ -9,7 +9,6 @@ use crate::error::Result;
 use crate::metrics;
 use crate::names::OPEN_LOOP;
 use crate::physics::{Robot, WheelMode};
-use crate::robot_model::robot_model;
 use crate::scenario::Scenario;
 use crate::series::{MotorSample, Series};
 
@@ -25,7 +24,7 @@ pub fn simulate_open_loop(scenario: &Scenario) -> Result<RunResult> {
     let enc = s.encoder()?;
     let dt = ex.sample_s;
     let h = dt.min(s.controller.ts_s / f64::from(s.sim.substeps));
-    let mut robot = Robot::new(robot_model(s)?, h)?;
+    let mut robot = Robot::new(s.robot_model()?, h)?;
     let n = ((ex.duration_s() / dt) - 1e-9).ceil().max(0.0) as usize;
     let mut series = Series::default();
     for k in 0..=n {
