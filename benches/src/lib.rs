@@ -23,8 +23,8 @@
 
 pub mod peers;
 
-use sph_core::predictor::Predictor;
-use sph_core::trajectory::Trapezoid;
+use sph_core::Predictor;
+use sph_core::Trapezoid;
 use sph_core::{
     Drive, Encoder, FrictionParams, InBand, MotorPhysics, Real, Scheme, SmithConfig, SpH,
 };

@@ -102,6 +102,49 @@ pub mod fault {
     pub const NON_FINITE_STATE: i32 = 4;
 }
 
+// The C values are the registries' indices (see `index_of`).
+const _: () = {
+    use HDiscretisation as H;
+    assert!(matches!(H::ALL[h_method::TUSTIN as usize], H::Tustin));
+    assert!(matches!(
+        H::ALL[h_method::BACKWARD_EULER as usize],
+        H::BackwardEuler
+    ));
+    assert!(matches!(
+        H::ALL[h_method::MATCHED_POLE as usize],
+        H::MatchedPole
+    ));
+    assert!(H::ALL.len() == 3);
+    assert!(matches!(InBand::ALL[in_band::ZERO as usize], InBand::Zero));
+    assert!(matches!(
+        InBand::ALL[in_band::HOLD_LAST as usize],
+        InBand::HoldLast
+    ));
+    assert!(matches!(
+        InBand::ALL[in_band::HOLD_LOAD as usize],
+        InBand::HoldLoad
+    ));
+    assert!(InBand::ALL.len() == 3);
+    use FaultKind as F;
+    assert!(matches!(
+        F::ALL[fault::NON_FINITE_REFERENCE as usize - 1],
+        F::NonFiniteReference
+    ));
+    assert!(matches!(
+        F::ALL[fault::NON_FINITE_MEASUREMENT as usize - 1],
+        F::NonFiniteMeasurement
+    ));
+    assert!(matches!(
+        F::ALL[fault::ENCODER_JUMP as usize - 1],
+        F::EncoderJump
+    ));
+    assert!(matches!(
+        F::ALL[fault::NON_FINITE_STATE as usize - 1],
+        F::NonFiniteState
+    ));
+    assert!(F::ALL.len() == 4);
+};
+
 /// Fault state of the input stage (`sph_fault_t`); see
 /// [`sph_core::FaultStatus`]. While `active`, the steps output 0 V.
 #[repr(C)]
@@ -122,13 +165,10 @@ impl From<FaultStatus> for FaultC {
         FaultC {
             active: i32::from(f.active),
             count: f.count,
-            last: match f.last {
-                None => fault::NONE,
-                Some(FaultKind::NonFiniteReference) => fault::NON_FINITE_REFERENCE,
-                Some(FaultKind::NonFiniteMeasurement) => fault::NON_FINITE_MEASUREMENT,
-                Some(FaultKind::EncoderJump) => fault::ENCODER_JUMP,
-                Some(FaultKind::NonFiniteState) => fault::NON_FINITE_STATE,
-            },
+            // SPH_FAULT_* = 1 + the kind's index in FaultKind::ALL.
+            last: f
+                .last
+                .map_or(fault::NONE, |k| 1 + index_of(&FaultKind::ALL, k)),
             reserved: 0,
         }
     }
@@ -208,35 +248,17 @@ impl Config {
             friction_min_v: f.min_v,
             friction_coulomb_v: f.coulomb_v,
             friction_band_rad: f.band_rad,
-            h_method: match c.h_method {
-                HDiscretisation::Tustin => h_method::TUSTIN,
-                HDiscretisation::BackwardEuler => h_method::BACKWARD_EULER,
-                HDiscretisation::MatchedPole => h_method::MATCHED_POLE,
-            },
+            h_method: index_of(&HDiscretisation::ALL, c.h_method),
             friction_enabled: i32::from(friction.is_some()),
-            friction_in_band: match f.in_band {
-                InBand::Zero => in_band::ZERO,
-                InBand::HoldLast => in_band::HOLD_LAST,
-                InBand::HoldLoad => in_band::HOLD_LOAD,
-            },
+            friction_in_band: index_of(&InBand::ALL, f.in_band),
             reserved: 0,
         }
     }
 
     /// To sph-core's types; an unknown enumeration value is [`code::BAD_ENUM`].
     pub fn to_core(&self) -> core::result::Result<(SmithConfig, Option<FrictionParams>), i32> {
-        let method = match self.h_method {
-            h_method::TUSTIN => HDiscretisation::Tustin,
-            h_method::BACKWARD_EULER => HDiscretisation::BackwardEuler,
-            h_method::MATCHED_POLE => HDiscretisation::MatchedPole,
-            _ => return Err(code::BAD_ENUM),
-        };
-        let rule = match self.friction_in_band {
-            in_band::ZERO => InBand::Zero,
-            in_band::HOLD_LAST => InBand::HoldLast,
-            in_band::HOLD_LOAD => InBand::HoldLoad,
-            _ => return Err(code::BAD_ENUM),
-        };
+        let method = at_index(&HDiscretisation::ALL, self.h_method)?;
+        let rule = at_index(&InBand::ALL, self.friction_in_band)?;
         let smith = SmithConfig {
             model: Plant::new(self.a, self.b, self.delay_s).map_err(|e| error_code(&e))?,
             ts_s: self.ts_s,
@@ -453,8 +475,24 @@ pub fn error_code(e: &Error) -> i32 {
         Reason::Negative => code::NEGATIVE,
         Reason::ExceedsCapacity => code::EXCEEDS_CAPACITY,
         Reason::Unstable => code::UNSTABLE,
-        Reason::OutOfRange => code::OUT_OF_RANGE,
+        Reason::UnknownName => code::BAD_ENUM,
+        _ => code::OUT_OF_RANGE,
     }
+}
+
+/// The C value of a registry entry: its index in the registry's `ALL`
+/// (the `SPH_H_*`, `SPH_IN_BAND_*` and, minus one, `SPH_FAULT_*` values
+/// follow that order: checked below).
+fn index_of<E: PartialEq + Copy>(all: &[E], e: E) -> i32 {
+    all.iter().position(|x| *x == e).map_or(-1, |i| i as i32)
+}
+
+/// The registry entry of C value `c`, or [`code::BAD_ENUM`].
+fn at_index<E: Copy>(all: &[E], c: i32) -> core::result::Result<E, i32> {
+    usize::try_from(c)
+        .ok()
+        .and_then(|i| all.get(i).copied())
+        .ok_or(code::BAD_ENUM)
 }
 
 /// A static NUL-terminated description of a result code.

@@ -5,8 +5,8 @@
 //!
 //! `cargo run --release -p sph-core --example slope`
 
-use sph_core::trajectory::Trapezoid;
-use sph_core::zoh::DiscreteModel;
+use sph_core::DiscreteModel;
+use sph_core::Trapezoid;
 use sph_core::{AnyScheme, MotorPhysics, Scheme, SmithConfig};
 
 fn main() -> Result<(), sph_core::Error> {

@@ -1,21 +1,48 @@
 //! Choosing a scheme at run time by name, without a heap or `dyn`:
-//! [`AnyScheme`] is an enum over every scheme sph-core has.
+//! [`SchemeName`] is the registry of the schemes' names, [`AnyScheme`] an
+//! enum over every scheme sph-core has.
 
+use crate::actuator::{Actuation, Actuator};
 use crate::config::SmithConfig;
 use crate::dsmc_is::{DsmcIs, DsmcIsConfig};
-use crate::error::{Error, Reason, Result};
+use crate::error::Result;
+use crate::input::{FaultStatus, Sample, Tracker};
 use crate::real::Real;
-use crate::scheme::{Actuation, Actuator, FaultStatus, Sample, Scheme, Signals, Tracker};
+use crate::registry::registry;
+use crate::scheme::Scheme;
+use crate::signals::Signals;
 use crate::sp::Sp;
 use crate::sp_f::{SpF, SpFConfig};
 use crate::sp_impact::{SpImpact, SpImpactConfig};
 use crate::sp_pid::{SpPid, SpPidConfig};
 use crate::sph::SpH;
 
-/// Names accepted by [`AnyScheme::by_name`].
-pub const SCHEME_NAMES: &[&str] = &["sp", "sp-h", "sp-pid", "sp-impact", "sp-f", "dsmc-is"];
+registry! {
+    /// The schemes of sph-core, by the names the simulator, the logs and
+    /// Python select them with.
+    pub enum SchemeName as "scheme" {
+        /// The standard Smith predictor ([`Sp`]).
+        Sp => "sp",
+        /// SP-H ([`SpH`]).
+        SpH => "sp-h",
+        /// The earlier PID scheme of ref. \[12\] ([`SpPid`]).
+        SpPid => "sp-pid",
+        /// SP-IMPACT, ref. \[33\] ([`SpImpact`]).
+        SpImpact => "sp-impact",
+        /// The filtered Smith predictor SP-F, ref. \[34\] ([`SpF`]).
+        SpF => "sp-f",
+        /// DSMC-IS, ref. \[28\] ([`DsmcIs`]).
+        DsmcIs => "dsmc-is",
+    }
+}
+
+/// Names accepted by [`AnyScheme::by_name`]: [`SchemeName::NAMES`].
+pub const SCHEME_NAMES: &[&str] = &SchemeName::NAMES;
 
 /// Any scheme of sph-core, with a delay line of `N` samples.
+///
+/// Not `#[non_exhaustive]`: it exists to be matched, one arm per scheme, to
+/// reach the concrete type; [`SchemeName`] is the open registry.
 #[derive(Debug, Clone, Copy)]
 pub enum AnyScheme<T, const N: usize> {
     /// Standard Smith predictor.
@@ -33,27 +60,33 @@ pub enum AnyScheme<T, const N: usize> {
 }
 
 impl<T: Real, const N: usize> AnyScheme<T, N> {
-    /// Builds the scheme called `name` (see [`SCHEME_NAMES`]) with the
-    /// paper's tuning rules for the model and sample time of `config`.
-    /// The comparison schemes take their filter time constant (SP-F's `T_f`,
-    /// SP-IMPACT's `T0`) from `config.lambda_s`, SP-H's λ.
-    /// An unknown name is an error naming `scheme`.
-    pub fn by_name(name: &str, config: &SmithConfig) -> Result<Self> {
+    /// Builds the scheme `name` with the paper's tuning rules for the model
+    /// and sample time of `config`. The comparison schemes take their filter
+    /// time constant (SP-F's `T_f`, SP-IMPACT's `T0`) from `config.lambda_s`,
+    /// SP-H's λ.
+    pub fn new(name: SchemeName, config: &SmithConfig) -> Result<Self> {
         Ok(match name {
-            "sp" => AnyScheme::Sp(Sp::new(config)?),
-            "sp-h" => AnyScheme::SpH(SpH::new(config)?),
-            "sp-pid" => {
+            SchemeName::Sp => AnyScheme::Sp(Sp::new(config)?),
+            SchemeName::SpH => AnyScheme::SpH(SpH::new(config)?),
+            SchemeName::SpPid => {
                 let mut c = SpPidConfig::exact(config.model, config.ts_s)?;
                 c.command_limit_v = c.command_limit_v.min(config.output_limit_v);
                 AnyScheme::SpPid(SpPid::new(&c)?)
             }
-            "sp-impact" => {
+            SchemeName::SpImpact => {
                 AnyScheme::SpImpact(SpImpact::new(&SpImpactConfig::from_smith(config)?)?)
             }
-            "sp-f" => AnyScheme::SpF(SpF::new(&SpFConfig::from_smith(config)?)?),
-            "dsmc-is" => AnyScheme::DsmcIs(DsmcIs::new(&DsmcIsConfig::from_smith(config)?)?),
-            _ => return Err(Error::new("scheme", Reason::OutOfRange, f64::NAN)),
+            SchemeName::SpF => AnyScheme::SpF(SpF::new(&SpFConfig::from_smith(config)?)?),
+            SchemeName::DsmcIs => {
+                AnyScheme::DsmcIs(DsmcIs::new(&DsmcIsConfig::from_smith(config)?)?)
+            }
         })
+    }
+
+    /// [`AnyScheme::new`] for the scheme called `name` (see
+    /// [`SchemeName::NAMES`]); an unknown name is an error naming `scheme`.
+    pub fn by_name(name: &str, config: &SmithConfig) -> Result<Self> {
+        Self::new(name.parse()?, config)
     }
 }
 
@@ -71,8 +104,8 @@ macro_rules! each {
 }
 
 impl<T: Real, const N: usize> Scheme<T> for AnyScheme<T, N> {
-    fn name(&self) -> &'static str {
-        each!(self, s => s.name())
+    fn scheme_name(&self) -> SchemeName {
+        each!(self, s => s.scheme_name())
     }
     #[inline]
     fn step_sample<A: Actuator<T>>(
@@ -99,5 +132,26 @@ impl<T: Real, const N: usize> Scheme<T> for AnyScheme<T, N> {
     }
     fn fault_status(&self) -> FaultStatus {
         each!(self, s => s.fault_status())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_name_builds_its_scheme() {
+        let cfg = SmithConfig::paper_exact();
+        assert_eq!(
+            SCHEME_NAMES,
+            ["sp", "sp-h", "sp-pid", "sp-impact", "sp-f", "dsmc-is"]
+        );
+        for n in SchemeName::ALL {
+            let s = AnyScheme::<f64, 4>::new(n, &cfg).unwrap();
+            assert_eq!((s.scheme_name(), s.name()), (n, n.as_str()));
+            assert_eq!(n.as_str().parse::<SchemeName>(), Ok(n));
+        }
+        let e = AnyScheme::<f64, 4>::by_name("sph", &cfg).unwrap_err();
+        assert_eq!((e.param, e.reason), ("scheme", crate::Reason::UnknownName));
     }
 }

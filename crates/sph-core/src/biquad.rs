@@ -105,7 +105,7 @@ impl<T: Real> Biquad<T> {
     /// `0` if every state is finite, NaN otherwise (one multiply, no branch).
     #[inline]
     pub fn probe(&self) -> T {
-        (self.s[0] + self.s[1]) * T::ZERO
+        (self.s[0] + self.s[1]).probe()
     }
 }
 

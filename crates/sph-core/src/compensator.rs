@@ -3,8 +3,8 @@
 //!
 //! Zero steady-state error under a step input disturbance needs `H(0) = 0`
 //! and `H'(0) = k = Kp·L0 + B0/A0` (eq. 31–35), where `L0`, `A0`, `B0` are
-//! the values **inside the predictor** (model.md §4). In the sampled loop the
-//! conditions read `H(z=1) = 0` and `dH/dz|₁ = k/Ts` (model.md §5). All three
+//! the values **inside the predictor**. In the sampled loop the
+//! conditions read `H(z=1) = 0` and `dH/dz|₁ = k/Ts` (docs/h-discretisation.md). All three
 //! discretisations offered satisfy both exactly; a plain ZOH of H would not
 //! (its DC slope is off by `(Ts/λ)/(1 − e^(−Ts/λ))`).
 //!
@@ -13,17 +13,20 @@
 
 use crate::error::{positive, Result};
 use crate::real::Real;
+use crate::registry::registry;
 
-/// How `H(s)` is mapped to `H(z)`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum HDiscretisation {
-    /// Bilinear `s = (2/Ts)(z−1)/(z+1)`: pole `(2λ−Ts)/(2λ+Ts)`.
-    #[default]
-    Tustin,
-    /// `s = (1 − z⁻¹)/Ts`: pole `λ/(λ+Ts)`.
-    BackwardEuler,
-    /// Pole mapped exactly, `e^(−Ts/λ)`, gain set so `dH/dz|₁ = k/Ts`.
-    MatchedPole,
+registry! {
+    /// How `H(s)` is mapped to `H(z)` (docs/h-discretisation.md).
+    #[derive(Default)]
+    pub enum HDiscretisation as "h_method" {
+        /// Bilinear `s = (2/Ts)(z−1)/(z+1)`: pole `(2λ−Ts)/(2λ+Ts)`.
+        #[default]
+        Tustin => "tustin",
+        /// `s = (1 − z⁻¹)/Ts`: pole `λ/(λ+Ts)`.
+        BackwardEuler => "backward-euler",
+        /// Pole mapped exactly, `e^(−Ts/λ)`, gain set so `dH/dz|₁ = k/Ts`.
+        MatchedPole => "matched-pole",
+    }
 }
 
 /// `H(s)` design: `k` (V·s/rad) and `λ` (s).
@@ -107,7 +110,7 @@ impl<T: Real> HFilter<T> {
     /// `0` if the state is finite, NaN otherwise (no branch).
     #[inline]
     pub fn probe(&self) -> T {
-        self.h * T::ZERO
+        self.h.probe()
     }
 }
 
@@ -120,11 +123,7 @@ mod tests {
     #[test]
     fn dc_slope_is_k_for_every_method() {
         let ts = 0.025;
-        for method in [
-            HDiscretisation::Tustin,
-            HDiscretisation::BackwardEuler,
-            HDiscretisation::MatchedPole,
-        ] {
+        for method in HDiscretisation::ALL {
             let mut h = HFilter::<f64>::new(
                 HDesign {
                     k: 0.015296,

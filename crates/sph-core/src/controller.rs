@@ -95,6 +95,6 @@ impl<T: Real> Pd<T> {
     /// `0` if every state is finite, NaN otherwise (no branch on the values).
     #[inline]
     pub fn probe(&self) -> T {
-        (self.d + self.prev.unwrap_or(T::ZERO)) * T::ZERO
+        (self.d + self.prev.unwrap_or(T::ZERO)).probe()
     }
 }

@@ -70,7 +70,7 @@ impl<T: Real, const N: usize> DelayLine<T, N> {
         for v in &self.buf {
             s += *v;
         }
-        s * T::ZERO
+        s.probe()
     }
 }
 

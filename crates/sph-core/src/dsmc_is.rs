@@ -38,12 +38,12 @@
 //! else — the placement of the two loops, the surface constants, the PD's
 //! form and gains, and the division-free boundary layer `sat(σ/δ)` in place
 //! of Camacho's `σ/(|σ| + δ)` (the same slope at `σ = 0`) — is
-//! reconstructed (schemes-notes §6, \[R\]); the original paper's text was not
+//! reconstructed (docs/comparison-schemes.md); the original paper's text was not
 //! available. The "D" (dynamic SMC, switching on `du/dt`) is not modelled.
 //!
 //! **Discretisation.** `∫e` by forward accumulation, `dx/dt` is the model's
 //! exact velocity state, `H_PD` by backward Euler on the increments of `m`
-//! ([`crate::controller::Pd`]).
+//! ([`crate::Pd`]).
 //!
 //! ```
 //! use sph_core::{DsmcIs, DsmcIsConfig, Scheme, SmithConfig};
@@ -52,19 +52,22 @@
 //! assert!(c.step(1.0, 0.0) > 0.0);
 //! ```
 
-use crate::actuator::Saturation;
+use crate::actuator::{Actuation, Actuator};
+use crate::any::SchemeName;
 use crate::config::SmithConfig;
 use crate::controller::{Pd, PdGains};
 use crate::error::{finite, non_negative, positive, Result};
+use crate::frame::{frame_accessors, LawOutput, SmithFrame};
+use crate::input::Sample;
 use crate::plant::Plant;
 use crate::predictor::Predictor;
 use crate::real::Real;
-use crate::scheme::{Actuation, Actuator, ActuatorInput, Sample, Scheme, Signals, Tracker};
+use crate::scheme::Scheme;
 
 /// Default reaching pole `p` of the boundary layer, 1/s.
-pub const DEFAULT_REACHING_POLE: f64 = 0.05;
+pub const DSMC_REACHING_POLE_PER_S: f64 = 0.05;
 /// Default derivative filter of the inner PD, s.
-pub const DEFAULT_PD_FILTER_S: f64 = 0.005;
+pub const DSMC_PD_FILTER_S: f64 = 0.005;
 
 /// Configuration of DSMC-IS.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -133,8 +136,8 @@ impl DsmcIsConfig {
         let k = m.a / b;
         let tau = 1.0 / b;
         let kd_switch = 0.51 / k * libm::pow(tau / l0, 0.76);
-        let delta = m.a * kd_switch / DEFAULT_REACHING_POLE;
-        let td = DEFAULT_PD_FILTER_S;
+        let delta = m.a * kd_switch / DSMC_REACHING_POLE_PER_S;
+        let td = DSMC_PD_FILTER_S;
         let kc = 1.0 / (core::f64::consts::E * k * (l0 + td));
         let compensator = PdGains {
             kp: kc,
@@ -169,6 +172,7 @@ impl DsmcIsConfig {
 #[derive(Debug, Clone, Copy)]
 pub struct DsmcIs<T, const N: usize> {
     config: DsmcIsConfig,
+    frame: SmithFrame<T, N>,
     lambda1: T,
     lambda0: T,
     c_e: T,
@@ -178,11 +182,6 @@ pub struct DsmcIs<T, const N: usize> {
     ts: T,
     integral: T,
     hpd: Pd<T>,
-    predictor: Predictor<T, N>,
-    saturation: Saturation<T>,
-    tracker: Tracker<T>,
-    model_error: T,
-    signals: Signals<T>,
 }
 
 impl<T: Real, const N: usize> DsmcIs<T, N> {
@@ -201,6 +200,7 @@ impl<T: Real, const N: usize> DsmcIs<T, N> {
         let a = c.model.a;
         Ok(DsmcIs {
             config: c,
+            frame: SmithFrame::new(c.model, c.ts_s, c.output_limit_v)?,
             lambda1: T::of(c.lambda1_per_s),
             lambda0: T::of(c.lambda0_per_s2),
             c_e: T::of(c.lambda0_per_s2 / a),
@@ -210,11 +210,6 @@ impl<T: Real, const N: usize> DsmcIs<T, N> {
             ts: T::of(c.ts_s),
             integral: T::ZERO,
             hpd: Pd::new(c.compensator, c.ts_s)?,
-            predictor: Predictor::new(c.model, c.ts_s)?,
-            saturation: Saturation::new(c.output_limit_v)?,
-            tracker: Tracker::with_plant_limit(&c.model, c.output_limit_v, c.ts_s),
-            model_error: T::ZERO,
-            signals: Signals::default(),
         })
     }
 
@@ -225,67 +220,48 @@ impl<T: Real, const N: usize> DsmcIs<T, N> {
 
     /// The predictor.
     pub fn predictor(&self) -> &Predictor<T, N> {
-        &self.predictor
+        &self.frame.predictor
     }
 }
 
 impl<T: Real, const N: usize> Scheme<T> for DsmcIs<T, N> {
-    fn name(&self) -> &'static str {
-        "dsmc-is"
+    fn scheme_name(&self) -> SchemeName {
+        SchemeName::DsmcIs
     }
 
     #[inline]
     fn step_sample<A: Actuator<T>>(&mut self, s: &Sample<T>, actuator: &mut A) -> Actuation<T> {
+        let f = &mut self.frame;
         // 1. Model error and the inner PD on it.
-        let dm = s.measured_increment_rad - self.predictor.delayed_increment_rad();
-        self.model_error += dm;
-        let h = self.hpd.update(self.model_error);
+        f.model_error_increment(s);
+        let m = f.model_error_rad();
+        let h = self.hpd.update(m);
         // 2. Sliding surface on the delay-free model: e = r − ŷ = (r − y) + m − δ.
-        let delta = self.predictor.delta_rad();
-        let e = s.error_rad + self.model_error - delta;
+        let e = s.error_rad + m - f.delta_rad();
         self.integral += self.ts * e;
-        let w = self.predictor.free_velocity_rad_s();
+        let w = f.predictor.free_velocity_rad_s();
         let sigma = self.lambda1 * e + self.lambda0 * self.integral - w;
         let u_smc =
             self.c_e * e + self.c_w * w + self.k_d * (sigma * self.inv_delta).clamp_sym(T::ONE);
-        let command = u_smc - h;
-        let act = actuator.actuate(ActuatorInput {
-            command_v: command,
-            error_rad: s.error_rad,
-            disturbance_estimate_v: h,
-        });
         // 3. The model sees the part of what reached the plant due to u_SMC.
-        self.predictor.advance(act.linear_v + h);
-        self.signals = Signals {
-            reference_rad: s.reference_rad,
-            measured_rad: s.measured_rad,
-            prediction_rad: s.measured_rad + delta,
-            model_error_rad: self.model_error,
+        let law = LawOutput {
+            command_v: u_smc - h,
             h_v: h,
-            command_v: command,
-            applied_v: act.applied_v,
-            linear_v: act.linear_v,
             disturbance_estimate_v: h,
         };
-        act
+        f.actuate_set_point_part(s, law, actuator)
     }
 
-    crate::scheme::scheme_accessors!(saturation);
+    frame_accessors!();
 
     fn reset(&mut self) {
+        self.frame.reset();
         self.integral = T::ZERO;
         self.hpd.reset();
-        self.predictor.reset();
-        self.tracker.reset();
-        self.model_error = T::ZERO;
-        self.signals = Signals::default();
     }
 
     fn is_finite(&self) -> bool {
-        self.integral.is_finite_val()
-            && self.hpd.is_finite()
-            && self.model_error.is_finite_val()
-            && self.predictor.is_finite()
+        (self.frame.probe() + self.integral.probe() + self.hpd.probe()) == T::ZERO
     }
 }
 
@@ -299,7 +275,7 @@ mod tests {
         let b = 19.97;
         assert!((c.lambda1_per_s - b).abs() < 1e-12);
         assert!((c.lambda0_per_s2 - b * b / 4.0).abs() < 1e-9);
-        assert!((c.reaching_pole() - DEFAULT_REACHING_POLE).abs() < 1e-12);
+        assert!((c.reaching_pole() - DSMC_REACHING_POLE_PER_S).abs() < 1e-12);
         // Kc·K·(L0 + Td) = 1/e.
         let k = 1631.32 / b;
         assert!((c.compensator.kp * k * (0.0539 + 0.005) - (-1.0f64).exp()).abs() < 1e-12);

@@ -4,6 +4,7 @@
 use core::fmt;
 
 /// Why a parameter was refused.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Reason {
     /// NaN or ±∞.
@@ -18,6 +19,9 @@ pub enum Reason {
     Unstable,
     /// Outside its physically meaningful range.
     OutOfRange,
+    /// Not one of the names of its registry (a scheme, an in-band rule, ...;
+    /// the value is NaN: the text is not kept).
+    UnknownName,
 }
 
 impl Reason {
@@ -30,6 +34,7 @@ impl Reason {
             Reason::ExceedsCapacity => "exceeds the delay line's capacity",
             Reason::Unstable => "gives an unstable closed loop",
             Reason::OutOfRange => "is out of range",
+            Reason::UnknownName => "is not a known name",
         }
     }
 }
@@ -68,10 +73,7 @@ impl fmt::Display for Error {
     }
 }
 
-#[cfg(feature = "std")]
-extern crate std;
-#[cfg(feature = "std")]
-impl std::error::Error for Error {}
+impl core::error::Error for Error {}
 
 /// Result alias of sph-core.
 pub type Result<T> = core::result::Result<T, Error>;

@@ -1,6 +1,6 @@
 //! Fixed-order IIR filters without heap, and their Tustin design from
 //! `s`-domain rational functions of order ≤ 3. Used by the comparison
-//! schemes ([`crate::sp_f`], [`crate::sp_impact`]).
+//! schemes ([`SpF`](crate::SpF), [`SpImpact`](crate::SpImpact)).
 //!
 //! Design is done in `f64` at construction; the run-time filter only
 //! multiplies and adds in `T`.
@@ -11,19 +11,19 @@
 //! builds that quotient exactly (the `(1 − z⁻¹)` factor of every `s^i`,
 //! `i ≥ 1`, is removed symbolically, not by numerical deflation). Tustin keeps
 //! `dF(z)/dz|₁ = F'(0)/Ts`, so the zero-offset conditions derived in `s`
-//! (`F(0) = 0`, `F'(0) = k`) hold in `z` to rounding (schemes-notes §2).
+//! (`F(0) = 0`, `F'(0) = k`) hold in `z` to rounding (docs/comparison-schemes.md).
 
 use crate::error::{finite, positive, Error, Reason, Result};
 use crate::real::Real;
 
-/// Largest order the designs accept.
-pub const MAX_ORDER: usize = 3;
+/// Largest order the IIR designs accept.
+pub const IIR_MAX_ORDER: usize = 3;
 
 /// A polynomial in `z⁻¹` (or in `s`), ascending powers, order ≤ 3.
-pub type Poly = [f64; MAX_ORDER + 1];
+pub type Poly = [f64; IIR_MAX_ORDER + 1];
 
 fn mul(a: &Poly, b: &Poly) -> Poly {
-    let mut r = [0.0; MAX_ORDER + 1];
+    let mut r = [0.0; IIR_MAX_ORDER + 1];
     for (i, ai) in a.iter().enumerate() {
         for (j, bj) in b.iter().enumerate() {
             if let Some(slot) = r.get_mut(i + j) {
@@ -143,12 +143,13 @@ pub fn tustin_over_difference(num: &Poly, den: &Poly, ts_s: f64) -> Result<(Poly
 }
 
 /// `p(z⁻¹)` at `z = 1`.
-pub fn at_one(p: &Poly) -> f64 {
+pub(crate) fn at_one(p: &Poly) -> f64 {
     p.iter().sum()
 }
 
 /// `d p/dz` at `z = 1` for `p` in ascending powers of `z⁻¹`: `−Σ i·p_i`.
-pub fn slope_at_one(p: &Poly) -> f64 {
+#[cfg(test)]
+pub(crate) fn slope_at_one(p: &Poly) -> f64 {
     -p.iter().enumerate().map(|(i, c)| i as f64 * c).sum::<f64>()
 }
 
@@ -218,7 +219,13 @@ impl<T: Real> Iir3<T> {
 
     /// True if the state is finite.
     pub fn is_finite(&self) -> bool {
-        self.s.iter().all(|v| v.is_finite_val())
+        self.probe() == T::ZERO
+    }
+
+    /// `0` if every state is finite, NaN otherwise (no branch).
+    #[inline]
+    pub fn probe(&self) -> T {
+        (self.s[0] + self.s[1] + self.s[2]).probe()
     }
 }
 

@@ -1,4 +1,4 @@
-//! Mecanum kinematics, X configuration with 45° rollers (model.md §10),
+//! Mecanum kinematics, X configuration with 45° rollers (docs/frames-and-units.md),
 //! wheels ordered FL, FR, BL, BR (paper eq. 2). Body frame: x forward,
 //! y left, yaw counter-clockwise. Wheel speeds are **motor-shaft** rad/s
 //! (wheel rad/s × gear ratio).

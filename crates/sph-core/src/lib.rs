@@ -9,17 +9,32 @@
 //!
 //! **Units and frame.** Angles are motor-shaft radians (the frame of the
 //! paper's Table 1), voltages are volts at the servo-amplifier input, time
-//! in seconds. Names carry their unit (`_rad`, `_v`, `_s`).
+//! in seconds (docs/frames-and-units.md). Names carry their unit (`_rad`,
+//! `_v`, `_s`).
 //!
-//! **Layout.** [`sph`] holds the SP-H step, top to bottom. [`sp`] the standard
-//! SP, [`sp_pid`] the earlier PID scheme, [`sp_impact`], [`sp_f`] and
-//! [`dsmc_is`] the other schemes of the paper's Section 6; all implement
-//! [`Scheme`] ([`any`] selects one by name). [`iir`] the fixed-order
-//! filters they use.
-//! [`predictor`] the two models in bounded form; [`zoh`] their exact
-//! discretisation with fractional delay; [`compensator`] H(z);
-//! [`controller`] C(z); [`actuator`] eq. 38 and saturation; [`tuning`] eq. 28
-//! and 36; [`plant`] the physics (eq. 7–9).
+//! **Layout.** Every item is exported here, at the crate root; the modules
+//! are private, one idea each:
+//!
+//! | file | idea |
+//! |---|---|
+//! | `sph.rs` | [`SpH`]: the SP-H step, top to bottom |
+//! | `sp.rs`, `sp_pid.rs`, `sp_impact.rs`, `sp_f.rs`, `dsmc_is.rs` | the other schemes' laws: [`Sp`], [`SpPid`], [`SpImpact`], [`SpF`], [`DsmcIs`] |
+//! | `frame.rs` | the Smith frame they share: predictor, model error, input stage, limit, signals |
+//! | `scheme.rs` | the [`Scheme`] trait (step API, fault guard) |
+//! | `any.rs` | [`SchemeName`] and [`AnyScheme`]: a scheme by name |
+//! | `input.rs` | the input stage: [`Tracker`], [`Sample`], [`FaultKind`], [`FaultStatus`] |
+//! | `actuator.rs` | [`Actuator`], [`ActuatorInput`], [`Actuation`] |
+//! | `friction.rs` | eq. 38: [`FrictionCompensator`], [`FrictionParams`], [`InBand`] |
+//! | `drive.rs` | [`Saturation`] and [`Drive`] (compensator + saturation) |
+//! | `signals.rs` | [`Signals`] and [`SignalName`] |
+//! | `registry.rs` | the one macro behind every name set (`as_str`, `FromStr`, `ALL`) |
+//! | `predictor.rs`, `delay.rs` | the two models in bounded form, the delay line |
+//! | `zoh.rs` | exact ZOH discretisation with fractional delay |
+//! | `compensator.rs`, `controller.rs` | H(z), C(z) |
+//! | `iir.rs`, `biquad.rs` | the fixed-order filters of the comparison schemes |
+//! | `config.rs`, `tuning.rs` | [`SmithConfig`]; eq. 28 and 36 |
+//! | `plant.rs`, `encoder.rs`, `trajectory.rs`, `kinematics.rs` | physics (eq. 7–9), encoders, trajectories, Mecanum kinematics |
+//! | `real.rs`, `error.rs` | the scalar trait, the error type |
 //!
 //! ```
 //! use sph_core::{Scheme, SmithConfig, SpH};
@@ -32,47 +47,63 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
-pub mod actuator;
-pub mod any;
-pub mod biquad;
-pub mod compensator;
-pub mod config;
-pub mod controller;
-pub mod delay;
-pub mod dsmc_is;
-pub mod encoder;
-pub mod error;
-pub mod iir;
-pub mod kinematics;
-pub mod plant;
-pub mod predictor;
-pub mod real;
-pub mod scheme;
-pub mod sp;
-pub mod sp_f;
-pub mod sp_impact;
-pub mod sp_pid;
-pub mod sph;
-pub mod trajectory;
-pub mod tuning;
-pub mod zoh;
+mod registry;
 
-pub use actuator::{Drive, FrictionCompensator, FrictionParams, InBand, Saturation};
-pub use any::{AnyScheme, SCHEME_NAMES};
+mod actuator;
+mod any;
+mod biquad;
+mod compensator;
+mod config;
+mod controller;
+mod delay;
+mod drive;
+mod dsmc_is;
+mod encoder;
+mod error;
+mod frame;
+mod friction;
+mod iir;
+mod input;
+mod kinematics;
+mod plant;
+mod predictor;
+mod real;
+mod scheme;
+mod signals;
+mod sp;
+mod sp_f;
+mod sp_impact;
+mod sp_pid;
+mod sph;
+mod trajectory;
+mod tuning;
+mod zoh;
+
+pub use actuator::{Actuation, Actuator, ActuatorInput};
+pub use any::{AnyScheme, SchemeName, SCHEME_NAMES};
+pub use biquad::Biquad;
 pub use compensator::{HDesign, HDiscretisation, HFilter};
-pub use config::SmithConfig;
+pub use config::{SmithConfig, PAPER_LAMBDA_S, PAPER_SATURATION_V, PAPER_TS_S};
 pub use controller::{Pd, PdGains};
-pub use dsmc_is::{DsmcIs, DsmcIsConfig};
-pub use encoder::{CountTracker, Encoder};
+pub use delay::DelayLine;
+pub use drive::{Drive, Saturation};
+pub use dsmc_is::{DsmcIs, DsmcIsConfig, DSMC_PD_FILTER_S, DSMC_REACHING_POLE_PER_S};
+pub use encoder::{wrap_diff_u16, wrap_diff_u32, CountTracker, Encoder, PAPER_COUNTS_PER_TURN};
 pub use error::{Error, Reason, Result};
-pub use plant::{MotorPhysics, Plant};
+pub use friction::{FrictionCompensator, FrictionParams, InBand};
+pub use iir::{tustin, tustin_over_difference, Iir3, Poly, IIR_MAX_ORDER};
+pub use input::{FaultKind, FaultStatus, Sample, Tracker};
+pub use kinematics::Mecanum;
+pub use plant::{MotorPhysics, Plant, GRAVITY_M_S2};
+pub use predictor::Predictor;
 pub use real::Real;
-pub use scheme::{
-    Actuation, Actuator, ActuatorInput, FaultKind, FaultStatus, Sample, Scheme, Signals, Tracker,
-};
+pub use scheme::Scheme;
+pub use signals::{SignalName, Signals};
 pub use sp::Sp;
 pub use sp_f::{SpF, SpFConfig};
-pub use sp_impact::{SpImpact, SpImpactConfig};
+pub use sp_impact::{SpImpact, SpImpactConfig, IMPACT_ORDER};
 pub use sp_pid::{SpPid, SpPidConfig};
 pub use sph::SpH;
-pub use tuning::Poles;
+pub use trajectory::{BodyMove, Trapezoid};
+pub use tuning::{disturbance_scale, h_gain, pd_from_poles, pid_pole_placement, PidGains, Poles};
+pub use zoh::{DelaySplit, DiscreteModel, Interval};

@@ -4,7 +4,7 @@
 //!
 //! **Frame.** Every angle is the **motor-shaft** angle θ in radians (the
 //! frame in which Table 1's `A0 = 1631.32` is physical; see
-//! `shared/design/model.md` §1). Travel is `x = R·θ/n`.
+//! docs/frames-and-units.md). Travel is `x = R·θ/n`.
 
 use crate::error::{finite, non_negative, positive, Error, Reason, Result};
 
@@ -94,7 +94,7 @@ impl MotorPhysics {
 
     /// The paper's motor, derived so that a 3.8 kg robot gives exactly Table 1:
     /// `K_m = 1.74e-3 N·m/V`, `n = 75`, `R = 38 mm`, `J0 = K_m/A0`,
-    /// `ν = B0·J0`, `J_m = J0 − M·R²/(4n²)` (model.md §1).
+    /// `ν = B0·J0`, `J_m = J0 − M·R²/(4n²)` (docs/model-inputs.md).
     pub fn paper() -> Self {
         let p = Plant::paper();
         let km = 1.74e-3;
@@ -182,7 +182,7 @@ mod tests {
 
     #[test]
     fn payload_scales_a_and_b_by_inertia() {
-        // model.md §2: 7.08 kg → J/J0 ≈ 1.20, A ≈ 1362, B ≈ 16.7.
+        // 7.08 kg → J/J0 ≈ 1.20, A ≈ 1362, B ≈ 16.7.
         let m = MotorPhysics::paper();
         let p = m.plant(7.08, 0.0539).unwrap();
         assert!((p.a - 1362.0).abs() < 3.0, "{}", p.a);
@@ -193,7 +193,7 @@ mod tests {
 
     #[test]
     fn slope_voltage_matches_eq_8_and_inverts() {
-        // model.md §2: 15°, 7.08 kg → V_d ≈ 1.31 V.
+        // 15°, 7.08 kg → V_d ≈ 1.31 V.
         let m = MotorPhysics::paper();
         let v = m.slope_load_v(7.08, 15f64.to_radians()).unwrap();
         let hand = 0.038 * 7.08 * 9.80665 * 15f64.to_radians().sin() / (4.0 * 75.0 * 1.74e-3);

@@ -2,7 +2,7 @@
 //! `Ĝ0(s)·e^(−L0 s)·u` (delayed), in a bounded form.
 //!
 //! Absolute model outputs ramp without bound under a constant disturbance
-//! (model.md §7), so they are never stored. What the schemes need is bounded:
+//! (docs/model-inputs.md), so they are never stored. What the schemes need is bounded:
 //! - `δ = ŷ − ŷ_L = Ĝ0(1 − e^(−L0 s))·u`, the prediction correction;
 //! - `Δŷ_L[k] = ŷ_L[k] − ŷ_L[k−1]`, the delayed model's last increment,
 //!   from which the model error's increment `Δm = Δy − Δŷ_L` follows;
@@ -163,13 +163,11 @@ impl<T: Real, const N: usize> Predictor<T, N> {
         self.probe() == T::ZERO
     }
 
-    /// `0` if every state is finite, NaN otherwise: `x·0` is NaN exactly
-    /// when `x` is NaN or ±∞, so one sum and one compare check everything
-    /// (a sum that overflows also reads as non-finite, which is right).
+    /// `0` if every state is finite, NaN otherwise (see [`Real::probe`]).
     #[inline]
     pub fn probe(&self) -> T {
         self.line.probe()
             + (self.omega_free + self.omega_delayed + self.delta + self.last_delayed_increment)
-                * T::ZERO
+                .probe()
     }
 }

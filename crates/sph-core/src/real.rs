@@ -37,6 +37,14 @@ pub trait Real:
     fn of_i32(x: i32) -> Self;
     /// True unless NaN or ±∞.
     fn is_finite_val(self) -> bool;
+    /// `0` if finite, NaN if NaN or ±∞: `x·0`, no branch. Every finiteness
+    /// check of sph-core sums the probes of the values it covers and
+    /// compares the sum with zero once (a sum that overflows also reads as
+    /// non-finite, which is right).
+    #[inline]
+    fn probe(self) -> Self {
+        self * Self::ZERO
+    }
     /// Absolute value (a sign-bit operation, no libm call).
     #[inline]
     fn abs_val(self) -> Self {

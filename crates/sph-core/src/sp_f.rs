@@ -13,7 +13,7 @@
 //! **Filter.** `Fr(s) = (1 + β s)/(1 + T_f s)²` with
 //! `β = 2T_f + L0 + B0/(Kp·A0)`: `Fr(0) = 1` and `Fr'(0) = L0 + B0/(Kp·A0)`,
 //! the two conditions for zero offset under a step input disturbance with a
-//! P (or PD) C(s) on an integrating model (schemes-notes §5). `L0` is the
+//! P (or PD) C(s) on an integrating model (docs/comparison-schemes.md). `L0` is the
 //! delay the predictor really implements. Default `T_f = λ = 0.05 s`.
 //!
 //! **What follows the source and what is reconstructed.** The structure
@@ -22,12 +22,12 @@
 //! (§6) confirms only that `Fr` sits in the feedback and leaves the nominal
 //! set-point response unchanged. The full text of ref. \[34\] was not
 //! available: the filter's form `(1+βs)/(1+T_f s)²`, the condition on `β`
-//! and `T_f = 0.05 s` are reconstructed (\[R\] in schemes-notes §5). With a
+//! and `T_f = 0.05 s` are reconstructed (docs/comparison-schemes.md). With a
 //! first-order `Fr` of time constant λ this scheme would be SP-H exactly
 //! (`H = Kp·(Fr − 1)`); the second-order filter is what makes it distinct.
 //!
 //! **Discretisation.** `(Fr − 1)/(1 − z⁻¹)` by Tustin with the `(1 − z⁻¹)`
-//! factor removed symbolically ([`crate::iir::tustin_over_difference`]):
+//! factor removed symbolically ([`crate::tustin_over_difference`]):
 //! the DC slope `Fr'(0)` is kept exactly, so the step offset is zero to
 //! rounding at any fractional delay.
 //!
@@ -38,15 +38,18 @@
 //! assert!(c.step(1.0, 0.0) > 0.0);
 //! ```
 
-use crate::actuator::Saturation;
+use crate::actuator::{Actuation, Actuator};
+use crate::any::SchemeName;
 use crate::config::SmithConfig;
 use crate::controller::{Pd, PdGains};
 use crate::error::{positive, Result};
+use crate::frame::{frame_accessors, LawOutput, SmithFrame};
 use crate::iir::{tustin_over_difference, Iir3};
+use crate::input::Sample;
 use crate::plant::Plant;
 use crate::predictor::Predictor;
 use crate::real::Real;
-use crate::scheme::{Actuation, Actuator, ActuatorInput, Sample, Scheme, Signals, Tracker};
+use crate::scheme::Scheme;
 use crate::tuning::disturbance_scale;
 
 /// Configuration of SP-F.
@@ -113,16 +116,12 @@ impl SpFConfig {
 #[derive(Debug, Clone, Copy)]
 pub struct SpF<T, const N: usize> {
     config: SpFConfig,
+    frame: SmithFrame<T, N>,
     c: Pd<T>,
     /// `(Fr − 1)/(1 − z⁻¹)`, driven by Δm.
     q: Iir3<T>,
     kp: T,
     d_scale: T,
-    predictor: Predictor<T, N>,
-    saturation: Saturation<T>,
-    tracker: Tracker<T>,
-    model_error: T,
-    signals: Signals<T>,
 }
 
 impl<T: Real, const N: usize> SpF<T, N> {
@@ -135,21 +134,17 @@ impl<T: Real, const N: usize> SpF<T, N> {
             config.filter_s,
             config.output_limit_v,
         )?;
-        let predictor = Predictor::new(cfg.model, cfg.ts_s)?;
-        let l0 = predictor.model_delay_s();
+        let frame = SmithFrame::new(cfg.model, cfg.ts_s, cfg.output_limit_v)?;
+        let l0 = frame.predictor.model_delay_s();
         let (num, den) = cfg.fr_minus_one(l0);
         let (b, a) = tustin_over_difference(&num, &den, cfg.ts_s)?;
         Ok(SpF {
             config: cfg,
+            frame,
             c: Pd::new(cfg.gains, cfg.ts_s)?,
             q: Iir3::new(b, a)?,
             kp: T::of(cfg.gains.kp),
             d_scale: T::of(disturbance_scale(&cfg.model, cfg.gains.kp, l0)),
-            predictor,
-            saturation: Saturation::new(cfg.output_limit_v)?,
-            tracker: Tracker::with_plant_limit(&cfg.model, cfg.output_limit_v, cfg.ts_s),
-            model_error: T::ZERO,
-            signals: Signals::default(),
         })
     }
 
@@ -165,63 +160,43 @@ impl<T: Real, const N: usize> SpF<T, N> {
 
     /// The predictor.
     pub fn predictor(&self) -> &Predictor<T, N> {
-        &self.predictor
+        &self.frame.predictor
     }
 }
 
 impl<T: Real, const N: usize> Scheme<T> for SpF<T, N> {
-    fn name(&self) -> &'static str {
-        "sp-f"
+    fn scheme_name(&self) -> SchemeName {
+        SchemeName::SpF
     }
 
     #[inline]
     fn step_sample<A: Actuator<T>>(&mut self, s: &Sample<T>, actuator: &mut A) -> Actuation<T> {
+        let f = &mut self.frame;
         // 1. Model error increment Δm = Δy − Δŷ_L.
-        let dm = s.measured_increment_rad - self.predictor.delayed_increment_rad();
-        self.model_error += dm;
+        let dm = f.model_error_increment(s);
         // 2. (Fr − 1)·m from the increments; r − fb = (r − y) − δ − (Fr − 1)·m.
         let q = self.q.update(dm);
-        let delta = self.predictor.delta_rad();
-        let command = self.c.update(s.error_rad - delta - q);
+        let command = self.c.update(s.error_rad - f.delta_rad() - q);
         // 3. Equivalent H = Kp·(Fr − 1); d̂ as for SP-H (same H'(0)).
         let h = self.kp * q;
-        let d_hat = self.d_scale * h;
-        let act = actuator.actuate(ActuatorInput {
+        let law = LawOutput {
             command_v: command,
-            error_rad: s.error_rad,
-            disturbance_estimate_v: d_hat,
-        });
-        self.predictor.advance(act.linear_v);
-        self.signals = Signals {
-            reference_rad: s.reference_rad,
-            measured_rad: s.measured_rad,
-            prediction_rad: s.measured_rad + delta,
-            model_error_rad: self.model_error,
             h_v: h,
-            command_v: command,
-            applied_v: act.applied_v,
-            linear_v: act.linear_v,
-            disturbance_estimate_v: d_hat,
+            disturbance_estimate_v: self.d_scale * h,
         };
-        act
+        f.actuate(s, law, actuator)
     }
 
-    crate::scheme::scheme_accessors!(saturation);
+    frame_accessors!();
 
     fn reset(&mut self) {
+        self.frame.reset();
         self.c.reset();
         self.q.reset();
-        self.predictor.reset();
-        self.tracker.reset();
-        self.model_error = T::ZERO;
-        self.signals = Signals::default();
     }
 
     fn is_finite(&self) -> bool {
-        self.c.is_finite()
-            && self.q.is_finite()
-            && self.predictor.is_finite()
-            && self.model_error.is_finite_val()
+        (self.frame.probe() + self.c.probe() + self.q.probe()) == T::ZERO
     }
 }
 

@@ -23,7 +23,7 @@
 //! class of disturbance, and the five parameters `Kv, L, Kr, T0, n`. The
 //! source's full text was not available. The structure above is rebuilt
 //! from the internal-model principle so that it uses exactly those
-//! parameters (schemes-notes §4, \[R\]). Differences from the published IPDT
+//! parameters (docs/comparison-schemes.md). Differences from the published IPDT
 //! form: the model is the full `A0/(s(s+B0))` rather than `Kv/s` (the seed
 //! says every set-point response coincides, which needs the full model with
 //! `Kr = Kp`), hence `n = 3` instead of `n ≥ 2`; and the step-type `W` (Fig. 6
@@ -35,7 +35,7 @@
 //! is the model's, realised as `(1 − φ)·z^(−n) + φ·z^(−n−1)` for
 //! `L0 = (n + φ)·Ts`, whose DC slope is exactly `L0/Ts`, and `α` is computed
 //! from that same `L0`: the double zero at `z = 1` holds to rounding, so the
-//! offset is zero at any fractional delay (schemes-notes §4 "fragility").
+//! offset is zero at any fractional delay (docs/comparison-schemes.md).
 //!
 //! ```
 //! use sph_core::{Scheme, SmithConfig, SpImpact, SpImpactConfig};
@@ -44,16 +44,19 @@
 //! assert!(c.step(1.0, 0.0) > 0.0);
 //! ```
 
-use crate::actuator::Saturation;
+use crate::actuator::{Actuation, Actuator};
+use crate::any::SchemeName;
 use crate::config::SmithConfig;
 use crate::controller::{Pd, PdGains};
 use crate::delay::DelayLine;
 use crate::error::{positive, Error, Reason, Result};
+use crate::frame::{frame_accessors, LawOutput, SmithFrame};
 use crate::iir::{tustin, tustin_over_difference, Iir3};
+use crate::input::Sample;
 use crate::plant::Plant;
 use crate::predictor::Predictor;
 use crate::real::Real;
-use crate::scheme::{Actuation, Actuator, ActuatorInput, Sample, Scheme, Signals, Tracker};
+use crate::scheme::Scheme;
 
 /// Order `n` of `W`'s denominator `(1 + T0 s)^n`.
 pub const IMPACT_ORDER: usize = 3;
@@ -139,6 +142,7 @@ impl SpImpactConfig {
 #[derive(Debug, Clone, Copy)]
 pub struct SpImpact<T, const N: usize> {
     config: SpImpactConfig,
+    frame: SmithFrame<T, N>,
     kr: Pd<T>,
     /// `Q1/(1 − z⁻¹)`, driven by Δe.
     q1: Iir3<T>,
@@ -150,11 +154,6 @@ pub struct SpImpact<T, const N: usize> {
     /// `1/(1 − b0_W·w_a)` when `whole = 0` (the loop is then algebraic).
     g0: T,
     d_line: DelayLine<T, N>,
-    predictor: Predictor<T, N>,
-    saturation: Saturation<T>,
-    tracker: Tracker<T>,
-    model_error: T,
-    signals: Signals<T>,
 }
 
 impl<T: Real, const N: usize> SpImpact<T, N> {
@@ -167,9 +166,9 @@ impl<T: Real, const N: usize> SpImpact<T, N> {
             config.t0_s,
             config.output_limit_v,
         )?;
-        let predictor = Predictor::<T, N>::new(cfg.model, cfg.ts_s)?;
-        let split = predictor.model().split;
-        let l0 = predictor.model_delay_s();
+        let frame = SmithFrame::<T, N>::new(cfg.model, cfg.ts_s, cfg.output_limit_v)?;
+        let split = frame.predictor.model().split;
+        let l0 = frame.predictor.model_delay_s();
         let (wn, wd) = cfg.w(l0);
         let (wb, wa) = tustin(&wn, &wd, cfg.ts_s)?;
         let (qn, qd) = cfg.q1(l0);
@@ -187,6 +186,7 @@ impl<T: Real, const N: usize> SpImpact<T, N> {
         };
         Ok(SpImpact {
             config: cfg,
+            frame,
             kr: Pd::new(cfg.gains, cfg.ts_s)?,
             q1: Iir3::new(qb, qa)?,
             w: Iir3::new(wb, wa)?,
@@ -195,11 +195,6 @@ impl<T: Real, const N: usize> SpImpact<T, N> {
             w_b: T::of(w_b),
             g0: T::of(g0),
             d_line: DelayLine::new(),
-            predictor,
-            saturation: Saturation::new(cfg.output_limit_v)?,
-            tracker: Tracker::with_plant_limit(&cfg.model, cfg.output_limit_v, cfg.ts_s),
-            model_error: T::ZERO,
-            signals: Signals::default(),
         })
     }
 
@@ -215,7 +210,7 @@ impl<T: Real, const N: usize> SpImpact<T, N> {
 
     /// The predictor.
     pub fn predictor(&self) -> &Predictor<T, N> {
-        &self.predictor
+        &self.frame.predictor
     }
 
     /// The estimator: `d̂[k]` from `q = Q1·e` and the past `d̂`.
@@ -235,64 +230,48 @@ impl<T: Real, const N: usize> SpImpact<T, N> {
 }
 
 impl<T: Real, const N: usize> Scheme<T> for SpImpact<T, N> {
-    fn name(&self) -> &'static str {
-        "sp-impact"
+    fn scheme_name(&self) -> SchemeName {
+        SchemeName::SpImpact
     }
 
     #[inline]
     fn step_sample<A: Actuator<T>>(&mut self, s: &Sample<T>, actuator: &mut A) -> Actuation<T> {
         // 1. Model error e = y − ŷ_L (model driven by u_r only).
-        let de = s.measured_increment_rad - self.predictor.delayed_increment_rad();
-        self.model_error += de;
+        let de = self.frame.model_error_increment(s);
         // 2. Set-point loop on the model: r − ŷ = (r − y) + e − δ.
-        let delta = self.predictor.delta_rad();
-        let u_r = self.kr.update(s.error_rad + self.model_error - delta);
+        let e = self.frame.model_error_rad();
+        let u_r = self.kr.update(s.error_rad + e - self.frame.delta_rad());
         // 3. Disturbance estimate and plant input u = u_r − d̂.
         let q = self.q1.update(de);
         let d_hat = self.estimate(q);
-        let command = u_r - d_hat;
-        let act = actuator.actuate(ActuatorInput {
-            command_v: command,
-            error_rad: s.error_rad,
-            disturbance_estimate_v: d_hat,
-        });
-        // 4. The model sees the part of what reached the plant due to u_r.
-        self.predictor.advance(act.linear_v + d_hat);
-        self.d_line.push(d_hat);
-        self.signals = Signals {
-            reference_rad: s.reference_rad,
-            measured_rad: s.measured_rad,
-            prediction_rad: s.measured_rad + delta,
-            model_error_rad: self.model_error,
+        let law = LawOutput {
+            command_v: u_r - d_hat,
             h_v: d_hat,
-            command_v: command,
-            applied_v: act.applied_v,
-            linear_v: act.linear_v,
             disturbance_estimate_v: d_hat,
         };
+        // 4. The model sees the part of what reached the plant due to u_r.
+        let act = self.frame.actuate_set_point_part(s, law, actuator);
+        self.d_line.push(d_hat);
         act
     }
 
-    crate::scheme::scheme_accessors!(saturation);
+    frame_accessors!();
 
     fn reset(&mut self) {
+        self.frame.reset();
         self.kr.reset();
         self.q1.reset();
         self.w.reset();
         self.d_line = DelayLine::new();
-        self.predictor.reset();
-        self.tracker.reset();
-        self.model_error = T::ZERO;
-        self.signals = Signals::default();
     }
 
     fn is_finite(&self) -> bool {
-        self.kr.is_finite()
-            && self.q1.is_finite()
-            && self.w.is_finite()
-            && self.d_line.is_finite()
-            && self.model_error.is_finite_val()
-            && self.predictor.is_finite()
+        (self.frame.probe()
+            + self.kr.probe()
+            + self.q1.probe()
+            + self.w.probe()
+            + self.d_line.probe())
+            == T::ZERO
     }
 }
 

@@ -1,32 +1,33 @@
 //! The earlier scheme of the paper's ref. \[12\] (Mérida-Calvo et al., Machines
 //! 2023), for comparison: **PID + prefilter + standard Smith predictor +
 //! antiwindup** (Section 7.3). Its internals are not printed in the seed
-//! paper; this follows the reconstruction in `shared/design/schemes-notes.md`
-//! §7:
+//! paper; this follows the reconstruction in docs/comparison-schemes.md:
 //!
 //! - PID `C = Kp + Ki/s + Kd·s/(1 + Tf·s)` by pole placement, closed loop
 //!   `(s+a)²(s+b)²`, `a = B0/2`, `b = 1/(2Tf)`; default `Tf = 1/B0`, the
-//!   quadruple pole at `−B0/2` ([`crate::tuning::pid_pole_placement`]).
+//!   quadruple pole at `−B0/2` ([`crate::pid_pole_placement`]).
 //! - Prefilter `F(s) = a²·Tf·(s+b)²/(A0·N_C(s))` (N_C the PID numerator),
 //!   cancelling the PID zeros and the poles at `−b`: the set-point response
 //!   is `a²/(s+a)²·e^(−L0 s)`, as SP-H's.
 //! - Anti-windup by back-calculation, `Tt = √(Ti·Td)`; the command is
 //!   limited to `±(V_sat − V_f^K)` before the friction compensator.
 //! - Under a step input disturbance d it leaves `d·A0·L0/B0`, whatever the
-//!   PID gains (schemes-notes §7, seed case 2b).
+//!   PID gains (docs/comparison-schemes.md; the paper's case 2b).
 //!
 //! Discretisation: integrator by forward accumulation (`I += Ki·Ts·e`),
 //! filtered derivative by backward Euler, prefilter by Tustin.
 
-use crate::actuator::Saturation;
+use crate::actuator::{Actuation, Actuator};
+use crate::any::SchemeName;
 use crate::biquad::Biquad;
 use crate::config::{PAPER_SATURATION_V, PAPER_TS_S};
 use crate::controller::{Pd, PdGains};
 use crate::error::{positive, Result};
+use crate::frame::{frame_accessors, LawOutput, SmithFrame};
+use crate::input::Sample;
 use crate::plant::Plant;
-use crate::predictor::Predictor;
 use crate::real::Real;
-use crate::scheme::{Actuation, Actuator, ActuatorInput, Sample, Scheme, Signals, Tracker};
+use crate::scheme::Scheme;
 use crate::tuning::{pid_pole_placement, PidGains};
 
 /// Configuration of the earlier scheme.
@@ -94,16 +95,13 @@ impl SpPidConfig {
 #[derive(Debug, Clone, Copy)]
 pub struct SpPid<T, const N: usize> {
     config: SpPidConfig,
+    /// The frame; its limit is the command limit.
+    frame: SmithFrame<T, N>,
     pd: Pd<T>,
     ki_ts: T,
     aw: T,
     integral: T,
     prefilter: Biquad<T>,
-    predictor: Predictor<T, N>,
-    limit: Saturation<T>,
-    tracker: Tracker<T>,
-    model_error: T,
-    signals: Signals<T>,
 }
 
 impl<T: Real, const N: usize> SpPid<T, N> {
@@ -114,6 +112,7 @@ impl<T: Real, const N: usize> SpPid<T, N> {
         let tt = positive("tracking_time_s", config.tracking_time_s)?;
         Ok(SpPid {
             config: *config,
+            frame: SmithFrame::new(config.model, config.ts_s, config.command_limit_v)?,
             pd: Pd::new(
                 PdGains {
                     kp: g.kp,
@@ -126,11 +125,6 @@ impl<T: Real, const N: usize> SpPid<T, N> {
             aw: T::of(config.ts_s / tt),
             integral: T::ZERO,
             prefilter: Biquad::tustin(num, den, config.ts_s)?,
-            predictor: Predictor::new(config.model, config.ts_s)?,
-            limit: Saturation::new(config.command_limit_v)?,
-            tracker: Tracker::with_plant_limit(&config.model, config.command_limit_v, config.ts_s),
-            model_error: T::ZERO,
-            signals: Signals::default(),
         })
     }
 
@@ -141,62 +135,42 @@ impl<T: Real, const N: usize> SpPid<T, N> {
 }
 
 impl<T: Real, const N: usize> Scheme<T> for SpPid<T, N> {
-    fn name(&self) -> &'static str {
-        "sp-pid"
+    fn scheme_name(&self) -> SchemeName {
+        SchemeName::SpPid
     }
 
     #[inline]
     fn step_sample<A: Actuator<T>>(&mut self, s: &Sample<T>, actuator: &mut A) -> Actuation<T> {
-        let dm = s.measured_increment_rad - self.predictor.delayed_increment_rad();
-        self.model_error += dm;
-        let delta = self.predictor.delta_rad();
+        let f = &mut self.frame;
+        f.model_error_increment(s);
         // Prefiltered reference; e = F·r − (ŷ + m) = F·r − y − δ.
         let filtered = self.prefilter.update(s.reference_rad);
-        let e = filtered - s.measured_rad - delta;
+        let e = filtered - s.measured_rad - f.delta_rad();
         self.integral += self.ki_ts * e;
         let pid = self.pd.update(e) + self.integral;
-        let command = self.limit.apply(pid);
-        let d_hat = -self.integral;
-        let act = actuator.actuate(ActuatorInput {
+        let command = f.limit.apply(pid);
+        let law = LawOutput {
             command_v: command,
-            error_rad: s.error_rad,
-            disturbance_estimate_v: d_hat,
-        });
+            h_v: T::ZERO,
+            disturbance_estimate_v: -self.integral,
+        };
+        let act = f.actuate(s, law, actuator);
         // Back-calculation: bleed the integrator by what did not reach the plant.
         self.integral += self.aw * (act.linear_v - pid);
-        self.predictor.advance(act.linear_v);
-        self.signals = Signals {
-            reference_rad: s.reference_rad,
-            measured_rad: s.measured_rad,
-            prediction_rad: s.measured_rad + delta,
-            model_error_rad: self.model_error,
-            h_v: T::ZERO,
-            command_v: command,
-            applied_v: act.applied_v,
-            linear_v: act.linear_v,
-            disturbance_estimate_v: d_hat,
-        };
         act
     }
 
-    crate::scheme::scheme_accessors!(limit);
+    frame_accessors!();
 
     fn reset(&mut self) {
+        self.frame.reset();
         self.pd.reset();
         self.integral = T::ZERO;
         self.prefilter.reset();
-        self.predictor.reset();
-        self.tracker.reset();
-        self.model_error = T::ZERO;
-        self.signals = Signals::default();
     }
 
     fn is_finite(&self) -> bool {
-        (self.pd.probe()
-            + self.integral * T::ZERO
-            + self.prefilter.probe()
-            + self.predictor.probe()
-            + self.model_error * T::ZERO)
+        (self.frame.probe() + self.pd.probe() + self.integral.probe() + self.prefilter.probe())
             == T::ZERO
     }
 }

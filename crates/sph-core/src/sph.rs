@@ -8,7 +8,8 @@
 //! ```
 //! where `u_lin` is the linear-equivalent voltage that really reached the
 //! plant. With `k = Kp·L0 + B0/A0` the steady-state error under a constant
-//! input disturbance is zero, with a P/PD C(s): no integrator, no antiwindup.
+//! input disturbance is zero, with a P/PD C(s): no integrator, no antiwindup
+//! (docs/h-discretisation.md).
 //!
 //! ```
 //! use sph_core::{SpH, SmithConfig, Scheme};
@@ -17,49 +18,44 @@
 //! assert!((v - 0.0611164 * 3.14159).abs() < 1e-6); // first sample: Kp·e
 //! ```
 
-use crate::actuator::Saturation;
+use crate::actuator::{Actuation, Actuator};
+use crate::any::SchemeName;
 use crate::compensator::HFilter;
 use crate::config::SmithConfig;
 use crate::controller::Pd;
 use crate::error::Result;
+use crate::frame::{frame_accessors, LawOutput, SmithFrame};
+use crate::input::Sample;
 use crate::predictor::Predictor;
 use crate::real::Real;
-use crate::scheme::{Actuation, Actuator, ActuatorInput, Sample, Scheme, Signals, Tracker};
-use crate::tuning::disturbance_scale;
+use crate::scheme::Scheme;
+use crate::tuning::{disturbance_scale, h_gain};
 
 /// SP-H with a delay line of `N` samples (`⌈L0/Ts⌉ ≤ N`).
 #[derive(Debug, Clone, Copy)]
 pub struct SpH<T, const N: usize> {
     config: SmithConfig,
+    frame: SmithFrame<T, N>,
     c: Pd<T>,
     h: HFilter<T>,
-    predictor: Predictor<T, N>,
     /// `d̂ = scale·h`, scale = `1/(1 + Kp·A0·L0/B0)`.
     d_scale: T,
-    saturation: Saturation<T>,
-    tracker: Tracker<T>,
-    model_error: T,
-    signals: Signals<T>,
 }
 
 impl<T: Real, const N: usize> SpH<T, N> {
     /// Builds SP-H from `config`; `k` of H comes from the delay the
     /// predictor really implements.
     pub fn new(config: &SmithConfig) -> Result<Self> {
-        let predictor = Predictor::new(config.model, config.ts_s)?;
-        let l0 = predictor.model_delay_s();
+        let frame = SmithFrame::new(config.model, config.ts_s, config.output_limit_v)?;
+        let l0 = frame.predictor.model_delay_s();
         let mut hd = config.h_design()?;
-        hd.k = crate::tuning::h_gain(&config.model, config.gains.kp, l0)?;
+        hd.k = h_gain(&config.model, config.gains.kp, l0)?;
         Ok(SpH {
             config: *config,
+            frame,
             c: Pd::new(config.gains, config.ts_s)?,
             h: HFilter::new(hd, config.ts_s)?,
-            predictor,
             d_scale: T::of(disturbance_scale(&config.model, config.gains.kp, l0)),
-            saturation: Saturation::new(config.output_limit_v)?,
-            tracker: Tracker::with_plant_limit(&config.model, config.output_limit_v, config.ts_s),
-            model_error: T::ZERO,
-            signals: Signals::default(),
         })
     }
 
@@ -75,7 +71,7 @@ impl<T: Real, const N: usize> SpH<T, N> {
 
     /// The predictor.
     pub fn predictor(&self) -> &Predictor<T, N> {
-        &self.predictor
+        &self.frame.predictor
     }
 
     /// Bumpless start on a known constant load: models, H and d̂ set to the
@@ -83,67 +79,50 @@ impl<T: Real, const N: usize> SpH<T, N> {
     /// the tracker to the current reference and position (rad).
     pub fn start_at(&mut self, reference_rad: T, measured_rad: T, disturbance_v: f64) {
         self.reset();
-        self.predictor.settle_at(-disturbance_v);
+        self.frame.predictor.settle_at(-disturbance_v);
         let scale = self.d_scale.to_f64();
         if scale > 0.0 {
             self.h.set_output(T::of(disturbance_v / scale));
         }
-        self.tracker.start_at(reference_rad, measured_rad);
+        self.frame.tracker.start_at(reference_rad, measured_rad);
     }
 }
 
 impl<T: Real, const N: usize> Scheme<T> for SpH<T, N> {
-    fn name(&self) -> &'static str {
-        "sp-h"
+    fn scheme_name(&self) -> SchemeName {
+        SchemeName::SpH
     }
 
     #[inline]
     fn step_sample<A: Actuator<T>>(&mut self, s: &Sample<T>, actuator: &mut A) -> Actuation<T> {
+        let f = &mut self.frame;
         // 1. Model error increment: Δm = Δy − Δŷ_L (the delayed model's last step).
-        let dm = s.measured_increment_rad - self.predictor.delayed_increment_rad();
-        self.model_error += dm;
+        let dm = f.model_error_increment(s);
         // 2. Predicted error r − (ŷ + m) = (r − y) − (ŷ − ŷ_L).
-        let delta = self.predictor.delta_rad();
-        let predicted_error = s.error_rad - delta;
+        let predicted_error = s.error_rad - f.delta_rad();
         // 3. H on the model error, C on the predicted error.
         let h = self.h.update(dm);
         let command = self.c.update(predicted_error) - h;
         // 4. Disturbance estimate d̂ = h/(1 + Kp·A0·L0/B0).
         let d_hat = self.d_scale * h;
         // 5. Actuate, and drive the models with what really reached the plant.
-        let act = actuator.actuate(ActuatorInput {
+        let law = LawOutput {
             command_v: command,
-            error_rad: s.error_rad,
-            disturbance_estimate_v: d_hat,
-        });
-        self.predictor.advance(act.linear_v);
-        self.signals = Signals {
-            reference_rad: s.reference_rad,
-            measured_rad: s.measured_rad,
-            prediction_rad: s.measured_rad + delta,
-            model_error_rad: self.model_error,
             h_v: h,
-            command_v: command,
-            applied_v: act.applied_v,
-            linear_v: act.linear_v,
             disturbance_estimate_v: d_hat,
         };
-        act
+        f.actuate(s, law, actuator)
     }
 
-    crate::scheme::scheme_accessors!(saturation);
+    frame_accessors!();
 
     fn reset(&mut self) {
+        self.frame.reset();
         self.c.reset();
         self.h.set_output(T::ZERO);
-        self.predictor.reset();
-        self.tracker.reset();
-        self.model_error = T::ZERO;
-        self.signals = Signals::default();
     }
 
     fn is_finite(&self) -> bool {
-        (self.c.probe() + self.h.probe() + self.predictor.probe() + self.model_error * T::ZERO)
-            == T::ZERO
+        (self.frame.probe() + self.c.probe() + self.h.probe()) == T::ZERO
     }
 }

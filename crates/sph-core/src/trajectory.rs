@@ -5,7 +5,7 @@
 //! yaw).
 //!
 //! ```
-//! use sph_core::trajectory::Trapezoid;
+//! use sph_core::Trapezoid;
 //! let t = Trapezoid::new(1.0, 0.1, 0.2, 3.0).unwrap(); // the paper's profile
 //! assert!((t.motion_s() - 10.5).abs() < 1e-12);
 //! assert!((t.position(5.25) - 0.5).abs() < 1e-12);
@@ -117,8 +117,8 @@ impl Trapezoid {
 /// under the commanded heading).
 ///
 /// ```
-/// use sph_core::kinematics::Mecanum;
-/// use sph_core::trajectory::BodyMove;
+/// use sph_core::Mecanum;
+/// use sph_core::BodyMove;
 /// // The paper's run: 1 m forward, 100 mm/s, 200 mm/s², then a 3 s hold.
 /// let m = BodyMove::straight(1.0, 0.0, 0.1, 0.2, 3.0).unwrap();
 /// assert!((m.total_s() - 13.5).abs() < 1e-12);

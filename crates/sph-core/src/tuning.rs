@@ -1,12 +1,13 @@
 //! Tuning rules: C(s) from two closed-loop poles (eq. 27–28), `k` of H(s)
 //! (eq. 36), and the PID of the earlier scheme by pole placement
-//! (`shared/design/schemes-notes.md` §7).
+//! (docs/comparison-schemes.md).
 
 use crate::controller::PdGains;
 use crate::error::{finite, positive, Error, Reason, Result};
 use crate::plant::Plant;
 
 /// Two desired closed-loop poles, 1/s.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Poles {
     /// Two real poles `p1, p2 < 0`.
@@ -98,7 +99,7 @@ pub struct PidGains {
 /// Pole placement of the PID on `A/(s(s+B))`: closed loop `(s+a)²(s+b)²`
 /// with `a = −pole_rad_s` (the dominant double pole the prefilter keeps) and
 /// `b = 1/(2·Tf)` (forced by the `s³` coefficient). `Tf = 1/B` gives the
-/// quadruple pole at `−B/2` (schemes-notes §7, the default).
+/// quadruple pole at `−B/2` (docs/comparison-schemes.md; the default).
 pub fn pid_pole_placement(model: &Plant, pole_rad_s: f64, tf_s: f64) -> Result<PidGains> {
     finite("pole_rad_s", pole_rad_s)?;
     if pole_rad_s >= 0.0 {

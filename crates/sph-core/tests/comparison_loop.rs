@@ -1,7 +1,7 @@
 //! The comparison schemes of the paper's Section 6 (SP-IMPACT, SP-F,
 //! DSMC-IS) in the nominal linear loop of Fig. 5 (exact continuous plant,
 //! exact 53.9-ms delay, Ts = 25 ms, d = 2 V at t = 2 s), against their
-//! final-value results (schemes-notes §4–6) and SP-H's set-point response.
+//! final-value results (docs/comparison-schemes.md) and SP-H's set-point response.
 
 mod common;
 use common::{run_loop, ExactPlant};

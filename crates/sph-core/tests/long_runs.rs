@@ -1,4 +1,4 @@
-//! Long runs of the f32 SP-H on encoder counts (model.md §7): 24 h of
+//! Long runs of the f32 SP-H on encoder counts (docs/model-inputs.md): 24 h of
 //! back-and-forth moves, and 10 km driven one way. At every rest the error
 //! stays within ±2 pulses and every internal state stays bounded.
 //!
@@ -8,7 +8,7 @@
 
 mod common;
 use common::RingPlant;
-use sph_core::trajectory::Trapezoid;
+use sph_core::Trapezoid;
 use sph_core::{Drive, Encoder, Plant, Scheme, SmithConfig, SpH};
 
 const TS: f64 = 0.025;

@@ -1,7 +1,7 @@
 //! The nominal linear loop of the paper's Fig. 5 (plant = model, Ts = 25 ms,
 //! the exact fractional delay 53.9 ms, plant integrated exactly in continuous
 //! time), reference π rad, input step disturbance of 2 V at t = 2 s, against
-//! the final-value results of model.md §8.
+//! the final-value results of docs/h-discretisation.md.
 
 mod common;
 use common::{run_loop, ExactPlant};
@@ -92,7 +92,7 @@ fn sph_disturbance_estimate_recovers_d() {
 #[test]
 fn paper_preset_reproduces_eq_37_and_still_rejects() {
     // 2-sample model delay on the true 53.9-ms plant: still zero offset,
-    // because the condition depends only on the model (schemes-notes §1).
+    // because the condition depends only on the model (docs/h-discretisation.md).
     let mut cfg = SmithConfig::paper();
     cfg.output_limit_v = 1e6;
     let c = SpH::<f64, 4>::new(&cfg).unwrap();

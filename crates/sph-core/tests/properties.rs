@@ -10,7 +10,7 @@
 mod common;
 use common::SampledPlant;
 use proptest::prelude::*;
-use sph_core::trajectory::Trapezoid;
+use sph_core::Trapezoid;
 use sph_core::{Encoder, Plant, Poles, Scheme, SmithConfig, SpH};
 
 proptest! {

@@ -50,11 +50,7 @@ pub(crate) fn h_method_from(name: &str) -> PyResult<HDiscretisation> {
 
 /// The Python name of an H(s) discretisation.
 fn h_method_name(m: HDiscretisation) -> &'static str {
-    match m {
-        HDiscretisation::Tustin => "tustin",
-        HDiscretisation::BackwardEuler => "backward-euler",
-        HDiscretisation::MatchedPole => "matched-pole",
-    }
+    m.as_str()
 }
 
 /// The error raised when a step would leave a non-finite state.
@@ -92,12 +88,7 @@ fn overflowed(inner: &Inner) -> bool {
 
 /// The Python name of a fault.
 fn fault_name(k: FaultKind) -> &'static str {
-    match k {
-        FaultKind::NonFiniteReference => "non-finite-reference",
-        FaultKind::NonFiniteMeasurement => "non-finite-measurement",
-        FaultKind::EncoderJump => "encoder-jump",
-        FaultKind::NonFiniteState => "non-finite-state",
-    }
+    k.as_str()
 }
 
 /// The error for a controller whose scheme is not the one its class wraps
@@ -559,9 +550,7 @@ impl Controller {
     #[getter]
     fn delay_samples(&self) -> PyResult<usize> {
         let (m, ts) = self.model_ts();
-        Ok(sph_core::zoh::DelaySplit::new(m.delay_s, ts)
-            .py()?
-            .samples())
+        Ok(sph_core::DelaySplit::new(m.delay_s, ts).py()?.samples())
     }
 
     /// The friction compensator's parameters (a fresh compensator), or None.
@@ -664,12 +653,11 @@ fn pd_gains(
     match (poles, kp) {
         (Some(_), _) => {
             let poles = parse_poles(model, poles)?;
-            sph_core::tuning::pd_from_poles(model, poles, tf).py()
+            sph_core::pd_from_poles(model, poles, tf).py()
         }
         (None, None) => {
             let mut g =
-                sph_core::tuning::pd_from_poles(model, sph_core::Poles::paper_default(model), tf)
-                    .py()?;
+                sph_core::pd_from_poles(model, sph_core::Poles::paper_default(model), tf).py()?;
             g.kd = kd;
             Ok(g)
         }
@@ -959,7 +947,7 @@ impl SpH {
     fn disturbance_scale(slf: PyRef<'_, Self>) -> PyResult<f64> {
         SpH::with(&slf, |s| {
             let c = s.config();
-            sph_core::tuning::disturbance_scale(&c.model, c.gains.kp, s.predictor().model_delay_s())
+            sph_core::disturbance_scale(&c.model, c.gains.kp, s.predictor().model_delay_s())
         })
     }
 
@@ -1060,7 +1048,7 @@ impl SpPid {
             ));
         }
         let (pole, tf) = pid_defaults(&model, pole_rad_s, tf)?;
-        let mut g = sph_core::tuning::pid_pole_placement(&model, pole, tf).py()?;
+        let mut g = sph_core::pid_pole_placement(&model, pole, tf).py()?;
         g.kp = kp.unwrap_or(g.kp);
         g.ki = ki.unwrap_or(g.ki);
         g.kd = kd.unwrap_or(g.kd);
@@ -1136,7 +1124,7 @@ impl SpPid {
                 inner,
                 None,
                 None,
-                sph_core::config::PAPER_SATURATION_V,
+                sph_core::PAPER_SATURATION_V,
             ))
             .add_subclass(SpPid),
         )

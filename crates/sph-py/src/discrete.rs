@@ -4,7 +4,6 @@
 use numpy::ndarray::{arr1, arr2};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
-use sph_core::zoh;
 
 use crate::error::IntoPy;
 use crate::plant::Plant;
@@ -21,7 +20,7 @@ use crate::plant::Plant;
 #[pyclass(frozen, module = "sph._sph")]
 #[derive(Debug, Clone, Copy)]
 pub struct DiscreteModel {
-    inner: zoh::DiscreteModel,
+    inner: sph_core::DiscreteModel,
 }
 
 #[pymethods]
@@ -108,7 +107,7 @@ pub fn discretise(
     #[pyo3(from_py_with = crate::util::float)] ts: f64,
 ) -> PyResult<DiscreteModel> {
     Ok(DiscreteModel {
-        inner: zoh::DiscreteModel::new(plant.inner, ts).py()?,
+        inner: sph_core::DiscreteModel::new(plant.inner, ts).py()?,
     })
 }
 

@@ -31,11 +31,7 @@ pub(crate) fn in_band_from(name: &str) -> PyResult<InBand> {
 
 /// The Python name of an in-band rule.
 pub(crate) fn in_band_name(r: InBand) -> &'static str {
-    match r {
-        InBand::Zero => "zero",
-        InBand::HoldLast => "hold-last",
-        InBand::HoldLoad => "hold-load",
-    }
+    r.as_str()
 }
 
 /// The friction compensator of eq. 38 (`V_r` the command, `e = θ* − θ`):

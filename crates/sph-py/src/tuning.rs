@@ -84,7 +84,7 @@ pub(crate) fn parse_poles(
 #[pyo3(signature = (plant, poles = None))]
 pub fn pd_from_poles(plant: &Plant, poles: Option<&Bound<'_, PyAny>>) -> PyResult<(f64, f64)> {
     let poles = parse_poles(&plant.inner, poles)?;
-    let g = sph_core::tuning::pd_from_poles(&plant.inner, poles, 0.0).py()?;
+    let g = sph_core::pd_from_poles(&plant.inner, poles, 0.0).py()?;
     Ok((g.kp, g.kd))
 }
 
@@ -103,7 +103,7 @@ pub fn h_gain(
     let kp = match kp {
         Some(k) => k,
         None => {
-            sph_core::tuning::pd_from_poles(&p, Poles::paper_default(&p), 0.0)
+            sph_core::pd_from_poles(&p, Poles::paper_default(&p), 0.0)
                 .py()?
                 .kp
         }
@@ -112,7 +112,7 @@ pub fn h_gain(
         Some(l) => crate::error::check_finite("delay_s", l)?,
         None => p.delay_s,
     };
-    sph_core::tuning::h_gain(&p, kp, l).py()
+    sph_core::h_gain(&p, kp, l).py()
 }
 
 /// The scale from SP-H's H output to its disturbance estimate,
@@ -131,7 +131,7 @@ pub fn disturbance_scale(
         Some(l) => crate::error::check_finite("delay_s", l)?,
         None => plant.inner.delay_s,
     };
-    Ok(sph_core::tuning::disturbance_scale(&plant.inner, kp, l))
+    Ok(sph_core::disturbance_scale(&plant.inner, kp, l))
 }
 
 /// The earlier scheme's PID `C = Kp + Ki/s + Kd·s/(1 + Tf·s)` by pole
@@ -148,7 +148,7 @@ pub fn pid_pole_placement(
     #[pyo3(from_py_with = crate::util::opt_float)] tf: Option<f64>,
 ) -> PyResult<(f64, f64, f64, f64)> {
     let (pole, tf) = pid_defaults(&plant.inner, pole_rad_s, tf)?;
-    let g = sph_core::tuning::pid_pole_placement(&plant.inner, pole, tf).py()?;
+    let g = sph_core::pid_pole_placement(&plant.inner, pole, tf).py()?;
     Ok((g.kp, g.ki, g.kd, g.tf_s))
 }
 

@@ -6,8 +6,8 @@
 //! `e_k = |p*(t_k) − p(t_k)|`.
 
 use serde::{Deserialize, Serialize};
-use sph_core::kinematics::Mecanum;
-use sph_core::plant::GRAVITY_M_S2;
+use sph_core::Mecanum;
+use sph_core::GRAVITY_M_S2;
 
 use crate::error::Result;
 use crate::scenario::{in_band_name, Scenario};

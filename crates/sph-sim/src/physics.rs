@@ -70,8 +70,8 @@
 
 use std::collections::VecDeque;
 
-use sph_core::kinematics::Mecanum;
-use sph_core::plant::GRAVITY_M_S2;
+use sph_core::Mecanum;
+use sph_core::GRAVITY_M_S2;
 
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;

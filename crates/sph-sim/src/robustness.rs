@@ -39,7 +39,7 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
-use sph_core::tuning::h_gain;
+use sph_core::h_gain;
 use sph_core::{
     DsmcIsConfig, Error, Plant, Reason, SmithConfig, SpFConfig, SpImpactConfig, SpPidConfig,
 };

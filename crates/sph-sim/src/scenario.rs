@@ -187,11 +187,7 @@ impl InBandChoice {
 
 /// The TOML spelling of an in-band rule.
 pub fn in_band_name(rule: InBand) -> &'static str {
-    match rule {
-        InBand::Zero => "zero",
-        InBand::HoldLast => "hold-last",
-        InBand::HoldLoad => "hold-load",
-    }
+    rule.as_str()
 }
 
 /// The friction compensator of eq. 38 in front of each motor.

@@ -7,12 +7,12 @@
 //! (truncating), each controller steps on its reference and its counts, and
 //! the four voltages are commanded; each reaches its motor `L_i` later.
 
-use sph_core::kinematics::Mecanum;
-use sph_core::trajectory::{BodyMove, Trapezoid};
+use sph_core::Mecanum;
 use sph_core::{
     AnyScheme, Drive, Encoder, FrictionParams, MotorPhysics, Plant, Scheme, SmithConfig,
     SCHEME_NAMES,
 };
+use sph_core::{BodyMove, Trapezoid};
 
 use crate::error::{Error, Result};
 use crate::metrics::{self, Metrics};

@@ -201,7 +201,7 @@ impl Identified {
     /// listed as comments (sph recomputes them from the model).
     pub fn config_toml(&self, ts_s: f64) -> Result<String> {
         let m = &self.mean;
-        let lambda_s = sph_core::config::PAPER_LAMBDA_S;
+        let lambda_s = sph_core::PAPER_LAMBDA_S;
         let t = tuning(m.a, m.b, m.delay_s, ts_s, lambda_s)?;
         let mut o = String::new();
         let _ = writeln!(

@@ -17,7 +17,7 @@
 //! | `Predictor` | `omega_free`, `omega_delayed`, `delta`, `last_delayed_increment` | 4 × `f32` |
 //! | `Pd` | `d`, `prev` | `f32`, `Option<f32>` |
 //! | `HFilter` | `h` | `f32` |
-//! | `SpH` | `model_error`, `signals` | `f32`, `Signals<f32>` |
+//! | Smith frame (in `SpH`) | `model_error`, `signals` | `f32`, `Signals<f32>` |
 //! | `FrictionCompensator` | `last_v` | `f32` |
 //!
 //!   The production step ([`crate::controller_step`]) adds sph-core's input
@@ -30,7 +30,7 @@
 
 use core::fmt::{self, Write};
 use core::mem::size_of;
-use sph_core::delay::DelayLine;
+use sph_core::DelayLine;
 use sph_core::{Drive, Signals, Tracker};
 
 use crate::{Controller, DELAY_LINE};

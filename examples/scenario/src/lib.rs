@@ -15,9 +15,9 @@
 //!   and [`control_law_step`], the control law alone on a sample the
 //!   scenario forms itself (see [`Path`]).
 //! - **Plant** ([`PlantSim`]): the 7.08 kg robot (robot + trailer) on a 15°
-//!   climb, one motor, motor frame (model.md §1–2): the exact ZOH solution
+//!   climb, one motor, motor frame (docs/frames-and-units.md): the exact ZOH solution
 //!   of `A/(s(s+B))` over the two sub-intervals of each sample that the true
-//!   0.0539 s delay creates, sph-core's own [`sph_core::zoh::Interval`] coefficients,
+//!   0.0539 s delay creates, sph-core's own [`sph_core::Interval`] coefficients,
 //!   rounded to `f32`; slope load −1.31 V at the input; Coulomb friction
 //!   0.2898 V and stiction 0.85 V acting on the net voltage with a stop at
 //!   velocity reversal; a truncating 4-pulse-per-turn encoder.
@@ -25,7 +25,7 @@
 //!   then a 3 s hold, as motor angle `θ* = n·x/R` (n = 75, R = 38 mm).
 //!
 //! Both paths feed the controller from encoder counts (exact differences,
-//! model.md §7), never from absolute `f32` angles.
+//! docs/model-inputs.md), never from absolute `f32` angles.
 //!
 //! Arithmetic used per sample: the controller and plant use only `f32`
 //! `+ − ×` and comparisons; the reference is evaluated in `f64` (soft-float
@@ -37,12 +37,9 @@
 pub mod footprint;
 
 use core::fmt::{self, Write};
-use sph_core::plant::MotorPhysics;
-use sph_core::trajectory::Trapezoid;
-use sph_core::zoh::{DelaySplit, Interval};
 use sph_core::{
-    Actuation, Actuator, ActuatorInput, Drive, Encoder, FrictionParams, InBand, Real, Result,
-    Sample, Scheme, SmithConfig, SpH,
+    Actuation, Actuator, ActuatorInput, DelaySplit, Drive, Encoder, FrictionParams, InBand,
+    Interval, MotorPhysics, Real, Result, Sample, Scheme, SmithConfig, SpH, Trapezoid,
 };
 
 /// Delay-line capacity of the controller, samples (`⌈0.0539/0.025⌉ = 3 ≤ 4`).
@@ -54,7 +51,7 @@ pub type Controller = SpH<f32, DELAY_LINE>;
 /// Format version of the report lines (bump when the line layout changes).
 pub const REPORT_VERSION: u32 = 1;
 
-/// The physical scenario (Section 7 of the paper, model.md §2, §9).
+/// The physical scenario (Section 7 of the paper; docs/model-inputs.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScenarioConfig {
     /// Travel, m.
@@ -134,7 +131,7 @@ pub fn build_controller() -> Result<(Controller, Drive<f32>)> {
         ),
         Some(m) => {
             let plant = sph_core::Plant::new(m.a, m.b, m.delay_s)?;
-            let mut c = SmithConfig::exact(plant, sph_core::config::PAPER_TS_S)?;
+            let mut c = SmithConfig::exact(plant, sph_core::PAPER_TS_S)?;
             c.lambda_s = m.lambda_s;
             let f = FrictionParams {
                 min_v: m.min_v,

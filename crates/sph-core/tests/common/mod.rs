@@ -6,7 +6,7 @@
 #![allow(dead_code, missing_docs)]
 
 use nalgebra::{Matrix3, Vector3};
-use sph_core::zoh::DiscreteModel;
+use sph_core::DiscreteModel;
 use sph_core::Plant;
 
 pub struct ExactPlant {

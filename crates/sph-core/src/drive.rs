@@ -1,0 +1,234 @@
+//! From command to motor voltage: symmetric [`Saturation`], and the
+//! [`Drive`] that composes the friction compensator of eq. 38 with it.
+//!
+//! The applied voltage is `sat(V_c)`; the linear-equivalent voltage that
+//! drives the models is `sat(V_c) − (V_c − V_r)`: the command, minus whatever
+//! saturation removed.
+//!
+//! Except while [`InBand::HoldLoad`] holds inside the band: then the held
+//! voltage `sat(−d̂)` itself drives the models. The plant is meant to be at
+//! rest there, held against its load, and the model must see the voltage
+//! that holds it: with the command `V_r` instead, the loop around a plant
+//! frozen by stiction has a double pole at `z = 1` (H's zero-offset design
+//! makes both the DC and the slope conditions vanish), `V_r` and `d̂` ramp,
+//! and the robot creeps out of the band into a slow stick-slip cycle. Fed
+//! the held voltage, `d̂ = −u` is an equilibrium and everything freezes
+//! (docs/in-band-rules.md).
+
+use crate::actuator::{Actuation, Actuator, ActuatorInput};
+use crate::error::{positive, Error, Reason, Result};
+use crate::friction::{FrictionCompensator, FrictionParams, InBand};
+use crate::real::Real;
+
+/// Symmetric saturation `±limit_v`.
+#[derive(Debug, Clone, Copy)]
+pub struct Saturation<T> {
+    limit_v: T,
+}
+
+impl<T: Real> Saturation<T> {
+    /// `limit_v > 0` (the paper measured 8.7 V).
+    pub fn new(limit_v: f64) -> Result<Self> {
+        Ok(Saturation {
+            limit_v: T::of(positive("limit_v", limit_v)?),
+        })
+    }
+
+    /// The limit, V.
+    pub fn limit_v(&self) -> T {
+        self.limit_v
+    }
+
+    /// Clamps `v`; NaN becomes 0.
+    #[inline]
+    pub fn apply(&self, v: T) -> T {
+        v.clamp_sym(self.limit_v)
+    }
+}
+
+impl<T: Real> Actuator<T> for Saturation<T> {
+    #[inline]
+    fn actuate(&mut self, input: ActuatorInput<T>) -> Actuation<T> {
+        let v = self.apply(input.command_v);
+        Actuation {
+            applied_v: v,
+            linear_v: v,
+            compensated_v: input.command_v,
+        }
+    }
+    fn reset(&mut self) {}
+}
+
+/// Friction compensator (optional) followed by saturation.
+#[derive(Debug, Clone, Copy)]
+pub struct Drive<T> {
+    friction: Option<FrictionCompensator<T>>,
+    saturation: Saturation<T>,
+}
+
+impl<T: Real> Drive<T> {
+    /// A drive with compensator `friction` (None: none) and limit `limit_v`;
+    /// the compensator's minimum kick must not exceed the limit.
+    pub fn new(friction: Option<FrictionParams>, limit_v: f64) -> Result<Self> {
+        let friction = match friction {
+            Some(p) => Some(FrictionCompensator::new(p)?),
+            None => None,
+        };
+        let saturation = Saturation::new(limit_v)?;
+        if let Some(f) = &friction {
+            if f.params().min_v > limit_v {
+                return Err(Error::new("min_v", Reason::OutOfRange, f.params().min_v));
+            }
+        }
+        Ok(Drive {
+            friction,
+            saturation,
+        })
+    }
+
+    /// The compensator, if any.
+    pub fn friction(&self) -> Option<&FrictionCompensator<T>> {
+        self.friction.as_ref()
+    }
+
+    /// The saturation.
+    pub fn saturation(&self) -> &Saturation<T> {
+        &self.saturation
+    }
+}
+
+impl<T: Real> Actuator<T> for Drive<T> {
+    #[inline]
+    fn actuate(&mut self, input: ActuatorInput<T>) -> Actuation<T> {
+        let vr = input.command_v;
+        let (vc, holding_load) = match &mut self.friction {
+            Some(f) => (
+                f.compensate(vr, input.error_rad, input.disturbance_estimate_v),
+                f.params().in_band == InBand::HoldLoad && f.in_band(input.error_rad),
+            ),
+            None => (vr, false),
+        };
+        let vs = self.saturation.apply(vc);
+        Actuation {
+            applied_v: vs,
+            linear_v: if holding_load { vs } else { vs - (vc - vr) },
+            compensated_v: vc,
+        }
+    }
+    fn reset(&mut self) {
+        if let Some(f) = &mut self.friction {
+            f.reset();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn drive_reports_the_linear_equivalent() {
+        let mut d = Drive::<f64>::new(Some(FrictionParams::paper(InBand::Zero)), 8.7).unwrap();
+        let a = d.actuate(ActuatorInput {
+            command_v: 3.0,
+            error_rad: 100.0,
+            disturbance_estimate_v: 0.0,
+        });
+        assert!((a.applied_v - 3.2898).abs() < 1e-15 && (a.linear_v - 3.0).abs() < 1e-15);
+        assert_eq!(a.compensated_v, a.applied_v);
+        let a = d.actuate(ActuatorInput {
+            command_v: 20.0,
+            error_rad: 100.0,
+            disturbance_estimate_v: 0.0,
+        });
+        assert_eq!(a.applied_v, 8.7);
+        assert!((a.linear_v - (8.7 - 0.2898)).abs() < 1e-12);
+        // V_c before saturation: 20 + V_f^K.
+        assert!((a.compensated_v - 20.2898).abs() < 1e-12);
+        assert!(Drive::<f64>::new(None, 0.0).is_err());
+        // Without a compensator V_c is the command.
+        let mut n = Drive::<f64>::new(None, 8.7).unwrap();
+        let a = n.actuate(ActuatorInput {
+            command_v: -12.0,
+            error_rad: 1.0,
+            disturbance_estimate_v: 3.0,
+        });
+        assert_eq!((a.applied_v, a.compensated_v), (-8.7, -12.0));
+    }
+
+    #[test]
+    fn holding_the_load_drives_the_models_with_the_held_voltage() {
+        let mut d = Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLoad)), 8.7).unwrap();
+        let inside = ActuatorInput {
+            command_v: 2.0,
+            error_rad: 1.0,
+            disturbance_estimate_v: -1.3,
+        };
+        let a = d.actuate(inside);
+        assert_eq!((a.applied_v, a.linear_v, a.compensated_v), (1.3, 1.3, 1.3));
+        // Outside the band the command drives the models, as before.
+        let a = d.actuate(ActuatorInput {
+            error_rad: 10.0,
+            ..inside
+        });
+        assert!((a.applied_v - 2.2898).abs() < 1e-15 && a.linear_v == 2.0);
+        // The printed rule keeps the command as the models' input.
+        let mut p = Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLast)), 8.7).unwrap();
+        assert_eq!(p.actuate(inside).linear_v, 2.0);
+    }
+
+    #[test]
+    fn hold_load_compensated_voltage_is_minus_the_estimate_before_saturation() {
+        // SP-H through the drive, the plant held still inside the band: at
+        // every sample the compensator's V_c is exactly −d̂ of that sample
+        // (the estimate the scheme handed the drive, recorded in its
+        // signals), even when saturation then cuts it.
+        use crate::{Scheme, SmithConfig, SpH};
+        for load_v in [-1.3, -12.0] {
+            let mut c = SpH::<f64, 4>::new(&SmithConfig::paper_exact()).unwrap();
+            c.start_at(0.0, 0.0, load_v);
+            let mut d =
+                Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLoad)), 8.7).unwrap();
+            let mut cut = 0;
+            for k in 0..50 {
+                // |e| = 1 rad < π rad: inside the band.
+                let a = c.step_with(1.0, 0.0, &mut d);
+                let d_hat = c.signals().disturbance_estimate_v;
+                assert_eq!(a.compensated_v, -d_hat, "k={k}");
+                assert_eq!(a.applied_v, (-d_hat).clamp(-8.7, 8.7), "k={k}");
+                assert_ne!(a.compensated_v, c.signals().command_v, "k={k}");
+                cut += usize::from(a.applied_v != a.compensated_v);
+            }
+            // The 12 V load is beyond the limit: saturation cut V_c.
+            assert_eq!(cut > 0, load_v < -8.7, "{load_v}: {cut}");
+        }
+    }
+
+    #[test]
+    fn sph_holding_a_stuck_plant_freezes() {
+        // The plant is held by stiction (its angle never changes) with the
+        // error inside the band: after the first samples SP-H's voltage, d̂
+        // and H stay constant for good (no ramp, hence no creep).
+        use crate::{Scheme, SmithConfig, SpH};
+        let mut c = SpH::<f64, 4>::new(&SmithConfig::paper_exact()).unwrap();
+        c.start_at(0.0, 0.0, -1.3);
+        let mut d = Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLoad)), 8.7).unwrap();
+        let mut v = [0.0; 2];
+        for k in 0..4000 {
+            let a = c.step_with(1.0, 0.0, &mut d);
+            if k == 200 {
+                v = [a.applied_v, c.signals().disturbance_estimate_v];
+            }
+            if k > 200 {
+                assert!(
+                    (a.applied_v - v[0]).abs() < 1e-9,
+                    "k={k}: {} vs {}",
+                    a.applied_v,
+                    v[0]
+                );
+                assert!((c.signals().disturbance_estimate_v - v[1]).abs() < 1e-9);
+            }
+        }
+        assert!((v[0] + v[1]).abs() < 1e-9 && v[0] > 0.5, "{v:?}");
+    }
+}

@@ -1,0 +1,185 @@
+//! The Smith frame every scheme of sph-core shares: the predictor (the
+//! delay-free and the delayed model), the accumulated model error
+//! `m = y − ŷ_L`, the input stage ([`Tracker`]), the scheme's own output
+//! limit, and the [`Signals`] of the last step. A scheme adds only its law:
+//! what it computes from the model-error increment `Δm` and the prediction
+//! correction `δ = ŷ − ŷ_L`, handed back as a [`LawOutput`].
+//!
+//! One sample of any scheme reads:
+//! 1. [`SmithFrame::model_error_increment`]: `Δm = Δy − Δŷ_L`, `m += Δm`;
+//! 2. the law, from `Δm`, `m`, `δ` ([`SmithFrame::delta_rad`]) and the sample;
+//! 3. [`SmithFrame::actuate`]: the actuator, then both models advanced by the
+//!    linear-equivalent voltage that really reached the plant, then the
+//!    signals recorded.
+
+use crate::actuator::{Actuation, Actuator, ActuatorInput};
+use crate::drive::Saturation;
+use crate::error::Result;
+use crate::input::{Sample, Tracker};
+use crate::plant::Plant;
+use crate::predictor::Predictor;
+use crate::real::Real;
+use crate::signals::Signals;
+
+/// What a scheme's law computed for one sample.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LawOutput<T> {
+    /// The command `V_r`, V.
+    pub command_v: T,
+    /// The output of H or of the scheme's disturbance path, V (a signal).
+    pub h_v: T,
+    /// The disturbance estimate `d̂` the actuator is told, V.
+    pub disturbance_estimate_v: T,
+}
+
+/// The shared part of every Smith-predictor scheme (see the module docs).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SmithFrame<T, const N: usize> {
+    /// Delay-free and delayed model.
+    pub predictor: Predictor<T, N>,
+    /// The input stage.
+    pub tracker: Tracker<T>,
+    /// The output limit of [`crate::Scheme::step`].
+    pub limit: Saturation<T>,
+    model_error: T,
+    signals: Signals<T>,
+}
+
+impl<T: Real, const N: usize> SmithFrame<T, N> {
+    /// The frame for `model` (its delay included) at `ts_s` with output
+    /// limit `limit_v`; the tracker's jump limit follows from the model.
+    pub fn new(model: Plant, ts_s: f64, limit_v: f64) -> Result<Self> {
+        Ok(SmithFrame {
+            predictor: Predictor::new(model, ts_s)?,
+            tracker: Tracker::with_plant_limit(&model, limit_v, ts_s),
+            limit: Saturation::new(limit_v)?,
+            model_error: T::ZERO,
+            signals: Signals::default(),
+        })
+    }
+
+    /// `Δm = Δy − Δŷ_L` (the delayed model's last step), accumulated into
+    /// the model error `m`; returns `Δm`, rad.
+    #[inline]
+    pub fn model_error_increment(&mut self, s: &Sample<T>) -> T {
+        let dm = s.measured_increment_rad - self.predictor.delayed_increment_rad();
+        self.model_error += dm;
+        dm
+    }
+
+    /// The model error `m = y − ŷ_L`, rad.
+    #[inline]
+    pub fn model_error_rad(&self) -> T {
+        self.model_error
+    }
+
+    /// `δ = ŷ − ŷ_L` at the current sample, rad.
+    #[inline]
+    pub fn delta_rad(&self) -> T {
+        self.predictor.delta_rad()
+    }
+
+    /// Actuates `law` through `actuator`, advances both models with the
+    /// linear-equivalent voltage that reached the plant, and records the
+    /// signals.
+    #[inline]
+    pub fn actuate<A: Actuator<T>>(
+        &mut self,
+        s: &Sample<T>,
+        law: LawOutput<T>,
+        actuator: &mut A,
+    ) -> Actuation<T> {
+        let act = self.actuate_only(s, law, actuator);
+        self.predictor.advance(act.linear_v);
+        act
+    }
+
+    /// As [`actuate`](Self::actuate), for the schemes whose models see only
+    /// the set-point part of the input: they are advanced with the linear
+    /// voltage plus `d̂` (the part the disturbance path added is taken out).
+    #[inline]
+    pub fn actuate_set_point_part<A: Actuator<T>>(
+        &mut self,
+        s: &Sample<T>,
+        law: LawOutput<T>,
+        actuator: &mut A,
+    ) -> Actuation<T> {
+        let act = self.actuate_only(s, law, actuator);
+        self.predictor
+            .advance(act.linear_v + law.disturbance_estimate_v);
+        act
+    }
+
+    #[inline]
+    fn actuate_only<A: Actuator<T>>(
+        &mut self,
+        s: &Sample<T>,
+        law: LawOutput<T>,
+        actuator: &mut A,
+    ) -> Actuation<T> {
+        let act = actuator.actuate(ActuatorInput {
+            command_v: law.command_v,
+            error_rad: s.error_rad,
+            disturbance_estimate_v: law.disturbance_estimate_v,
+        });
+        self.signals = Signals {
+            reference_rad: s.reference_rad,
+            measured_rad: s.measured_rad,
+            prediction_rad: s.measured_rad + self.predictor.delta_rad(),
+            model_error_rad: self.model_error,
+            h_v: law.h_v,
+            command_v: law.command_v,
+            applied_v: act.applied_v,
+            linear_v: act.linear_v,
+            disturbance_estimate_v: law.disturbance_estimate_v,
+        };
+        act
+    }
+
+    /// The signals of the last step.
+    #[inline]
+    pub fn signals(&self) -> &Signals<T> {
+        &self.signals
+    }
+
+    /// Models at rest, model error zero, tracker without a previous sample,
+    /// signals cleared (the fault counter is kept).
+    pub fn reset(&mut self) {
+        self.predictor.reset();
+        self.tracker.reset();
+        self.model_error = T::ZERO;
+        self.signals = Signals::default();
+    }
+
+    /// `0` if every state of the frame is finite, NaN otherwise.
+    #[inline]
+    pub fn probe(&self) -> T {
+        self.predictor.probe() + self.model_error.probe()
+    }
+}
+
+/// The [`crate::Scheme`] methods every scheme takes from its `frame` field:
+/// `step` through the frame's output limit, `signals`, `tracker` and
+/// `fault_status`.
+macro_rules! frame_accessors {
+    () => {
+        fn step(&mut self, reference_rad: T, measured_rad: T) -> T {
+            let mut limit = self.frame.limit;
+            self.step_with(reference_rad, measured_rad, &mut limit)
+                .applied_v
+        }
+
+        fn signals(&self) -> &$crate::Signals<T> {
+            self.frame.signals()
+        }
+
+        fn tracker(&mut self) -> &mut $crate::Tracker<T> {
+            &mut self.frame.tracker
+        }
+
+        fn fault_status(&self) -> $crate::FaultStatus {
+            self.frame.tracker.fault_status()
+        }
+    };
+}
+pub(crate) use frame_accessors;
