@@ -39,11 +39,7 @@ pub fn check_scheme(name: &str) -> Result<&str> {
 /// The spelling of an in-band rule of sph-core's compensator (`zero`,
 /// `hold-last`, `hold-load`), as scenarios, metrics and logs write it.
 pub fn in_band_str(rule: InBand) -> &'static str {
-    match rule {
-        InBand::Zero => "zero",
-        InBand::HoldLast => "hold-last",
-        InBand::HoldLoad => "hold-load",
-    }
+    rule.as_str()
 }
 
 /// Gives a fieldless enum whose values are spelled in a scenario (under the

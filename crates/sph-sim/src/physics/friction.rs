@@ -343,7 +343,7 @@ impl Robot {
 
 #[cfg(test)]
 mod tests {
-    use sph_core::kinematics::Mecanum;
+    use sph_core::Mecanum;
 
     use super::super::model::{MotorModel, RobotModel};
     use super::NULL_TWIST;

@@ -2,8 +2,8 @@
 //! `K` and gravity in the body frame. Built from plain numbers
 //! ([`RobotModel::new`]); nothing here knows about scenarios.
 
-use sph_core::kinematics::Mecanum;
-use sph_core::plant::GRAVITY_M_S2;
+use sph_core::Mecanum;
+use sph_core::GRAVITY_M_S2;
 
 use crate::error::{Error, Result};
 

@@ -2,9 +2,9 @@
 //! and its length, the geometry and encoder, and each motor's controller
 //! and drive exactly as firmware builds them from the same numbers.
 
-use sph_core::kinematics::Mecanum;
-use sph_core::trajectory::{BodyMove, Trapezoid};
+use sph_core::Mecanum;
 use sph_core::{AnyScheme, Drive, Encoder, FrictionParams, MotorPhysics, Plant, SmithConfig};
+use sph_core::{BodyMove, Trapezoid};
 
 use super::{ModelPreset, ModelSource, Scenario};
 use crate::error::{Error, Result};

@@ -5,7 +5,7 @@
 //! and its measured pulses — the firmware's input stage — and the four
 //! voltages are commanded; each reaches its motor `L_i` later.
 
-use sph_core::{Actuation, FaultKind, Scheme, Signals};
+use sph_core::{FaultKind, Scheme};
 
 use super::reference::ReferencePose;
 use super::RunResult;
@@ -22,12 +22,6 @@ fn reference_counts(reference_rad: f64, rad_per_count: f64) -> (i64, f64) {
     let x = reference_rad / rad_per_count;
     let whole = x.floor();
     (whole as i64, x - whole)
-}
-
-/// The friction-compensated voltage `V_c` of a sample, as the drive's
-/// report gives it: `linear = sat(V_c) − (V_c − V_r)`.
-fn compensated_v(act: &Actuation<f64>, sig: &Signals<f64>) -> f64 {
-    act.applied_v - act.linear_v + sig.command_v
 }
 
 /// Runs `scenario.controller.scheme` on `scenario` (validated first).
@@ -82,7 +76,7 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
                 model_error_rad: sig.model_error_rad,
                 h_v: sig.h_v,
                 command_v: sig.command_v,
-                compensated_v: compensated_v(&act, sig),
+                compensated_v: act.compensated_v,
                 applied_v: act.applied_v,
                 linear_v: act.linear_v,
                 disturbance_estimate_v: sig.disturbance_estimate_v,

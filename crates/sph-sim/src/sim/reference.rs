@@ -2,7 +2,7 @@
 //! its own yaw, `ṗ* = R(ψ*(t))·v*(t)` (closed form without rotation,
 //! Simpson's rule on steps of at most `h_s` otherwise).
 
-use sph_core::trajectory::BodyMove;
+use sph_core::BodyMove;
 
 /// The reference pose along a move, evaluated at non-decreasing times.
 pub(super) struct ReferencePose {
