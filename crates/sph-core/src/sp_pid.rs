@@ -55,16 +55,22 @@ impl SpPidConfig {
         let b = positive("b", model.b)?;
         let pole = -b / 2.0;
         let gains = pid_pole_placement(&model, pole, 1.0 / b)?;
-        let ti = gains.kp / gains.ki;
-        let td = gains.kd / gains.kp;
         Ok(SpPidConfig {
             model,
             ts_s,
             gains,
             pole_rad_s: pole,
-            tracking_time_s: libm::sqrt((ti * td).abs()).max(ts_s),
+            tracking_time_s: Self::default_tracking_time_s(&gains, ts_s),
             command_limit_v: PAPER_SATURATION_V - 0.2898,
         })
+    }
+
+    /// The back-calculation rule of [`exact`](Self::exact): `Tt = √(Ti·Td)`
+    /// with `Ti = Kp/Ki`, `Td = Kd/Kp`, at least `ts_s`; s.
+    pub fn default_tracking_time_s(gains: &PidGains, ts_s: f64) -> f64 {
+        let ti = gains.kp / gains.ki;
+        let td = gains.kd / gains.kp;
+        libm::sqrt((ti * td).abs()).max(ts_s)
     }
 
     /// Table 1's plant at 25 ms.

@@ -51,10 +51,10 @@ pub fn sph_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Sp>()?;
     m.add_class::<SpH>()?;
     m.add_class::<SpPid>()?;
-    m.add_class::<Scenario>()?;
     m.add_class::<SpF>()?;
     m.add_class::<SpImpact>()?;
     m.add_class::<DsmcIs>()?;
+    m.add_class::<Scenario>()?;
     m.add_function(wrap_pyfunction!(discrete::discretise, m)?)?;
     m.add_function(wrap_pyfunction!(discrete::h_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(tuning::pd_from_poles, m)?)?;

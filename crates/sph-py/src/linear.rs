@@ -3,13 +3,14 @@
 //! (eq. 24) of `sph_sim::robustness`, vectorised over numpy arrays.
 
 use numpy::{AllowTypeChange, Complex64, IntoPyArray, PyArrayDyn, PyArrayLikeDyn};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sph_sim::linear::{simulate_scheme, Disturbance, LinearConfig};
 use sph_sim::robustness;
 
 use crate::controllers::Controller;
-use crate::error::{param_err, IntoPy};
+use crate::error::{core_err, param_err, IntoPy};
 use crate::plant::Plant;
 
 /// Names of the disturbance shapes, as Python spells them.
@@ -51,7 +52,7 @@ pub fn simulate_linear<'py>(
             format!("substeps = {substeps} is out of range (1..=10000)"),
         )
     })?;
-    let (model, ts) = controller.model_ts();
+    let (model, ts) = controller.model_ts()?;
     let d = match disturbance {
         "step" => Disturbance::Step {
             amplitude_v: amplitude,
@@ -96,7 +97,7 @@ pub fn simulate_linear<'py>(
         duration_s: t_end_s,
         substeps,
     };
-    let mut scheme = controller.inner;
+    let mut scheme = *controller.scheme();
     sph_core::Scheme::reset(&mut scheme);
     drop(controller);
     let run = py
@@ -153,7 +154,18 @@ pub fn phi<'py>(
     controller: PyRef<'py, Controller>,
     #[pyo3(from_py_with = crate::util::array_dyn)] omega: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let (name, cfg) = controller.smith_design()?;
+    let (name, cfg) = robustness::design_of(controller.scheme()).map_err(|e| {
+        let what = match e.param {
+            "gains" => "the PID gains",
+            "compensator" => "the sliding-mode or inner-PD parameters",
+            _ => return core_err(e),
+        };
+        PyValueError::new_err(format!(
+            "{}: {what} differ from the default tuning, which is the only one \
+             sph-sim's robustness functions rebuild for this scheme",
+            sph_core::Scheme::name(controller.scheme())
+        ))
+    })?;
     let w = omegas(&omega)?;
     let out = py.detach(move || {
         let mut out = w.clone();
