@@ -43,12 +43,15 @@
 //! | `margins` | `min Φ/|Δ|` per scheme; the Fig. 7 table |
 //! | `discrete` | the sampled loop's poles (Ho–Kalman) |
 //! | `lambda` | the smallest λ meeting a margin |
+//! | `design` | the Smith configuration that rebuilds a built scheme's design |
 
+mod design;
 mod discrete;
 mod lambda;
 mod margins;
 mod phi;
 
+pub use design::design_of;
 pub use discrete::{discrete_stability, era_poles, DiscreteStability};
 pub use lambda::{smallest_lambda, LambdaChoice};
 pub use margins::{fig7, fig7_curves, margin_curve, MarginCurve, MarginSummary, RobustnessTable};
