@@ -2,7 +2,7 @@
 input switching mid-sample) drives the bindings' `step`.
 
 Nominal loop of the paper's Fig. 5: π rad reference at t = 0, a 2 V input
-step disturbance at t = 2 s (model.md §8):
+step disturbance at t = 2 s (docs/comparison-schemes.md#steady-state-offsets):
 - SP-H: zero steady-state error;
 - SP: offset d·(1/Kp + A·L/B) = 41.5 rad;
 - SP-PID (the earlier scheme): offset d·A·L/B = 8.81 rad, whatever the gains.
@@ -122,7 +122,7 @@ def test_step_many_replays_the_closed_loop() -> None:
 def test_friction_compensator_in_the_loop_keeps_the_linear_equivalent() -> None:
     # With the compensator, the plant sees V_c = V_r + V_f^K·sign(V_r); if the
     # numpy plant subtracts the same Coulomb voltage, the loop is the linear
-    # one outside the band (model.md §6: the models are driven by V_r).
+    # one outside the band (docs/model-inputs.md: the models are driven by V_r).
     p = sph.Plant.paper()
     fc = sph.FrictionCompensator(min_v=0.0, coulomb_v=0.3, band_rad=0.0)
     ctl = sph.SPH(p, friction=fc)

@@ -13,7 +13,7 @@
 //! model (as in Matausek & Micic's modified SP for integrating processes);
 //! the PD compensator closes the disturbance loop on the model error. In
 //! steady state under a constant input disturbance d, `h → d` (so `d̂ = h`)
-//! and the output is off by `d/Kc`: reduced, not removed, as the seed says.
+//! and the output is off by `d/Kc`: reduced, not removed, as the paper says.
 //! Under a ramp disturbance the error grows at `ρ/Kc`.
 //!
 //! **Tuning** ([`DsmcIsConfig::from_smith`]).
@@ -24,12 +24,12 @@
 //!   not checked), `K = A0/B0`, `τ = 1/B0`, `t0 = L0`.
 //! - `δ = A0·K_D/p` with reaching pole `p = 0.05 1/s`: in the boundary layer
 //!   the set-point response is SP-H's times `1 + (4p/B0)·s/(s+p)`, about 1 %
-//!   overshoot — the seed's "set up so that the system performs equivalent".
+//!   overshoot — the paper's "set up so that the system performs equivalent".
 //! - Inner PD: zero on the model pole, `Kc = 1/(e·K·(L0 + T_d))`, the largest
 //!   gain for which the loop `Kc·K·e^(−(L0+T_d)s)/s` is still non-oscillatory
 //!   (a double real root), `T_d = 5 ms`.
 //!
-//! **What follows the source and what is reconstructed.** From the seed: an
+//! **What follows the source and what is reconstructed.** From the paper: an
 //! SP, a sliding-mode main controller tuned for a set-point response
 //! equivalent to the linear schemes, a PD compensator in the inner loop, and
 //! a step offset "considerably reduced but not zero". From the same group's

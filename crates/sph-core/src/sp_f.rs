@@ -18,7 +18,7 @@
 //!
 //! **What follows the source and what is reconstructed.** The structure
 //! (predictor `S` and robustness filter `Fr` in the feedback, reference
-//! filter `F = 1`) is the standard FSP of Normey-Rico & Camacho. The seed
+//! filter `F = 1`) is the standard FSP of Normey-Rico & Camacho. The paper
 //! (§6) confirms only that `Fr` sits in the feedback and leaves the nominal
 //! set-point response unchanged. The full text of ref. \[34\] was not
 //! available: the filter's form `(1+βs)/(1+T_f s)²`, the condition on `β`

@@ -18,17 +18,17 @@
 //! `(A0/B0)·[(3T0 + L0)² − 3T0²]/2`. `n = 3` is the smallest order for which
 //! `Q1` is proper with the full second-order model. Default `T0 = λ = 0.05 s`.
 //!
-//! **What follows the source and what is reconstructed.** The seed (§6)
+//! **What follows the source and what is reconstructed.** The paper (§6)
 //! gives only: an observer-type disturbance estimator that can absorb any
 //! class of disturbance, and the five parameters `Kv, L, Kr, T0, n`. The
 //! source's full text was not available. The structure above is rebuilt
 //! from the internal-model principle so that it uses exactly those
 //! parameters (docs/comparison-schemes.md). Differences from the published IPDT
-//! form: the model is the full `A0/(s(s+B0))` rather than `Kv/s` (the seed
+//! form: the model is the full `A0/(s(s+B0))` rather than `Kv/s` (the paper
 //! says every set-point response coincides, which needs the full model with
 //! `Kr = Kp`), hence `n = 3` instead of `n ≥ 2`; and the step-type `W` (Fig. 6
 //! shows a non-zero ramp error for every scheme). `T0` is not given by the
-//! seed; 0.05 s (SP-H's λ) is this project's choice.
+//! paper; 0.05 s (SP-H's λ) is this project's choice.
 //!
 //! **Discretisation.** `W` and `Q1` by Tustin; `Q1` (which has a zero at
 //! `s = 0`) is run on the increments of `e`. The delay inside the `d̂` loop

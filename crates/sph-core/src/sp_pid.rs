@@ -1,6 +1,6 @@
 //! The earlier scheme of the paper's ref. \[12\] (Mérida-Calvo et al., Machines
 //! 2023), for comparison: **PID + prefilter + standard Smith predictor +
-//! antiwindup** (Section 7.3). Its internals are not printed in the seed
+//! antiwindup** (Section 7.3). Its internals are not printed in the paper
 //! paper; this follows the reconstruction in docs/comparison-schemes.md:
 //!
 //! - PID `C = Kp + Ki/s + Kd·s/(1 + Tf·s)` by pole placement, closed loop

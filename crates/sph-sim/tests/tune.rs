@@ -17,7 +17,7 @@ fn scratch_dir(name: &str) -> PathBuf {
 /// ±2 pulses of travel, mm (2 · π/2 rad · R/n).
 const BAND_MM: f64 = 2.0 * core::f64::consts::FRAC_PI_2 * 0.038 / 75.0 * 1e3;
 
-/// The two commands of issue 9, through the binary: `sph-sim run identify
+/// The identification round trip (two commands), through the binary: `sph-sim run identify
 /// --out id.mcap`, then `sph-sim identify id.mcap --json --write-config
 /// ctl.toml`; then the configuration is run as a scenario.
 #[test]
