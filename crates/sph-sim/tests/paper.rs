@@ -43,7 +43,7 @@ fn sph_ends_inside_the_band_the_earlier_scheme_outside_and_sph_tracks_better() {
 fn the_printed_compensator_hunts_and_hold_load_stops() {
     // Eq. 38 as printed holds the last voltage inside the band: with
     // V_f^min = 0.9 V above the 0.85 V break-away it keeps kicking the robot
-    // through the band (model.md §11). Holding the load stops it for good,
+    // through the band (docs/in-band-rules.md). Holding the load stops it for good,
     // however long the hold.
     let mut s = Scenario::paper();
     s.trajectory.hold_s = 8.0;
