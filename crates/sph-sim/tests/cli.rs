@@ -148,3 +148,187 @@ fn scenario_prints_a_builtin_that_reads_back_equal() {
         assert_eq!(s, sph_sim::Scenario::builtin(name).unwrap());
     }
 }
+
+/// A short run: 5 cm up the ramp, a short hold.
+const SHORT: [&str; 4] = [
+    "--set",
+    "trajectory.distance_m=0.05",
+    "--set",
+    "trajectory.hold_s=0.3",
+];
+
+fn sweep_json(extra: &[&str]) -> serde_json::Value {
+    let out = bin()
+        .args(["sweep", "paper", "--runs", "6", "--seed", "4"])
+        .args([
+            "--vary",
+            "terrain.slope_deg=0:20",
+            "--vary",
+            "spread.delay_offset_s[1]=-0.002:0.002",
+        ])
+        .args(SHORT)
+        .args(["--json"])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn random_sweep_json_rows_and_files() {
+    let v = sweep_json(&["--threads", "1"]);
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 12);
+    for (j, r) in runs.iter().enumerate() {
+        assert_eq!(r["run"], j / 2);
+        assert_eq!(r["scheme"], ["sp-pid", "sp-h"][j % 2]);
+        let p = r["parameters"].as_object().unwrap();
+        assert_eq!(p.len(), 2, "{p:?}");
+        let slope = p["terrain.slope_deg"].as_f64().unwrap();
+        assert!((0.0..=20.0).contains(&slope));
+        assert!(p["spread.delay_offset_s[1]"].as_f64().unwrap().abs() <= 0.002);
+        for k in KEYS {
+            assert!(r.get(k).is_some(), "{k}");
+        }
+        assert_eq!(r["scenario"], "paper");
+    }
+    // Same numbers on any number of threads.
+    assert_eq!(sweep_json(&["--threads", "3"]), v);
+    // A row replays with `sph-sim run ... --set`.
+    let r = &runs[3];
+    let out = bin()
+        .args(["run", "paper", "--scheme", "sp-h", "--json"])
+        .args(SHORT)
+        .args([
+            "--set".to_string(),
+            format!("terrain.slope_deg={}", r["parameters"]["terrain.slope_deg"]),
+            "--set".to_string(),
+            format!(
+                "spread.delay_offset_s=[0, {}, 0, 0]",
+                r["parameters"]["spread.delay_offset_s[1]"]
+            ),
+        ])
+        .output()
+        .unwrap();
+    let one: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(one["sse_mm"], r["sse_mm"]);
+    assert_eq!(one["rmse_mm"], r["rmse_mm"]);
+
+    let dir = scratch_dir("sweep");
+    for ext in ["csv", "jsonl"] {
+        let path = dir.join(format!("rows.{ext}"));
+        let out = bin()
+            .args([
+                "sweep",
+                "paper",
+                "--runs",
+                "3",
+                "--vary",
+                "terrain.slope_deg=0:20",
+            ])
+            .args(SHORT)
+            .arg("--out")
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        let text = String::from_utf8(out.stdout).unwrap();
+        // The summary: one line per scheme, and a replay line for each.
+        assert!(
+            text.contains("in ±2 pul") && text.contains("sph-sim run paper"),
+            "{text}"
+        );
+        let rows = std::fs::read_to_string(&path).unwrap();
+        if ext == "csv" {
+            let mut lines = rows.lines();
+            let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+            assert_eq!(&head[..3], ["run", "scheme", "terrain.slope_deg"]);
+            assert!(head.contains(&"sse_mm") && head.contains(&"error"));
+            assert_eq!(lines.count(), 6);
+        } else {
+            let rows: Vec<serde_json::Value> = rows
+                .lines()
+                .map(|l| serde_json::from_str(l).unwrap())
+                .collect();
+            assert_eq!(rows.len(), 6);
+            assert_eq!(rows[5]["run"], 2);
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn sweep_refusals_name_the_key_with_status_2() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["--runs", "2", "--vary", "terrain.slop_deg=0:1"],
+            "terrain.slop_deg: unknown key",
+        ),
+        (
+            &["--runs", "2", "--vary", "terrain.slope_deg=0:80"],
+            "terrain.slope_deg: must be in [0, 45]",
+        ),
+        (
+            &["--runs", "2", "--vary", "terrain.slope_deg=5"],
+            "terrain.slope_deg=5: expected --vary KEY=LO:HI",
+        ),
+        (
+            &["--runs", "2", "--vary", "controller.scheme=0:1"],
+            "controller.scheme: holds a string",
+        ),
+        (
+            &["--runs", "2", "--sampling", "sobol"],
+            "sampling: `sobol` is not one of uniform, latin-hypercube",
+        ),
+        (
+            &["--runs", "2", "--out", "x.txt"],
+            "--out: x.txt: write FILE.csv or FILE.jsonl",
+        ),
+        (
+            &["--runs", "2", "--schemes", "pid"],
+            "controller.scheme: unknown scheme `pid`",
+        ),
+    ];
+    for (args, want) in cases {
+        let out = bin().args(["sweep", "paper"]).args(*args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    // Neither form, or both: clap refuses (status 2).
+    for args in [
+        &["sweep"][..],
+        &["sweep", "--runs", "2", "--key", "a", "--values", "1"],
+    ] {
+        assert_eq!(bin().args(args).output().unwrap().status.code(), Some(2));
+    }
+}
+
+#[test]
+fn grid_sweep_keeps_its_form() {
+    let out = bin()
+        .args([
+            "sweep",
+            "paper",
+            "--key",
+            "terrain.slope_deg",
+            "--values",
+            "0,10",
+        ])
+        .args(["--schemes", "sp-h", "--json"])
+        .args(SHORT)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["key"], "terrain.slope_deg");
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[1]["value"], "10");
+    assert_eq!(runs[1]["scheme"], "sp-h");
+}

@@ -27,15 +27,18 @@
 //! | `spec` | what is drawn, its checks, one run's draw |
 //! | `runner` | the runs of a chunk on threads |
 //! | `table` | the columnar result; chunks concatenated |
+//! | `summary` | per scheme: in-band fraction, median and p95, worst run |
 //! | `grid` | one key over a list of values |
 
 mod grid;
 mod runner;
 mod spec;
 pub mod stream;
+mod summary;
 mod table;
 
 pub use grid::grid;
 pub use runner::{available_threads, parallel_map};
 pub use spec::{Range, Sampling, SweepSpec, Vary};
+pub use summary::{quantile, SchemeSummary};
 pub use table::{Column, Failure, SchemeColumns, SweepTable};

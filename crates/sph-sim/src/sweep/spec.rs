@@ -6,8 +6,9 @@
 //! **Dimensions.** A fixed number per quantity, whether drawn or not, so
 //! that drawing one more quantity never changes the others: 0 slope, 1
 //! payload, 2–21 the five per-motor scales (`K_m`, `J_m`, `ν`, stiction,
-//! Coulomb; four motors each), 22–25 the four delay offsets, 26 + j the
-//! j-th `vary` key.
+//! Coulomb; four motors each), 22–25 the four delay offsets; a `vary` key
+//! takes a dimension from its own name (FNV-1a), so neither the order of
+//! the keys nor adding one changes the others' draws.
 
 use serde::{Deserialize, Serialize};
 
@@ -111,7 +112,14 @@ const DIM_SLOPE: u64 = 0;
 const DIM_PAYLOAD: u64 = 1;
 const DIM_SCALES: u64 = 2;
 const DIM_DELAYS: u64 = 22;
-const DIM_VARY: u64 = 26;
+
+/// The dimension of a `vary` key: FNV-1a of its name, above the fixed ones.
+fn key_dim(key: &str) -> u64 {
+    let h = key.bytes().fold(0xCBF2_9CE4_8422_2325u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3)
+    });
+    h | 1 << 63
+}
 
 /// The five per-motor scale arrays of `spread`, in dimension order.
 pub(crate) const SCALE_KEYS: [&str; 5] = [
@@ -241,8 +249,10 @@ impl SweepSpec {
             delay_perms: (0..4).map(|j| lhs(DIM_DELAYS + j)).collect(),
             keys: keys
                 .into_iter()
-                .enumerate()
-                .map(|(j, (k, r))| (k, r, lhs(DIM_VARY + j as u64)))
+                .map(|(k, r)| {
+                    let p = lhs(key_dim(k.key()));
+                    (k, r, p)
+                })
                 .collect(),
             table,
         };
@@ -365,8 +375,7 @@ impl Prepared<'_> {
         let values: Vec<f64> = self
             .keys
             .iter()
-            .enumerate()
-            .map(|(j, (k, r, p))| in_range(*r, one(DIM_VARY + j as u64, p), k.is_integer()))
+            .map(|(k, r, p)| in_range(*r, one(key_dim(k.key()), p), k.is_integer()))
             .collect();
         Drawn {
             scenario: self.build(slope, payload, &factors, &offsets, &values),
@@ -503,7 +512,16 @@ mod tests {
             // The same run drawn again, by another preparation, is the same.
             assert_eq!(s.prepare().unwrap().draw(i).values, d.values);
         }
-        // One more drawn key leaves the others' draws alone.
+        // One more drawn quantity, or the keys in another order, leaves the
+        // others' draws alone.
+        let mut swapped = s.clone();
+        swapped.vary.reverse();
+        let w = swapped.prepare().unwrap();
+        for i in 0..5 {
+            let (a, mut b) = (p.draw(i).values, w.draw(i).values);
+            b.reverse();
+            assert_eq!(a, b);
+        }
         let mut more = s.clone();
         more.payload_kg = Some(Range::new(0.0, 3.0));
         let q = more.prepare().unwrap();

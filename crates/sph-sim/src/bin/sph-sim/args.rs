@@ -53,7 +53,9 @@ pub(crate) enum Command {
         /// Built-in scenario name.
         name: Option<String>,
     },
-    /// Vary one scenario key over values, for each scheme.
+    /// Monte Carlo: N random runs drawing scenario keys (--runs N --vary
+    /// KEY=LO:HI ...), summarised per scheme; or one key over a list of
+    /// values (--key KEY --values a,b,...).
     Sweep(SweepArgs),
     /// List the control schemes.
     Schemes,
@@ -176,16 +178,45 @@ pub(crate) struct CompareArgs {
 pub(crate) struct SweepArgs {
     #[command(flatten)]
     pub(crate) source: Source,
-    /// The key to vary, e.g. terrain.slope_deg.
-    #[arg(long, value_name = "KEY")]
-    pub(crate) key: String,
-    /// Its values, comma-separated (TOML values).
-    #[arg(long, value_name = "V1,V2,...", value_delimiter = ',', required = true)]
+    /// Random form: the number of runs, each drawing every --vary key.
+    #[arg(long, value_name = "N", required_unless_present = "key")]
+    pub(crate) runs: Option<usize>,
+    /// Random form: seed of the draws (run i depends only on the seed and i).
+    #[arg(long, value_name = "S", default_value_t = 0, requires = "runs")]
+    pub(crate) seed: u64,
+    /// Random form: a numeric scenario key drawn in [LO, HI] (repeatable),
+    /// e.g. --vary terrain.slope_deg=0:20 --vary spread.delay_offset_s[0]=-0.003:0.003
+    #[arg(long = "vary", value_name = "KEY=LO:HI", requires = "runs")]
+    pub(crate) vary: Vec<String>,
+    /// Random form: uniform or latin-hypercube draws.
+    #[arg(
+        long,
+        value_name = "uniform|latin-hypercube",
+        default_value = "uniform",
+        requires = "runs"
+    )]
+    pub(crate) sampling: String,
+    /// Random form: write one row per (run, scheme) to FILE.csv or FILE.jsonl.
+    #[arg(long, value_name = "FILE.csv|FILE.jsonl", requires = "runs")]
+    pub(crate) out: Option<PathBuf>,
+    /// Threads [default: every core].
+    #[arg(long, value_name = "N")]
+    pub(crate) threads: Option<usize>,
+    /// Grid form: the key to vary, e.g. terrain.slope_deg.
+    #[arg(long, value_name = "KEY", requires = "values", conflicts_with = "runs")]
+    pub(crate) key: Option<String>,
+    /// Grid form: its values, comma-separated (TOML values).
+    #[arg(
+        long,
+        value_name = "V1,V2,...",
+        value_delimiter = ',',
+        requires = "key"
+    )]
     pub(crate) values: Vec<String>,
     /// Schemes, comma-separated [default: sp-pid,sp-h].
     #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
     pub(crate) schemes: Vec<String>,
-    /// Print {"key": ..., "runs": [...]}.
+    /// Print {"runs": [...]} (grid form: {"key": ..., "runs": [...]}).
     #[arg(long)]
     pub(crate) json: bool,
 }
