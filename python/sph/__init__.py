@@ -22,11 +22,11 @@ a wrong type raises ``TypeError``.
 """
 
 import os
-from typing import Any, Dict, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from sph import _sph
+from sph import _sph, _sweep
 from sph._results import LinearResult, Log, LoggedRun, SimResult, SweepResult
 from sph._sph import (
     DELAY_CAPACITY,
@@ -90,20 +90,38 @@ def sweep(
     motor_spread: float = 0.0,
     delay_spread_s: float = 0.0,
     threads: Optional[int] = None,
+    vary: Optional[Mapping[str, Tuple[float, float]]] = None,
+    executor: Any = None,
+    chunk_runs: Optional[int] = None,
+    sampling: str = "uniform",
 ) -> SweepResult:
-    """A Monte Carlo sweep of ``scenario`` over ``n`` random draws, in Rust
-    on every core (``threads``) with the GIL released.
+    """A Monte Carlo sweep of ``scenario`` over ``n`` random draws, run by
+    sph-sim's sweep engine in Rust with the GIL released.
 
     Each draw takes the slope uniformly in ``slope_deg`` = (lo, hi) degrees
     and the payload in ``payload_kg`` = (lo, hi) kg (None: the scenario's),
     scales each motor's K_m, J_m, ν, stiction and Coulomb friction by a
-    factor uniform in [1 − motor_spread, 1 + motor_spread] and offsets its
-    delay by up to ±``delay_spread_s`` s. Draw i depends only on (seed, i),
-    not on the number of threads. Every scheme in ``schemes`` (default: the
-    scenario's) runs on every draw; a run that fails gives NaN metrics and
-    an entry in ``failures``.
+    factor uniform in [1 − motor_spread, 1 + motor_spread], offsets its
+    delay by up to ±``delay_spread_s`` s, and draws every key of ``vary``
+    (dotted scenario keys, e.g. ``{"terrain.ascent_heading_deg": (0, 360),
+    "spread.delay_offset_s[2]": (-0.003, 0.003)}``) in its (lo, hi) range;
+    ``sampling="latin-hypercube"`` stratifies every drawn quantity over the
+    runs. Bad keys or ranges raise :class:`ParameterError` naming the key
+    before any run. Draw i depends only on (seed, i): the result is bit for
+    bit the same for any ``threads``, ``chunk_runs`` or ``executor``.
+
+    Every scheme in ``schemes`` (default: the scenario's) runs on every draw;
+    a run that fails gives NaN metrics and an entry in ``failures``.
+
+    ``executor``: None (this process, ``threads`` threads, default every
+    core), a ``concurrent.futures.Executor`` (e.g. ``ProcessPoolExecutor``)
+    or a ``dask.distributed.Client`` (the ``sph[dask]`` extra). The runs are
+    cut into chunks of ``chunk_runs`` (default: four chunks per worker);
+    each task ships only (spec, first run, count) and returns columns,
+    assembled in run order (with an executor, each task runs on ``threads``
+    threads, default 1).
     """
-    raw = _sph.sweep(
+    spec = _sph.sweep_spec(
         scenario,
         n,
         seed,
@@ -112,9 +130,22 @@ def sweep(
         payload_kg,
         motor_spread,
         delay_spread_s,
-        threads,
+        None if vary is None else dict(vary),
+        sampling,
     )
-    return SweepResult._from_raw(raw)
+    raw = _sweep.run(spec, threads, executor, chunk_runs)
+    return SweepResult._from_raw(
+        {
+            "n": spec.runs,
+            "seed": spec.seed,
+            "scenario": spec.scenario,
+            "schemes": spec.schemes,
+            "parameters": raw["parameters"],
+            "metrics": raw["metrics"],
+            "failures": raw["failures"],
+            "drawn": raw["drawn"],
+        }
+    )
 
 
 def simulate_linear(

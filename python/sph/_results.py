@@ -3,8 +3,10 @@ metrics, picklable (for multiprocessing, Dask, Ray)."""
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
-from typing import Any, Dict, List, Optional, Tuple
+import importlib
+import os
+from dataclasses import asdict, dataclass, field, fields
+from typing import Any, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -73,11 +75,12 @@ class Log:
 
 @dataclass(frozen=True)
 class SweepResult:
-    """A Monte Carlo sweep: ``parameters`` of each draw (``slope_deg``,
+    """A Monte Carlo sweep: ``parameters`` of each run (``slope_deg``,
     ``payload_kg``: shape (n,); per-motor ``*_scale`` and ``delay_offset_s``:
-    shape (n, 4), wheels FL, FR, BL, BR) and, per scheme, every numeric
-    metric as an array of shape (n,) (NaN where a run failed, see
-    ``failures``: (draw, scheme, message))."""
+    shape (n, 4), wheels FL, FR, BL, BR; every ``vary`` key under its dotted
+    name, shape (n,)) and, per scheme, every numeric metric as an array of
+    shape (n,) (NaN where a run failed, see ``failures``: (run, scheme,
+    reason)). ``drawn`` names the parameters the sweep drew."""
 
     n: int
     seed: int
@@ -86,10 +89,64 @@ class SweepResult:
     parameters: Dict[str, npt.NDArray[np.float64]]
     metrics: Dict[str, Dict[str, F64]]
     failures: List[Tuple[int, str, str]]
+    drawn: List[str] = field(default_factory=list)
 
     @classmethod
     def _from_raw(cls, raw: Dict[str, Any]) -> "SweepResult":
         return cls(**{f.name: raw[f.name] for f in fields(cls)})
+
+    def in_band(self, scheme: str, pulses: float = 2.0) -> npt.NDArray[np.bool_]:
+        """Per run: did ``scheme`` end within ±``pulses`` encoder pulses of
+        the target (``sse_mm`` against the scenario's pulse of travel)?
+        A failed run is not in the band."""
+        sse = self.metrics[scheme]["sse_mm"]
+        with np.errstate(invalid="ignore"):
+            return np.asarray(sse <= pulses * float(self.scenario.pulse_mm), dtype=bool)
+
+    def to_pandas(self) -> Any:
+        """One row per (run, scheme): ``run``, ``scheme``, every drawn
+        parameter (per-motor ones as ``name[0]`` … ``name[3]``), every
+        metric, and ``failure`` (the reason, or None). Needs pandas (the
+        ``sph[pandas]`` extra)."""
+        pd = _optional("pandas", "to_pandas")
+        runs = np.arange(self.n)
+        reasons = {(r, s): why for r, s, why in self.failures}
+        frames = []
+        for s in self.schemes:
+            cols: Dict[str, Any] = {"run": runs, "scheme": np.full(self.n, s, dtype=object)}
+            for name in self.drawn:
+                v = np.asarray(self.parameters[name])
+                if v.ndim == 1:
+                    cols[name] = v
+                else:
+                    for i in range(v.shape[1]):
+                        cols[f"{name}[{i}]"] = v[:, i]
+            for m, v in self.metrics[s].items():
+                cols[m] = v
+            cols["failure"] = [reasons.get((int(r), s)) for r in runs]
+            frames.append(pd.DataFrame(cols))
+        if not frames:
+            return pd.DataFrame()
+        df = pd.concat(frames, ignore_index=True)
+        order = {s: i for i, s in enumerate(self.schemes)}
+        df["_order"] = df["scheme"].map(order)
+        return df.sort_values(["run", "_order"], kind="stable").drop(columns="_order").reset_index(drop=True)
+
+    def to_parquet(self, path: Union[str, "os.PathLike[str]"]) -> None:
+        """Writes :meth:`to_pandas` to a Parquet file. Needs pandas and
+        pyarrow (the ``sph[pandas]`` extra)."""
+        _optional("pyarrow", "to_parquet")
+        self.to_pandas().to_parquet(path, index=False)
+
+
+def _optional(module: str, what: str) -> Any:
+    """``module``, or an ImportError naming the extra that installs it."""
+    try:
+        return importlib.import_module(module)
+    except ImportError as e:
+        raise ImportError(
+            f"SweepResult.{what} needs {module}: pip install 'sph[pandas]'"
+        ) from e
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,7 @@ use pyo3::exceptions::{
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
-use sph_sim::sweep::{available_threads, Range, SweepSpec, SweepTable};
+use sph_sim::sweep::{available_threads, Range, Sampling, SweepSpec, SweepTable, Vary};
 use sph_sim::{Metrics, RunResult, Scenario as SimScenario, Series};
 
 use crate::error::param_err;
@@ -312,6 +312,12 @@ impl Scenario {
         self.inner.total_mass_kg()
     }
 
+    /// One encoder pulse as chassis travel, mm (`R·(2π/counts)/n`).
+    #[getter]
+    fn pulse_mm(&self) -> PyResult<f64> {
+        self.inner.pulse_mm().sim()
+    }
+
     /// Simulated time of a run (motion plus hold), s.
     #[getter]
     fn duration_s(&self) -> PyResult<f64> {
@@ -434,16 +440,14 @@ pub fn read_log<'py>(py: Python<'py>, path: &Bound<'py, PyAny>) -> PyResult<Boun
     Ok(out)
 }
 
-/// The columns of a sweep's table as the raw dict of `sph.SweepResult`:
-/// `n`, `seed`, `scenario`, `schemes`, `parameters` ({name: array of shape
-/// (n,) or (n, 4)}), `metrics` ({scheme: {metric: array (n,)}}),
+/// The columns of runs `first_run .. first_run + runs` of a sweep, as the
+/// raw chunk dict `sph._sweep` assembles: `first_run`, `runs`, `drawn`
+/// (names of the drawn parameters), `parameters` ({name: array of shape
+/// (runs,) or (runs, 4)}), `metrics` ({scheme: {metric: array (runs,)}}),
 /// `failures` ([(run, scheme, reason)]).
-fn table_dict<'py>(
-    py: Python<'py>,
-    spec: &SweepSpec,
-    t: &SweepTable,
-) -> PyResult<Bound<'py, PyDict>> {
+fn table_dict<'py>(py: Python<'py>, t: &SweepTable) -> PyResult<Bound<'py, PyDict>> {
     let params = PyDict::new(py);
+    let drawn = PyList::empty(py);
     for c in &t.parameters {
         if c.width == 1 {
             params.set_item(&c.name, PyArray1::from_slice(py, &c.values))?;
@@ -451,6 +455,9 @@ fn table_dict<'py>(
             let a = Array2::from_shape_vec((t.runs, c.width), c.values.clone())
                 .map_err(|e| PyValueError::new_err(e.to_string()))?;
             params.set_item(&c.name, a.into_pyarray(py))?;
+        }
+        if c.drawn {
+            drawn.append(&c.name)?;
         }
     }
     let metrics = PyDict::new(py);
@@ -466,38 +473,149 @@ fn table_dict<'py>(
         failures.append((f.run, &f.scheme, &f.reason))?;
     }
     let out = PyDict::new(py);
-    out.set_item("n", t.runs)?;
-    out.set_item("seed", spec.seed)?;
-    out.set_item(
-        "scenario",
-        Scenario {
-            inner: spec.scenario.clone(),
-        },
-    )?;
-    out.set_item("schemes", &spec.schemes)?;
+    out.set_item("first_run", t.first_run)?;
+    out.set_item("runs", t.runs)?;
+    out.set_item("drawn", drawn)?;
     out.set_item("parameters", params)?;
     out.set_item("metrics", metrics)?;
     out.set_item("failures", failures)?;
     Ok(out)
 }
 
-/// A Monte Carlo sweep of `scenario` over `n` random draws, run by
-/// sph-sim's sweep engine (`sph_sim::sweep`) on `threads` threads
-/// (default: every core) with the GIL released.
-///
-/// Each draw takes the slope uniformly in `slope_deg` = (lo, hi) degrees
-/// and the payload in `payload_kg` = (lo, hi) kg (None: the scenario's),
-/// multiplies each motor's K_m, J_m, ν, stiction and Coulomb friction by a
-/// factor uniform in [1 − motor_spread, 1 + motor_spread], and adds to each
-/// motor's delay an offset uniform in ±`delay_spread_s` s. Draw i depends
-/// only on (`seed`, i). Every scheme of `schemes` (default: the scenario's)
-/// runs on every draw. Returns the raw dict of `sph.SweepResult`.
+/// What a Monte Carlo sweep draws (sph-sim's `SweepSpec`): built by
+/// `sweep_spec`, checked before any run, picklable (as its JSON), so a
+/// distributed sweep ships it with a first run index and a count.
+#[pyclass(frozen, module = "sph._sph", name = "SweepSpec")]
+#[derive(Debug, Clone)]
+pub struct PySweepSpec {
+    inner: SweepSpec,
+}
+
+#[pymethods]
+impl PySweepSpec {
+    /// A spec from its JSON text (as `to_json` gives), validated.
+    #[new]
+    fn new(json: &str) -> PyResult<Self> {
+        let inner: SweepSpec = serde_json::from_str(json).map_err(|e| {
+            param_err(
+                "json",
+                "does not parse",
+                f64::NAN,
+                format!("sweep spec: {e}"),
+            )
+        })?;
+        inner.validate().sim()?;
+        Ok(PySweepSpec { inner })
+    }
+
+    /// The spec as JSON text.
+    fn to_json(&self) -> PyResult<String> {
+        serde_json::to_string(&self.inner).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// Number of runs.
+    #[getter]
+    fn runs(&self) -> usize {
+        self.inner.runs
+    }
+
+    /// Seed of the draws.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.inner.seed
+    }
+
+    /// The schemes run on every draw.
+    #[getter]
+    fn schemes(&self) -> Vec<String> {
+        self.inner.schemes.clone()
+    }
+
+    /// The scenario every run starts from.
+    #[getter]
+    fn scenario(&self) -> Scenario {
+        Scenario {
+            inner: self.inner.scenario.clone(),
+        }
+    }
+
+    /// The scenario run `run` runs, exactly as the sweep builds it.
+    fn run_scenario(&self, run: usize) -> PyResult<Scenario> {
+        Ok(Scenario {
+            inner: self.inner.scenario(run).sim()?,
+        })
+    }
+
+    /// Runs `first .. first + count` in Rust on `threads` threads (default:
+    /// every core) with the GIL released; returns the chunk's columns.
+    #[pyo3(signature = (first, count, threads = None))]
+    fn run_chunk<'py>(
+        &self,
+        py: Python<'py>,
+        first: usize,
+        count: usize,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let threads = threads.unwrap_or_else(available_threads);
+        let spec = &self.inner;
+        let t = py
+            .detach(|| spec.run_chunk(first, count, threads, None))
+            .sim()?;
+        table_dict(py, &t)
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<PySweepSpec>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<SweepSpec {:?}: {} runs, seed {}, schemes {:?}>",
+            self.inner.scenario.name, self.inner.runs, self.inner.seed, self.inner.schemes
+        )
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let args = (slf.get().to_json()?,).into_pyobject(py)?;
+        PyTuple::new(py, [slf.get_type().into_any(), args.into_any()])
+    }
+}
+
+/// `vary` as sph-sim's list: `{key: (lo, hi)}`, in the dict's order.
+fn vary_arg(vary: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<Vary>> {
+    let Some(d) = vary else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::with_capacity(d.len());
+    for (k, v) in d.iter() {
+        let key: String = k
+            .extract()
+            .map_err(|_| PyTypeError::new_err("vary: keys must be str (dotted scenario keys)"))?;
+        let (lo, hi): (f64, f64) = v.extract().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "vary[{key:?}]: expected a (lo, hi) pair of numbers"
+            ))
+        })?;
+        out.push(Vary {
+            key,
+            range: Range::new(lo, hi),
+        });
+    }
+    Ok(out)
+}
+
+/// The spec of a Monte Carlo sweep of `scenario` over `n` random draws,
+/// checked (every key and range, the scenario at their extremes) before
+/// any run: see `sph.sweep`. Draw i depends only on (`seed`, i).
 #[pyfunction]
-#[pyo3(signature = (scenario, n, seed = 0, schemes = None, slope_deg = None, payload_kg = None, motor_spread = 0.0, delay_spread_s = 0.0, threads = None))]
+#[pyo3(signature = (scenario, n, seed = 0, schemes = None, slope_deg = None, payload_kg = None, motor_spread = 0.0, delay_spread_s = 0.0, vary = None, sampling = "uniform"))]
 #[allow(clippy::too_many_arguments)]
-pub fn sweep<'py>(
-    py: Python<'py>,
-    scenario: &Bound<'py, PyAny>,
+pub fn sweep_spec(
+    scenario: &Bound<'_, PyAny>,
     n: usize,
     seed: u64,
     schemes: Option<Vec<String>>,
@@ -505,8 +623,9 @@ pub fn sweep<'py>(
     payload_kg: Option<(f64, f64)>,
     #[pyo3(from_py_with = crate::util::float)] motor_spread: f64,
     #[pyo3(from_py_with = crate::util::float)] delay_spread_s: f64,
-    threads: Option<usize>,
-) -> PyResult<Bound<'py, PyDict>> {
+    vary: Option<&Bound<'_, PyDict>>,
+    sampling: &str,
+) -> PyResult<PySweepSpec> {
     let mut spec = SweepSpec::new(Scenario::from_any(scenario)?, n);
     spec.seed = seed;
     if let Some(s) = schemes {
@@ -516,8 +635,8 @@ pub fn sweep<'py>(
     spec.payload_kg = payload_kg.map(|(lo, hi)| Range::new(lo, hi));
     spec.motor_spread = motor_spread;
     spec.delay_spread_s = delay_spread_s;
+    spec.vary = vary_arg(vary)?;
+    spec.sampling = sampling.parse::<Sampling>().sim()?;
     spec.validate().sim()?;
-    let threads = threads.unwrap_or_else(available_threads);
-    let table = py.detach(|| spec.run(threads, None)).sim()?;
-    table_dict(py, &spec, &table)
+    Ok(PySweepSpec { inner: spec })
 }
