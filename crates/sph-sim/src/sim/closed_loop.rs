@@ -13,7 +13,6 @@ use crate::error::{Error, Result};
 use crate::metrics;
 use crate::names::WHEEL_NAMES;
 use crate::physics::{Robot, WheelMode};
-use crate::robot_model::robot_model;
 use crate::scenario::Scenario;
 use crate::series::{MotorSample, Series};
 
@@ -42,7 +41,7 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
     let rad_per_count = enc.rad_per_count();
     let ts = s.controller.ts_s;
     let h = ts / f64::from(s.sim.substeps);
-    let mut robot = Robot::new(robot_model(s)?, h)?;
+    let mut robot = Robot::new(s.robot_model()?, h)?;
     let one = s.motor_scheme(scheme)?;
     let mut schemes = [one, one, one, one];
     let mut drives = [s.motor_drive(scheme)?; 4];
