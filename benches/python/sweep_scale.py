@@ -59,9 +59,14 @@ def main() -> None:
     chunk = _sweep.default_chunk_runs(n, w)
     rows: List[Tuple[str, float, int, float]] = []
 
+    def report(name: str, wall: float, tasks: int, per: float) -> None:
+        rows.append((name, wall, tasks, per))
+        print(f"{name}: {wall:.1f} s, {n / wall:.0f} runs/s, {tasks} tasks, "
+              f"{1e3 * per:.2f} ms per task", flush=True)
+
     t0 = time.perf_counter()
     ref = sph.sweep("paper", n, threads=w, **KW)
-    rows.append((f"local threads ({w})", time.perf_counter() - t0, 1, float("nan")))
+    report(f"local threads ({w})", time.perf_counter() - t0, 1, float("nan"))
 
     ctx = multiprocessing.get_context("spawn")
     with concurrent.futures.ProcessPoolExecutor(w, mp_context=ctx) as ex:
@@ -69,7 +74,7 @@ def main() -> None:
         per = overhead(ex, 200)
         t0 = time.perf_counter()
         r = sph.sweep("paper", n, executor=ex, **KW)
-        rows.append((f"ProcessPoolExecutor ({w} processes)", time.perf_counter() - t0, -(-n // chunk), per))
+        report(f"ProcessPoolExecutor ({w} processes)", time.perf_counter() - t0, -(-n // chunk), per)
         assert same(ref, r), "ProcessPoolExecutor: other numbers"
 
     from distributed import Client, LocalCluster
@@ -80,7 +85,7 @@ def main() -> None:
         per = overhead(client, 200)
         t0 = time.perf_counter()
         r = sph.sweep("paper", n, executor=client, **KW)
-        rows.append((f"Dask LocalCluster ({w} workers × 1 thread)", time.perf_counter() - t0, -(-n // chunk), per))
+        report(f"Dask LocalCluster ({w} workers × 1 thread)", time.perf_counter() - t0, -(-n // chunk), per)
         assert same(ref, r), "Dask: other numbers"
 
     print(f"\n{n} runs of `paper` (SP-H, 13.5 s simulated each), chunk_runs = {chunk} on the executors; "

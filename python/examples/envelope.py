@@ -47,7 +47,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     import matplotlib.pyplot as plt
 
     with LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True,
-                      dashboard_address=None, silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+                      dashboard_address=None, silence_logs=logging.CRITICAL) as cluster, Client(cluster) as client:
         t0 = time.perf_counter()
         r = sph.sweep(
             "paper",
