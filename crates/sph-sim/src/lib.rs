@@ -50,7 +50,8 @@ pub use error::{Error, Result};
 pub use log::{read_log, Channel, Log, LoggedRun};
 pub use metrics::{Metrics, PaperFigure, PAPER_FIGURES};
 pub use scenario::{
-    ExcitationSpec, InBandChoice, ModelPreset, ModelSource, ModelSpec, Scenario, BUILTIN_NAMES,
+    ExcitationSpec, InBandChoice, IntegratorChoice, ModelPreset, ModelSource, ModelSpec, Scenario,
+    BUILTIN_NAMES,
 };
 pub use series::{ChassisSeries, MotorSeries, Series};
 pub use sim::{simulate, RunResult};

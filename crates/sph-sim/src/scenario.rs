@@ -337,12 +337,26 @@ impl ExcitationSpec {
     }
 }
 
+/// How the plant is integrated (see [`crate::physics::Integrator`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorChoice {
+    /// Exact exponential steps between events (Lawson RK4 while the chassis
+    /// turns): the default.
+    Exponential,
+    /// The reference: classical RK4, `substeps` steps per controller sample.
+    Rk4,
+}
+
 /// Integration settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimSpec {
-    /// RK4 steps per controller sample (the step is at most `ts_s/substeps`;
-    /// delay switches and stick/slip events are hit exactly).
+    /// `exponential` (default) or `rk4` (the reference).
+    pub integrator: IntegratorChoice,
+    /// RK4 steps per controller sample for `integrator = "rk4"` (the step is
+    /// at most `ts_s/substeps`; delay switches and stick/slip events are
+    /// hit exactly).
     pub substeps: u32,
 }
 
@@ -499,7 +513,10 @@ impl Default for ExcitationSpec {
 
 impl Default for SimSpec {
     fn default() -> Self {
-        SimSpec { substeps: 50 }
+        SimSpec {
+            integrator: IntegratorChoice::Exponential,
+            substeps: 50,
+        }
     }
 }
 
@@ -531,6 +548,7 @@ pub const MAX_SAMPLES: f64 = 1e6;
 const ENUM_KEYS: &[(&str, &[&str])] = &[
     ("controller.model", &["exact", "paper"]),
     ("model.source", &["physics", "identified"]),
+    ("sim.integrator", &["exponential", "rk4"]),
     (
         "friction.in_band",
         &["auto", "hold-load", "hold-last", "zero"],

@@ -5,8 +5,8 @@
 use sph_core::kinematics::Mecanum;
 
 use crate::error::{Error, Result};
-use crate::physics::{MotorModel, RobotModel};
-use crate::scenario::Scenario;
+use crate::physics::{Integrator, MotorModel, RobotModel};
+use crate::scenario::{IntegratorChoice, Scenario};
 
 impl Scenario {
     /// The plant this scenario describes (the nominal motor × `spread`,
@@ -42,5 +42,16 @@ impl Scenario {
             self.terrain.slope_deg.to_radians(),
             self.terrain.ascent_heading_deg.to_radians(),
         )
+    }
+
+    /// The integrator `sim` asks for, for a run sampled every `sample_s`
+    /// (s): `rk4` steps at most `min(sample_s, controller.ts_s/substeps)`.
+    pub fn integrator(&self, sample_s: f64) -> Integrator {
+        match self.sim.integrator {
+            IntegratorChoice::Exponential => Integrator::Exponential,
+            IntegratorChoice::Rk4 => Integrator::Rk4 {
+                h_max_s: sample_s.min(self.controller.ts_s / f64::from(self.sim.substeps.max(1))),
+            },
+        }
     }
 }

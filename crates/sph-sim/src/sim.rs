@@ -166,7 +166,7 @@ pub fn simulate(scenario: &Scenario, scheme: Option<&str>) -> Result<RunResult> 
     .map_err(|e| Error::core("robot", e))?;
     let enc = Encoder::new(s.motor.counts_per_turn).map_err(|e| Error::core("motor", e))?;
     let ts = s.controller.ts_s;
-    let mut robot = Robot::new(s.robot_model()?, ts / f64::from(s.sim.substeps))?;
+    let mut robot = Robot::new(s.robot_model()?, s.integrator(ts))?;
     let mut schemes = [
         motor_scheme(s, &scheme)?,
         motor_scheme(s, &scheme)?,
@@ -268,8 +268,7 @@ pub fn simulate_open_loop(scenario: &Scenario) -> Result<RunResult> {
     let ex = &s.excitation;
     let enc = Encoder::new(s.motor.counts_per_turn).map_err(|e| Error::core("motor", e))?;
     let dt = ex.sample_s;
-    let h = dt.min(s.controller.ts_s / f64::from(s.sim.substeps));
-    let mut robot = Robot::new(s.robot_model()?, h)?;
+    let mut robot = Robot::new(s.robot_model()?, s.integrator(dt))?;
     let n = ((ex.duration_s() / dt) - 1e-9).ceil().max(0.0) as usize;
     let mut series = Series::default();
     for k in 0..=n {

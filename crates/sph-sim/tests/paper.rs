@@ -83,12 +83,13 @@ fn the_printed_compensator_hunts_and_hold_load_stops() {
 
 #[test]
 fn closed_loop_converges_far_below_a_pulse() {
-    // Halving the integration step changes the final position by far less
-    // than a pulse (0.796 mm).
+    // The RK4 reference at half the default step (and so the integration
+    // itself) moves the final position by far less than a pulse (0.796 mm).
     let mut s = Scenario::paper();
     s.trajectory.distance_m = 0.3;
     s.trajectory.hold_s = 1.0;
     let a = simulate(&s, Some("sp-h")).unwrap();
+    s.sim.integrator = sph_sim::IntegratorChoice::Rk4;
     s.sim.substeps = 100;
     let b = simulate(&s, Some("sp-h")).unwrap();
     let n = a.series.len();

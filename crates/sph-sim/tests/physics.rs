@@ -3,7 +3,7 @@
 //! under Coulomb friction, diagonal travel, and convergence in the step.
 
 use sph_core::plant::GRAVITY_M_S2;
-use sph_sim::physics::{Robot, RobotModel, WheelMode};
+use sph_sim::physics::{Integrator, Robot, RobotModel, WheelMode};
 use sph_sim::Scenario;
 
 fn model(slope_deg: f64, payload_kg: f64) -> RobotModel {
@@ -11,6 +11,12 @@ fn model(slope_deg: f64, payload_kg: f64) -> RobotModel {
     s.terrain.slope_deg = slope_deg;
     s.robot.payload_kg = payload_kg;
     s.robot_model().unwrap()
+}
+
+/// Every test runs on both integrators: the default (exponential) and the
+/// RK4 reference at step `h_max_s`.
+fn both(h_max_s: f64) -> [Integrator; 2] {
+    [Integrator::Exponential, Integrator::Rk4 { h_max_s }]
 }
 
 /// Eq. 7 in the motor frame for straight travel from rest under a constant
@@ -31,20 +37,24 @@ fn straight_climb_reduces_to_eq_7() {
     let j = mot.rotor_inertia_kg_m2 + 3.8 * r * r / (4.0 * n * n);
     let load = r * 3.8 * GRAVITY_M_S2 * 15f64.to_radians().sin() / (4.0 * n);
     let tau = km * 3.0 - mot.coulomb_nm - load;
-    let mut robot = Robot::new(m, 0.025 / 50.0).unwrap();
-    robot.command([3.0; 4]);
-    for &t in &[0.03, 0.0539, 0.06, 0.2, 0.5, 1.0] {
-        robot.advance_to(t).unwrap();
-        let want = eq7_angle(j, mot.viscous_nm_s_per_rad, tau, (t - 0.0539).max(0.0));
-        for (i, th) in robot.motor_angles_rad().iter().enumerate() {
+    for integ in both(0.025 / 50.0) {
+        let mut robot = Robot::new(m.clone(), integ).unwrap();
+        robot.command([3.0; 4]);
+        for &t in &[0.03, 0.0539, 0.06, 0.2, 0.5, 1.0] {
+            robot.advance_to(t).unwrap();
+            let want = eq7_angle(j, mot.viscous_nm_s_per_rad, tau, (t - 0.0539).max(0.0));
+            for (i, th) in robot.motor_angles_rad().iter().enumerate() {
+                assert!(
+                    (th - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                    "t={t} motor {i}: {th} vs eq.7 {want}"
+                );
+            }
+            // Chassis travel is R·θ/n; no drift, no turn.
+            let p = robot.pose();
             assert!(
-                (th - want).abs() <= 1e-9 * (1.0 + want.abs()),
-                "t={t} motor {i}: {th} vs eq.7 {want}"
+                (p[0] - r * want / n).abs() < 1e-11 && p[1].abs() < 1e-12 && p[2].abs() < 1e-12
             );
         }
-        // Chassis travel is R·θ/n; no drift, no turn.
-        let p = robot.pose();
-        assert!((p[0] - r * want / n).abs() < 1e-11 && p[1].abs() < 1e-12 && p[2].abs() < 1e-12);
     }
 }
 
@@ -55,11 +65,14 @@ fn break_away_just_above_stiction_is_symmetric() {
     // together: the robot goes straight, it does not pivot about one
     // side (an asymmetric mode is also self-consistent for the rigid
     // friction problem, but not the limit of any compliant contact).
-    for extra in [0.001, 0.05, 0.3] {
+    for (extra, integ) in [0.001, 0.05, 0.3]
+        .into_iter()
+        .flat_map(|e| both(5e-4).map(|i| (e, i)))
+    {
         let m = model(15.0, 0.0);
         let v = m.motors[0].torque_constant_nm_per_v;
         let load = 0.038 * 3.8 * GRAVITY_M_S2 * 15f64.to_radians().sin() / (4.0 * 75.0 * v);
-        let mut robot = Robot::new(m, 5e-4).unwrap();
+        let mut robot = Robot::new(m, integ).unwrap();
         robot.command([load + 0.85 + extra; 4]);
         robot.advance_to(0.5).unwrap();
         let th = robot.motor_angles_rad();
@@ -86,11 +99,14 @@ fn parked_robot_slides_back_only_on_a_slope_steeper_than_stiction() {
     for heading in [0.0f64, 90.0, 180.0, -90.0, 33.0, 45.0, 150.0] {
         let b = heading.to_radians();
         let threshold = (sin0 / (b.cos().abs() + b.sin().abs())).asin().to_degrees();
-        for (delta, slides) in [(-0.2, false), (0.2, true)] {
+        for ((delta, slides), integ) in [(-0.2, false), (0.2, true)]
+            .into_iter()
+            .flat_map(|d| both(5e-4).map(|i| (d, i)))
+        {
             let mut s = Scenario::paper();
             s.terrain.ascent_heading_deg = heading;
             s.terrain.slope_deg = threshold + delta;
-            let mut robot = Robot::new(s.robot_model().unwrap(), 5e-4).unwrap();
+            let mut robot = Robot::new(s.robot_model().unwrap(), integ).unwrap();
             robot.advance_to(1.0).unwrap();
             let p = robot.pose();
             if slides {
@@ -111,12 +127,14 @@ fn parked_robot_slides_back_only_on_a_slope_steeper_than_stiction() {
     let mot = m.motors[0];
     let j = mot.rotor_inertia_kg_m2 + mass * 0.038f64.powi(2) / (4.0 * 75.0f64.powi(2));
     let load = 0.038 * mass * GRAVITY_M_S2 * alpha.to_radians().sin() / 300.0;
-    let mut robot = Robot::new(m, 5e-4).unwrap();
-    robot.advance_to(0.5).unwrap();
-    let want = eq7_angle(j, mot.viscous_nm_s_per_rad, -(load - mot.coulomb_nm), 0.5);
-    assert!(want < -20.0);
-    for th in robot.motor_angles_rad() {
-        assert!((th - want).abs() < 1e-9 * want.abs(), "{th} vs {want}");
+    for integ in both(5e-4) {
+        let mut robot = Robot::new(m.clone(), integ).unwrap();
+        robot.advance_to(0.5).unwrap();
+        let want = eq7_angle(j, mot.viscous_nm_s_per_rad, -(load - mot.coulomb_nm), 0.5);
+        assert!(want < -20.0);
+        for th in robot.motor_angles_rad() {
+            assert!((th - want).abs() < 1e-9 * want.abs(), "{th} vs {want}");
+        }
     }
 }
 
@@ -128,58 +146,63 @@ fn coasting_robot_stops_where_coulomb_friction_says_and_stays() {
     let m = model(0.0, 3.28);
     let mot = m.motors[0];
     let j = mot.rotor_inertia_kg_m2 + 7.08 * 0.038f64.powi(2) / (4.0 * 75.0f64.powi(2));
-    let mut robot = Robot::new(m, 5e-4).unwrap();
-    robot.command([4.0; 4]);
-    robot.advance_to(0.5 - mot.delay_s).unwrap();
-    robot.command([0.0; 4]);
-    robot.advance_to(0.5).unwrap();
-    let w0 = robot.motor_speeds_rad_s()[0];
-    let th0 = robot.motor_angles_rad()[0];
-    let b = mot.viscous_nm_s_per_rad / j;
-    let c = mot.coulomb_nm / j;
-    let t_stop = (1.0 + b * w0 / c).ln() / b;
-    let th_stop = th0 + (w0 + c / b) * (1.0 - (-b * t_stop).exp()) / b - c / b * t_stop;
-    robot.advance_to(0.5 + t_stop + 0.5).unwrap();
-    assert!(robot.wheel_modes().iter().all(|m| *m == WheelMode::Stuck));
-    assert!(
-        robot.event_count() >= 1 && robot.event_count() <= 4,
-        "{}",
-        robot.event_count()
-    );
-    for th in robot.motor_angles_rad() {
-        assert!((th - th_stop).abs() < 1e-6, "{th} vs {th_stop}");
+    for integ in both(5e-4) {
+        let mut robot = Robot::new(m.clone(), integ).unwrap();
+        robot.command([4.0; 4]);
+        robot.advance_to(0.5 - mot.delay_s).unwrap();
+        robot.command([0.0; 4]);
+        robot.advance_to(0.5).unwrap();
+        let w0 = robot.motor_speeds_rad_s()[0];
+        let th0 = robot.motor_angles_rad()[0];
+        let b = mot.viscous_nm_s_per_rad / j;
+        let c = mot.coulomb_nm / j;
+        let t_stop = (1.0 + b * w0 / c).ln() / b;
+        let th_stop = th0 + (w0 + c / b) * (1.0 - (-b * t_stop).exp()) / b - c / b * t_stop;
+        robot.advance_to(0.5 + t_stop + 0.5).unwrap();
+        assert!(robot.wheel_modes().iter().all(|m| *m == WheelMode::Stuck));
+        assert!(
+            robot.event_count() >= 1 && robot.event_count() <= 4,
+            "{}",
+            robot.event_count()
+        );
+        for th in robot.motor_angles_rad() {
+            assert!((th - th_stop).abs() < 1e-6, "{th} vs {th_stop}");
+        }
+        let p = robot.pose();
+        robot.advance_to(5.0).unwrap();
+        assert_eq!(robot.pose(), p);
+        assert_eq!(robot.fallback_count(), 0);
     }
-    let p = robot.pose();
-    robot.advance_to(5.0).unwrap();
-    assert_eq!(robot.pose(), p);
-    assert_eq!(robot.fallback_count(), 0);
 }
 
 #[test]
 fn diagonal_drive_keeps_the_idle_pair_stuck() {
     // FR and BL driven forward, FL and BR unpowered: the chassis moves
     // along the 45° diagonal, FL and BR never turn.
-    let mut robot = Robot::new(model(0.0, 0.0), 5e-4).unwrap();
-    robot.command([0.0, 3.0, 3.0, 0.0]);
-    robot.advance_to(1.0).unwrap();
-    let th = robot.motor_angles_rad();
-    assert_eq!(th[0], 0.0);
-    assert_eq!(th[3], 0.0);
-    assert!(th[1] > 100.0 && (th[1] - th[2]).abs() < 1e-9 * th[1]);
-    let p = robot.pose();
-    assert!((p[0] - p[1]).abs() < 1e-12 && p[0] > 0.01 && p[2].abs() < 1e-12);
-    assert_eq!(robot.wheel_modes()[0], WheelMode::Stuck);
-    assert_eq!(robot.wheel_modes()[3], WheelMode::Stuck);
+    for integ in both(5e-4) {
+        let mut robot = Robot::new(model(0.0, 0.0), integ).unwrap();
+        robot.command([0.0, 3.0, 3.0, 0.0]);
+        robot.advance_to(1.0).unwrap();
+        let th = robot.motor_angles_rad();
+        assert_eq!(th[0], 0.0);
+        assert_eq!(th[3], 0.0);
+        assert!(th[1] > 100.0 && (th[1] - th[2]).abs() < 1e-9 * th[1]);
+        let p = robot.pose();
+        assert!((p[0] - p[1]).abs() < 1e-12 && p[0] > 0.01 && p[2].abs() < 1e-12);
+        assert_eq!(robot.wheel_modes()[0], WheelMode::Stuck);
+        assert_eq!(robot.wheel_modes()[3], WheelMode::Stuck);
+    }
 }
 
 #[test]
 fn integration_converges_far_below_a_pulse() {
     // Open loop with delays, break-away, reversal and sticking, on the
-    // slope, turning: halve the step and compare the end pose.
-    let run = |h: f64| {
+    // slope, turning: halve the RK4 step and compare the end pose; the
+    // exponential integrator lands on the same pose.
+    let run = |integ: Integrator| {
         let mut s = Scenario::paper();
         s.terrain.ascent_heading_deg = 30.0;
-        let mut robot = Robot::new(s.robot_model().unwrap(), h).unwrap();
+        let mut robot = Robot::new(s.robot_model().unwrap(), integ).unwrap();
         for k in 0..120 {
             let t = k as f64 * 0.025;
             robot.advance_to(t).unwrap();
@@ -189,13 +212,20 @@ fn integration_converges_far_below_a_pulse() {
         robot.advance_to(3.5).unwrap();
         (robot.pose(), robot.motor_angles_rad(), robot.event_count())
     };
-    let (p1, th1, e1) = run(0.025 / 25.0);
-    let (p2, th2, e2) = run(0.025 / 50.0);
-    assert!(e1 > 2 && e1 == e2, "{e1} {e2}");
-    let d = ((p1[0] - p2[0]).powi(2) + (p1[1] - p2[1]).powi(2)).sqrt();
-    // A pulse is 0.796 mm of travel; ask for a thousandth of it.
-    assert!(d < 1e-3 * 0.796e-3, "end position moved by {d} m");
-    for i in 0..4 {
-        assert!((th1[i] - th2[i]).abs() < 1e-6, "{} {}", th1[i], th2[i]);
+    let (p1, th1, e1) = run(Integrator::Rk4 {
+        h_max_s: 0.025 / 25.0,
+    });
+    let (p2, th2, e2) = run(Integrator::Rk4 {
+        h_max_s: 0.025 / 50.0,
+    });
+    let (p3, th3, e3) = run(Integrator::Exponential);
+    assert!(e1 > 2 && e1 == e2 && e3 == e2, "{e1} {e2} {e3}");
+    for (p, th) in [(p1, th1), (p3, th3)] {
+        let d = ((p[0] - p2[0]).powi(2) + (p[1] - p2[1]).powi(2)).sqrt();
+        // A pulse is 0.796 mm of travel; ask for a thousandth of it.
+        assert!(d < 1e-3 * 0.796e-3, "end position moved by {d} m");
+        for i in 0..4 {
+            assert!((th[i] - th2[i]).abs() < 1e-6, "{} {}", th[i], th2[i]);
+        }
     }
 }

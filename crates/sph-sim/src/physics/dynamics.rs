@@ -1,12 +1,14 @@
 //! The equations of motion in given wheel modes: the state, the free
 //! forces on the chassis, and the constrained acceleration with the stuck
-//! wheels' static friction.
+//! wheels' static friction, from matrices factorised once per set of stuck
+//! wheels (16 sets) when the robot is built.
 
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
 use super::friction::WheelMode;
-use super::linalg::solve;
+use super::linalg::{inf_norm, mat_mul, mat_vec, solve, M3, V3};
+use super::model::RobotModel;
 use super::robot::Robot;
 
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -41,27 +43,239 @@ impl State {
     }
 }
 
-impl Robot {
-    pub(super) fn wheel_speeds(&self, v: &[f64; 3]) -> [f64; 4] {
+/// The bit mask of the stuck wheels (bit `i` for wheel `i`).
+pub(super) fn stuck_mask(modes: &[WheelMode; 4]) -> usize {
+    let mut m = 0;
+    for (i, w) in modes.iter().enumerate() {
+        if *w == WheelMode::Stuck {
+            m |= 1 << i;
+        }
+    }
+    m
+}
+
+/// The constrained dynamics of one set of stuck wheels (at most two: three
+/// stuck wheels fix the chassis).
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct StuckSet {
+    /// `v̇ = G·Q` for a free force `Q` (`G` = the inverse mass matrix
+    /// restricted to the motions the stuck wheels allow).
+    pub(super) g: M3,
+    /// `f = H·Q`: the stuck wheels' static friction (zero rows for the
+    /// others).
+    pub(super) h: [[f64; 3]; 4],
+    /// The part of `v̇` linear in `v`: `A = −G·Kᵀ·diag(ν)·K`.
+    pub(super) a: M3,
+    /// `‖A‖∞`, 1/s: the fastest rate of the linear part.
+    pub(super) rate_per_s: f64,
+    /// False if the constrained system is singular.
+    pub(super) ok: bool,
+}
+
+/// What the robot's parameters fix once: `K`, the mass matrix, one
+/// [`StuckSet`] per set of stuck wheels, the rest-friction map.
+#[derive(Debug, Clone)]
+pub(super) struct Dynamics {
+    /// The wheel matrix `K`.
+    pub(super) k: [[f64; 3]; 4],
+    /// `M_b⁻¹`.
+    pub(super) mb_inv: M3,
+    /// Indexed by [`stuck_mask`]; sets of three or four are unused.
+    pub(super) sets: [StuckSet; 16],
+    /// `K·(KᵀK)⁻¹`: the minimum-norm `f` with `Kᵀf = q` is `P·q`.
+    pub(super) rest_pinv: [[f64; 3]; 4],
+    /// False if `KᵀK` is singular.
+    pub(super) rest_ok: bool,
+}
+
+/// Solves the `n×n` system `a` for each unit vector of the first three
+/// coordinates; the columns of the solutions, or `None` if singular.
+fn unit_solves(a: &[[f64; 5]; 5], n: usize) -> Option<[[f64; 3]; 5]> {
+    let mut out = [[0.0; 3]; 5];
+    for c in 0..3 {
+        let mut aa = *a;
+        let mut b = [0.0; 5];
+        b[c] = 1.0;
+        if !solve(&mut aa, &mut b, n) {
+            return None;
+        }
+        for r in 0..n {
+            out[r][c] = b[r];
+        }
+    }
+    Some(out)
+}
+
+impl Dynamics {
+    /// Factorises everything for `model`; `None` if the mass matrix is
+    /// singular.
+    pub(super) fn new(model: &RobotModel) -> Option<Self> {
+        let k = model.wheel_matrix();
+        let mut mb = [[0.0; 3]; 3];
+        mb[0][0] = model.mass_kg;
+        mb[1][1] = model.mass_kg;
+        mb[2][2] = model.yaw_inertia_kg_m2;
+        let mut d = [[0.0; 3]; 3];
+        for (i, row) in k.iter().enumerate() {
+            let j_m = model.motors[i].rotor_inertia_kg_m2;
+            let nu = model.motors[i].viscous_nm_s_per_rad;
+            for a in 0..3 {
+                for b in 0..3 {
+                    mb[a][b] += row[a] * j_m * row[b];
+                    d[a][b] += row[a] * nu * row[b];
+                }
+            }
+        }
+        let mut a5 = [[0.0; 5]; 5];
+        for r in 0..3 {
+            a5[r][..3].copy_from_slice(&mb[r]);
+        }
+        let inv = unit_solves(&a5, 3)?;
+        let mb_inv = [inv[0], inv[1], inv[2]];
+        let mut sets = [StuckSet::default(); 16];
+        for (mask, set) in sets.iter_mut().enumerate() {
+            let n_stuck = (mask as u32).count_ones() as usize;
+            if n_stuck >= 3 {
+                continue;
+            }
+            // The KKT system [M_b K_sᵀ; K_s 0]·[v̇; f] = [Q; 0].
+            let mut a = a5;
+            for (c, i) in (0..4).filter(|&i| mask & (1 << i) != 0).enumerate() {
+                for r in 0..3 {
+                    a[r][3 + c] = k[i][r];
+                    a[3 + c][r] = k[i][r];
+                }
+            }
+            let Some(sol) = unit_solves(&a, 3 + n_stuck) else {
+                continue;
+            };
+            set.g = [sol[0], sol[1], sol[2]];
+            let mut c = 0;
+            for i in 0..4 {
+                if mask & (1 << i) != 0 {
+                    set.h[i] = sol[3 + c];
+                    c += 1;
+                }
+            }
+            let gd = mat_mul(&set.g, &d);
+            for r in 0..3 {
+                for c in 0..3 {
+                    set.a[r][c] = -gd[r][c];
+                }
+            }
+            set.rate_per_s = inf_norm(&set.a);
+            set.ok = set.g.iter().flatten().all(|x| x.is_finite());
+        }
+        let mut ktk = [[0.0; 5]; 5];
+        for r in 0..3 {
+            for c in 0..3 {
+                ktk[r][c] = (0..4).map(|i| k[i][r] * k[i][c]).sum();
+            }
+        }
+        let (rest_pinv, rest_ok) = match unit_solves(&ktk, 3) {
+            Some(s) => {
+                let inv = [s[0], s[1], s[2]];
+                let mut p = [[0.0; 3]; 4];
+                for i in 0..4 {
+                    p[i] = mat_vec(&transpose(&inv), &k[i]);
+                }
+                (p, true)
+            }
+            None => ([[f64::NAN; 3]; 4], false),
+        };
+        Some(Dynamics {
+            k,
+            mb_inv,
+            sets,
+            rest_pinv,
+            rest_ok,
+        })
+    }
+
+    pub(super) fn wheel_speeds(&self, v: &V3) -> [f64; 4] {
         let mut w = [0.0; 4];
         for (wi, row) in w.iter_mut().zip(&self.k) {
             *wi = row[0] * v[0] + row[1] * v[1] + row[2] * v[2];
         }
         w
     }
+}
+
+fn transpose(m: &M3) -> M3 {
+    let mut t = [[0.0; 3]; 3];
+    for r in 0..3 {
+        for c in 0..3 {
+            t[r][c] = m[c][r];
+        }
+    }
+    t
+}
+
+/// Gravity in the body frame and the yaw's sine and cosine, for one yaw.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Gravity {
+    /// The yaw these are for, rad.
+    pub(super) yaw_rad: f64,
+    /// Gravity along the slope in the body frame, N.
+    pub(super) body_n: V3,
+    /// `sin ψ`, `cos ψ`.
+    pub(super) sin_cos: (f64, f64),
+}
+
+impl Gravity {
+    pub(super) fn at(model: &RobotModel, yaw_rad: f64) -> Self {
+        Gravity {
+            yaw_rad,
+            body_n: model.gravity_body(yaw_rad),
+            sin_cos: yaw_rad.sin_cos(),
+        }
+    }
+}
+
+impl Robot {
+    pub(super) fn wheel_speeds(&self, v: &V3) -> [f64; 4] {
+        self.dynamics.wheel_speeds(v)
+    }
+
+    /// Gravity for `yaw_rad`: the cached one while the yaw has not moved.
+    pub(super) fn gravity(&self, yaw_rad: f64) -> Gravity {
+        if yaw_rad == self.gravity.yaw_rad {
+            self.gravity
+        } else {
+            Gravity::at(&self.model, yaw_rad)
+        }
+    }
+
+    /// Brings the cached gravity to the current yaw.
+    pub(super) fn refresh_gravity(&mut self) {
+        if self.x.pose[2] != self.gravity.yaw_rad {
+            self.gravity = Gravity::at(&self.model, self.x.pose[2]);
+        }
+    }
+
+    /// The part of each wheel's torque that does not depend on the motion
+    /// (drive and kinetic friction), N·m.
+    pub(super) fn wheel_drive(&self, modes: &[WheelMode; 4]) -> [f64; 4] {
+        let mut tau = [0.0; 4];
+        for i in 0..4 {
+            let m = &self.model.motors[i];
+            tau[i] = m.torque_constant_nm_per_v * self.volts[i] - m.coulomb_nm * modes[i].sign();
+        }
+        tau
+    }
 
     /// Generalised force on the chassis without the stuck wheels' static
     /// friction, body frame.
-    pub(super) fn free_force(&self, x: &State, modes: &[WheelMode; 4]) -> [f64; 3] {
+    pub(super) fn free_force(&self, x: &State, modes: &[WheelMode; 4]) -> V3 {
         let w = self.wheel_speeds(&x.vel);
-        let mut q = self.model.gravity_body(x.pose[2]);
+        let mut q = self.gravity(x.pose[2]).body_n;
         for i in 0..4 {
             let m = &self.model.motors[i];
             let tau = m.torque_constant_nm_per_v * self.volts[i]
                 - m.viscous_nm_s_per_rad * w[i]
                 - m.coulomb_nm * modes[i].sign();
             for (j, qj) in q.iter_mut().enumerate() {
-                *qj += self.k[i][j] * tau;
+                *qj += self.dynamics.k[i][j] * tau;
             }
         }
         let (mass, u, side, r) = (self.model.mass_kg, x.vel[0], x.vel[1], x.vel[2]);
@@ -72,38 +286,35 @@ impl Robot {
 
     /// Acceleration and the stuck wheels' static friction in `modes`.
     /// Three or four stuck wheels mean the chassis is at rest.
-    pub(super) fn accel(&self, x: &State, modes: &[WheelMode; 4]) -> ([f64; 3], [f64; 4]) {
+    pub(super) fn accel(&self, x: &State, modes: &[WheelMode; 4]) -> (V3, [f64; 4]) {
         let q = self.free_force(x, modes);
-        let stuck: Vec<usize> = (0..4).filter(|&i| modes[i] == WheelMode::Stuck).collect();
-        let mut f = [0.0; 4];
-        if stuck.len() >= 3 {
-            let (fs, _) = self.rest_friction(&q);
+        self.accel_under(&q, modes)
+    }
+
+    /// [`accel`](Robot::accel) for a given free force `q`.
+    pub(super) fn accel_under(&self, q: &V3, modes: &[WheelMode; 4]) -> (V3, [f64; 4]) {
+        let mask = stuck_mask(modes);
+        if mask.count_ones() >= 3 {
+            let (fs, _) = self.rest_friction(q);
             return ([0.0; 3], fs);
         }
-        let n = 3 + stuck.len();
-        let mut a = [[0.0; 5]; 5];
-        let mut b = [0.0; 5];
-        for r in 0..3 {
-            a[r][..3].copy_from_slice(&self.mb[r]);
-            b[r] = q[r];
-            for (c, &i) in stuck.iter().enumerate() {
-                a[r][3 + c] = self.k[i][r];
-                a[3 + c][r] = self.k[i][r];
-            }
-        }
-        if !solve(&mut a, &mut b, n) {
+        let set = &self.dynamics.sets[mask];
+        if !set.ok {
             return ([f64::NAN; 3], [f64::NAN; 4]);
         }
-        for (c, &i) in stuck.iter().enumerate() {
-            f[i] = b[3 + c];
+        let mut f = [0.0; 4];
+        for i in 0..4 {
+            if mask & (1 << i) != 0 {
+                f[i] = set.h[i][0] * q[0] + set.h[i][1] * q[1] + set.h[i][2] * q[2];
+            }
         }
-        ([b[0], b[1], b[2]], f)
+        (mat_vec(&set.g, q), f)
     }
 
     /// The state's time derivative in `modes` (stuck wheels' angles held).
     pub(super) fn deriv(&self, x: &State, modes: &[WheelMode; 4]) -> State {
         let (acc, _) = self.accel(x, modes);
-        let (s, c) = x.pose[2].sin_cos();
+        let (s, c) = self.gravity(x.pose[2]).sin_cos;
         let (u, w, r) = (x.vel[0], x.vel[1], x.vel[2]);
         let mut theta = self.wheel_speeds(&x.vel);
         for (t, m) in theta.iter_mut().zip(modes) {

@@ -30,6 +30,19 @@ impl WheelMode {
     }
 }
 
+/// The indices `i` with `mask[i]`, in order, and how many there are.
+pub(super) fn indices(mask: &[bool; 4]) -> ([usize; 4], usize) {
+    let mut out = [0; 4];
+    let mut n = 0;
+    for i in 0..4 {
+        if mask[i] {
+            out[n] = i;
+            n += 1;
+        }
+    }
+    (out, n)
+}
+
 impl Robot {
     /// The friction limit a stuck wheel may use (with a relative tolerance
     /// so that a just-accepted mode is not rejected by rounding).
@@ -41,20 +54,12 @@ impl Robot {
     /// is admissible: `Kᵀf = q`, `f = f_p + t·(1,1,−1,−1)`, choosing the
     /// admissible `t` nearest the minimum-norm solution.
     pub(super) fn rest_friction(&self, q: &[f64; 3]) -> ([f64; 4], bool) {
-        let mut a = [[0.0; 5]; 5];
-        let mut b = [0.0; 5];
-        for r in 0..3 {
-            for c in 0..3 {
-                a[r][c] = (0..4).map(|i| self.k[i][r] * self.k[i][c]).sum();
-            }
-            b[r] = q[r];
-        }
-        if !solve(&mut a, &mut b, 3) {
+        if !self.dynamics.rest_ok {
             return ([f64::NAN; 4], false);
         }
         let mut fp = [0.0; 4];
-        for (i, fi) in fp.iter_mut().enumerate() {
-            *fi = self.k[i][0] * b[0] + self.k[i][1] * b[1] + self.k[i][2] * b[2];
+        for (fi, p) in fp.iter_mut().zip(&self.dynamics.rest_pinv) {
+            *fi = p[0] * q[0] + p[1] * q[1] + p[2] * q[2];
         }
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
         for i in 0..4 {
@@ -83,20 +88,22 @@ impl Robot {
     /// in the kinetic-energy metric (an inelastic impulse, negligible after
     /// event location).
     pub(super) fn project(&mut self, mask: [bool; 4]) {
-        let rows: Vec<usize> = (0..4).filter(|&i| mask[i]).collect();
-        if rows.is_empty() {
+        let (rows, m) = indices(&mask);
+        let rows = &rows[..m];
+        if m == 0 {
             return;
         }
-        if rows.len() >= 3 {
+        if m >= 3 {
             self.x.vel = [0.0; 3];
             return;
         }
-        let m = rows.len();
         // y = M⁻¹ K_zᵀ (3×m); S = K_z y (m×m); λ = S⁻¹ K_z v; v −= y λ.
         let mut y = [[0.0; 2]; 3];
         for (c, &i) in rows.iter().enumerate() {
             for (r, yr) in y.iter_mut().enumerate() {
-                yr[c] = (0..3).map(|k| self.mb_inv[r][k] * self.k[i][k]).sum();
+                yr[c] = (0..3)
+                    .map(|k| self.dynamics.mb_inv[r][k] * self.dynamics.k[i][k])
+                    .sum();
             }
         }
         let w = self.wheel_speeds(&self.x.vel);
@@ -104,7 +111,7 @@ impl Robot {
         let mut b = [0.0; 5];
         for (r, &i) in rows.iter().enumerate() {
             for c in 0..m {
-                a[r][c] = (0..3).map(|k| self.k[i][k] * y[k][c]).sum();
+                a[r][c] = (0..3).map(|k| self.dynamics.k[i][k] * y[k][c]).sum();
             }
             b[r] = w[i];
         }
@@ -130,7 +137,8 @@ impl Robot {
         }
         self.project(z);
         let w = self.wheel_speeds(&self.x.vel);
-        let zi: Vec<usize> = (0..4).filter(|&i| z[i]).collect();
+        let (zi, n) = indices(&z);
+        let zi = &zi[..n];
         let mut base = self.modes;
         for i in 0..4 {
             if !z[i] {
@@ -145,7 +153,6 @@ impl Robot {
             self.set_modes(modes);
             return;
         }
-        let n = zi.len();
         let total = 3usize.pow(n as u32);
         let mut best: Option<(f64, [WheelMode; 4])> = None;
         let mut chosen = None;
@@ -154,7 +161,7 @@ impl Robot {
                 let mut modes = base;
                 let mut c = code;
                 let mut stuck_here = 0;
-                for &i in &zi {
+                for &i in zi {
                     modes[i] = match c % 3 {
                         0 => {
                             stuck_here += 1;
@@ -218,11 +225,16 @@ impl Robot {
             }
         }
         for _ in 0..4 {
-            let stuck: Vec<usize> = (0..4).filter(|&i| modes[i] == WheelMode::Stuck).collect();
-            if stuck.is_empty() {
+            let mut is_stuck = [false; 4];
+            for i in 0..4 {
+                is_stuck[i] = modes[i] == WheelMode::Stuck;
+            }
+            let (stuck, ns) = indices(&is_stuck);
+            let stuck = &stuck[..ns];
+            if ns == 0 {
                 break;
             }
-            let (f, ok) = if stuck.len() == 4 {
+            let (f, ok) = if ns == 4 {
                 let q = self.free_force(&self.x, &modes);
                 let (_, ok) = self.rest_friction(&q);
                 (self.even_rest_friction(&q), ok)
@@ -238,18 +250,29 @@ impl Robot {
                 break;
             }
             let ratio = |i: usize| f[i].abs() / self.stiction_bound(i);
-            let mut order = stuck.clone();
-            order.sort_by(|&a, &b| ratio(b).total_cmp(&ratio(a)));
-            let top = ratio(order[0]);
-            let mut release: Vec<usize> = order
-                .iter()
-                .copied()
-                .filter(|&i| ratio(i) >= top * (1.0 - 1e-9))
-                .collect();
-            if stuck.len() == 4 && release.len() < 2 {
-                release.push(order[1]);
+            // Stable insertion sort, most overloaded first.
+            let mut order = [0usize; 4];
+            order[..ns].copy_from_slice(stuck);
+            for a in 1..ns {
+                let mut b = a;
+                while b > 0 && ratio(order[b]).total_cmp(&ratio(order[b - 1])).is_gt() {
+                    order.swap(b, b - 1);
+                    b -= 1;
+                }
             }
-            for i in release {
+            let top = ratio(order[0]);
+            let mut release = [false; 4];
+            let mut n_release = 0;
+            for &i in &order[..ns] {
+                if ratio(i) >= top * (1.0 - 1e-9) {
+                    release[i] = true;
+                    n_release += 1;
+                }
+            }
+            if ns == 4 && n_release < 2 {
+                release[order[1]] = true;
+            }
+            for i in (0..4).filter(|&i| release[i]) {
                 modes[i] = if f[i] >= 0.0 {
                     WheelMode::Forward
                 } else {
@@ -265,27 +288,38 @@ impl Robot {
     pub(super) fn even_rest_friction(&self, q: &[f64; 3]) -> [f64; 4] {
         let (f0, _) = self.rest_friction(q);
         // f(t) = f0 + t·w; minimise max |f_i(t)|/s_i over the breakpoints.
-        let s: Vec<f64> = (0..4).map(|i| self.stiction_bound(i)).collect();
+        let mut s = [0.0; 4];
+        for (i, si) in s.iter_mut().enumerate() {
+            *si = self.stiction_bound(i);
+        }
         let worst = |t: f64| {
             (0..4)
                 .map(|i| (f0[i] + t * NULL_TWIST[i]).abs() / s[i])
                 .fold(0.0, f64::max)
         };
-        let mut cands = vec![0.0];
+        // 0, the four zeros, and the 32 pairwise crossings.
+        let mut cands = [f64::NAN; 37];
+        let mut n = 0;
+        let mut push = |t: f64| {
+            cands[n] = t;
+            n += 1;
+        };
+        push(0.0);
         for i in 0..4 {
-            cands.push(-f0[i] / NULL_TWIST[i]);
+            push(-f0[i] / NULL_TWIST[i]);
             for j in 0..4 {
                 // (f0_i + t w_i)/s_i = ±(f0_j + t w_j)/s_j
                 for sign in [1.0, -1.0] {
                     let den = NULL_TWIST[i] / s[i] - sign * NULL_TWIST[j] / s[j];
                     if den != 0.0 {
-                        cands.push((sign * f0[j] / s[j] - f0[i] / s[i]) / den);
+                        push((sign * f0[j] / s[j] - f0[i] / s[i]) / den);
                     }
                 }
             }
         }
-        let t = cands
-            .into_iter()
+        let t = cands[..n]
+            .iter()
+            .copied()
             .filter(|t| t.is_finite())
             .min_by(|a, b| worst(*a).total_cmp(&worst(*b)))
             .unwrap_or(0.0);

@@ -1,5 +1,7 @@
-//! The integrator: classical RK4 between switch instants, event location
-//! by bisection, and the hand-over to mode resolution at each event.
+//! The integrators ([`Integrator`]) and what they share: the events of a
+//! state in the current modes, and the hand-over to mode resolution at an
+//! event. This file holds the reference, classical RK4 with equal steps
+//! and event location by bisection; `exponential.rs` holds the default.
 
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
@@ -9,6 +11,30 @@ use super::friction::WheelMode;
 use super::robot::Robot;
 use super::EVENT_RESOLUTION_S;
 use crate::error::{Error, Result};
+
+/// How [`Robot`] integrates its motion between voltage switches and
+/// stick/slip events.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Integrator {
+    /// The default: between events each motion with the yaw rate held at
+    /// zero is linear with constant input, and is carried exactly by the
+    /// matrix exponential of its constrained dynamics (cached per set of
+    /// stuck wheels and step); when the chassis turns, the yaw-dependent
+    /// terms (gravity turning in the body frame, the Coriolis force, the
+    /// world-frame rotation) are added by a Lawson (integrating-factor)
+    /// RK4 on steps short enough that the yaw moves at most
+    /// `1e-3` rad per step. Events are located by a bracketing secant
+    /// search to 1 ps.
+    #[default]
+    Exponential,
+    /// The reference: classical RK4 with equal steps of at most `h_max_s`
+    /// (s, > 0) in every segment between switch instants, events located
+    /// by bisection to 1 ps. Slow; for convergence checks.
+    Rk4 {
+        /// Longest step, s.
+        h_max_s: f64,
+    },
+}
 
 impl Robot {
     pub(super) fn rk4(&self, x: &State, h: f64) -> State {
@@ -54,18 +80,102 @@ impl Robot {
         e
     }
 
+    /// The smallest margin to an event at `x` in the current modes: a
+    /// slipping wheel's speed in its direction (rad/s), a stuck wheel's
+    /// unused share of its stiction; negative (or NaN, returned as −1)
+    /// exactly where [`events_at`](Robot::events_at) flags a wheel.
+    pub(super) fn event_margin(&self, x: &State) -> f64 {
+        let w = self.wheel_speeds(&x.vel);
+        let stuck = self
+            .modes
+            .iter()
+            .filter(|m| **m == WheelMode::Stuck)
+            .count();
+        let f = if stuck > 0 && stuck < 3 {
+            self.accel(x, &self.modes).1
+        } else {
+            [0.0; 4]
+        };
+        let mut g = f64::INFINITY;
+        for i in 0..4 {
+            let gi = match self.modes[i] {
+                WheelMode::Stuck if stuck < 3 => {
+                    let b = self.stiction_bound(i);
+                    (b - f[i].abs()) / b
+                }
+                WheelMode::Stuck => f64::INFINITY,
+                m => m.sign() * w[i],
+            };
+            if gi.is_nan() {
+                return -1.0;
+            }
+            g = g.min(gi);
+        }
+        g
+    }
+
     pub(super) fn all_stuck(&self) -> bool {
         self.modes.iter().all(|m| *m == WheelMode::Stuck)
     }
 
+    /// Integrates from now to `t_b` in the current inputs, by the robot's
+    /// integrator.
     pub(super) fn integrate_until(&mut self, t_b: f64, budget: &mut u64) -> Result<()> {
+        match self.integrator {
+            Integrator::Exponential => self.exponential_until(t_b, budget),
+            Integrator::Rk4 { h_max_s } => self.rk4_until(t_b, h_max_s, budget),
+        }
+    }
+
+    /// Takes the state `xe` at time `t_e`, where the wheels `flagged` have
+    /// an event: slipping wheels that reached zero are candidates to stick;
+    /// a stuck wheel past its limit is released by `resolve`.
+    pub(super) fn take_event(
+        &mut self,
+        xe: State,
+        t_e: f64,
+        flagged: [bool; 4],
+        budget: &mut u64,
+    ) -> Result<()> {
+        self.x = xe;
+        self.t_s = t_e;
+        self.refresh_gravity();
+        let mut at_rest = [false; 4];
+        for i in 0..4 {
+            at_rest[i] = flagged[i] && self.modes[i] != WheelMode::Stuck;
+        }
+        self.resolve(at_rest);
+        self.events += 1;
+        *budget = budget.saturating_sub(1);
+        if *budget == 0 {
+            return Err(Error::Simulation {
+                t_s: self.t_s,
+                reason: "too many stick/slip events (chatter)".to_string(),
+            });
+        }
+        Ok(())
+    }
+
+    /// An error unless the state is finite.
+    pub(super) fn check_finite(&self) -> Result<()> {
+        if self.x.is_finite() {
+            Ok(())
+        } else {
+            Err(Error::Simulation {
+                t_s: self.t_s,
+                reason: "non-finite state".to_string(),
+            })
+        }
+    }
+
+    fn rk4_until(&mut self, t_b: f64, h_max_s: f64, budget: &mut u64) -> Result<()> {
         let t0 = self.t_s;
         let len = t_b - t0;
         if len <= 0.0 {
             self.t_s = self.t_s.max(t_b);
             return Ok(());
         }
-        let n = ((len / self.h_max_s).ceil() as u64).max(1);
+        let n = ((len / h_max_s).ceil() as u64).max(1);
         let mut j = 1;
         while j <= n {
             if self.all_stuck() {
@@ -89,6 +199,7 @@ impl Robot {
             if !e1.iter().any(|&e| e) {
                 self.x = x1;
                 self.t_s = t_j;
+                self.refresh_gravity();
                 j += 1;
             } else {
                 let (mut lo, mut hi) = (0.0, h);
@@ -102,30 +213,10 @@ impl Robot {
                 }
                 let xe = self.rk4(&self.x, hi);
                 let flagged = self.events_at(&xe);
-                self.x = xe;
-                self.t_s = if hi >= h { t_j } else { self.t_s + hi };
-                // Slipping wheels that reached zero are candidates to stick;
-                // a stuck wheel past its limit is released by `resolve`.
-                let mut at_rest = [false; 4];
-                for i in 0..4 {
-                    at_rest[i] = flagged[i] && self.modes[i] != WheelMode::Stuck;
-                }
-                self.resolve(at_rest);
-                self.events += 1;
-                *budget = budget.saturating_sub(1);
-                if *budget == 0 {
-                    return Err(Error::Simulation {
-                        t_s: self.t_s,
-                        reason: "too many stick/slip events (chatter)".to_string(),
-                    });
-                }
+                let t_e = if hi >= h { t_j } else { self.t_s + hi };
+                self.take_event(xe, t_e, flagged, budget)?;
             }
-            if !self.x.is_finite() {
-                return Err(Error::Simulation {
-                    t_s: self.t_s,
-                    reason: "non-finite state".to_string(),
-                });
-            }
+            self.check_finite()?;
         }
         self.t_s = t_b;
         Ok(())

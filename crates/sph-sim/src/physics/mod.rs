@@ -78,6 +78,7 @@
 //! the chassis is stuck nothing moves and no step is taken.
 
 mod dynamics;
+mod exponential;
 mod friction;
 mod integrate;
 mod linalg;
@@ -85,6 +86,7 @@ mod model;
 mod robot;
 
 pub use friction::WheelMode;
+pub use integrate::Integrator;
 pub use model::{MotorModel, RobotModel};
 pub use robot::Robot;
 

@@ -6,9 +6,10 @@
 
 use std::collections::VecDeque;
 
-use super::dynamics::State;
+use super::dynamics::{Dynamics, Gravity, State};
+use super::exponential::PhiCache;
 use super::friction::WheelMode;
-use super::linalg::solve;
+use super::integrate::Integrator;
 use super::model::RobotModel;
 use super::MAX_EVENTS_PER_CALL;
 use crate::error::{Error, Result};
@@ -18,73 +19,54 @@ use crate::error::{Error, Result};
 #[derive(Debug, Clone)]
 pub struct Robot {
     pub(super) model: RobotModel,
-    pub(super) k: [[f64; 3]; 4],
-    pub(super) mb: [[f64; 3]; 3],
-    pub(super) mb_inv: [[f64; 3]; 3],
+    pub(super) dynamics: Dynamics,
+    /// Gravity and the yaw's sine and cosine at the current yaw.
+    pub(super) gravity: Gravity,
+    /// Step matrices of the exponential integrator.
+    pub(super) cache: Box<PhiCache>,
+    pub(super) integrator: Integrator,
     pub(super) x: State,
     pub(super) modes: [WheelMode; 4],
     pub(super) t_s: f64,
     pub(super) volts: [f64; 4],
     pub(super) pending: [VecDeque<(f64, f64)>; 4],
-    pub(super) h_max_s: f64,
     pub(super) events: u64,
     pub(super) fallbacks: u64,
 }
 
 impl Robot {
-    /// At rest at the origin, all voltages zero; RK4 steps of at most
-    /// `h_max_s` (> 0).
-    pub fn new(model: RobotModel, h_max_s: f64) -> Result<Self> {
-        if !(h_max_s.is_finite() && h_max_s > 0.0) {
-            return Err(Error::key("sim.substeps", "gives a non-positive step"));
-        }
-        let k = model.wheel_matrix();
-        let mut mb = [[0.0; 3]; 3];
-        mb[0][0] = model.mass_kg;
-        mb[1][1] = model.mass_kg;
-        mb[2][2] = model.yaw_inertia_kg_m2;
-        for (i, row) in k.iter().enumerate() {
-            let j_m = model.motors[i].rotor_inertia_kg_m2;
-            for a in 0..3 {
-                for b in 0..3 {
-                    mb[a][b] += row[a] * j_m * row[b];
-                }
+    /// At rest at the origin, all voltages zero, integrated by
+    /// `integrator` (an `Rk4` step must be finite and > 0).
+    pub fn new(model: RobotModel, integrator: Integrator) -> Result<Self> {
+        if let Integrator::Rk4 { h_max_s } = integrator {
+            if !(h_max_s.is_finite() && h_max_s > 0.0) {
+                return Err(Error::key("sim.substeps", "gives a non-positive step"));
             }
         }
-        let mut mb_inv = [[0.0; 3]; 3];
-        for (c, col) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
-            .iter()
-            .enumerate()
-        {
-            let mut a = [[0.0; 5]; 5];
-            let mut b = [0.0; 5];
-            for r in 0..3 {
-                a[r][..3].copy_from_slice(&mb[r]);
-                b[r] = col[r];
-            }
-            if !solve(&mut a, &mut b, 3) {
-                return Err(Error::key("robot", "singular mass matrix"));
-            }
-            for r in 0..3 {
-                mb_inv[r][c] = b[r];
-            }
-        }
+        let dynamics =
+            Dynamics::new(&model).ok_or_else(|| Error::key("robot", "singular mass matrix"))?;
+        let gravity = Gravity::at(&model, 0.0);
         let mut robot = Robot {
             model,
-            k,
-            mb,
-            mb_inv,
+            dynamics,
+            gravity,
+            cache: Box::new(PhiCache::new()),
+            integrator,
             x: State::default(),
             modes: [WheelMode::Stuck; 4],
             t_s: 0.0,
             volts: [0.0; 4],
-            pending: Default::default(),
-            h_max_s,
+            pending: std::array::from_fn(|_| VecDeque::with_capacity(16)),
             events: 0,
             fallbacks: 0,
         };
         robot.resolve([true; 4]);
         Ok(robot)
+    }
+
+    /// The integrator.
+    pub fn integrator(&self) -> Integrator {
+        self.integrator
     }
 
     /// The parameters.
