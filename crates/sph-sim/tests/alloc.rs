@@ -1,0 +1,69 @@
+//! Once running, a simulated sample allocates nothing: the plant's
+//! `Robot::advance_to` and `Robot::command` and each motor's controller step
+//! (through the friction-compensated drive, on its encoder reading), over
+//! whole runs with stick/slip events, delay switches and a turn, counted by
+//! a global allocator. (This file holds one test: the counter is global.)
+
+use sph_core::{Encoder, Scheme};
+use sph_sim::physics::{Integrator, Robot};
+use sph_sim::sim::{body_move, motor_drive, motor_scheme};
+use sph_sim::Scenario;
+use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
+
+#[global_allocator]
+static GLOBAL: &StatsAlloc<std::alloc::System> = &INSTRUMENTED_SYSTEM;
+
+/// Samples before counting (the command queues reach their size).
+const WARM_UP: usize = 8;
+
+#[test]
+fn a_running_sample_allocates_nothing() {
+    for (name, integrator) in [
+        ("paper", Integrator::Exponential),
+        ("turning", Integrator::Exponential),
+        ("uneven", Integrator::Exponential),
+        ("uneven", Integrator::Rk4 { h_max_s: 5e-4 }),
+    ] {
+        let s = Scenario::builtin(name).unwrap();
+        let model = s.robot_model().unwrap();
+        let kin = model.kinematics;
+        let mut robot = Robot::new(model, integrator).unwrap();
+        let scheme = motor_scheme(&s, "sp-h").unwrap();
+        let mut schemes = [scheme.clone(), scheme.clone(), scheme.clone(), scheme];
+        let mut drives = [motor_drive(&s, "sp-h").unwrap(); 4];
+        let enc = Encoder::new(s.motor.counts_per_turn).unwrap();
+        let mv = body_move(&s).unwrap();
+        let ts = s.controller.ts_s;
+        let n = (mv.total_s() / ts).ceil() as usize;
+        let mut region = None;
+        let mut moved = 0.0f64;
+        for k in 0..=n {
+            if k == WARM_UP {
+                region = Some(Region::new(GLOBAL));
+            }
+            let t = k as f64 * ts;
+            robot.advance_to(t).unwrap();
+            let theta = robot.motor_angles_rad();
+            let refs = mv.motor_angles_rad(&kin, t);
+            let mut volts = [0.0; 4];
+            for i in 0..4 {
+                let measured: f64 = enc.counts_to_rad(enc.rad_to_counts(theta[i]));
+                volts[i] = schemes[i]
+                    .step_with(refs[i], measured, &mut drives[i])
+                    .applied_v;
+            }
+            robot.command(volts);
+            moved = moved.max(theta[0].abs());
+        }
+        let change = region.unwrap().change();
+        assert!(
+            robot.event_count() > 0 && moved > 10.0,
+            "{name}: nothing happened"
+        );
+        assert_eq!(
+            (change.allocations, change.reallocations),
+            (0, 0),
+            "{name} ({integrator:?}): {change:?}"
+        );
+    }
+}
