@@ -29,7 +29,7 @@ fn a_running_sample_allocates_nothing() {
         let kin = model.kinematics;
         let mut robot = Robot::new(model, integrator).unwrap();
         let scheme = motor_scheme(&s, "sp-h").unwrap();
-        let mut schemes = [scheme.clone(), scheme.clone(), scheme.clone(), scheme];
+        let mut schemes = [scheme; 4];
         let mut drives = [motor_drive(&s, "sp-h").unwrap(); 4];
         let enc = Encoder::new(s.motor.counts_per_turn).unwrap();
         let mv = body_move(&s).unwrap();
