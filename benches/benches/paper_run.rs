@@ -1,7 +1,10 @@
 //! The `paper` robot run (sph-sim's `Scenario::paper()`: four motors, the
 //! whole 1 m trajectory up the ramp and the hold, SP-H) with and without
 //! MCAP logging: wall time per run (criterion) and, printed after the
-//! group, simulated seconds per wall second. Also the Fig. 5 linear loop
+//! group, simulated seconds per wall second (and per thread-CPU second).
+//! The run is timed with the default plant integrator (exponential, exact
+//! between events) and, beside it, with the RK4 reference at the step the
+//! simulator used before (`Ts/50`). Also the Fig. 5 linear loop
 //! (`sph_sim::linear::simulate_linear`, what `sph.simulate_linear` runs)
 //! with the default metrics grid (25 points per sample) and without it.
 //!
@@ -16,7 +19,7 @@ use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use sph_sim::linear::{simulate_linear, LinearConfig};
-use sph_sim::{run, Scenario};
+use sph_sim::{run, IntegratorChoice, Scenario};
 
 const SCHEME: &str = "sp-h";
 
@@ -30,25 +33,44 @@ fn one_run(s: &Scenario, log: Option<&Path>) {
     black_box(r.metrics.rmse_mm);
 }
 
-/// Median wall time of `n` runs, s.
-fn median_wall_s(s: &Scenario, log: Option<&Path>, n: usize) -> f64 {
-    let mut t: Vec<f64> = (0..n)
-        .map(|_| {
-            let t0 = Instant::now();
-            one_run(s, log);
-            t0.elapsed().as_secs_f64()
-        })
-        .collect();
-    t.sort_by(f64::total_cmp);
-    t[t.len() / 2]
+/// The benchmarked thread's CPU time, s.
+fn thread_cpu_s() -> f64 {
+    let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
+    t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64
+}
+
+/// Median wall time and median thread CPU time of `n` runs, s.
+fn median_s(s: &Scenario, log: Option<&Path>, n: usize) -> (f64, f64) {
+    let mut wall = Vec::with_capacity(n);
+    let mut cpu = Vec::with_capacity(n);
+    for _ in 0..n {
+        let (t0, c0) = (Instant::now(), thread_cpu_s());
+        one_run(s, log);
+        cpu.push(thread_cpu_s() - c0);
+        wall.push(t0.elapsed().as_secs_f64());
+    }
+    wall.sort_by(f64::total_cmp);
+    cpu.sort_by(f64::total_cmp);
+    (wall[n / 2], cpu[n / 2])
+}
+
+/// The paper scenario integrated by the RK4 reference at `Ts/50`, the
+/// simulator's method before the exponential integrator.
+fn paper_rk4() -> Scenario {
+    let mut s = Scenario::paper();
+    s.sim.integrator = IntegratorChoice::Rk4;
+    s.sim.substeps = 50;
+    s
 }
 
 fn paper_run(c: &mut Criterion) {
     let s = Scenario::paper();
+    let s_rk4 = paper_rk4();
     let simulated_s = sph_sim::sim::duration_s(&s).expect("duration");
     let log = log_path();
     let mut g = c.benchmark_group("paper_run");
     g.bench_function("sp-h/no-log", |b| b.iter(|| one_run(&s, None)));
+    g.bench_function("sp-h/no-log/rk4-ts50", |b| b.iter(|| one_run(&s_rk4, None)));
     g.bench_function("sp-h/mcap-log", |b| b.iter(|| one_run(&s, Some(&log))));
     g.finish();
 
@@ -56,13 +78,20 @@ fn paper_run(c: &mut Criterion) {
     // hand its estimates back); one run each in `--test` mode.
     let test_mode = std::env::args().any(|a| a == "--test");
     let n = if test_mode { 1 } else { 21 };
-    for (name, l) in [("no log", None), ("MCAP log", Some(log.as_path()))] {
-        let wall = median_wall_s(&s, l, n);
+    for (name, sc, l) in [
+        ("no log", &s, None),
+        ("no log, RK4 at Ts/50", &s_rk4, None),
+        ("MCAP log", &s, Some(log.as_path())),
+    ] {
+        let (wall, cpu) = median_s(sc, l, n);
         println!(
             "paper run ({SCHEME}, 4 motors, {simulated_s:.2} s simulated, {name}): \
-             {:.3} ms wall (median of {n}), {:.0}× real time",
+             {:.3} ms wall, {:.3} ms thread CPU (medians of {n}), {:.0}× real time \
+             ({:.0}× per CPU second)",
             wall * 1e3,
-            simulated_s / wall
+            cpu * 1e3,
+            simulated_s / wall,
+            simulated_s / cpu
         );
     }
     let _ = std::fs::remove_file(&log);
