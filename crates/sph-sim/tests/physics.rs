@@ -229,3 +229,21 @@ fn integration_converges_far_below_a_pulse() {
         }
     }
 }
+
+#[test]
+fn the_scenario_chooses_the_integrator() {
+    let s = Scenario::paper();
+    assert_eq!(s.integrator(0.025), Integrator::Exponential);
+    let s = s
+        .with_assignments(&["sim.integrator = \"rk4\"", "sim.substeps = 10"])
+        .unwrap();
+    assert_eq!(s.integrator(0.025), Integrator::Rk4 { h_max_s: 0.0025 });
+    // A sampling period shorter than Ts/substeps bounds the step.
+    assert_eq!(s.integrator(0.001), Integrator::Rk4 { h_max_s: 0.001 });
+    let e = Scenario::paper()
+        .with_assignments(&["sim.integrator = \"euler\""])
+        .unwrap_err();
+    assert_eq!(e.key_name(), Some("sim.integrator"), "{e}");
+    let e = Robot::new(s.robot_model().unwrap(), Integrator::Rk4 { h_max_s: 0.0 }).unwrap_err();
+    assert!(e.key_name().is_some(), "{e}");
+}

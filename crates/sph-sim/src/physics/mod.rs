@@ -9,9 +9,10 @@
 //! | `model.rs` | the parameters ([`RobotModel`], [`MotorModel`]), the wheel matrix `K`, gravity |
 //! | `dynamics.rs` | the forces and the constrained acceleration in given wheel modes |
 //! | `friction.rs` | the wheel modes ([`WheelMode`]): which wheels stick or slip, rest friction |
-//! | `integrate.rs` | the integrator: steps, event location |
+//! | `integrate.rs` | the choice of integrator ([`Integrator`]), the events of a state, the RK4 reference |
+//! | `exponential.rs` | the default integrator: exact exponential steps, Lawson RK4 while turning |
 //! | `robot.rs` | the simulated robot ([`Robot`]): delayed commands, `advance_to` |
-//! | `linalg.rs` | the small dense linear solve |
+//! | `linalg.rs` | small dense linear algebra: the solve, 3×3 products, the step matrices `e^{Ah}`, `φ₁`, `φ₂` |
 //!
 //! # Model
 //!
@@ -54,7 +55,7 @@
 //! chassis moves in the one direction they allow (diagonal travel keeps the
 //! idle pair stuck), with one in a plane.
 //!
-//! Transitions are events, located by bisection of the RK4 step to 1 ps:
+//! Transitions are events, located to 1 ps:
 //! a slipping wheel's speed crossing zero, or a stuck wheel's required
 //! friction reaching its limit. At an event, and whenever a delayed voltage
 //! switches while a wheel is at rest, the wheels at rest are assigned
@@ -73,9 +74,20 @@
 //! `t_k + L_i` exactly: integration segments end at every switch instant
 //! (the input switches mid-sample).
 //!
-//! **Integrator.** Classical RK4 with a fixed step of at most `h_max`
-//! between switch instants; in every segment the steps are equal. While
-//! the chassis is stuck nothing moves and no step is taken.
+//! **Integrator.** By default ([`Integrator::Exponential`]) each segment
+//! between switch instants and events is integrated exactly: with the
+//! modes and voltages fixed and the chassis not turning, the motion is
+//! linear with constant input, `v(h) = e^{Ah}·v₀ + φ₁·b`; the matrices of
+//! each set of stuck wheels are factorised once and the step matrices
+//! cached. While the chassis turns, the yaw-dependent terms (gravity
+//! turning in the body frame, Coriolis, the world-frame rotation) are added
+//! by a Lawson RK4 whose integrating factor is that exact flow, on steps
+//! over which the yaw moves at most 1 mrad. The reference
+//! ([`Integrator::Rk4`]) is classical RK4 with equal steps of at most
+//! `h_max_s` in every segment, events by bisection; the two agree to
+//! ~1e-11 pulse on straight runs and ~1e-6 pulse on turning ones
+//! (`tests/accuracy.rs`). While the chassis is stuck nothing moves and no
+//! step is taken. Nothing allocates once the robot runs.
 
 mod dynamics;
 mod exponential;
