@@ -3,10 +3,21 @@
 //! integrates, built here so that the physics knows nothing of scenarios.
 
 use crate::error::Result;
-use crate::physics::{MotorModel, RobotModel};
-use crate::scenario::Scenario;
+use crate::physics::{Integrator, MotorModel, RobotModel};
+use crate::scenario::{IntegratorChoice, Scenario};
 
 impl Scenario {
+    /// The integrator `sim` asks for, for a run sampled every `sample_s`
+    /// (s): `rk4` steps at most `min(sample_s, controller.ts_s/substeps)`.
+    pub fn integrator(&self, sample_s: f64) -> Integrator {
+        match self.sim.integrator {
+            IntegratorChoice::Exponential => Integrator::Exponential,
+            IntegratorChoice::Rk4 => Integrator::Rk4 {
+                h_max_s: sample_s.min(self.controller.ts_s / f64::from(self.sim.substeps.max(1))),
+            },
+        }
+    }
+
     /// The plant of this scenario (validated first): total mass, yaw
     /// inertia, geometry, four motors (nominal × `spread`, torques from the
     /// friction voltages through each `K_m`), slope and its heading in rad.

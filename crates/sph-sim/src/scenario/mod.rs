@@ -43,8 +43,9 @@ pub use self::toml::{keys, NumberKey};
 pub use builtin::BUILTIN_NAMES;
 pub use derived::{MotorScheme, DELAY_LINE};
 pub use spec::{
-    ControllerSpec, ExcitationSpec, FrictionSpec, InBandChoice, ModelPreset, ModelSource,
-    ModelSpec, MotorSpec, RobotSpec, Scenario, SimSpec, Spread, Terrain, TrajectorySpec,
+    ControllerSpec, ExcitationSpec, FrictionSpec, InBandChoice, IntegratorChoice, ModelPreset,
+    ModelSource, ModelSpec, MotorSpec, RobotSpec, Scenario, SimSpec, Spread, Terrain,
+    TrajectorySpec,
 };
 pub use validate::MAX_SAMPLES;
 
