@@ -127,8 +127,11 @@ impl<T: Real, const N: usize> Scheme<T> for AnyScheme<T, N> {
     fn tracker(&mut self) -> &mut Tracker<T> {
         each!(self, s => s.tracker())
     }
-    fn is_finite(&self) -> bool {
-        each!(self, s => s.is_finite())
+    fn probe(&self) -> T {
+        each!(self, s => s.probe())
+    }
+    fn step_sum(&self) -> T {
+        each!(self, s => s.step_sum())
     }
     fn fault_status(&self) -> FaultStatus {
         each!(self, s => s.fault_status())

@@ -2,36 +2,35 @@
 //! discretised by Tustin, run in transposed direct form II. Used for the
 //! prefilters and filters of the comparison schemes.
 
-use crate::error::{finite, positive, Error, Reason, Result};
+use crate::error::{finite, positive, rt, Error, Reason, Result};
 use crate::real::Real;
 
-/// Discrete biquad `(b0 + b1 z⁻¹ + b2 z⁻²)/(1 + a1 z⁻¹ + a2 z⁻²)` with state.
-#[derive(Debug, Clone, Copy)]
-pub struct Biquad<T> {
-    b: [T; 3],
-    a: [T; 2],
-    s: [T; 2],
+/// Run-time coefficients of a biquad
+/// `(b0 + b1 z⁻¹ + b2 z⁻²)/(1 + a1 z⁻¹ + a2 z⁻²)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BiquadCoeffs<T> {
+    /// `b0, b1, b2`.
+    pub b: [T; 3],
+    /// `a1, a2` (`a0 = 1`).
+    pub a: [T; 2],
 }
 
-impl<T: Real> Biquad<T> {
-    /// From discrete coefficients (`a0` normalised to 1).
-    pub fn from_coefficients(b: [f64; 3], a: [f64; 2]) -> Result<Self> {
-        for (i, v) in b.iter().chain(a.iter()).enumerate() {
-            finite(["b0", "b1", "b2", "a1", "a2"][i.min(4)], *v)?;
+impl<T: Real> BiquadCoeffs<T> {
+    /// Checks: finite, and a stable denominator (Jury: `|a2| < 1`,
+    /// `|a1| < 1 + a2`).
+    pub(crate) fn check(&self) -> Result<()> {
+        for (i, v) in self.b.iter().chain(self.a.iter()).enumerate() {
+            rt::finite(["b0", "b1", "b2", "a1", "a2"][i.min(4)], *v)?;
         }
-        // Stability of 1 + a1 z⁻¹ + a2 z⁻² (Jury): |a2| < 1, |a1| < 1 + a2.
-        if !(a[1].abs() < 1.0 && a[0].abs() < 1.0 + a[1]) {
-            return Err(Error::new("a1", Reason::Unstable, a[0]));
+        let [a1, a2] = self.a;
+        if !(a2.abs_val() < T::ONE && a1.abs_val() < T::ONE + a2) {
+            return Err(Error::new("a1", Reason::Unstable, a1.to_f64()));
         }
-        Ok(Biquad {
-            b: [T::of(b[0]), T::of(b[1]), T::of(b[2])],
-            a: [T::of(a[0]), T::of(a[1])],
-            s: [T::ZERO; 2],
-        })
+        Ok(())
     }
 
-    /// Tustin discretisation of `(n2 s² + n1 s + n0)/(d2 s² + d1 s + d0)` at `ts_s`.
-    /// A first-order section is the case `n2 = d2 = 0`.
+    /// Tustin discretisation of `(n2 s² + n1 s + n0)/(d2 s² + d1 s + d0)` at
+    /// `ts_s` (host). A first-order section is the case `n2 = d2 = 0`.
     pub fn tustin(num: [f64; 3], den: [f64; 3], ts_s: f64) -> Result<Self> {
         let ts = positive("ts_s", ts_s)?;
         let c = 2.0 / ts;
@@ -61,10 +60,65 @@ impl<T: Real> Biquad<T> {
         if an[0] == 0.0 || !an[0].is_finite() {
             return Err(Error::new("den", Reason::OutOfRange, an[0]));
         }
-        Self::from_coefficients(
+        Self::of_f64(
             [bn[0] / an[0], bn[1] / an[0], bn[2] / an[0]],
             [an[1] / an[0], an[2] / an[0]],
         )
+    }
+
+    /// From discrete design coefficients (host; `a0` normalised to 1),
+    /// checked in `f64`.
+    pub fn of_f64(b: [f64; 3], a: [f64; 2]) -> Result<Self> {
+        for (i, v) in b.iter().chain(a.iter()).enumerate() {
+            finite(["b0", "b1", "b2", "a1", "a2"][i.min(4)], *v)?;
+        }
+        // Stability of 1 + a1 z⁻¹ + a2 z⁻² (Jury): |a2| < 1, |a1| < 1 + a2.
+        if !(a[1].abs() < 1.0 && a[0].abs() < 1.0 + a[1]) {
+            return Err(Error::new("a1", Reason::Unstable, a[0]));
+        }
+        Ok(BiquadCoeffs {
+            b: [T::of(b[0]), T::of(b[1]), T::of(b[2])],
+            a: [T::of(a[0]), T::of(a[1])],
+        })
+    }
+}
+
+/// Discrete biquad `(b0 + b1 z⁻¹ + b2 z⁻²)/(1 + a1 z⁻¹ + a2 z⁻²)` with state.
+#[derive(Debug, Clone, Copy)]
+pub struct Biquad<T> {
+    b: [T; 3],
+    a: [T; 2],
+    s: [T; 2],
+}
+
+impl<T: Real> Biquad<T> {
+    /// From discrete coefficients (`a0` normalised to 1; host).
+    pub fn from_coefficients(b: [f64; 3], a: [f64; 2]) -> Result<Self> {
+        Self::from_coeffs(BiquadCoeffs::of_f64(b, a)?)
+    }
+
+    /// From run-time coefficients (checked: finite, stable).
+    pub fn from_coeffs(c: BiquadCoeffs<T>) -> Result<Self> {
+        c.check()?;
+        Ok(Biquad {
+            b: c.b,
+            a: c.a,
+            s: [T::ZERO; 2],
+        })
+    }
+
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> BiquadCoeffs<T> {
+        BiquadCoeffs {
+            b: self.b,
+            a: self.a,
+        }
+    }
+
+    /// Tustin discretisation of `(n2 s² + n1 s + n0)/(d2 s² + d1 s + d0)` at
+    /// `ts_s` (see [`BiquadCoeffs::tustin`]).
+    pub fn tustin(num: [f64; 3], den: [f64; 3], ts_s: f64) -> Result<Self> {
+        Self::from_coeffs(BiquadCoeffs::tustin(num, den, ts_s)?)
     }
 
     /// One sample.

@@ -11,7 +11,7 @@
 //! Every form is `h[k] = a·h[k−1] + b·Δm[k]`: H is driven by the increment of
 //! `m`, which is bounded even when `m` itself ramps.
 
-use crate::error::{positive, Result};
+use crate::error::{positive, rt, Result};
 use crate::real::Real;
 use crate::registry::registry;
 
@@ -40,19 +40,19 @@ pub struct HDesign {
     pub method: HDiscretisation,
 }
 
-/// Discrete `H(z)` with its state.
-#[derive(Debug, Clone, Copy)]
-pub struct HFilter<T> {
-    design: HDesign,
-    a: T,
-    b: T,
-    h: T,
+/// Run-time coefficients of `H(z)`: `h[k] = a·h[k−1] + b·Δm[k]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HCoeffs<T> {
+    /// Pole (`|a| < 1`).
+    pub a: T,
+    /// Gain on the model-error increment, V/rad.
+    pub b: T,
 }
 
-impl<T: Real> HFilter<T> {
-    /// Discretises `design` at `ts_s`. `k` may be any finite value (it is
-    /// normally > 0), `λ > 0`.
-    pub fn new(design: HDesign, ts_s: f64) -> Result<Self> {
+impl<T: Real> HCoeffs<T> {
+    /// Discretises `design` at `ts_s` (host, `f64`). `k` may be any finite
+    /// value (it is normally > 0), `λ > 0`.
+    pub fn design(design: &HDesign, ts_s: f64) -> Result<Self> {
         let ts = positive("ts_s", ts_s)?;
         let lam = positive("lam", design.lambda_s)?;
         let k = crate::error::finite("k", design.k)?;
@@ -67,28 +67,53 @@ impl<T: Real> HFilter<T> {
                 (p, k * (1.0 - p) / ts)
             }
         };
-        Ok(HFilter {
-            design,
+        Ok(HCoeffs {
             a: T::of(a),
             b: T::of(b),
-            h: T::ZERO,
         })
     }
 
-    /// The design values.
-    pub fn design(&self) -> HDesign {
-        self.design
+    /// Checks a record built elsewhere: finite, `|a| < 1`.
+    pub(crate) fn check(&self) -> Result<()> {
+        rt::stable_pole("h_a", self.a)?;
+        rt::finite("h_b", self.b)?;
+        Ok(())
+    }
+}
+
+/// Discrete `H(z)` with its state.
+#[derive(Debug, Clone, Copy)]
+pub struct HFilter<T> {
+    c: HCoeffs<T>,
+    h: T,
+}
+
+impl<T: Real> HFilter<T> {
+    /// Discretises `design` at `ts_s` (see [`HCoeffs::design`]).
+    pub fn new(design: HDesign, ts_s: f64) -> Result<Self> {
+        Self::from_coeffs(HCoeffs::design(&design, ts_s)?)
+    }
+
+    /// From run-time coefficients (checked: finite, `|a| < 1`).
+    pub fn from_coeffs(c: HCoeffs<T>) -> Result<Self> {
+        c.check()?;
+        Ok(HFilter { c, h: T::ZERO })
+    }
+
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> HCoeffs<T> {
+        self.c
     }
 
     /// The discrete coefficients `(a, b)` of `h[k] = a·h[k−1] + b·Δm[k]`.
     pub fn coefficients(&self) -> (T, T) {
-        (self.a, self.b)
+        (self.c.a, self.c.b)
     }
 
     /// Output for a model-error increment `dm_rad`, V.
     #[inline]
     pub fn update(&mut self, dm_rad: T) -> T {
-        self.h = self.a * self.h + self.b * dm_rad;
+        self.h = self.c.a * self.h + self.c.b * dm_rad;
         self.h
     }
 

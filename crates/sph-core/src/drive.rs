@@ -16,8 +16,8 @@
 //! (docs/in-band-rules.md).
 
 use crate::actuator::{Actuation, Actuator, ActuatorInput};
-use crate::error::{positive, Error, Reason, Result};
-use crate::friction::{FrictionCompensator, FrictionParams, InBand};
+use crate::error::{positive, rt, Error, Reason, Result};
+use crate::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams};
 use crate::real::Real;
 
 /// Symmetric saturation `±limit_v`.
@@ -27,10 +27,17 @@ pub struct Saturation<T> {
 }
 
 impl<T: Real> Saturation<T> {
-    /// `limit_v > 0` (the paper measured 8.7 V).
+    /// `limit_v > 0` (the paper measured 8.7 V); host.
     pub fn new(limit_v: f64) -> Result<Self> {
         Ok(Saturation {
             limit_v: T::of(positive("limit_v", limit_v)?),
+        })
+    }
+
+    /// `limit_v > 0`, in the run-time type.
+    pub fn from_limit(limit_v: T) -> Result<Self> {
+        Ok(Saturation {
+            limit_v: rt::positive("limit_v", limit_v)?,
         })
     }
 
@@ -59,6 +66,36 @@ impl<T: Real> Actuator<T> for Saturation<T> {
     fn reset(&mut self) {}
 }
 
+/// Run-time coefficients of a [`Drive`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveCoeffs<T> {
+    /// The compensator, if any.
+    pub friction: Option<FrictionCoeffs<T>>,
+    /// Saturation `±limit_v`, V (> 0, and ≥ the compensator's minimum kick).
+    pub limit_v: T,
+}
+
+impl<T: Real> DriveCoeffs<T> {
+    /// The coefficients of compensator `friction` (None: none) and limit
+    /// `limit_v` (host).
+    pub fn design(friction: Option<FrictionParams>, limit_v: f64) -> Result<Self> {
+        let coeffs = match &friction {
+            Some(p) => Some(FrictionCoeffs::design(p)?),
+            None => None,
+        };
+        let limit_v = positive("limit_v", limit_v)?;
+        if let Some(p) = friction {
+            if p.min_v > limit_v {
+                return Err(Error::new("min_v", Reason::OutOfRange, p.min_v));
+            }
+        }
+        Ok(DriveCoeffs {
+            friction: coeffs,
+            limit_v: T::of(limit_v),
+        })
+    }
+}
+
 /// Friction compensator (optional) followed by saturation.
 #[derive(Debug, Clone, Copy)]
 pub struct Drive<T> {
@@ -68,22 +105,38 @@ pub struct Drive<T> {
 
 impl<T: Real> Drive<T> {
     /// A drive with compensator `friction` (None: none) and limit `limit_v`;
-    /// the compensator's minimum kick must not exceed the limit.
+    /// the compensator's minimum kick must not exceed the limit (host).
     pub fn new(friction: Option<FrictionParams>, limit_v: f64) -> Result<Self> {
-        let friction = match friction {
-            Some(p) => Some(FrictionCompensator::new(p)?),
+        Self::from_coeffs(&DriveCoeffs::design(friction, limit_v)?)
+    }
+
+    /// From run-time coefficients (checked as [`Drive::new`] checks its
+    /// parameters), with no `f64`: for a drive built on the target.
+    pub fn from_coeffs(c: &DriveCoeffs<T>) -> Result<Self> {
+        let saturation = Saturation::from_limit(c.limit_v)?;
+        let friction = match c.friction {
+            Some(f) => {
+                let f = FrictionCompensator::from_coeffs(f)?;
+                if f.coeffs().min_v > c.limit_v {
+                    let v = f.coeffs().min_v;
+                    return Err(Error::new("min_v", Reason::OutOfRange, v.to_f64()));
+                }
+                Some(f)
+            }
             None => None,
         };
-        let saturation = Saturation::new(limit_v)?;
-        if let Some(f) = &friction {
-            if f.params().min_v > limit_v {
-                return Err(Error::new("min_v", Reason::OutOfRange, f.params().min_v));
-            }
-        }
         Ok(Drive {
             friction,
             saturation,
         })
+    }
+
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> DriveCoeffs<T> {
+        DriveCoeffs {
+            friction: self.friction.map(|f| f.coeffs()),
+            limit_v: self.saturation.limit_v(),
+        }
     }
 
     /// The compensator, if any.
@@ -101,18 +154,38 @@ impl<T: Real> Actuator<T> for Drive<T> {
     #[inline]
     fn actuate(&mut self, input: ActuatorInput<T>) -> Actuation<T> {
         let vr = input.command_v;
-        let (vc, holding_load) = match &mut self.friction {
-            Some(f) => (
-                f.compensate(vr, input.error_rad, input.disturbance_estimate_v),
-                f.params().in_band == InBand::HoldLoad && f.in_band(input.error_rad),
-            ),
-            None => (vr, false),
-        };
-        let vs = self.saturation.apply(vc);
-        Actuation {
-            applied_v: vs,
-            linear_v: if holding_load { vs } else { vs - (vc - vr) },
-            compensated_v: vc,
+        let sat = self.saturation;
+        // Each case computes its own linear voltage (no flag carried over).
+        let linear = |vc: T, vs: T| vs - (vc - vr);
+        match &mut self.friction {
+            Some(f) => {
+                match f.compensate_holding(vr, input.error_rad, input.disturbance_estimate_v) {
+                    (vc, true) => {
+                        let vs = sat.apply(vc);
+                        Actuation {
+                            applied_v: vs,
+                            linear_v: vs,
+                            compensated_v: vc,
+                        }
+                    }
+                    (vc, false) => {
+                        let vs = sat.apply(vc);
+                        Actuation {
+                            applied_v: vs,
+                            linear_v: linear(vc, vs),
+                            compensated_v: vc,
+                        }
+                    }
+                }
+            }
+            None => {
+                let vs = sat.apply(vr);
+                Actuation {
+                    applied_v: vs,
+                    linear_v: linear(vr, vs),
+                    compensated_v: vr,
+                }
+            }
         }
     }
     fn reset(&mut self) {
@@ -125,6 +198,7 @@ impl<T: Real> Actuator<T> for Drive<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::InBand;
 
     #[test]
     fn drive_reports_the_linear_equivalent() {

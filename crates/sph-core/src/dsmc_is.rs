@@ -55,14 +55,15 @@
 use crate::actuator::{Actuation, Actuator};
 use crate::any::SchemeName;
 use crate::config::SmithConfig;
-use crate::controller::{Pd, PdGains};
-use crate::error::{finite, non_negative, positive, Result};
-use crate::frame::{frame_accessors, LawOutput, SmithFrame};
+use crate::controller::{Pd, PdCoeffs, PdGains};
+use crate::error::{finite, non_negative, positive, rt, Result};
+use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
 use crate::input::Sample;
 use crate::plant::Plant;
 use crate::predictor::Predictor;
 use crate::real::Real;
 use crate::scheme::Scheme;
+use crate::zoh::DiscreteModel;
 
 /// Default reaching pole `p` of the boundary layer, 1/s.
 pub const DSMC_REACHING_POLE_PER_S: f64 = 0.05;
@@ -126,6 +127,20 @@ impl DsmcIsConfig {
         })
     }
 
+    /// This configuration, validated (as [`DsmcIsConfig::new`] validates).
+    pub(crate) fn validated(&self) -> Result<Self> {
+        Self::new(
+            self.model,
+            self.ts_s,
+            self.lambda1_per_s,
+            self.lambda0_per_s2,
+            self.switching_gain_v,
+            self.boundary_rad_s,
+            self.compensator,
+            self.output_limit_v,
+        )
+    }
+
     /// The tuning described in the module docs, from the model, Ts, C(s)
     /// and limit of `c`. Needs `B0 > 0` and `L0 > 0`.
     pub fn from_smith(c: &SmithConfig) -> Result<Self> {
@@ -168,10 +183,58 @@ impl DsmcIsConfig {
     }
 }
 
-/// DSMC-IS with a delay line of `N` samples.
+/// DSMC-IS's run-time coefficients ([`DsmcIs::from_coeffs`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DsmcIsCoeffs<T> {
+    /// Predictor, output limit, jump limit.
+    pub frame: FrameCoeffs<T>,
+    /// `λ1`, 1/s.
+    pub lambda1: T,
+    /// `λ0`, 1/s².
+    pub lambda0: T,
+    /// `λ0/A0`, V/rad.
+    pub c_e: T,
+    /// `(B0 − λ1)/A0`, V·s/rad.
+    pub c_w: T,
+    /// Switching gain `K_D`, V.
+    pub k_d: T,
+    /// `1/δ`, s/rad.
+    pub inv_delta: T,
+    /// `Ts`, s.
+    pub ts: T,
+    /// The inner PD `H_PD`.
+    pub hpd: PdCoeffs<T>,
+}
+
+impl<T: Real> DsmcIsCoeffs<T> {
+    /// The design of `config` (host).
+    pub fn design(config: &DsmcIsConfig) -> Result<Self> {
+        let c = config.validated()?;
+        let m = DiscreteModel::new(c.model, c.ts_s)?;
+        Self::of_model(&c, &m)
+    }
+
+    fn of_model(c: &DsmcIsConfig, m: &DiscreteModel) -> Result<Self> {
+        let a = c.model.a;
+        Ok(DsmcIsCoeffs {
+            frame: FrameCoeffs::design(m, c.output_limit_v)?,
+            lambda1: T::of(c.lambda1_per_s),
+            lambda0: T::of(c.lambda0_per_s2),
+            c_e: T::of(c.lambda0_per_s2 / a),
+            c_w: T::of((c.model.b - c.lambda1_per_s) / a),
+            k_d: T::of(c.switching_gain_v),
+            inv_delta: T::of(1.0 / c.boundary_rad_s),
+            ts: T::of(c.ts_s),
+            hpd: PdCoeffs::design(c.compensator, c.ts_s)?,
+        })
+    }
+}
+
+/// DSMC-IS with a delay line of `N` samples; `D` the design record kept
+/// (see [`SpH`](crate::SpH)).
 #[derive(Debug, Clone, Copy)]
-pub struct DsmcIs<T, const N: usize> {
-    config: DsmcIsConfig,
+pub struct DsmcIs<T, const N: usize, D = DsmcIsConfig> {
+    design: D,
     frame: SmithFrame<T, N>,
     lambda1: T,
     lambda0: T,
@@ -185,37 +248,56 @@ pub struct DsmcIs<T, const N: usize> {
 }
 
 impl<T: Real, const N: usize> DsmcIs<T, N> {
-    /// Builds DSMC-IS.
+    /// Builds DSMC-IS (host).
     pub fn new(config: &DsmcIsConfig) -> Result<Self> {
-        let c = DsmcIsConfig::new(
-            config.model,
-            config.ts_s,
-            config.lambda1_per_s,
-            config.lambda0_per_s2,
-            config.switching_gain_v,
-            config.boundary_rad_s,
-            config.compensator,
-            config.output_limit_v,
-        )?;
-        let a = c.model.a;
-        Ok(DsmcIs {
-            config: c,
-            frame: SmithFrame::new(c.model, c.ts_s, c.output_limit_v)?,
-            lambda1: T::of(c.lambda1_per_s),
-            lambda0: T::of(c.lambda0_per_s2),
-            c_e: T::of(c.lambda0_per_s2 / a),
-            c_w: T::of((c.model.b - c.lambda1_per_s) / a),
-            k_d: T::of(c.switching_gain_v),
-            inv_delta: T::of(1.0 / c.boundary_rad_s),
-            ts: T::of(c.ts_s),
-            integral: T::ZERO,
-            hpd: Pd::new(c.compensator, c.ts_s)?,
-        })
+        let c = config.validated()?;
+        let m = FrameCoeffs::<T>::discretise(c.model, c.ts_s, N)?;
+        DsmcIs::build(&DsmcIsCoeffs::of_model(&c, &m)?, c)
     }
 
     /// The configuration.
     pub fn config(&self) -> &DsmcIsConfig {
-        &self.config
+        &self.design
+    }
+}
+
+impl<T: Real, const N: usize> DsmcIs<T, N, ()> {
+    /// Builds DSMC-IS from its run-time coefficients (no `f64`; checked).
+    pub fn from_coeffs(c: &DsmcIsCoeffs<T>) -> Result<Self> {
+        DsmcIs::build(c, ())
+    }
+}
+
+impl<T: Real, const N: usize, D> DsmcIs<T, N, D> {
+    fn build(c: &DsmcIsCoeffs<T>, design: D) -> Result<Self> {
+        Ok(DsmcIs {
+            design,
+            frame: SmithFrame::from_coeffs(&c.frame)?,
+            lambda1: rt::positive("lambda1", c.lambda1)?,
+            lambda0: rt::non_negative("lambda0", c.lambda0)?,
+            c_e: rt::finite("c_e", c.c_e)?,
+            c_w: rt::finite("c_w", c.c_w)?,
+            k_d: rt::non_negative("k_d", c.k_d)?,
+            inv_delta: rt::positive("inv_delta", c.inv_delta)?,
+            ts: rt::positive("ts", c.ts)?,
+            integral: T::ZERO,
+            hpd: Pd::from_coeffs(c.hpd)?,
+        })
+    }
+
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> DsmcIsCoeffs<T> {
+        DsmcIsCoeffs {
+            frame: self.frame.coeffs(),
+            lambda1: self.lambda1,
+            lambda0: self.lambda0,
+            c_e: self.c_e,
+            c_w: self.c_w,
+            k_d: self.k_d,
+            inv_delta: self.inv_delta,
+            ts: self.ts,
+            hpd: self.hpd.coeffs(),
+        }
     }
 
     /// The predictor.
@@ -224,7 +306,7 @@ impl<T: Real, const N: usize> DsmcIs<T, N> {
     }
 }
 
-impl<T: Real, const N: usize> Scheme<T> for DsmcIs<T, N> {
+impl<T: Real, const N: usize, D: Copy> Scheme<T> for DsmcIs<T, N, D> {
     fn scheme_name(&self) -> SchemeName {
         SchemeName::DsmcIs
     }
@@ -260,8 +342,8 @@ impl<T: Real, const N: usize> Scheme<T> for DsmcIs<T, N> {
         self.hpd.reset();
     }
 
-    fn is_finite(&self) -> bool {
-        (self.frame.probe() + self.integral.probe() + self.hpd.probe()) == T::ZERO
+    fn probe(&self) -> T {
+        self.frame.probe() + self.integral.probe() + self.hpd.probe()
     }
 }
 

@@ -106,3 +106,51 @@ pub(crate) fn finite(param: &'static str, x: f64) -> Result<f64> {
         Err(Error::new(param, Reason::NotFinite, x))
     }
 }
+
+/// The run-time checks of the coefficient records, in the run-time type
+/// (no `f64` arithmetic: the value is converted only for the error).
+pub(crate) mod rt {
+    use super::{Error, Reason, Result};
+    use crate::real::Real;
+
+    /// `Ok(x)` if finite.
+    #[inline]
+    pub(crate) fn finite<T: Real>(param: &'static str, x: T) -> Result<T> {
+        if x.is_finite_val() {
+            Ok(x)
+        } else {
+            Err(Error::new(param, Reason::NotFinite, x.to_f64()))
+        }
+    }
+
+    /// `Ok(x)` if finite and `> 0`.
+    #[inline]
+    pub(crate) fn positive<T: Real>(param: &'static str, x: T) -> Result<T> {
+        if finite(param, x)? > T::ZERO {
+            Ok(x)
+        } else {
+            Err(Error::new(param, Reason::NotPositive, x.to_f64()))
+        }
+    }
+
+    /// `Ok(x)` if finite and `>= 0`.
+    #[inline]
+    pub(crate) fn non_negative<T: Real>(param: &'static str, x: T) -> Result<T> {
+        if finite(param, x)? >= T::ZERO {
+            Ok(x)
+        } else {
+            Err(Error::new(param, Reason::Negative, x.to_f64()))
+        }
+    }
+
+    /// `Ok(a)` if `|a| < 1`: the pole of a first-order recursion
+    /// `y[k] = a·y[k−1] + …` that stays bounded.
+    #[inline]
+    pub(crate) fn stable_pole<T: Real>(param: &'static str, a: T) -> Result<T> {
+        if finite(param, a)?.abs_val() < T::ONE {
+            Ok(a)
+        } else {
+            Err(Error::new(param, Reason::Unstable, a.to_f64()))
+        }
+    }
+}

@@ -14,12 +14,55 @@
 
 use crate::actuator::{Actuation, Actuator, ActuatorInput};
 use crate::drive::Saturation;
-use crate::error::Result;
+use crate::error::{positive, rt, Error, Reason, Result};
 use crate::input::{Sample, Tracker};
 use crate::plant::Plant;
-use crate::predictor::Predictor;
+use crate::predictor::{ModelCoeffs, Predictor};
 use crate::real::Real;
 use crate::signals::Signals;
+use crate::zoh::DiscreteModel;
+
+/// Run-time coefficients of the Smith frame every scheme shares.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameCoeffs<T> {
+    /// The two models of the predictor.
+    pub model: ModelCoeffs<T>,
+    /// Output limit of [`Scheme::step`](crate::Scheme::step), V (> 0).
+    pub limit_v: T,
+    /// The input stage's jump limit, rad per sample (+∞: none).
+    pub max_increment_rad: T,
+}
+
+impl<T: Real> FrameCoeffs<T> {
+    /// The frame of `model` (discretised, its plant's delay included) with
+    /// output limit `limit_v` (host); the jump limit follows from the plant
+    /// ([`Tracker::with_plant_limit`]).
+    pub fn design(model: &DiscreteModel, limit_v: f64) -> Result<Self> {
+        let limit_v = positive("limit_v", limit_v)?;
+        let jump = Tracker::<T>::plant_limit_rad(&model.plant, limit_v, model.ts_s);
+        let mut tracker = Tracker::<T>::new();
+        tracker.set_max_increment_rad(jump);
+        Ok(FrameCoeffs {
+            model: ModelCoeffs::of_model(model),
+            limit_v: T::of(limit_v),
+            max_increment_rad: tracker.max_increment_rad(),
+        })
+    }
+
+    /// `model` discretised at `ts_s` for a delay line of `n` samples (host):
+    /// a delay that needs more is refused, naming `delay_s`.
+    pub(crate) fn discretise(model: Plant, ts_s: f64, n: usize) -> Result<DiscreteModel> {
+        let m = DiscreteModel::new(model, ts_s)?;
+        if m.split.samples() > n {
+            return Err(Error::new(
+                "delay_s",
+                Reason::ExceedsCapacity,
+                model.delay_s,
+            ));
+        }
+        Ok(m)
+    }
+}
 
 /// What a scheme's law computed for one sample.
 #[derive(Debug, Clone, Copy)]
@@ -46,16 +89,32 @@ pub(crate) struct SmithFrame<T, const N: usize> {
 }
 
 impl<T: Real, const N: usize> SmithFrame<T, N> {
-    /// The frame for `model` (its delay included) at `ts_s` with output
-    /// limit `limit_v`; the tracker's jump limit follows from the model.
-    pub fn new(model: Plant, ts_s: f64, limit_v: f64) -> Result<Self> {
+    /// The frame of run-time coefficients `c` (checked: model within the
+    /// line, limit > 0, jump limit > 0).
+    pub fn from_coeffs(c: &FrameCoeffs<T>) -> Result<Self> {
+        if c.max_increment_rad.is_nan_val() || c.max_increment_rad <= T::ZERO {
+            return Err(Error::new(
+                "max_increment_rad",
+                Reason::NotPositive,
+                c.max_increment_rad.to_f64(),
+            ));
+        }
         Ok(SmithFrame {
-            predictor: Predictor::new(model, ts_s)?,
-            tracker: Tracker::with_plant_limit(&model, limit_v, ts_s),
-            limit: Saturation::new(limit_v)?,
+            predictor: Predictor::from_coeffs(c.model)?,
+            tracker: Tracker::with_max_increment(c.max_increment_rad),
+            limit: Saturation::from_limit(rt::positive("limit_v", c.limit_v)?)?,
             model_error: T::ZERO,
             signals: Signals::default(),
         })
+    }
+
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> FrameCoeffs<T> {
+        FrameCoeffs {
+            model: self.predictor.coeffs(),
+            limit_v: self.limit.limit_v(),
+            max_increment_rad: self.tracker.max_increment_rad(),
+        }
     }
 
     /// `Δm = Δy − Δŷ_L` (the delayed model's last step), accumulated into
@@ -155,6 +214,15 @@ impl<T: Real, const N: usize> SmithFrame<T, N> {
     #[inline]
     pub fn probe(&self) -> T {
         self.predictor.probe() + self.model_error.probe()
+    }
+
+    /// The sum of the frame's states that a step can make non-finite (see
+    /// [`Scheme::step_sum`](crate::Scheme::step_sum)): the model
+    /// velocities, `δ` and the model error. (The delay line holds only
+    /// inputs the guard has checked.)
+    #[inline]
+    pub fn step_sum(&self) -> T {
+        self.predictor.velocity_delta_sum() + self.model_error
     }
 }
 

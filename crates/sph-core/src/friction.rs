@@ -9,7 +9,7 @@
 //!
 //! [`Drive`](crate::Drive) composes it with saturation.
 
-use crate::error::{non_negative, Result};
+use crate::error::{non_negative, rt, Result};
 use crate::real::Real;
 use crate::registry::registry;
 
@@ -55,59 +55,122 @@ impl FrictionParams {
     }
 }
 
+/// Run-time coefficients of the friction compensator (eq. 38).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionCoeffs<T> {
+    /// Minimum kick `V_f^min`, V (≥ 0).
+    pub min_v: T,
+    /// Coulomb equivalent `V_f^K`, V (≥ 0).
+    pub coulomb_v: T,
+    /// Error band `e_min`, rad (≥ 0).
+    pub band_rad: T,
+    /// In-band rule.
+    pub in_band: InBand,
+}
+
+impl<T: Real> FrictionCoeffs<T> {
+    /// `params` in the run-time type (host), validated: all three values
+    /// finite and ≥ 0.
+    pub fn design(params: &FrictionParams) -> Result<Self> {
+        Ok(FrictionCoeffs {
+            min_v: T::of(non_negative("min_v", params.min_v)?),
+            coulomb_v: T::of(non_negative("coulomb_v", params.coulomb_v)?),
+            band_rad: T::of(non_negative("band_rad", params.band_rad)?),
+            in_band: params.in_band,
+        })
+    }
+
+    /// Checks a record built elsewhere: all three values finite and ≥ 0.
+    pub(crate) fn check(&self) -> Result<()> {
+        rt::non_negative("min_v", self.min_v)?;
+        rt::non_negative("coulomb_v", self.coulomb_v)?;
+        rt::non_negative("band_rad", self.band_rad)?;
+        Ok(())
+    }
+}
+
 /// The friction compensator of eq. 38.
 #[derive(Debug, Clone, Copy)]
 pub struct FrictionCompensator<T> {
-    params: FrictionParams,
-    min_v: T,
-    coulomb_v: T,
-    band_rad: T,
+    c: FrictionCoeffs<T>,
     last_v: T,
 }
 
 impl<T: Real> FrictionCompensator<T> {
-    /// Validated: all three values finite and ≥ 0.
+    /// Validated: all three values finite and ≥ 0 (host).
     pub fn new(params: FrictionParams) -> Result<Self> {
-        non_negative("min_v", params.min_v)?;
-        non_negative("coulomb_v", params.coulomb_v)?;
-        non_negative("band_rad", params.band_rad)?;
-        Ok(FrictionCompensator {
-            params,
-            min_v: T::of(params.min_v),
-            coulomb_v: T::of(params.coulomb_v),
-            band_rad: T::of(params.band_rad),
-            last_v: T::ZERO,
-        })
+        Self::from_coeffs(FrictionCoeffs::design(&params)?)
     }
 
-    /// The parameters.
+    /// From run-time coefficients (checked: finite and ≥ 0).
+    pub fn from_coeffs(c: FrictionCoeffs<T>) -> Result<Self> {
+        c.check()?;
+        Ok(FrictionCompensator { c, last_v: T::ZERO })
+    }
+
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> FrictionCoeffs<T> {
+        self.c
+    }
+
+    /// The parameters (the run-time values in `f64`: exact for `T = f64`).
     pub fn params(&self) -> FrictionParams {
-        self.params
+        FrictionParams {
+            min_v: self.c.min_v.to_f64(),
+            coulomb_v: self.c.coulomb_v.to_f64(),
+            band_rad: self.c.band_rad.to_f64(),
+            in_band: self.c.in_band,
+        }
     }
 
     /// True if `error_rad` is inside the band `|e| ≤ e_min`.
     #[inline]
     pub fn in_band(&self, error_rad: T) -> bool {
-        error_rad.abs_val() <= self.band_rad
+        error_rad.abs_val() <= self.c.band_rad
     }
 
     /// `V_c` for command `command_v` (V), raw error `error_rad`, and the
     /// scheme's disturbance estimate `disturbance_v` (V).
     #[inline]
     pub fn compensate(&mut self, command_v: T, error_rad: T, disturbance_v: T) -> T {
-        let v = if self.in_band(error_rad) {
-            match self.params.in_band {
-                InBand::Zero => T::ZERO,
-                InBand::HoldLast => self.last_v,
-                InBand::HoldLoad => -disturbance_v,
+        self.compensate_holding(command_v, error_rad, disturbance_v)
+            .0
+    }
+
+    /// [`compensate`](Self::compensate), and whether the output holds the
+    /// load ([`InBand::HoldLoad`] inside the band).
+    #[inline]
+    pub fn compensate_holding(
+        &mut self,
+        command_v: T,
+        error_rad: T,
+        disturbance_v: T,
+    ) -> (T, bool) {
+        let c = &self.c;
+        let (v, holding) = if self.in_band(error_rad) {
+            match c.in_band {
+                InBand::Zero => (T::ZERO, false),
+                InBand::HoldLast => (self.last_v, false),
+                InBand::HoldLoad => (-disturbance_v, true),
             }
-        } else if command_v.abs_val() + self.coulomb_v <= self.min_v {
-            self.min_v * command_v.signum0()
+        } else if command_v == T::ZERO {
+            // sign(0) = 0.
+            (T::ZERO, false)
         } else {
-            command_v + self.coulomb_v * command_v.signum0()
+            // `V_f^min·sign(V_r)` or `V_r + V_f^K·sign(V_r)`: the larger
+            // magnitude, with the sign of V_r (`V_r + V_f^K·sign(V_r)` is
+            // exactly `sign(V_r)·(|V_r| + V_f^K)`).
+            let kicked = command_v.abs_val() + c.coulomb_v;
+            let magnitude = if kicked <= c.min_v { c.min_v } else { kicked };
+            let v = if command_v < T::ZERO {
+                -magnitude
+            } else {
+                magnitude
+            };
+            (v, false)
         };
         self.last_v = v;
-        v
+        (v, holding)
     }
 
     /// Clears the held voltage.

@@ -13,7 +13,7 @@
 //! `dF(z)/dz|₁ = F'(0)/Ts`, so the zero-offset conditions derived in `s`
 //! (`F(0) = 0`, `F'(0) = k`) hold in `z` to rounding (docs/comparison-schemes.md).
 
-use crate::error::{finite, positive, Error, Reason, Result};
+use crate::error::{finite, positive, rt, Error, Reason, Result};
 use crate::real::Real;
 
 /// Largest order the IIR designs accept.
@@ -153,6 +153,43 @@ pub(crate) fn slope_at_one(p: &Poly) -> f64 {
     -p.iter().enumerate().map(|(i, c)| i as f64 * c).sum::<f64>()
 }
 
+/// Run-time coefficients of a third-order (or lower) IIR
+/// `(b0 + … + b3 z⁻³)/(1 + a1 z⁻¹ + … + a3 z⁻³)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Iir3Coeffs<T> {
+    /// `b0 … b3`.
+    pub b: [T; 4],
+    /// `a0 … a3` (`a0 = 1`).
+    pub a: [T; 4],
+}
+
+impl<T: Real> Iir3Coeffs<T> {
+    /// From discrete design coefficients (host; `a[0]` must be 1).
+    pub fn of_f64(b: Poly, a: Poly) -> Result<Self> {
+        for c in b.iter().chain(a.iter()) {
+            finite("coefficient", *c)?;
+        }
+        if a[0] != 1.0 {
+            return Err(Error::new("a0", Reason::OutOfRange, a[0]));
+        }
+        Ok(Iir3Coeffs {
+            b: b.map(T::of),
+            a: a.map(T::of),
+        })
+    }
+
+    /// Checks a record built elsewhere: finite, `a0 = 1`.
+    pub(crate) fn check(&self) -> Result<()> {
+        for c in self.b.iter().chain(self.a.iter()) {
+            rt::finite("coefficient", *c)?;
+        }
+        if self.a[0] != T::ONE {
+            return Err(Error::new("a0", Reason::OutOfRange, self.a[0].to_f64()));
+        }
+        Ok(())
+    }
+}
+
 /// A third-order (or lower) IIR `(b0 + … + b3 z⁻³)/(1 + a1 z⁻¹ + … + a3 z⁻³)`,
 /// transposed direct form II.
 #[derive(Debug, Clone, Copy)]
@@ -160,29 +197,35 @@ pub struct Iir3<T> {
     b: [T; 4],
     a: [T; 4],
     s: [T; 3],
-    design: (Poly, Poly),
 }
 
 impl<T: Real> Iir3<T> {
-    /// From discrete coefficients (`a[0]` must be 1).
+    /// From discrete coefficients (host; `a[0]` must be 1).
     pub fn new(b: Poly, a: Poly) -> Result<Self> {
-        for c in b.iter().chain(a.iter()) {
-            finite("coefficient", *c)?;
-        }
-        if a[0] != 1.0 {
-            return Err(Error::new("a0", Reason::OutOfRange, a[0]));
-        }
+        Self::from_coeffs(Iir3Coeffs::of_f64(b, a)?)
+    }
+
+    /// From run-time coefficients (checked: finite, `a0 = 1`).
+    pub fn from_coeffs(c: Iir3Coeffs<T>) -> Result<Self> {
+        c.check()?;
         Ok(Iir3 {
-            b: [T::of(b[0]), T::of(b[1]), T::of(b[2]), T::of(b[3])],
-            a: [T::of(a[0]), T::of(a[1]), T::of(a[2]), T::of(a[3])],
+            b: c.b,
+            a: c.a,
             s: [T::ZERO; 3],
-            design: (b, a),
         })
     }
 
-    /// The design coefficients `(b, a)` in `f64`.
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> Iir3Coeffs<T> {
+        Iir3Coeffs {
+            b: self.b,
+            a: self.a,
+        }
+    }
+
+    /// The coefficients `(b, a)` in `f64` (exact: the design values for `T = f64`).
     pub fn coefficients(&self) -> (Poly, Poly) {
-        self.design
+        (self.b.map(T::to_f64), self.a.map(T::to_f64))
     }
 
     /// The direct feed-through `b0`.
@@ -207,9 +250,10 @@ impl<T: Real> Iir3<T> {
         self.s[0]
     }
 
-    /// `G(z = 1)` of the design.
+    /// `G(z = 1)`, in `f64`.
     pub fn dc_gain(&self) -> f64 {
-        at_one(&self.design.0) / at_one(&self.design.1)
+        let (b, a) = self.coefficients();
+        at_one(&b) / at_one(&a)
     }
 
     /// Zero state.

@@ -52,6 +52,18 @@ pub struct FaultStatus {
     pub last: Option<FaultKind>,
 }
 
+/// The previous sample the next increments are taken from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Prev<T> {
+    /// None (start, reset or a refused sample): the next sample is taken
+    /// with zero increments, a re-synchronisation.
+    None,
+    /// Absolute reference and measurement, rad.
+    Rad(T, T),
+    /// Reference pulses (low 32 bits) and fraction, measured pulses (low 32 bits).
+    Counts(i32, T, i32),
+}
+
 /// The input stage of every scheme: forms [`Sample`]s from absolute angles
 /// or encoder counts, remembering the previous sample, and refuses samples
 /// that are non-finite or that jump further than `max_increment_rad`.
@@ -63,10 +75,8 @@ pub struct FaultStatus {
 /// bump.
 #[derive(Debug, Clone, Copy)]
 pub struct Tracker<T> {
-    prev: Option<(T, T)>,
-    prev_counts: Option<(i32, T, i32)>,
-    resync: bool,
     max_increment_rad: T,
+    prev: Prev<T>,
     status: FaultStatus,
 }
 
@@ -77,30 +87,50 @@ impl<T: Real> Default for Tracker<T> {
 }
 
 impl<T: Real> Tracker<T> {
-    /// No previous sample (the first gives zero increments), no jump limit.
+    /// No previous sample (the first gives zero increments), no jump limit
+    /// (the largest finite `f64` for `T = f64`, +∞ for `f32`). Host.
     pub fn new() -> Self {
+        Self::with_max_increment(T::of(f64::MAX))
+    }
+
+    /// No previous sample, jump limit `max_increment_rad` (rad per sample;
+    /// +∞ or NaN: no limit). No `f64`: for a controller built on the target.
+    pub fn with_max_increment(max_increment_rad: T) -> Self {
         Tracker {
-            prev: None,
-            prev_counts: None,
-            resync: false,
-            max_increment_rad: T::of(f64::MAX),
-            status: FaultStatus::default(),
+            max_increment_rad: if max_increment_rad > T::ZERO {
+                max_increment_rad
+            } else {
+                T::INFINITY
+            },
+            prev: Prev::None,
+            status: FaultStatus {
+                active: false,
+                count: 0,
+                last: None,
+            },
         }
     }
 
     /// A tracker whose jump limit is three times the largest increment the
     /// plant can make in one sample at full voltage, `(A/B)·V·Ts` (no limit
-    /// when `B = 0`: the plant has no top speed).
+    /// when `B = 0`: the plant has no top speed). Host (`f64`).
     pub fn with_plant_limit(plant: &Plant, limit_v: f64, ts_s: f64) -> Self {
         let mut t = Self::new();
-        if plant.b > 0.0 {
-            t.set_max_increment_rad(3.0 * plant.a / plant.b * limit_v.abs() * ts_s);
-        }
+        t.set_max_increment_rad(Self::plant_limit_rad(plant, limit_v, ts_s));
         t
     }
 
+    /// `3·(A/B)·|V|·Ts`, rad (+∞ when `B = 0`). Host (`f64`).
+    pub fn plant_limit_rad(plant: &Plant, limit_v: f64, ts_s: f64) -> f64 {
+        if plant.b > 0.0 {
+            3.0 * plant.a / plant.b * limit_v.abs() * ts_s
+        } else {
+            f64::INFINITY
+        }
+    }
+
     /// Sets the largest measured increment per sample accepted, rad (> 0;
-    /// a non-finite or non-positive value removes the limit).
+    /// a non-finite or non-positive value removes the limit). Host (`f64`).
     pub fn set_max_increment_rad(&mut self, max_increment_rad: f64) {
         self.max_increment_rad = if max_increment_rad.is_finite() && max_increment_rad > 0.0 {
             T::of(max_increment_rad)
@@ -121,17 +151,13 @@ impl<T: Real> Tracker<T> {
 
     /// Starts from a known previous pair (rad), for bumpless re-initialisation.
     pub fn start_at(&mut self, reference_rad: T, measured_rad: T) {
-        self.prev = Some((reference_rad, measured_rad));
-        self.prev_counts = None;
-        self.resync = false;
+        self.prev = Prev::Rad(reference_rad, measured_rad);
     }
 
     /// Forgets the previous sample (the next one is taken with zero
     /// increments); the fault counter is kept.
     pub fn reset(&mut self) {
-        self.prev = None;
-        self.prev_counts = None;
-        self.resync = false;
+        self.prev = Prev::None;
         self.status.active = false;
     }
 
@@ -140,7 +166,7 @@ impl<T: Real> Tracker<T> {
         self.status.active = true;
         self.status.count = self.status.count.saturating_add(1);
         self.status.last = Some(kind);
-        self.resync = true;
+        self.prev = Prev::None;
         kind
     }
 
@@ -149,7 +175,6 @@ impl<T: Real> Tracker<T> {
         if s.measured_increment_rad.abs_val() > self.max_increment_rad {
             return Err(self.fault(FaultKind::EncoderJump));
         }
-        self.resync = false;
         self.status.active = false;
         Ok(s)
     }
@@ -169,10 +194,10 @@ impl<T: Real> Tracker<T> {
             return Err(self.fault(FaultKind::NonFiniteMeasurement));
         }
         let (dr, dy) = match self.prev {
-            Some((r0, y0)) if !self.resync => (reference_rad - r0, measured_rad - y0),
+            Prev::Rad(r0, y0) => (reference_rad - r0, measured_rad - y0),
             _ => (T::ZERO, T::ZERO),
         };
-        self.prev = Some((reference_rad, measured_rad));
+        self.prev = Prev::Rad(reference_rad, measured_rad);
         self.accept(Sample {
             reference_rad,
             measured_rad,
@@ -201,26 +226,25 @@ impl<T: Real> Tracker<T> {
         // Differences modulo 2³² (two's-complement wrap of the low 32 bits):
         // exact whenever the true difference is within ±2³¹ pulses (1700 km
         // on the paper's robot), and cheap on a 32-bit MCU.
-        let diff = |a: i64, b: i64| T::of_i32((a as i32).wrapping_sub(b as i32));
-        let (dr, dy) = match self.prev_counts {
-            Some((rc0, rf0, yc0)) if !self.resync => (
-                (diff(reference_counts, rc0 as i64) + (reference_frac - rf0)) * rad_per_count,
-                diff(measured_counts, yc0 as i64) * rad_per_count,
-            ),
-            _ => (T::ZERO, T::ZERO),
+        let (rc, yc) = (reference_counts as i32, measured_counts as i32);
+        let diff = |a: i32, b: i32| T::of_i32(a.wrapping_sub(b));
+        // Without a previous sample, the current one stands in for it: both
+        // increments are then exactly +0 (`frac` is finite).
+        let (rc0, rf0, yc0) = match self.prev {
+            Prev::Counts(rc0, rf0, yc0) => (rc0, rf0, yc0),
+            _ => (rc, reference_frac, yc),
         };
-        self.prev_counts = Some((
-            reference_counts as i32,
-            reference_frac,
-            measured_counts as i32,
-        ));
-        // Diagnostics: absolute angles modulo 2³¹ pulses.
-        let reference_rad = (T::of_i32(reference_counts as i32) + reference_frac) * rad_per_count;
-        let measured_rad = T::of_i32(measured_counts as i32) * rad_per_count;
+        let dr = (diff(rc, rc0) + (reference_frac - rf0)) * rad_per_count;
+        let dy = diff(yc, yc0) * rad_per_count;
+        self.prev = Prev::Counts(rc, reference_frac, yc);
+        let error_rad = (diff(rc, yc) + reference_frac) * rad_per_count;
+        // Diagnostics: absolute angles modulo 2³² pulses (the reference as
+        // the measurement plus the exact error, one addition).
+        let measured_rad = T::of_i32(yc) * rad_per_count;
         self.accept(Sample {
-            reference_rad,
+            reference_rad: measured_rad + error_rad,
             measured_rad,
-            error_rad: (diff(reference_counts, measured_counts) + reference_frac) * rad_per_count,
+            error_rad,
             reference_increment_rad: dr,
             measured_increment_rad: dy,
         })

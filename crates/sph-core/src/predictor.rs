@@ -2,7 +2,8 @@
 //! `Ĝ0(s)·e^(−L0 s)·u` (delayed), in a bounded form.
 //!
 //! Absolute model outputs ramp without bound under a constant disturbance
-//! (docs/model-inputs.md), so they are never stored. What the schemes need is bounded:
+//! (docs/model-inputs.md), so they are never stored. What the schemes need
+//! is bounded:
 //! - `δ = ŷ − ŷ_L = Ĝ0(1 − e^(−L0 s))·u`, the prediction correction;
 //! - `Δŷ_L[k] = ŷ_L[k] − ŷ_L[k−1]`, the delayed model's last increment,
 //!   from which the model error's increment `Δm = Δy − Δŷ_L` follows;
@@ -12,31 +13,97 @@
 //! and the input (Φ₁₁ = 1), so `δ` and `Δŷ_L` are exact, not approximations.
 
 use crate::delay::DelayLine;
-use crate::error::{Error, Reason, Result};
+use crate::error::{rt, Error, Reason, Result};
 use crate::plant::Plant;
 use crate::real::Real;
 use crate::zoh::DiscreteModel;
 
-/// Run-time coefficients of [`DiscreteModel`] in `T`.
-#[derive(Debug, Clone, Copy)]
-struct Coeffs<T> {
-    phi12: T,
-    phi22: T,
-    g_th: T,
-    g_om: T,
-    whole: usize,
-    ga_th: T,
-    ga_om: T,
-    gb_th: T,
-    gb_om: T,
+/// Run-time coefficients of the two models ([`DiscreteModel`] in `T`):
+/// `Φ`, `Γ` of a full sample, and the weights of the two delayed inputs
+/// `u[k−whole]`, `u[k−whole−1]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelCoeffs<T> {
+    /// `Φ₁₂ = ∂θ/∂ω0`, s.
+    pub phi12: T,
+    /// `Φ₂₂ = e^(−B·Ts)` (`0 ≤ Φ₂₂ ≤ 1`).
+    pub phi22: T,
+    /// `Γθ` of a full sample, rad/V.
+    pub g_th: T,
+    /// `Γω` of a full sample, rad/(V·s).
+    pub g_om: T,
+    /// Weight of `u[k−whole]` on θ, rad/V.
+    pub ga_th: T,
+    /// Weight of `u[k−whole]` on ω, rad/(V·s).
+    pub ga_om: T,
+    /// Weight of `u[k−whole−1]` on θ, rad/V.
+    pub gb_th: T,
+    /// Weight of `u[k−whole−1]` on ω, rad/(V·s).
+    pub gb_om: T,
+    /// Whole samples of the model delay.
+    pub whole: u32,
+}
+
+impl<T: Real> ModelCoeffs<T> {
+    /// The run-time form of `m` (host).
+    pub fn of_model(m: &DiscreteModel) -> Self {
+        let t = T::of;
+        ModelCoeffs {
+            phi12: t(m.full.phi12),
+            phi22: t(m.full.phi22),
+            g_th: t(m.full.gamma_theta),
+            g_om: t(m.full.gamma_omega),
+            ga_th: t(m.gamma_a.0),
+            ga_om: t(m.gamma_a.1),
+            gb_th: t(m.gamma_b.0),
+            gb_om: t(m.gamma_b.1),
+            whole: m.split.whole as u32,
+        }
+    }
+
+    /// Past inputs the delayed model reads: `whole + 1`, or 0 for a
+    /// delay-free model (`whole = 0` and no weight on `u[k−1]`).
+    pub fn samples(&self) -> usize {
+        if self.whole == 0 && self.gb_th == T::ZERO && self.gb_om == T::ZERO {
+            0
+        } else {
+            self.whole as usize + 1
+        }
+    }
+
+    /// Checks a record built elsewhere for a delay line of `n` samples:
+    /// finite, `0 ≤ Φ₂₂ ≤ 1`, and the delay within the line.
+    pub(crate) fn check(&self, n: usize) -> Result<()> {
+        for (p, x) in [
+            ("phi12", self.phi12),
+            ("g_th", self.g_th),
+            ("g_om", self.g_om),
+            ("ga_th", self.ga_th),
+            ("ga_om", self.ga_om),
+            ("gb_th", self.gb_th),
+            ("gb_om", self.gb_om),
+        ] {
+            rt::finite(p, x)?;
+        }
+        if rt::non_negative("phi22", self.phi22)? > T::ONE {
+            return Err(Error::new("phi22", Reason::Unstable, self.phi22.to_f64()));
+        }
+        if self.samples() > n {
+            return Err(Error::new(
+                "whole",
+                Reason::ExceedsCapacity,
+                // A small integer: exact in f32, so no soft-float conversion.
+                T::of_i32(self.whole.min(1 << 24) as i32).to_f64(),
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// The predictor's state: delay-free and delayed model of the same plant,
 /// with a delay line of capacity `N` samples (`⌈L0/Ts⌉ ≤ N`).
 #[derive(Debug, Clone, Copy)]
 pub struct Predictor<T, const N: usize> {
-    model: DiscreteModel,
-    c: Coeffs<T>,
+    c: ModelCoeffs<T>,
     line: DelayLine<T, N>,
     omega_free: T,
     omega_delayed: T,
@@ -45,8 +112,8 @@ pub struct Predictor<T, const N: usize> {
 }
 
 impl<T: Real, const N: usize> Predictor<T, N> {
-    /// Discretises `model` (its delay included) at `ts_s`. A delay that
-    /// needs more than `N` past samples is refused.
+    /// Discretises `model` (its delay included) at `ts_s` (host). A delay
+    /// that needs more than `N` past samples is refused.
     pub fn new(model: Plant, ts_s: f64) -> Result<Self> {
         let m = DiscreteModel::new(model, ts_s)?;
         if m.split.samples() > N {
@@ -56,20 +123,13 @@ impl<T: Real, const N: usize> Predictor<T, N> {
                 model.delay_s,
             ));
         }
-        let t = T::of;
-        let c = Coeffs {
-            phi12: t(m.full.phi12),
-            phi22: t(m.full.phi22),
-            g_th: t(m.full.gamma_theta),
-            g_om: t(m.full.gamma_omega),
-            whole: m.split.whole,
-            ga_th: t(m.gamma_a.0),
-            ga_om: t(m.gamma_a.1),
-            gb_th: t(m.gamma_b.0),
-            gb_om: t(m.gamma_b.1),
-        };
+        Self::from_coeffs(ModelCoeffs::of_model(&m))
+    }
+
+    /// From run-time coefficients (checked, see [`ModelCoeffs`]).
+    pub fn from_coeffs(c: ModelCoeffs<T>) -> Result<Self> {
+        c.check(N)?;
         Ok(Predictor {
-            model: m,
             c,
             line: DelayLine::new(),
             omega_free: T::ZERO,
@@ -79,14 +139,9 @@ impl<T: Real, const N: usize> Predictor<T, N> {
         })
     }
 
-    /// The discretised model (design values, `f64`).
-    pub fn model(&self) -> &DiscreteModel {
-        &self.model
-    }
-
-    /// The delay the model implements, s.
-    pub fn model_delay_s(&self) -> f64 {
-        self.model.delay_s()
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> ModelCoeffs<T> {
+        self.c
     }
 
     /// `δ = ŷ − ŷ_L` at the current sample, rad.
@@ -119,13 +174,8 @@ impl<T: Real, const N: usize> Predictor<T, N> {
         // Delay-free model.
         let d_free = c.phi12 * self.omega_free + c.g_th * u_v;
         self.omega_free = c.phi22 * self.omega_free + c.g_om * u_v;
-        // Delayed model: u[k−whole] and u[k−whole−1] (index 0 is u_v itself).
-        let ua = if c.whole == 0 {
-            u_v
-        } else {
-            self.line.get(c.whole)
-        };
-        let ub = self.line.get(c.whole + 1);
+        // Delayed model: u[k−whole] and u[k−whole−1] (u[k] is u_v itself).
+        let (ua, ub) = self.line.pair(c.whole as usize, u_v);
         let d_del = c.phi12 * self.omega_delayed + c.ga_th * ua + c.gb_th * ub;
         self.omega_delayed = c.phi22 * self.omega_delayed + c.ga_om * ua + c.gb_om * ub;
         self.delta += d_free - d_del;
@@ -142,18 +192,19 @@ impl<T: Real, const N: usize> Predictor<T, N> {
         self.last_delayed_increment = T::ZERO;
     }
 
-    /// Steady state under a constant input `u_v` (V) held for ever:
-    /// velocities `(A/B)·u`, `δ = (A/B)·L·u` — for bumpless start-up on a
-    /// known load. Requires `B > 0` (otherwise only the zero state exists).
-    pub fn settle_at(&mut self, u_v: f64) {
-        let p = self.model.plant;
+    /// Steady state of `model` (the design this predictor was built from)
+    /// under a constant input `u_v` (V) held for ever: velocities
+    /// `(A/B)·u`, `δ = (A/B)·L·u` — for bumpless start-up on a known load
+    /// (host). Requires `B > 0` (otherwise only the zero state exists).
+    pub fn settle_at(&mut self, model: &DiscreteModel, u_v: f64) {
+        let p = model.plant;
         self.reset();
         if p.b > 0.0 && u_v.is_finite() {
             let w = p.a / p.b * u_v;
             self.omega_free = T::of(w);
             self.omega_delayed = T::of(w);
-            self.delta = T::of(w * self.model.delay_s());
-            self.last_delayed_increment = T::of(w * self.model.ts_s);
+            self.delta = T::of(w * model.delay_s());
+            self.last_delayed_increment = T::of(w * model.ts_s);
             self.line.fill(T::of(u_v));
         }
     }
@@ -166,8 +217,14 @@ impl<T: Real, const N: usize> Predictor<T, N> {
     /// `0` if every state is finite, NaN otherwise (see [`Real::probe`]).
     #[inline]
     pub fn probe(&self) -> T {
-        self.line.probe()
-            + (self.omega_free + self.omega_delayed + self.delta + self.last_delayed_increment)
-                .probe()
+        self.line.probe() + (self.velocity_delta_sum() + self.last_delayed_increment).probe()
+    }
+
+    /// `ω + ω_L + δ`: finite exactly when the states that a step with a
+    /// finite input can make non-finite are (the delay line only ever
+    /// holds inputs, and `Δŷ_L` enters `δ`).
+    #[inline]
+    pub fn velocity_delta_sum(&self) -> T {
+        self.omega_free + self.omega_delayed + self.delta
     }
 }

@@ -67,23 +67,31 @@ pub trait Scheme<T: Real> {
         sample: core::result::Result<Sample<T>, FaultKind>,
         actuator: &mut A,
     ) -> Actuation<T> {
-        let safe = Actuation::default();
         match sample {
             Ok(s) => {
                 let a = self.step_sample(&s, actuator);
-                // `x·0 == 0` exactly when x is finite: one compare for both voltages.
-                let volts_ok = (a.applied_v + a.linear_v).probe() == T::ZERO;
-                if volts_ok && self.is_finite() {
+                // One multiply and one compare for both voltages and the
+                // states a step can make non-finite (see `Real::probe`).
+                if (a.applied_v + a.linear_v + self.step_sum()).probe() == T::ZERO {
                     a
                 } else {
-                    self.reset();
-                    actuator.reset();
-                    self.tracker().fault(FaultKind::NonFiniteState);
-                    safe
+                    self.recover(actuator)
                 }
             }
-            Err(_) => safe,
+            Err(_) => Actuation::default(),
         }
+    }
+
+    /// After a step that left a non-finite state: re-initialises the scheme
+    /// and `actuator`, records [`FaultKind::NonFiniteState`] and returns the
+    /// safe output. Out of line: the step itself keeps no registers for it.
+    #[cold]
+    #[inline(never)]
+    fn recover<A: Actuator<T>>(&mut self, actuator: &mut A) -> Actuation<T> {
+        self.reset();
+        actuator.reset();
+        self.tracker().fault(FaultKind::NonFiniteState);
+        Actuation::default()
     }
 
     /// The fault state of the input stage.
@@ -102,6 +110,21 @@ pub trait Scheme<T: Real> {
     /// The tracker that turns absolute angles into increments.
     fn tracker(&mut self) -> &mut Tracker<T>;
 
+    /// `0` if every internal state is finite, NaN otherwise (see
+    /// [`Real::probe`]).
+    fn probe(&self) -> T;
+
     /// True if every internal state is finite.
-    fn is_finite(&self) -> bool;
+    fn is_finite(&self) -> bool {
+        self.probe() == T::ZERO
+    }
+
+    /// What the fault guard checks after each step, with the applied and
+    /// linear voltages: a sum over the states that a step can make
+    /// non-finite, finite exactly when they all are (a sum that overflows
+    /// also reads as non-finite). By default every state ([`Scheme::probe`]).
+    #[inline]
+    fn step_sum(&self) -> T {
+        self.probe()
+    }
 }

@@ -6,35 +6,83 @@
 use crate::actuator::{Actuation, Actuator};
 use crate::any::SchemeName;
 use crate::config::SmithConfig;
-use crate::controller::Pd;
+use crate::controller::{Pd, PdCoeffs};
 use crate::error::Result;
-use crate::frame::{frame_accessors, LawOutput, SmithFrame};
+use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
 use crate::input::Sample;
 use crate::predictor::Predictor;
 use crate::real::Real;
 use crate::scheme::Scheme;
+use crate::zoh::DiscreteModel;
 
-/// Standard SP with a delay line of `N` samples.
+/// The standard SP's run-time coefficients ([`Sp::from_coeffs`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpCoeffs<T> {
+    /// Predictor, output limit, jump limit.
+    pub frame: FrameCoeffs<T>,
+    /// C(z).
+    pub c: PdCoeffs<T>,
+}
+
+impl<T: Real> SpCoeffs<T> {
+    /// The design of `config` (host; λ and the H method are ignored).
+    pub fn design(config: &SmithConfig) -> Result<Self> {
+        let m = DiscreteModel::new(config.model, config.ts_s)?;
+        Self::of_model(config, &m)
+    }
+
+    fn of_model(config: &SmithConfig, m: &DiscreteModel) -> Result<Self> {
+        Ok(SpCoeffs {
+            frame: FrameCoeffs::design(m, config.output_limit_v)?,
+            c: PdCoeffs::design(config.gains, config.ts_s)?,
+        })
+    }
+}
+
+/// Standard SP with a delay line of `N` samples; `D` the design record
+/// kept (see [`SpH`](crate::SpH)).
 #[derive(Debug, Clone, Copy)]
-pub struct Sp<T, const N: usize> {
-    config: SmithConfig,
+pub struct Sp<T, const N: usize, D = SmithConfig> {
+    design: D,
     frame: SmithFrame<T, N>,
     c: Pd<T>,
 }
 
 impl<T: Real, const N: usize> Sp<T, N> {
-    /// Builds the SP from `config` (λ and the H method are ignored).
+    /// Builds the SP from `config` (host; λ and the H method are ignored).
     pub fn new(config: &SmithConfig) -> Result<Self> {
-        Ok(Sp {
-            config: *config,
-            frame: SmithFrame::new(config.model, config.ts_s, config.output_limit_v)?,
-            c: Pd::new(config.gains, config.ts_s)?,
-        })
+        let m = FrameCoeffs::<T>::discretise(config.model, config.ts_s, N)?;
+        Sp::build(&SpCoeffs::of_model(config, &m)?, *config)
     }
 
     /// The configuration it was built from.
     pub fn config(&self) -> &SmithConfig {
-        &self.config
+        &self.design
+    }
+}
+
+impl<T: Real, const N: usize> Sp<T, N, ()> {
+    /// Builds the SP from its run-time coefficients (no `f64`; checked).
+    pub fn from_coeffs(c: &SpCoeffs<T>) -> Result<Self> {
+        Sp::build(c, ())
+    }
+}
+
+impl<T: Real, const N: usize, D> Sp<T, N, D> {
+    fn build(c: &SpCoeffs<T>, design: D) -> Result<Self> {
+        Ok(Sp {
+            design,
+            frame: SmithFrame::from_coeffs(&c.frame)?,
+            c: Pd::from_coeffs(c.c)?,
+        })
+    }
+
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> SpCoeffs<T> {
+        SpCoeffs {
+            frame: self.frame.coeffs(),
+            c: self.c.coeffs(),
+        }
     }
 
     /// The predictor.
@@ -43,7 +91,7 @@ impl<T: Real, const N: usize> Sp<T, N> {
     }
 }
 
-impl<T: Real, const N: usize> Scheme<T> for Sp<T, N> {
+impl<T: Real, const N: usize, D: Copy> Scheme<T> for Sp<T, N, D> {
     fn scheme_name(&self) -> SchemeName {
         SchemeName::Sp
     }
@@ -69,7 +117,7 @@ impl<T: Real, const N: usize> Scheme<T> for Sp<T, N> {
         self.c.reset();
     }
 
-    fn is_finite(&self) -> bool {
-        (self.frame.probe() + self.c.probe()) == T::ZERO
+    fn probe(&self) -> T {
+        self.frame.probe() + self.c.probe()
     }
 }

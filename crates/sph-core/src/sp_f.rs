@@ -41,16 +41,17 @@
 use crate::actuator::{Actuation, Actuator};
 use crate::any::SchemeName;
 use crate::config::SmithConfig;
-use crate::controller::{Pd, PdGains};
-use crate::error::{positive, Result};
-use crate::frame::{frame_accessors, LawOutput, SmithFrame};
-use crate::iir::{tustin_over_difference, Iir3};
+use crate::controller::{Pd, PdCoeffs, PdGains};
+use crate::error::{positive, rt, Result};
+use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
+use crate::iir::{tustin_over_difference, Iir3, Iir3Coeffs};
 use crate::input::Sample;
 use crate::plant::Plant;
 use crate::predictor::Predictor;
 use crate::real::Real;
 use crate::scheme::Scheme;
 use crate::tuning::disturbance_scale;
+use crate::zoh::DiscreteModel;
 
 /// Configuration of SP-F.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -90,6 +91,17 @@ impl SpFConfig {
         })
     }
 
+    /// This configuration, validated (as [`SpFConfig::new`] validates).
+    pub(crate) fn validated(&self) -> Result<Self> {
+        Self::new(
+            self.model,
+            self.ts_s,
+            self.gains,
+            self.filter_s,
+            self.output_limit_v,
+        )
+    }
+
     /// From a Smith configuration: same model, Ts, C(s) and limit; `T_f = λ`.
     pub fn from_smith(c: &SmithConfig) -> Result<Self> {
         Self::new(c.model, c.ts_s, c.gains, c.lambda_s, c.output_limit_v)
@@ -112,10 +124,49 @@ impl SpFConfig {
     }
 }
 
-/// SP-F with a delay line of `N` samples.
+/// SP-F's run-time coefficients ([`SpF::from_coeffs`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpFCoeffs<T> {
+    /// Predictor, output limit, jump limit.
+    pub frame: FrameCoeffs<T>,
+    /// C(z).
+    pub c: PdCoeffs<T>,
+    /// `(Fr − 1)/(1 − z⁻¹)`, driven by Δm.
+    pub q: Iir3Coeffs<T>,
+    /// `Kp` (for the equivalent `H = Kp·(Fr − 1)`), V/rad.
+    pub kp: T,
+    /// `d̂ = d_scale·h`, as for SP-H.
+    pub d_scale: T,
+}
+
+impl<T: Real> SpFCoeffs<T> {
+    /// The design of `config` (host): `β` from the delay the predictor
+    /// really implements.
+    pub fn design(config: &SpFConfig) -> Result<Self> {
+        let cfg = config.validated()?;
+        let m = DiscreteModel::new(cfg.model, cfg.ts_s)?;
+        Self::of_model(&cfg, &m)
+    }
+
+    fn of_model(cfg: &SpFConfig, m: &DiscreteModel) -> Result<Self> {
+        let l0 = m.delay_s();
+        let (num, den) = cfg.fr_minus_one(l0);
+        let (b, a) = tustin_over_difference(&num, &den, cfg.ts_s)?;
+        Ok(SpFCoeffs {
+            frame: FrameCoeffs::design(m, cfg.output_limit_v)?,
+            c: PdCoeffs::design(cfg.gains, cfg.ts_s)?,
+            q: Iir3Coeffs::of_f64(b, a)?,
+            kp: T::of(cfg.gains.kp),
+            d_scale: T::of(disturbance_scale(&cfg.model, cfg.gains.kp, l0)),
+        })
+    }
+}
+
+/// SP-F with a delay line of `N` samples; `D` the design record kept (see
+/// [`SpH`](crate::SpH)).
 #[derive(Debug, Clone, Copy)]
-pub struct SpF<T, const N: usize> {
-    config: SpFConfig,
+pub struct SpF<T, const N: usize, D = SpFConfig> {
+    design: D,
     frame: SmithFrame<T, N>,
     c: Pd<T>,
     /// `(Fr − 1)/(1 − z⁻¹)`, driven by Δm.
@@ -125,32 +176,53 @@ pub struct SpF<T, const N: usize> {
 }
 
 impl<T: Real, const N: usize> SpF<T, N> {
-    /// Builds SP-F; `β` from the delay the predictor really implements.
+    /// Builds SP-F (host); `β` from the delay the predictor really implements.
     pub fn new(config: &SpFConfig) -> Result<Self> {
-        let cfg = SpFConfig::new(
-            config.model,
-            config.ts_s,
-            config.gains,
-            config.filter_s,
-            config.output_limit_v,
-        )?;
-        let frame = SmithFrame::new(cfg.model, cfg.ts_s, cfg.output_limit_v)?;
-        let l0 = frame.predictor.model_delay_s();
-        let (num, den) = cfg.fr_minus_one(l0);
-        let (b, a) = tustin_over_difference(&num, &den, cfg.ts_s)?;
-        Ok(SpF {
-            config: cfg,
-            frame,
-            c: Pd::new(cfg.gains, cfg.ts_s)?,
-            q: Iir3::new(b, a)?,
-            kp: T::of(cfg.gains.kp),
-            d_scale: T::of(disturbance_scale(&cfg.model, cfg.gains.kp, l0)),
-        })
+        let cfg = config.validated()?;
+        let m = FrameCoeffs::<T>::discretise(cfg.model, cfg.ts_s, N)?;
+        SpF::build(&SpFCoeffs::of_model(&cfg, &m)?, cfg)
     }
 
     /// The configuration.
     pub fn config(&self) -> &SpFConfig {
-        &self.config
+        &self.design
+    }
+
+    /// The delay the predictor implements, s.
+    pub fn model_delay_s(&self) -> f64 {
+        let c = &self.design;
+        DiscreteModel::new(c.model, c.ts_s).map_or(c.model.delay_s, |m| m.delay_s())
+    }
+}
+
+impl<T: Real, const N: usize> SpF<T, N, ()> {
+    /// Builds SP-F from its run-time coefficients (no `f64`; checked).
+    pub fn from_coeffs(c: &SpFCoeffs<T>) -> Result<Self> {
+        SpF::build(c, ())
+    }
+}
+
+impl<T: Real, const N: usize, D> SpF<T, N, D> {
+    fn build(c: &SpFCoeffs<T>, design: D) -> Result<Self> {
+        Ok(SpF {
+            design,
+            frame: SmithFrame::from_coeffs(&c.frame)?,
+            c: Pd::from_coeffs(c.c)?,
+            q: Iir3::from_coeffs(c.q)?,
+            kp: rt::positive("kp", c.kp)?,
+            d_scale: rt::finite("d_scale", c.d_scale)?,
+        })
+    }
+
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> SpFCoeffs<T> {
+        SpFCoeffs {
+            frame: self.frame.coeffs(),
+            c: self.c.coeffs(),
+            q: self.q.coeffs(),
+            kp: self.kp,
+            d_scale: self.d_scale,
+        }
     }
 
     /// The discrete `(Fr − 1)/(1 − z⁻¹)`.
@@ -164,7 +236,7 @@ impl<T: Real, const N: usize> SpF<T, N> {
     }
 }
 
-impl<T: Real, const N: usize> Scheme<T> for SpF<T, N> {
+impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpF<T, N, D> {
     fn scheme_name(&self) -> SchemeName {
         SchemeName::SpF
     }
@@ -195,8 +267,8 @@ impl<T: Real, const N: usize> Scheme<T> for SpF<T, N> {
         self.q.reset();
     }
 
-    fn is_finite(&self) -> bool {
-        (self.frame.probe() + self.c.probe() + self.q.probe()) == T::ZERO
+    fn probe(&self) -> T {
+        self.frame.probe() + self.c.probe() + self.q.probe()
     }
 }
 

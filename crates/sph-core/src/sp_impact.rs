@@ -47,16 +47,17 @@
 use crate::actuator::{Actuation, Actuator};
 use crate::any::SchemeName;
 use crate::config::SmithConfig;
-use crate::controller::{Pd, PdGains};
+use crate::controller::{Pd, PdCoeffs, PdGains};
 use crate::delay::DelayLine;
-use crate::error::{positive, Error, Reason, Result};
-use crate::frame::{frame_accessors, LawOutput, SmithFrame};
-use crate::iir::{tustin, tustin_over_difference, Iir3};
+use crate::error::{positive, rt, Error, Reason, Result};
+use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
+use crate::iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs};
 use crate::input::Sample;
 use crate::plant::Plant;
 use crate::predictor::Predictor;
 use crate::real::Real;
 use crate::scheme::Scheme;
+use crate::zoh::DiscreteModel;
 
 /// Order `n` of `W`'s denominator `(1 + T0 s)^n`.
 pub const IMPACT_ORDER: usize = 3;
@@ -99,6 +100,17 @@ impl SpImpactConfig {
         })
     }
 
+    /// This configuration, validated (as [`SpImpactConfig::new`] validates).
+    pub(crate) fn validated(&self) -> Result<Self> {
+        Self::new(
+            self.model,
+            self.ts_s,
+            self.gains,
+            self.t0_s,
+            self.output_limit_v,
+        )
+    }
+
     /// From a Smith configuration: same model, Ts, C(s) (as `Kr`) and limit;
     /// `T0 = λ`.
     pub fn from_smith(c: &SmithConfig) -> Result<Self> {
@@ -138,37 +150,38 @@ impl SpImpactConfig {
     }
 }
 
-/// SP-IMPACT with a delay line of `N` samples.
-#[derive(Debug, Clone, Copy)]
-pub struct SpImpact<T, const N: usize> {
-    config: SpImpactConfig,
-    frame: SmithFrame<T, N>,
-    kr: Pd<T>,
+/// SP-IMPACT's run-time coefficients ([`SpImpact::from_coeffs`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpImpactCoeffs<T> {
+    /// Predictor (its `whole` is also the estimator loop's), output limit,
+    /// jump limit.
+    pub frame: FrameCoeffs<T>,
+    /// The set-point controller `Kr`.
+    pub kr: PdCoeffs<T>,
     /// `Q1/(1 − z⁻¹)`, driven by Δe.
-    q1: Iir3<T>,
+    pub q1: Iir3Coeffs<T>,
     /// `W(z)`, driven by the delayed `d̂`.
-    w: Iir3<T>,
-    whole: usize,
-    w_a: T,
-    w_b: T,
-    /// `1/(1 − b0_W·w_a)` when `whole = 0` (the loop is then algebraic).
-    g0: T,
-    d_line: DelayLine<T, N>,
+    pub w: Iir3Coeffs<T>,
+    /// Weight `1 − φ` of `d̂[k−n]` in the loop's delay.
+    pub w_a: T,
+    /// Weight `φ` of `d̂[k−n−1]`.
+    pub w_b: T,
+    /// `1/(1 − b0_W·w_a)` when `whole = 0` (the loop is then algebraic), else 1.
+    pub g0: T,
 }
 
-impl<T: Real, const N: usize> SpImpact<T, N> {
-    /// Builds SP-IMPACT; `α` from the delay the predictor really implements.
-    pub fn new(config: &SpImpactConfig) -> Result<Self> {
-        let cfg = SpImpactConfig::new(
-            config.model,
-            config.ts_s,
-            config.gains,
-            config.t0_s,
-            config.output_limit_v,
-        )?;
-        let frame = SmithFrame::<T, N>::new(cfg.model, cfg.ts_s, cfg.output_limit_v)?;
-        let split = frame.predictor.model().split;
-        let l0 = frame.predictor.model_delay_s();
+impl<T: Real> SpImpactCoeffs<T> {
+    /// The design of `config` (host): `α` from the delay the predictor
+    /// really implements.
+    pub fn design(config: &SpImpactConfig) -> Result<Self> {
+        let cfg = config.validated()?;
+        let m = DiscreteModel::new(cfg.model, cfg.ts_s)?;
+        Self::of_model(&cfg, &m)
+    }
+
+    fn of_model(cfg: &SpImpactConfig, m: &DiscreteModel) -> Result<Self> {
+        let split = m.split;
+        let l0 = m.delay_s();
         let (wn, wd) = cfg.w(l0);
         let (wb, wa) = tustin(&wn, &wd, cfg.ts_s)?;
         let (qn, qd) = cfg.q1(l0);
@@ -184,23 +197,92 @@ impl<T: Real, const N: usize> SpImpact<T, N> {
         } else {
             1.0
         };
-        Ok(SpImpact {
-            config: cfg,
-            frame,
-            kr: Pd::new(cfg.gains, cfg.ts_s)?,
-            q1: Iir3::new(qb, qa)?,
-            w: Iir3::new(wb, wa)?,
-            whole: split.whole,
+        Ok(SpImpactCoeffs {
+            frame: FrameCoeffs::design(m, cfg.output_limit_v)?,
+            kr: PdCoeffs::design(cfg.gains, cfg.ts_s)?,
+            q1: Iir3Coeffs::of_f64(qb, qa)?,
+            w: Iir3Coeffs::of_f64(wb, wa)?,
             w_a: T::of(w_a),
             w_b: T::of(w_b),
             g0: T::of(g0),
-            d_line: DelayLine::new(),
         })
+    }
+}
+
+/// SP-IMPACT with a delay line of `N` samples; `D` the design record kept
+/// (see [`SpH`](crate::SpH)).
+#[derive(Debug, Clone, Copy)]
+pub struct SpImpact<T, const N: usize, D = SpImpactConfig> {
+    design: D,
+    frame: SmithFrame<T, N>,
+    kr: Pd<T>,
+    /// `Q1/(1 − z⁻¹)`, driven by Δe.
+    q1: Iir3<T>,
+    /// `W(z)`, driven by the delayed `d̂`.
+    w: Iir3<T>,
+    whole: usize,
+    w_a: T,
+    w_b: T,
+    /// `1/(1 − b0_W·w_a)` when `whole = 0` (the loop is then algebraic).
+    g0: T,
+    d_line: DelayLine<T, N>,
+}
+
+impl<T: Real, const N: usize> SpImpact<T, N> {
+    /// Builds SP-IMPACT (host); `α` from the delay the predictor really
+    /// implements.
+    pub fn new(config: &SpImpactConfig) -> Result<Self> {
+        let cfg = config.validated()?;
+        let m = FrameCoeffs::<T>::discretise(cfg.model, cfg.ts_s, N)?;
+        SpImpact::build(&SpImpactCoeffs::of_model(&cfg, &m)?, cfg)
     }
 
     /// The configuration.
     pub fn config(&self) -> &SpImpactConfig {
-        &self.config
+        &self.design
+    }
+
+    /// The delay the predictor implements, s.
+    pub fn model_delay_s(&self) -> f64 {
+        let c = &self.design;
+        DiscreteModel::new(c.model, c.ts_s).map_or(c.model.delay_s, |m| m.delay_s())
+    }
+}
+
+impl<T: Real, const N: usize> SpImpact<T, N, ()> {
+    /// Builds SP-IMPACT from its run-time coefficients (no `f64`; checked).
+    pub fn from_coeffs(c: &SpImpactCoeffs<T>) -> Result<Self> {
+        SpImpact::build(c, ())
+    }
+}
+
+impl<T: Real, const N: usize, D> SpImpact<T, N, D> {
+    fn build(c: &SpImpactCoeffs<T>, design: D) -> Result<Self> {
+        Ok(SpImpact {
+            design,
+            frame: SmithFrame::from_coeffs(&c.frame)?,
+            kr: Pd::from_coeffs(c.kr)?,
+            q1: Iir3::from_coeffs(c.q1)?,
+            w: Iir3::from_coeffs(c.w)?,
+            whole: c.frame.model.whole as usize,
+            w_a: rt::finite("w_a", c.w_a)?,
+            w_b: rt::finite("w_b", c.w_b)?,
+            g0: rt::finite("g0", c.g0)?,
+            d_line: DelayLine::new(),
+        })
+    }
+
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> SpImpactCoeffs<T> {
+        SpImpactCoeffs {
+            frame: self.frame.coeffs(),
+            kr: self.kr.coeffs(),
+            q1: self.q1.coeffs(),
+            w: self.w.coeffs(),
+            w_a: self.w_a,
+            w_b: self.w_b,
+            g0: self.g0,
+        }
     }
 
     /// The discrete `W(z)`.
@@ -229,7 +311,7 @@ impl<T: Real, const N: usize> SpImpact<T, N> {
     }
 }
 
-impl<T: Real, const N: usize> Scheme<T> for SpImpact<T, N> {
+impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpImpact<T, N, D> {
     fn scheme_name(&self) -> SchemeName {
         SchemeName::SpImpact
     }
@@ -265,13 +347,12 @@ impl<T: Real, const N: usize> Scheme<T> for SpImpact<T, N> {
         self.d_line = DelayLine::new();
     }
 
-    fn is_finite(&self) -> bool {
-        (self.frame.probe()
+    fn probe(&self) -> T {
+        self.frame.probe()
             + self.kr.probe()
             + self.q1.probe()
             + self.w.probe()
-            + self.d_line.probe())
-            == T::ZERO
+            + self.d_line.probe()
     }
 }
 
@@ -289,7 +370,7 @@ mod tests {
             let cfg = SpImpactConfig::from_smith(&sc).unwrap();
             let c = SpImpact::<f64, 4>::new(&cfg).unwrap();
             let (b, a) = c.w_filter().coefficients();
-            let split = c.predictor().model().split;
+            let split = crate::DelaySplit::new(delay, 0.025).unwrap();
             // F = W·D: F(1) = 1 and F'(1) = W'(1) + D'(1) = 0.
             let w1 = at_one(&b) / at_one(&a);
             let dw = (slope_at_one(&b) * at_one(&a) - at_one(&b) * slope_at_one(&a))

@@ -19,16 +19,17 @@
 
 use crate::actuator::{Actuation, Actuator};
 use crate::any::SchemeName;
-use crate::biquad::Biquad;
+use crate::biquad::{Biquad, BiquadCoeffs};
 use crate::config::{PAPER_SATURATION_V, PAPER_TS_S};
-use crate::controller::{Pd, PdGains};
-use crate::error::{positive, Result};
-use crate::frame::{frame_accessors, LawOutput, SmithFrame};
+use crate::controller::{Pd, PdCoeffs, PdGains};
+use crate::error::{positive, rt, Result};
+use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
 use crate::input::Sample;
 use crate::plant::Plant;
 use crate::real::Real;
 use crate::scheme::Scheme;
 use crate::tuning::{pid_pole_placement, PidGains};
+use crate::zoh::DiscreteModel;
 
 /// Configuration of the earlier scheme.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,10 +92,54 @@ impl SpPidConfig {
     }
 }
 
-/// The earlier scheme with a delay line of `N` samples.
+/// The earlier scheme's run-time coefficients ([`SpPid::from_coeffs`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpPidCoeffs<T> {
+    /// Predictor, command limit (the frame's limit), jump limit.
+    pub frame: FrameCoeffs<T>,
+    /// The PD part of the PID.
+    pub pd: PdCoeffs<T>,
+    /// `Ki·Ts`, V/rad.
+    pub ki_ts: T,
+    /// Back-calculation gain `Ts/Tt`.
+    pub aw: T,
+    /// The prefilter F(z).
+    pub prefilter: BiquadCoeffs<T>,
+}
+
+impl<T: Real> SpPidCoeffs<T> {
+    /// The design of `config` (host).
+    pub fn design(config: &SpPidConfig) -> Result<Self> {
+        let m = DiscreteModel::new(config.model, config.ts_s)?;
+        Self::of_model(config, &m)
+    }
+
+    fn of_model(config: &SpPidConfig, m: &DiscreteModel) -> Result<Self> {
+        let g = config.gains;
+        let (num, den) = config.prefilter();
+        let tt = positive("tracking_time_s", config.tracking_time_s)?;
+        Ok(SpPidCoeffs {
+            frame: FrameCoeffs::design(m, config.command_limit_v)?,
+            pd: PdCoeffs::design(
+                PdGains {
+                    kp: g.kp,
+                    kd: g.kd,
+                    tf_s: g.tf_s,
+                },
+                config.ts_s,
+            )?,
+            ki_ts: T::of(positive("ki", g.ki)? * config.ts_s),
+            aw: T::of(config.ts_s / tt),
+            prefilter: BiquadCoeffs::tustin(num, den, config.ts_s)?,
+        })
+    }
+}
+
+/// The earlier scheme with a delay line of `N` samples; `D` the design
+/// record kept (see [`SpH`](crate::SpH)).
 #[derive(Debug, Clone, Copy)]
-pub struct SpPid<T, const N: usize> {
-    config: SpPidConfig,
+pub struct SpPid<T, const N: usize, D = SpPidConfig> {
+    design: D,
     /// The frame; its limit is the command limit.
     frame: SmithFrame<T, N>,
     pd: Pd<T>,
@@ -105,36 +150,51 @@ pub struct SpPid<T, const N: usize> {
 }
 
 impl<T: Real, const N: usize> SpPid<T, N> {
-    /// Builds the scheme.
+    /// Builds the scheme (host).
     pub fn new(config: &SpPidConfig) -> Result<Self> {
-        let g = config.gains;
-        let (num, den) = config.prefilter();
-        let tt = positive("tracking_time_s", config.tracking_time_s)?;
-        Ok(SpPid {
-            config: *config,
-            frame: SmithFrame::new(config.model, config.ts_s, config.command_limit_v)?,
-            pd: Pd::new(
-                PdGains {
-                    kp: g.kp,
-                    kd: g.kd,
-                    tf_s: g.tf_s,
-                },
-                config.ts_s,
-            )?,
-            ki_ts: T::of(positive("ki", g.ki)? * config.ts_s),
-            aw: T::of(config.ts_s / tt),
-            integral: T::ZERO,
-            prefilter: Biquad::tustin(num, den, config.ts_s)?,
-        })
+        let m = FrameCoeffs::<T>::discretise(config.model, config.ts_s, N)?;
+        SpPid::build(&SpPidCoeffs::of_model(config, &m)?, *config)
     }
 
     /// The configuration.
     pub fn config(&self) -> &SpPidConfig {
-        &self.config
+        &self.design
     }
 }
 
-impl<T: Real, const N: usize> Scheme<T> for SpPid<T, N> {
+impl<T: Real, const N: usize> SpPid<T, N, ()> {
+    /// Builds the scheme from its run-time coefficients (no `f64`; checked).
+    pub fn from_coeffs(c: &SpPidCoeffs<T>) -> Result<Self> {
+        SpPid::build(c, ())
+    }
+}
+
+impl<T: Real, const N: usize, D> SpPid<T, N, D> {
+    fn build(c: &SpPidCoeffs<T>, design: D) -> Result<Self> {
+        Ok(SpPid {
+            design,
+            frame: SmithFrame::from_coeffs(&c.frame)?,
+            pd: Pd::from_coeffs(c.pd)?,
+            ki_ts: rt::positive("ki_ts", c.ki_ts)?,
+            aw: rt::non_negative("aw", c.aw)?,
+            integral: T::ZERO,
+            prefilter: Biquad::from_coeffs(c.prefilter)?,
+        })
+    }
+
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> SpPidCoeffs<T> {
+        SpPidCoeffs {
+            frame: self.frame.coeffs(),
+            pd: self.pd.coeffs(),
+            ki_ts: self.ki_ts,
+            aw: self.aw,
+            prefilter: self.prefilter.coeffs(),
+        }
+    }
+}
+
+impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpPid<T, N, D> {
     fn scheme_name(&self) -> SchemeName {
         SchemeName::SpPid
     }
@@ -169,8 +229,7 @@ impl<T: Real, const N: usize> Scheme<T> for SpPid<T, N> {
         self.prefilter.reset();
     }
 
-    fn is_finite(&self) -> bool {
-        (self.frame.probe() + self.pd.probe() + self.integral.probe() + self.prefilter.probe())
-            == T::ZERO
+    fn probe(&self) -> T {
+        self.frame.probe() + self.pd.probe() + self.integral.probe() + self.prefilter.probe()
     }
 }

@@ -11,30 +11,80 @@
 //! input disturbance is zero, with a P/PD C(s): no integrator, no antiwindup
 //! (docs/h-discretisation.md).
 //!
+//! **Host and target.** [`SpH::new`] designs the controller from a
+//! [`SmithConfig`] in `f64` (host); [`SpHCoeffs::design`] gives the same
+//! design as a plain record of run-time coefficients, which
+//! [`SpH::from_coeffs`] turns into the controller with no `f64`, no
+//! division and no libm (target). Both run the same step.
+//!
 //! ```
-//! use sph_core::{SpH, SmithConfig, Scheme};
+//! use sph_core::{SpH, SpHCoeffs, SmithConfig, Scheme};
 //! let mut c = SpH::<f64, 4>::new(&SmithConfig::paper_exact()).unwrap();
 //! let v = c.step(3.14159, 0.0);
 //! assert!((v - 0.0611164 * 3.14159).abs() < 1e-6); // first sample: Kp·e
+//! // The same controller from its coefficient record:
+//! let k = SpHCoeffs::<f32>::design(&SmithConfig::paper_exact()).unwrap();
+//! let mut t = SpH::<f32, 4, ()>::from_coeffs(&k).unwrap();
+//! assert!((t.step(3.14159, 0.0) as f64 - v).abs() < 1e-6);
 //! ```
 
 use crate::actuator::{Actuation, Actuator};
 use crate::any::SchemeName;
-use crate::compensator::HFilter;
+use crate::compensator::{HCoeffs, HDesign, HFilter};
 use crate::config::SmithConfig;
-use crate::controller::Pd;
-use crate::error::Result;
-use crate::frame::{frame_accessors, LawOutput, SmithFrame};
+use crate::controller::{Pd, PdCoeffs};
+use crate::error::{rt, Result};
+use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
 use crate::input::Sample;
 use crate::predictor::Predictor;
 use crate::real::Real;
 use crate::scheme::Scheme;
 use crate::tuning::{disturbance_scale, h_gain};
+use crate::zoh::DiscreteModel;
+
+/// SP-H's run-time coefficients: everything [`SpH::from_coeffs`] needs.
+/// Plain data: a `const` of this type is a complete controller design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpHCoeffs<T> {
+    /// Predictor, output limit, jump limit.
+    pub frame: FrameCoeffs<T>,
+    /// C(z).
+    pub c: PdCoeffs<T>,
+    /// H(z).
+    pub h: HCoeffs<T>,
+    /// `d̂ = d_scale·h`, `d_scale = 1/(1 + Kp·A0·L0/B0)` (0 when `B0 = 0`).
+    pub d_scale: T,
+}
+
+impl<T: Real> SpHCoeffs<T> {
+    /// The design of `config` (host, `f64`): `k` of H from the delay the
+    /// predictor really implements.
+    pub fn design(config: &SmithConfig) -> Result<Self> {
+        let m = DiscreteModel::new(config.model, config.ts_s)?;
+        Self::of_model(config, &m)
+    }
+
+    fn of_model(config: &SmithConfig, m: &DiscreteModel) -> Result<Self> {
+        let l0 = m.delay_s();
+        let mut hd = config.h_design()?;
+        hd.k = h_gain(&config.model, config.gains.kp, l0)?;
+        Ok(SpHCoeffs {
+            frame: FrameCoeffs::design(m, config.output_limit_v)?,
+            c: PdCoeffs::design(config.gains, config.ts_s)?,
+            h: HCoeffs::design(&hd, config.ts_s)?,
+            d_scale: T::of(disturbance_scale(&config.model, config.gains.kp, l0)),
+        })
+    }
+}
 
 /// SP-H with a delay line of `N` samples (`⌈L0/Ts⌉ ≤ N`).
+///
+/// `D` is the design record kept for the getters: the [`SmithConfig`] it
+/// was designed from (the default, [`SpH::new`], host), or `()` when built
+/// from a coefficient record ([`SpH::from_coeffs`], target).
 #[derive(Debug, Clone, Copy)]
-pub struct SpH<T, const N: usize> {
-    config: SmithConfig,
+pub struct SpH<T, const N: usize, D = SmithConfig> {
+    design: D,
     frame: SmithFrame<T, N>,
     c: Pd<T>,
     h: HFilter<T>,
@@ -43,25 +93,92 @@ pub struct SpH<T, const N: usize> {
 }
 
 impl<T: Real, const N: usize> SpH<T, N> {
-    /// Builds SP-H from `config`; `k` of H comes from the delay the
+    /// Builds SP-H from `config` (host); `k` of H comes from the delay the
     /// predictor really implements.
     pub fn new(config: &SmithConfig) -> Result<Self> {
-        let frame = SmithFrame::new(config.model, config.ts_s, config.output_limit_v)?;
-        let l0 = frame.predictor.model_delay_s();
-        let mut hd = config.h_design()?;
-        hd.k = h_gain(&config.model, config.gains.kp, l0)?;
-        Ok(SpH {
-            config: *config,
-            frame,
-            c: Pd::new(config.gains, config.ts_s)?,
-            h: HFilter::new(hd, config.ts_s)?,
-            d_scale: T::of(disturbance_scale(&config.model, config.gains.kp, l0)),
-        })
+        let m = FrameCoeffs::<T>::discretise(config.model, config.ts_s, N)?;
+        SpH::build(&SpHCoeffs::of_model(config, &m)?, *config)
     }
 
     /// The configuration it was built from.
     pub fn config(&self) -> &SmithConfig {
-        &self.config
+        &self.design
+    }
+
+    /// H(s) as designed: `k` from the delay the predictor implements.
+    pub fn h_design(&self) -> HDesign {
+        let c = &self.design;
+        HDesign {
+            // Eq. 36 (the configuration was validated at construction).
+            k: c.gains.kp * self.model_delay_s() + c.model.b / c.model.a,
+            lambda_s: c.lambda_s,
+            method: c.h_method,
+        }
+    }
+
+    /// The delay the predictor implements, s.
+    pub fn model_delay_s(&self) -> f64 {
+        let c = &self.design;
+        DiscreteModel::new(c.model, c.ts_s).map_or(c.model.delay_s, |m| m.delay_s())
+    }
+
+    /// Bumpless start on a known constant load: models, H and d̂ set to the
+    /// steady state of a constant input disturbance `disturbance_v` (V), and
+    /// the tracker to the current reference and position (rad).
+    pub fn start_at(&mut self, reference_rad: T, measured_rad: T, disturbance_v: f64) {
+        self.reset();
+        if let Ok(m) = DiscreteModel::new(self.design.model, self.design.ts_s) {
+            self.frame.predictor.settle_at(&m, -disturbance_v);
+        }
+        let scale = self.d_scale.to_f64();
+        if scale > 0.0 {
+            self.h.set_output(T::of(disturbance_v / scale));
+        }
+        self.frame.tracker.start_at(reference_rad, measured_rad);
+    }
+
+    /// The same controller without its design record, as
+    /// [`SpH::from_coeffs`] builds it.
+    pub fn without_design(self) -> SpH<T, N, ()> {
+        SpH {
+            design: (),
+            frame: self.frame,
+            c: self.c,
+            h: self.h,
+            d_scale: self.d_scale,
+        }
+    }
+}
+
+impl<T: Real, const N: usize> SpH<T, N, ()> {
+    /// Builds SP-H from its run-time coefficients, with no `f64`, division
+    /// or libm: for the target. The record is checked (finite values, a
+    /// delay within the line, limits > 0, stable first-order poles).
+    pub fn from_coeffs(c: &SpHCoeffs<T>) -> Result<Self> {
+        SpH::build(c, ())
+    }
+}
+
+impl<T: Real, const N: usize, D> SpH<T, N, D> {
+    fn build(c: &SpHCoeffs<T>, design: D) -> Result<Self> {
+        Ok(SpH {
+            design,
+            frame: SmithFrame::from_coeffs(&c.frame)?,
+            c: Pd::from_coeffs(c.c)?,
+            h: HFilter::from_coeffs(c.h)?,
+            d_scale: rt::finite("d_scale", c.d_scale)?,
+        })
+    }
+
+    /// The run-time coefficients (a record [`SpH::from_coeffs`] rebuilds
+    /// this controller from).
+    pub fn coeffs(&self) -> SpHCoeffs<T> {
+        SpHCoeffs {
+            frame: self.frame.coeffs(),
+            c: self.c.coeffs(),
+            h: self.h.coeffs(),
+            d_scale: self.d_scale,
+        }
     }
 
     /// The discrete H(z).
@@ -73,22 +190,9 @@ impl<T: Real, const N: usize> SpH<T, N> {
     pub fn predictor(&self) -> &Predictor<T, N> {
         &self.frame.predictor
     }
-
-    /// Bumpless start on a known constant load: models, H and d̂ set to the
-    /// steady state of a constant input disturbance `disturbance_v` (V), and
-    /// the tracker to the current reference and position (rad).
-    pub fn start_at(&mut self, reference_rad: T, measured_rad: T, disturbance_v: f64) {
-        self.reset();
-        self.frame.predictor.settle_at(-disturbance_v);
-        let scale = self.d_scale.to_f64();
-        if scale > 0.0 {
-            self.h.set_output(T::of(disturbance_v / scale));
-        }
-        self.frame.tracker.start_at(reference_rad, measured_rad);
-    }
 }
 
-impl<T: Real, const N: usize> Scheme<T> for SpH<T, N> {
+impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpH<T, N, D> {
     fn scheme_name(&self) -> SchemeName {
         SchemeName::SpH
     }
@@ -122,7 +226,17 @@ impl<T: Real, const N: usize> Scheme<T> for SpH<T, N> {
         self.h.set_output(T::ZERO);
     }
 
-    fn is_finite(&self) -> bool {
-        (self.frame.probe() + self.c.probe() + self.h.probe()) == T::ZERO
+    fn probe(&self) -> T {
+        self.frame.probe() + self.c.probe() + self.h.probe()
+    }
+
+    /// The command `V_r = C − h` and the frame's sum (model velocities,
+    /// `δ`, model error), with the guard's applied and linear voltages. The
+    /// command covers C's and H's states: a non-finite state, or input,
+    /// makes it non-finite. The delay line needs no check: it holds only
+    /// linear voltages the guard has checked.
+    #[inline]
+    fn step_sum(&self) -> T {
+        self.frame.step_sum() + self.frame.signals().command_v
     }
 }

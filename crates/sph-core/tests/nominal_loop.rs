@@ -96,7 +96,7 @@ fn paper_preset_reproduces_eq_37_and_still_rejects() {
     let mut cfg = SmithConfig::paper();
     cfg.output_limit_v = 1e6;
     let c = SpH::<f64, 4>::new(&cfg).unwrap();
-    let hd = c.h_filter().design();
+    let hd = c.h_design();
     assert!((hd.k - 0.01529).abs() < 1e-5, "k = {}", hd.k);
     assert_eq!(hd.lambda_s, 0.05);
     let (y, _) = run(c, N);

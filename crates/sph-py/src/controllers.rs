@@ -927,7 +927,7 @@ impl SpH {
     /// k = Kp·L0 + B0/A0 of H(s) (eq. 36), V·s/rad, from the implemented delay.
     #[getter]
     fn k(slf: PyRef<'_, Self>) -> PyResult<f64> {
-        SpH::with(&slf, |s| s.h_filter().design().k)
+        SpH::with(&slf, |s| s.h_design().k)
     }
 
     /// The discretisation of H(s).
@@ -947,7 +947,7 @@ impl SpH {
     fn disturbance_scale(slf: PyRef<'_, Self>) -> PyResult<f64> {
         SpH::with(&slf, |s| {
             let c = s.config();
-            sph_core::disturbance_scale(&c.model, c.gains.kp, s.predictor().model_delay_s())
+            sph_core::disturbance_scale(&c.model, c.gains.kp, s.model_delay_s())
         })
     }
 
@@ -1302,7 +1302,7 @@ impl SpF {
     #[getter]
     fn beta_s(slf: PyRef<'_, Self>) -> PyResult<f64> {
         match &slf.as_super().inner {
-            AnyScheme::SpF(s) => Ok(s.config().beta_s(s.predictor().model_delay_s())),
+            AnyScheme::SpF(s) => Ok(s.config().beta_s(s.model_delay_s())),
             _ => Err(wrong_scheme()),
         }
     }
@@ -1377,7 +1377,7 @@ pub struct SpImpact;
 impl SpImpact {
     fn with<R>(slf: &PyRef<'_, Self>, f: impl FnOnce(&SpImpactConfig, f64) -> R) -> PyResult<R> {
         match &slf.as_super().inner {
-            AnyScheme::SpImpact(s) => Ok(f(s.config(), s.predictor().model_delay_s())),
+            AnyScheme::SpImpact(s) => Ok(f(s.config(), s.model_delay_s())),
             _ => Err(wrong_scheme()),
         }
     }

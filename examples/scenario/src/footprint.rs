@@ -15,7 +15,7 @@
 //! |---|---|---|
 //! | `Predictor` | delay line | `DelayLine<f32, 4>` |
 //! | `Predictor` | `omega_free`, `omega_delayed`, `delta`, `last_delayed_increment` | 4 × `f32` |
-//! | `Pd` | `d`, `prev` | `f32`, `Option<f32>` |
+//! | `Pd` | `d`, `prev`, `started` | 3 × `f32` |
 //! | `HFilter` | `h` | `f32` |
 //! | Smith frame (in `SpH`) | `model_error`, `signals` | `f32`, `Signals<f32>` |
 //! | `FrictionCompensator` | `last_v` | `f32` |
@@ -58,7 +58,7 @@ impl Footprint {
     pub fn measure() -> Self {
         let f = size_of::<f32>();
         let predictor = size_of::<DelayLine<f32, DELAY_LINE>>() + 4 * f;
-        let pd = f + size_of::<Option<f32>>();
+        let pd = 3 * f;
         let h = f;
         let sph = f + size_of::<Signals<f32>>();
         let friction = f;
