@@ -1,12 +1,12 @@
 //! Once running, a simulated sample allocates nothing: the plant's
 //! `Robot::advance_to` and `Robot::command` and each motor's controller step
-//! (through the friction-compensated drive, on its encoder reading), over
+//! (`step_counts` through the friction-compensated drive, on its encoder
+//! counts, as the simulator and firmware call it), over
 //! whole runs with stick/slip events, delay switches and a turn, counted by
 //! a global allocator. (This file holds one test: the counter is global.)
 
-use sph_core::{Encoder, Scheme};
+use sph_core::Scheme;
 use sph_sim::physics::{Integrator, Robot};
-use sph_sim::sim::{body_move, motor_drive, motor_scheme};
 use sph_sim::Scenario;
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
@@ -28,11 +28,12 @@ fn a_running_sample_allocates_nothing() {
         let model = s.robot_model().unwrap();
         let kin = model.kinematics;
         let mut robot = Robot::new(model, integrator).unwrap();
-        let scheme = motor_scheme(&s, "sp-h").unwrap();
+        let scheme = s.motor_scheme("sp-h").unwrap();
         let mut schemes = [scheme; 4];
-        let mut drives = [motor_drive(&s, "sp-h").unwrap(); 4];
-        let enc = Encoder::new(s.motor.counts_per_turn).unwrap();
-        let mv = body_move(&s).unwrap();
+        let mut drives = [s.motor_drive("sp-h").unwrap(); 4];
+        let enc = s.encoder().unwrap();
+        let rad_per_count = enc.rad_per_count();
+        let mv = s.body_move().unwrap();
         let ts = s.controller.ts_s;
         let n = (mv.total_s() / ts).ceil() as usize;
         let mut region = None;
@@ -47,9 +48,11 @@ fn a_running_sample_allocates_nothing() {
             let refs = mv.motor_angles_rad(&kin, t);
             let mut volts = [0.0; 4];
             for i in 0..4 {
-                let measured: f64 = enc.counts_to_rad(enc.rad_to_counts(theta[i]));
+                let counts = enc.rad_to_counts(theta[i]);
+                let x = refs[i] / rad_per_count;
+                let (whole, frac) = (x.floor(), x - x.floor());
                 volts[i] = schemes[i]
-                    .step_with(refs[i], measured, &mut drives[i])
+                    .step_counts(whole as i64, frac, counts, rad_per_count, &mut drives[i])
                     .applied_v;
             }
             robot.command(volts);

@@ -2,7 +2,7 @@
 //! travel, the break-away threshold of a parked robot, coasting to a stop
 //! under Coulomb friction, diagonal travel, and convergence in the step.
 
-use sph_core::plant::GRAVITY_M_S2;
+use sph_core::GRAVITY_M_S2;
 use sph_sim::physics::{Integrator, Robot, RobotModel, WheelMode};
 use sph_sim::Scenario;
 

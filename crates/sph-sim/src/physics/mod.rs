@@ -20,7 +20,7 @@
 //! `v = (u, w, r)` (forward m/s, left m/s, yaw rate rad/s). Perfect grip ties
 //! the motor-shaft speeds to the chassis by the Mecanum inverse kinematics
 //! (docs/frames-and-units.md), `ω = K·v` with `K` the 4×3 matrix of
-//! [`Mecanum::inverse`](sph_core::kinematics::Mecanum::inverse) (rows FL,
+//! [`Mecanum::inverse`](sph_core::Mecanum::inverse) (rows FL,
 //! FR, BL, BR, entries `±n/R`, `±n·l/R`).
 //!
 //! **Dynamics.** Each motor (eq. 3–4, motor frame) delivers to its wheel
