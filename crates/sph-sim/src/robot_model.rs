@@ -7,17 +7,6 @@ use crate::physics::{Integrator, MotorModel, RobotModel};
 use crate::scenario::{IntegratorChoice, Scenario};
 
 impl Scenario {
-    /// The integrator `sim` asks for, for a run sampled every `sample_s`
-    /// (s): `rk4` steps at most `min(sample_s, controller.ts_s/substeps)`.
-    pub fn integrator(&self, sample_s: f64) -> Integrator {
-        match self.sim.integrator {
-            IntegratorChoice::Exponential => Integrator::Exponential,
-            IntegratorChoice::Rk4 => Integrator::Rk4 {
-                h_max_s: sample_s.min(self.controller.ts_s / f64::from(self.sim.substeps.max(1))),
-            },
-        }
-    }
-
     /// The plant of this scenario (validated first): total mass, yaw
     /// inertia, geometry, four motors (nominal × `spread`, torques from the
     /// friction voltages through each `K_m`), slope and its heading in rad.
@@ -38,14 +27,25 @@ impl Scenario {
                 delay_s: m.delay_s + sp.delay_offset_s[i],
             }
         };
-        Ok(RobotModel {
-            mass_kg: s.total_mass_kg(),
-            yaw_inertia_kg_m2: s.robot.yaw_inertia_kg_m2,
-            kinematics: s.kinematics()?,
-            motors: [motor(0), motor(1), motor(2), motor(3)],
-            slope_rad: s.terrain.slope_deg.to_radians(),
-            ascent_heading_rad: s.terrain.ascent_heading_deg.to_radians(),
-        })
+        RobotModel::new(
+            s.total_mass_kg(),
+            s.robot.yaw_inertia_kg_m2,
+            s.kinematics()?,
+            [motor(0), motor(1), motor(2), motor(3)],
+            s.terrain.slope_deg.to_radians(),
+            s.terrain.ascent_heading_deg.to_radians(),
+        )
+    }
+
+    /// The integrator `sim` asks for, for a run sampled every `sample_s`
+    /// (s): `rk4` steps at most `min(sample_s, controller.ts_s/substeps)`.
+    pub fn integrator(&self, sample_s: f64) -> Integrator {
+        match self.sim.integrator {
+            IntegratorChoice::Exponential => Integrator::Exponential,
+            IntegratorChoice::Rk4 => Integrator::Rk4 {
+                h_max_s: sample_s.min(self.controller.ts_s / f64::from(self.sim.substeps.max(1))),
+            },
+        }
     }
 }
 

@@ -34,6 +34,7 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
     let enc = s.encoder()?;
     let rad_per_count = enc.rad_per_count();
     let ts = s.controller.ts_s;
+    let h = ts / f64::from(s.sim.substeps);
     let mut robot = Robot::new(s.robot_model()?, s.integrator(ts))?;
     let one = s.motor_scheme(scheme)?;
     let mut schemes = [one, one, one, one];
@@ -42,7 +43,7 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
     let n = ((mv.total_s() / ts) - 1e-9).ceil().max(0.0) as usize;
     let mut series = Series::default();
     series.reserve(n + 1);
-    let mut ref_pose = ReferencePose::new(&mv, ts / f64::from(s.sim.substeps));
+    let mut ref_pose = ReferencePose::new(&mv, h);
 
     for k in 0..=n {
         let t = k as f64 * ts;
