@@ -1,6 +1,6 @@
 //! The name sets sph-sim uses, each defined once: wheels, the control
 //! schemes and the friction compensator's in-band rules (sph-core's), the
-//! open-loop run's scheme name, and the [`name_set!`] macro that gives the
+//! open-loop run's scheme name, and the `name_set!` macro that gives the
 //! scenario's own choices (`friction.in_band`, `controller.model`,
 //! `model.source`) their `as_str`, `FromStr` and `ALL`.
 //!

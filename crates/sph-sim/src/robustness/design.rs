@@ -9,7 +9,7 @@ use sph_core::{
 
 use crate::linear::Result;
 
-/// The name of `scheme` and the Smith configuration from which [`phi`]
+/// The name of `scheme` and the Smith configuration from which [`phi`](super::phi)
 /// rebuilds exactly the design it implements.
 ///
 /// SP and SP-H carry one; SP-F and SP-IMPACT put their filter time constant

@@ -4,7 +4,7 @@
 //! A scenario file may give only the keys it changes; every other key comes
 //! from the `paper` scenario (or from the built-in named by an optional
 //! top-level `base = "NAME"`). An unknown key, a value of the wrong type or
-//! a value out of range is an [`Error::Scenario`] naming the dotted key
+//! a value out of range is an [`Error::Scenario`](crate::Error::Scenario) naming the dotted key
 //! (`terrain.slope_deg`) and the reason.
 //!
 //! ```
