@@ -17,7 +17,10 @@
  * The step functions use f32 add/multiply/compare only (no division, no
  * library calls; scripts/firmware counts their instructions on a
  * Cortex-M4F); call one of them once per sample period. sph_sph_init does the
- * f64 design work (soft-float on an M4F).
+ * f64 design work (soft-float on an M4F); sph_sph_init_coeffs builds the same
+ * controller from coefficients computed on the host (sph_sph_coeffs, or the
+ * initialiser `sph-sim export CONFIG --c` writes) with float operations only:
+ * no double, no division, no libm on the target.
  *
  * SPDX-License-Identifier: MIT OR Apache-2.0
  */
@@ -32,7 +35,7 @@ extern "C" {
 #endif
 
 /* Version of this ABI: sph_abi_version() must return it. */
-#define SPH_ABI_VERSION 1u
+#define SPH_ABI_VERSION 2u
 
 /* Size of sph_sph_t in bytes; 8-byte aligned. */
 #define SPH_STATE_SIZE 640u
@@ -47,7 +50,7 @@ extern "C" {
 #define SPH_ERR_OUT_OF_RANGE (-6)     /* a parameter is out of range */
 #define SPH_ERR_NULL_POINTER (-7)     /* a pointer argument is NULL */
 #define SPH_ERR_BAD_ENUM (-8)         /* unknown h_method / friction_in_band */
-#define SPH_ERR_NOT_INITIALISED (-9)  /* state not initialised by sph_sph_init */
+#define SPH_ERR_NOT_INITIALISED (-9)  /* state not initialised by sph_sph_init(_coeffs) */
 
 /* sph_config_t.h_method: discretisation of H(s) = k s / (1 + lambda s). */
 #define SPH_H_TUSTIN 0
@@ -90,6 +93,36 @@ typedef struct sph_config {
     int32_t friction_in_band;  /* SPH_IN_BAND_* */
     int32_t reserved;          /* set to 0 */
 } sph_config_t;
+
+/* Run-time coefficients of the controller (SP-H and its drive), float only:
+ * what sph_sph_init_coeffs builds the controller from. Computed on the host
+ * by sph_sph_coeffs() or written by `sph-sim export CONFIG --c`. */
+typedef struct sph_sph_coeffs {
+    float phi12;              /* predictor: Phi12, s */
+    float phi22;              /* predictor: Phi22 = exp(-B0 Ts), in [0, 1] */
+    float g_th;               /* predictor: Gamma_theta of a sample, rad/V */
+    float g_om;               /* predictor: Gamma_omega of a sample, rad/(V s) */
+    float ga_th;              /* predictor: weight of u[k-whole] on theta, rad/V */
+    float ga_om;              /* predictor: weight of u[k-whole] on omega, rad/(V s) */
+    float gb_th;              /* predictor: weight of u[k-whole-1] on theta, rad/V */
+    float gb_om;              /* predictor: weight of u[k-whole-1] on omega, rad/(V s) */
+    uint32_t delay_whole;     /* whole samples of the model delay (<= 3) */
+    float output_limit_v;     /* SP-H's own output limit, V (> 0) */
+    float max_increment_rad;  /* input stage's jump limit per sample, rad (INFINITY: none) */
+    float kp;                 /* C(z) proportional gain, V/rad (> 0) */
+    float pd_a;               /* C(z) derivative pole, |pd_a| < 1 */
+    float pd_b;               /* C(z) derivative gain, V/rad (0: P) */
+    float h_a;                /* H(z) pole, |h_a| < 1 */
+    float h_b;                /* H(z) gain, V/rad */
+    float d_scale;            /* d_hat = d_scale * h */
+    float drive_limit_v;      /* drive saturation +-V, V (> 0) */
+    float friction_min_v;     /* eq. 38 V_f^min, V */
+    float friction_coulomb_v; /* eq. 38 V_f^K, V */
+    float friction_band_rad;  /* eq. 38 e_min, rad */
+    int32_t friction_enabled; /* non-zero: compensator on */
+    int32_t friction_in_band; /* SPH_IN_BAND_* */
+    int32_t reserved;         /* set to 0 */
+} sph_sph_coeffs_t;
 
 /* One sample from increments: exact for encoder counts however far the
  * robot drives (only error and increments are used by the control law). */
@@ -145,6 +178,19 @@ int32_t sph_config_paper(sph_config_t *out);
 /* Builds the controller into *state (which may be uninitialised memory).
  * Returns SPH_OK or SPH_ERR_*; on error the state is marked uninitialised. */
 int32_t sph_sph_init(sph_sph_t *state, const sph_config_t *config);
+
+/* The run-time coefficients of *config (the double design work, as
+ * sph_sph_init does it): a host computes them once, a target stores them.
+ * Returns SPH_OK or SPH_ERR_*. */
+int32_t sph_sph_coeffs(const sph_config_t *config, sph_sph_coeffs_t *out);
+
+/* Builds the controller into *state from run-time coefficients, with float
+ * operations only (no double, no division, no libm): the same controller
+ * sph_sph_init builds from the config they were computed from. The record is
+ * checked (finite values, a delay within the 4-sample line, limits > 0, stable
+ * poles). Returns SPH_OK or SPH_ERR_*; on error the state is marked
+ * uninitialised. */
+int32_t sph_sph_init_coeffs(sph_sph_t *state, const sph_sph_coeffs_t *coeffs);
 
 /* One sample from absolute angles (rad); returns the voltage to apply (V).
  * Returns 0 if state is NULL or not initialised, or if the sample is refused

@@ -15,7 +15,9 @@
 use core::ffi::c_char;
 use core::ptr::{addr_of, addr_of_mut};
 
-use crate::{code, Config, Controller, FaultC, SampleC, SignalsC, State, ABI_VERSION, STATE_SIZE};
+use crate::{
+    code, CoeffsC, Config, Controller, FaultC, SampleC, SignalsC, State, ABI_VERSION, STATE_SIZE,
+};
 
 /// The controller of an initialised `state`, or `None`.
 ///
@@ -119,6 +121,56 @@ pub unsafe extern "C" fn sph_sph_init(state: *mut State, config: *const Config) 
     }
     let config = unsafe { config.read() };
     match Controller::new(&config) {
+        Ok(c) => {
+            unsafe { state.write(State::new(c)) };
+            code::OK
+        }
+        Err(e) => {
+            unsafe { addr_of_mut!((*state).controller.magic).write(0) };
+            e
+        }
+    }
+}
+
+/// `int32_t sph_sph_coeffs(const sph_config_t *config, sph_sph_coeffs_t *out)`:
+/// the run-time coefficients of `config` (the `double` design work; a host
+/// computes them once, a target only stores them).
+///
+/// # Safety
+/// `config` is NULL or valid for reads of a `sph_config_t`; `out` is NULL
+/// or valid for writes of a `sph_sph_coeffs_t`.
+#[no_mangle]
+pub unsafe extern "C" fn sph_sph_coeffs(config: *const Config, out: *mut CoeffsC) -> i32 {
+    if config.is_null() || out.is_null() {
+        return code::NULL_POINTER;
+    }
+    match CoeffsC::design(&unsafe { config.read() }) {
+        Ok(c) => {
+            unsafe { out.write(c) };
+            code::OK
+        }
+        Err(e) => e,
+    }
+}
+
+/// `int32_t sph_sph_init_coeffs(sph_sph_t *state, const sph_sph_coeffs_t *coeffs)`:
+/// builds the controller into `state` from run-time coefficients, with
+/// `float` operations only (no `double`, no division, no libm). On error
+/// `state` is marked not initialised.
+///
+/// # Safety
+/// `state` is NULL or valid for writes of a `sph_sph_t`; `coeffs` is NULL
+/// or valid for reads of a `sph_sph_coeffs_t`.
+#[no_mangle]
+pub unsafe extern "C" fn sph_sph_init_coeffs(state: *mut State, coeffs: *const CoeffsC) -> i32 {
+    if state.is_null() {
+        return code::NULL_POINTER;
+    }
+    if coeffs.is_null() {
+        unsafe { addr_of_mut!((*state).controller.magic).write(0) };
+        return code::NULL_POINTER;
+    }
+    match Controller::from_coeffs(&unsafe { coeffs.read() }) {
         Ok(c) => {
             unsafe { state.write(State::new(c)) };
             code::OK

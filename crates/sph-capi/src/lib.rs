@@ -24,8 +24,9 @@ pub mod ffi;
 
 use core::mem::{align_of, size_of};
 use sph_core::{
-    Actuation, Drive, Error, FaultKind, FaultStatus, FrictionParams, HDiscretisation, InBand,
-    PdGains, Plant, Reason, Sample, Scheme, Signals, SmithConfig, SpH,
+    Actuation, Drive, DriveCoeffs, Error, FaultKind, FaultStatus, FrameCoeffs, FrictionCoeffs,
+    FrictionParams, HCoeffs, HDiscretisation, InBand, ModelCoeffs, PdCoeffs, PdGains, Plant,
+    Reason, Sample, Scheme, Signals, SmithConfig, SpH, SpHCoeffs,
 };
 
 /// Delay-line capacity of the C API's controller, samples.
@@ -39,7 +40,7 @@ pub const STATE_ALIGN: usize = 8;
 
 /// Version of the C ABI (`SPH_ABI_VERSION`): bumped on any change of a
 /// struct layout, constant or signature in `sph.h`.
-pub const ABI_VERSION: u32 = 1;
+pub const ABI_VERSION: u32 = 2;
 
 /// Marks an initialised state ("SPH1").
 const MAGIC: u32 = 0x5350_4831;
@@ -281,6 +282,156 @@ impl Config {
     }
 }
 
+/// Run-time coefficients of SP-H and the drive (`sph_sph_coeffs_t`),
+/// `float` only: what [`sph_core::SpHCoeffs`] and [`sph_core::DriveCoeffs`]
+/// hold, flattened. The host computes them (`sph_sph_coeffs`, or
+/// `sph-sim export CONFIG --c`); `sph_sph_init_coeffs` builds the controller
+/// from them with no `double`, no division and no libm.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CoeffsC {
+    /// Predictor: `Φ₁₂`, s.
+    pub phi12: f32,
+    /// Predictor: `Φ₂₂ = e^(−B·Ts)`.
+    pub phi22: f32,
+    /// Predictor: `Γθ` of a full sample, rad/V.
+    pub g_th: f32,
+    /// Predictor: `Γω` of a full sample, rad/(V·s).
+    pub g_om: f32,
+    /// Predictor: weight of `u[k−whole]` on θ, rad/V.
+    pub ga_th: f32,
+    /// Predictor: weight of `u[k−whole]` on ω, rad/(V·s).
+    pub ga_om: f32,
+    /// Predictor: weight of `u[k−whole−1]` on θ, rad/V.
+    pub gb_th: f32,
+    /// Predictor: weight of `u[k−whole−1]` on ω, rad/(V·s).
+    pub gb_om: f32,
+    /// Whole samples of the model delay (at most 3 for the 4-sample line).
+    pub delay_whole: u32,
+    /// SP-H's own output limit, V.
+    pub output_limit_v: f32,
+    /// Input stage's jump limit, rad per sample (`INFINITY`: none).
+    pub max_increment_rad: f32,
+    /// C(z): `Kp`, V/rad.
+    pub kp: f32,
+    /// C(z): derivative pole.
+    pub pd_a: f32,
+    /// C(z): derivative gain, V/rad.
+    pub pd_b: f32,
+    /// H(z): pole.
+    pub h_a: f32,
+    /// H(z): gain, V/rad.
+    pub h_b: f32,
+    /// `d̂ = d_scale·h`.
+    pub d_scale: f32,
+    /// Drive: saturation ±V, V.
+    pub drive_limit_v: f32,
+    /// Drive: eq. 38 minimum kick `V_f^min`, V.
+    pub friction_min_v: f32,
+    /// Drive: eq. 38 Coulomb offset `V_f^K`, V.
+    pub friction_coulomb_v: f32,
+    /// Drive: eq. 38 error band `e_min`, rad.
+    pub friction_band_rad: f32,
+    /// Non-zero: friction compensator on.
+    pub friction_enabled: i32,
+    /// In-band rule: one of [`in_band`].
+    pub friction_in_band: i32,
+    /// Reserved, set to 0.
+    pub reserved: i32,
+}
+
+impl CoeffsC {
+    /// From sph-core's records.
+    pub fn from_core(sph: &SpHCoeffs<f32>, drive: &DriveCoeffs<f32>) -> Self {
+        let m = &sph.frame.model;
+        let f = drive.friction.unwrap_or(FrictionCoeffs {
+            min_v: 0.0,
+            coulomb_v: 0.0,
+            band_rad: 0.0,
+            in_band: InBand::HoldLoad,
+        });
+        CoeffsC {
+            phi12: m.phi12,
+            phi22: m.phi22,
+            g_th: m.g_th,
+            g_om: m.g_om,
+            ga_th: m.ga_th,
+            ga_om: m.ga_om,
+            gb_th: m.gb_th,
+            gb_om: m.gb_om,
+            delay_whole: m.whole,
+            output_limit_v: sph.frame.limit_v,
+            max_increment_rad: sph.frame.max_increment_rad,
+            kp: sph.c.kp,
+            pd_a: sph.c.a,
+            pd_b: sph.c.b,
+            h_a: sph.h.a,
+            h_b: sph.h.b,
+            d_scale: sph.d_scale,
+            drive_limit_v: drive.limit_v,
+            friction_min_v: f.min_v,
+            friction_coulomb_v: f.coulomb_v,
+            friction_band_rad: f.band_rad,
+            friction_enabled: i32::from(drive.friction.is_some()),
+            friction_in_band: index_of(&InBand::ALL, f.in_band),
+            reserved: 0,
+        }
+    }
+
+    /// To sph-core's records (no `f64`); an unknown in-band rule is
+    /// [`code::BAD_ENUM`]. The records are checked when the controller is
+    /// built from them.
+    pub fn to_core(&self) -> core::result::Result<(SpHCoeffs<f32>, DriveCoeffs<f32>), i32> {
+        let rule = at_index(&InBand::ALL, self.friction_in_band)?;
+        let sph = SpHCoeffs {
+            frame: FrameCoeffs {
+                model: ModelCoeffs {
+                    phi12: self.phi12,
+                    phi22: self.phi22,
+                    g_th: self.g_th,
+                    g_om: self.g_om,
+                    ga_th: self.ga_th,
+                    ga_om: self.ga_om,
+                    gb_th: self.gb_th,
+                    gb_om: self.gb_om,
+                    whole: self.delay_whole,
+                },
+                limit_v: self.output_limit_v,
+                max_increment_rad: self.max_increment_rad,
+            },
+            c: PdCoeffs {
+                kp: self.kp,
+                a: self.pd_a,
+                b: self.pd_b,
+            },
+            h: HCoeffs {
+                a: self.h_a,
+                b: self.h_b,
+            },
+            d_scale: self.d_scale,
+        };
+        let drive = DriveCoeffs {
+            friction: (self.friction_enabled != 0).then_some(FrictionCoeffs {
+                min_v: self.friction_min_v,
+                coulomb_v: self.friction_coulomb_v,
+                band_rad: self.friction_band_rad,
+                in_band: rule,
+            }),
+            limit_v: self.drive_limit_v,
+        };
+        Ok((sph, drive))
+    }
+
+    /// The coefficients of a C configuration (host: the `f64` design).
+    pub fn design(config: &Config) -> core::result::Result<Self, i32> {
+        let (smith, friction) = config.to_core()?;
+        let sph = SpH::<f32, DELAY_LINE>::new(&smith).map_err(|e| error_code(&e))?;
+        let drive =
+            DriveCoeffs::design(friction, smith.output_limit_v).map_err(|e| error_code(&e))?;
+        Ok(Self::from_core(&sph.coeffs(), &drive))
+    }
+}
+
 /// One sample's inputs (`sph_sample_t`), motor-shaft radians; see
 /// [`sph_core::Sample`]. Increments let firmware feed exact encoder
 /// differences however far the robot has driven.
@@ -340,25 +491,43 @@ impl From<&Signals<f32>> for SignalsC {
     }
 }
 
-/// The controller behind the opaque state.
+/// The controller behind the opaque state (built on the host design or
+/// from coefficients, it keeps no `f64` design record).
 #[derive(Debug, Clone, Copy)]
 pub struct Controller {
     magic: u32,
-    sph: SpH<f32, DELAY_LINE>,
+    sph: SpH<f32, DELAY_LINE, ()>,
     drive: Drive<f32>,
 }
 
 impl Controller {
-    /// Builds from a C configuration; errors are [`code`] values.
+    /// Builds from a C configuration (the `f64` design); errors are
+    /// [`code`] values.
     pub fn new(config: &Config) -> core::result::Result<Self, i32> {
         let (smith, friction) = config.to_core()?;
         let sph = SpH::new(&smith).map_err(|e| error_code(&e))?;
         let drive = Drive::new(friction, smith.output_limit_v).map_err(|e| error_code(&e))?;
         Ok(Controller {
             magic: MAGIC,
-            sph,
+            sph: sph.without_design(),
             drive,
         })
+    }
+
+    /// Builds from run-time coefficients, with `float` operations only;
+    /// errors are [`code`] values.
+    pub fn from_coeffs(coeffs: &CoeffsC) -> core::result::Result<Self, i32> {
+        let (sph, drive) = coeffs.to_core()?;
+        Ok(Controller {
+            magic: MAGIC,
+            sph: SpH::from_coeffs(&sph).map_err(|e| error_code(&e))?,
+            drive: Drive::from_coeffs(&drive).map_err(|e| error_code(&e))?,
+        })
+    }
+
+    /// The run-time coefficients of this controller.
+    pub fn coeffs(&self) -> CoeffsC {
+        CoeffsC::from_core(&self.sph.coeffs(), &self.drive.coeffs())
     }
 
     /// One sample from absolute angles (rad) through sph-core's input stage

@@ -11,7 +11,7 @@
 #![allow(unsafe_code)] // exercises the FFI functions as C would
 
 use sph_capi::ffi::*;
-use sph_capi::{code, fault, Config, FaultC, SampleC, SignalsC, State, STATE_SIZE};
+use sph_capi::{code, fault, CoeffsC, Config, FaultC, SampleC, SignalsC, State, STATE_SIZE};
 use sph_core::{Drive, FrictionParams, InBand, Scheme, SmithConfig, SpH};
 use std::fmt::Write as _;
 use std::mem::{offset_of, size_of, MaybeUninit};
@@ -130,12 +130,13 @@ fn render() -> String {
          * computed by sph-core (SpH<f32, 4> + Drive) on the host; f32 as bit patterns. */\n\
          #ifndef SPH_TEST_VECTORS_H\n#define SPH_TEST_VECTORS_H\n#include <stdint.h>\n",
     );
-    let defines: [(&str, String); 15] = [
+    let defines: [(&str, String); 16] = [
         ("SPH_VEC_STEPS", STEPS.to_string()),
         ("SPH_RUST_SIZEOF_CONFIG", size_of::<Config>().to_string()),
         ("SPH_RUST_SIZEOF_SAMPLE", size_of::<SampleC>().to_string()),
         ("SPH_RUST_SIZEOF_SIGNALS", size_of::<SignalsC>().to_string()),
         ("SPH_RUST_SIZEOF_FAULT", size_of::<FaultC>().to_string()),
+        ("SPH_RUST_SIZEOF_COEFFS", size_of::<CoeffsC>().to_string()),
         (
             "SPH_RUST_OFFSETOF_CONFIG_H_METHOD",
             offset_of!(Config, h_method).to_string(),
@@ -300,6 +301,57 @@ fn ffi_matches_sph_core_bit_for_bit() {
     assert!(unsafe { sph_sph_step(st.as_mut_ptr(), 10.0, 0.0) }.is_finite());
     assert_eq!(unsafe { sph_sph_fault(st.as_ptr(), &mut f) }, code::OK);
     assert_eq!((f.active, f.count), (0, 1));
+}
+
+#[test]
+fn init_from_coefficients_is_the_same_controller() {
+    let (out, sig) = expected();
+    let mut cfg = MaybeUninit::<Config>::uninit();
+    assert_eq!(
+        unsafe { sph_config_paper_exact(cfg.as_mut_ptr()) },
+        code::OK
+    );
+    let cfg = unsafe { cfg.assume_init() };
+    let mut k = CoeffsC::default();
+    assert_eq!(unsafe { sph_sph_coeffs(&cfg, &mut k) }, code::OK);
+    // The record sph-core designs for the same configuration.
+    let smith = SmithConfig::paper_exact();
+    let core = sph_core::SpHCoeffs::<f32>::design(&smith).unwrap();
+    let drive = sph_core::DriveCoeffs::<f32>::design(
+        Some(FrictionParams::paper(InBand::HoldLoad)),
+        smith.output_limit_v,
+    )
+    .unwrap();
+    assert_eq!(k, CoeffsC::from_core(&core, &drive));
+    assert_eq!(k.to_core(), Ok((core, drive)));
+    let mut st = MaybeUninit::<State>::uninit();
+    assert_eq!(
+        unsafe { sph_sph_init_coeffs(st.as_mut_ptr(), &k) },
+        code::OK
+    );
+    for (i, &(r, y)) in inputs().iter().enumerate() {
+        let v = unsafe { sph_sph_step(st.as_mut_ptr(), r, y) };
+        assert_eq!(v.to_bits(), out[i].to_bits(), "step {i}");
+    }
+    let mut s = SignalsC::default();
+    assert_eq!(unsafe { sph_sph_signals(st.as_ptr(), &mut s) }, code::OK);
+    assert_eq!(s, sig);
+    // Bad records.
+    let mut bad = |f: &dyn Fn(&mut CoeffsC)| {
+        let mut b = k;
+        f(&mut b);
+        unsafe { sph_sph_init_coeffs(st.as_mut_ptr(), &b) }
+    };
+    assert_eq!(bad(&|b| b.friction_in_band = 7), code::BAD_ENUM);
+    assert_eq!(bad(&|b| b.delay_whole = 4), code::EXCEEDS_CAPACITY);
+    assert_eq!(bad(&|b| b.phi22 = 1.5), code::UNSTABLE);
+    assert_eq!(bad(&|b| b.drive_limit_v = -1.0), code::NOT_POSITIVE);
+    assert_eq!(bad(&|b| b.g_om = f32::INFINITY), code::NOT_FINITE);
+    assert_eq!(unsafe { sph_sph_step(st.as_mut_ptr(), 1.0, 0.0) }, 0.0);
+    assert_eq!(
+        unsafe { sph_sph_init_coeffs(std::ptr::null_mut(), &k) },
+        code::NULL_POINTER
+    );
 }
 
 #[test]

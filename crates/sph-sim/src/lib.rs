@@ -34,6 +34,7 @@
 use std::path::Path;
 
 pub mod error;
+pub mod export;
 pub mod identify;
 pub mod linear;
 pub mod log;

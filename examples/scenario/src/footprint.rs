@@ -2,10 +2,9 @@
 //! on the platform that runs it.
 //!
 //! Two figures:
-//! - **object bytes**: `SpH<f32, 4>` plus `Drive<f32>` as sph-core stores
-//!   them. Besides the run-time state and the `f32` coefficients they keep
-//!   the `f64` design records (`SmithConfig`, the `DiscreteModel`, the
-//!   gains, H's design, the friction parameters) that the getters return.
+//! - **object bytes**: `SpH<f32, 4, ()>` plus `Drive<f32>` as sph-core
+//!   stores them: the run-time state and the `f32` coefficients (built from
+//!   a coefficient record, they keep no `f64` design record).
 //! - **state bytes**: what a step writes, the part that must live in RAM
 //!   (the rest is constant after construction). sph-core keeps it in
 //!   private fields, so it is summed here from the types of those fields.
@@ -41,7 +40,7 @@ pub const STATE_BUDGET_BYTES: usize = 128;
 /// Sizes on the running platform, bytes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Footprint {
-    /// `size_of::<SpH<f32, 4>>()`.
+    /// `size_of::<SpH<f32, 4, ()>>()`.
     pub controller_object: usize,
     /// `size_of::<Drive<f32>>()`.
     pub drive_object: usize,
@@ -75,7 +74,7 @@ impl Footprint {
     pub fn write<W: Write>(&self, w: &mut W, label: &str) -> fmt::Result {
         writeln!(
             w,
-            "# {label} size_of SpH<f32,{DELAY_LINE}>: {} B, Drive<f32>: {} B, object total: {} B",
+            "# {label} size_of SpH<f32,{DELAY_LINE},()>: {} B, Drive<f32>: {} B, object total: {} B",
             self.controller_object,
             self.drive_object,
             self.controller_object + self.drive_object

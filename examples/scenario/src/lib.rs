@@ -5,9 +5,10 @@
 //! (`examples/firmware-host`), so both execute the same instructions' worth
 //! of IEEE-754 arithmetic on the same inputs and must print the same bits.
 //!
-//! - **Controller**: sph-core's SP-H (`SpH<f32, 4>`, exact 53.9 ms model
+//! - **Controller**: sph-core's SP-H (`SpH<f32, 4, ()>`, exact 53.9 ms model
 //!   delay, paper tuning) followed by the friction compensator of eq. 38
-//!   ([`InBand::HoldLoad`]) and ±8.7 V saturation. The run is made twice,
+//!   ([`sph_core::InBand::HoldLoad`]) and ±8.7 V saturation, built from the
+//!   coefficient record the host exported ([`build_controller`]). The run is made twice,
 //!   through two entry points kept out of line so that their code, stack
 //!   and instruction count can be measured on the target:
 //!   [`controller_step`], the production path (sph-core's count-based
@@ -38,15 +39,16 @@ pub mod footprint;
 
 use core::fmt::{self, Write};
 use sph_core::{
-    Actuation, Actuator, ActuatorInput, DelaySplit, Drive, Encoder, FrictionParams, InBand,
-    Interval, MotorPhysics, Real, Result, Sample, Scheme, SmithConfig, SpH, Trapezoid,
+    Actuation, Actuator, ActuatorInput, DelaySplit, Drive, Encoder, Interval, MotorPhysics, Real,
+    Result, Sample, Scheme, SpH, Trapezoid,
 };
 
 /// Delay-line capacity of the controller, samples (`⌈0.0539/0.025⌉ = 3 ≤ 4`).
 pub const DELAY_LINE: usize = 4;
 
-/// The controller type the firmware runs.
-pub type Controller = SpH<f32, DELAY_LINE>;
+/// The controller type the firmware runs: SP-H built from coefficients (no
+/// design record).
+pub type Controller = SpH<f32, DELAY_LINE, ()>;
 
 /// Format version of the report lines (bump when the line layout changes).
 pub const REPORT_VERSION: u32 = 1;
@@ -92,58 +94,26 @@ impl ScenarioConfig {
     }
 }
 
-/// An identified controller model, built in at compile time (see
-/// [`CONTROLLER_CONFIG`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControllerModel {
-    /// A0, rad/(V·s²), motor shaft.
-    pub a: f64,
-    /// B0, 1/s.
-    pub b: f64,
-    /// Model delay L0, s.
-    pub delay_s: f64,
-    /// H(s) time constant λ, s.
-    pub lambda_s: f64,
-    /// Coulomb voltage the compensator adds, V.
-    pub coulomb_v: f64,
-    /// Minimum kick `V_f^min`, V.
-    pub min_v: f64,
-}
+// The controller's coefficient record (`CONTROLLER_SPH`, `CONTROLLER_DRIVE`,
+// `CONTROLLER_DELAY_SAMPLES`, `CONTROLLER_TS_S`), exported on the host by
+// `sph-sim export` (`src/controller_coeffs.rs`, or the file
+// `SPH_CONTROLLER_COEFFS` names at build time; see build.rs).
+include!(concat!(env!("OUT_DIR"), "/controller_coeffs.rs"));
 
-// `CONTROLLER_CONFIG`: `None` unless the build ran with
-// `SPH_CONTROLLER_CONFIG=ctl.toml` (the file `sph-sim identify LOG.mcap
-// --write-config ctl.toml` writes); see build.rs.
-include!(concat!(env!("OUT_DIR"), "/controller_config.rs"));
+const _: () = assert!(CONTROLLER_DELAY_SAMPLES <= DELAY_LINE);
 
-/// Builds the firmware's controller: SP-H with `SmithConfig::paper_exact()`
-/// and the drive (eq. 38 with [`InBand::HoldLoad`], ±8.7 V) — or, when
-/// [`CONTROLLER_CONFIG`] is set at build time, SP-H tuned by the paper's
-/// rules (`SmithConfig::exact`: double pole at −B0/2, k of eq. 36) on the
-/// identified model at Ts = 25 ms, with its λ and friction voltages.
+/// Builds the firmware's controller from the exported record: SP-H
+/// ([`CONTROLLER_SPH`]) and the drive ([`CONTROLLER_DRIVE`]: eq. 38 with
+/// [`sph_core::InBand::HoldLoad`], ±8.7 V for the paper's record). No `f64`, no
+/// division, no libm: `scripts/firmware` checks the minimal image's symbols.
 ///
 /// Out of line so a minimal firmware can measure the construction code.
 #[inline(never)]
 pub fn build_controller() -> Result<(Controller, Drive<f32>)> {
-    let (config, friction) = match CONTROLLER_CONFIG {
-        None => (
-            SmithConfig::paper_exact(),
-            FrictionParams::paper(InBand::HoldLoad),
-        ),
-        Some(m) => {
-            let plant = sph_core::Plant::new(m.a, m.b, m.delay_s)?;
-            let mut c = SmithConfig::exact(plant, sph_core::PAPER_TS_S)?;
-            c.lambda_s = m.lambda_s;
-            let f = FrictionParams {
-                min_v: m.min_v,
-                coulomb_v: m.coulomb_v,
-                ..FrictionParams::paper(InBand::HoldLoad)
-            };
-            (c, f)
-        }
-    };
-    let ctl = Controller::new(&config)?;
-    let drive = Drive::new(Some(friction), config.output_limit_v)?;
-    Ok((ctl, drive))
+    Ok((
+        Controller::from_coeffs(&CONTROLLER_SPH)?,
+        Drive::from_coeffs(&CONTROLLER_DRIVE)?,
+    ))
 }
 
 /// One encoder pulse of the paper's encoder, rad at the motor (π/2).
@@ -519,7 +489,7 @@ impl Scenario {
     /// The experiment `cfg` with the firmware's controller, through `path`.
     pub fn new(cfg: &ScenarioConfig, path: Path) -> Result<Self> {
         let (ctl, drive) = build_controller()?;
-        let ts_s = ctl.config().ts_s;
+        let ts_s = CONTROLLER_TS_S;
         let physics = MotorPhysics::paper();
         let trajectory = Trapezoid::new(cfg.distance_m, cfg.speed_m_s, cfg.accel_m_s2, cfg.hold_s)?;
         let m_per_rad = physics.travel_m_per_rad();

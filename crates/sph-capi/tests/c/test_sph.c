@@ -16,6 +16,7 @@
 
 #include "sph.h"
 #include "vectors.h"
+#include "coeffs_paper.h" /* written by `sph-sim export --c` (sph_sim::export) */
 
 /* Provided by the platform file. */
 void platform_write(const char *s);
@@ -175,6 +176,7 @@ static void test_layout(void) {
     check(sizeof(sph_sample_t) == SPH_RUST_SIZEOF_SAMPLE, "sizeof(sph_sample_t)");
     check(sizeof(sph_signals_t) == SPH_RUST_SIZEOF_SIGNALS, "sizeof(sph_signals_t)");
     check(sizeof(sph_fault_t) == SPH_RUST_SIZEOF_FAULT, "sizeof(sph_fault_t)");
+    check(sizeof(sph_sph_coeffs_t) == SPH_RUST_SIZEOF_COEFFS, "sizeof(sph_sph_coeffs_t)");
     check(offsetof(sph_config_t, h_method) == SPH_RUST_OFFSETOF_CONFIG_H_METHOD,
           "offsetof(sph_config_t, h_method)");
     check(offsetof(sph_config_t, reserved) == SPH_RUST_OFFSETOF_CONFIG_RESERVED,
@@ -211,6 +213,46 @@ static void test_errors(void) {
     check(sph_strerror(SPH_ERR_EXCEEDS_CAPACITY) != NULL, "sph_strerror");
     sph_config_paper(&cfg);
     check(cfg.delay_s == 0.05 && cfg.ts_s == 0.025, "sph_config_paper: 2-sample model delay");
+    {
+        sph_sph_coeffs_t k = sph_paper_coeffs;
+        check_eq_i(sph_sph_coeffs(NULL, &k), SPH_ERR_NULL_POINTER, "sph_sph_coeffs(NULL, k)");
+        check_eq_i(sph_sph_init_coeffs(NULL, &k), SPH_ERR_NULL_POINTER, "init_coeffs(NULL, k)");
+        check_eq_i(sph_sph_init_coeffs(&bad, NULL), SPH_ERR_NULL_POINTER, "init_coeffs(state, NULL)");
+        k.friction_in_band = 9;
+        check_eq_i(sph_sph_init_coeffs(&bad, &k), SPH_ERR_BAD_ENUM, "init_coeffs with a bad rule");
+        k = sph_paper_coeffs;
+        k.delay_whole = 7;
+        check_eq_i(sph_sph_init_coeffs(&bad, &k), SPH_ERR_EXCEEDS_CAPACITY, "init_coeffs with 8 samples");
+        k = sph_paper_coeffs;
+        k.h_a = 1.5f;
+        check_eq_i(sph_sph_init_coeffs(&bad, &k), SPH_ERR_UNSTABLE, "init_coeffs with |h_a| > 1");
+        k = sph_paper_coeffs;
+        k.kp = from_bits(0x7fc00000u);
+        check_eq_i(sph_sph_init_coeffs(&bad, &k), SPH_ERR_NOT_FINITE, "init_coeffs with kp = NaN");
+        check(sph_sph_step(&bad, 1.0f, 0.0f) == 0.0f, "step after a failed init_coeffs returns 0");
+    }
+}
+
+/* The controller from coefficients: those sph_sph_coeffs computes and the
+ * exported initialiser are the same bits, and both run the vectors exactly. */
+static void test_coeffs(const sph_config_t *cfg) {
+    sph_sph_coeffs_t k;
+    size_t i;
+    const unsigned char *a = (const unsigned char *)&k;
+    const unsigned char *b = (const unsigned char *)&sph_paper_coeffs;
+    int same = 1;
+    check_eq_i(sph_sph_coeffs(cfg, &k), SPH_OK, "sph_sph_coeffs");
+    for (i = 0; i < sizeof k; i++) {
+        same &= a[i] == b[i];
+    }
+    check(same, "sph_sph_coeffs(paper_exact) == the exported sph_paper_coeffs, bit for bit");
+    check_eq_i(sph_sph_init_coeffs(&state, &k), SPH_OK, "sph_sph_init_coeffs");
+    run_vectors("sph_sph_step after sph_sph_init_coeffs");
+    check_last_signals();
+    check_eq_i(sph_sph_init_coeffs(&state, &sph_paper_coeffs), SPH_OK,
+               "sph_sph_init_coeffs(exported initialiser)");
+    run_vectors("sph_sph_step from the exported initialiser");
+    check_last_signals();
 }
 
 int main(void) {
@@ -266,6 +308,9 @@ int main(void) {
     for (i = 0; i < SPH_STATE_SIZE; i++) {
         n_changed += changed[i];
     }
+
+    /* 4b. The same controller from coefficients (no double on the target). */
+    test_coeffs(&cfg);
 
     /* 5. Faults: a NaN reference and an encoder jump are refused (0 V),
      * the next valid sample resumes. */
