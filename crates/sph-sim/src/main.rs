@@ -72,6 +72,27 @@ enum Command {
     /// linear loop, step / ramp input disturbance, all six schemes) and the
     /// Fig. 7 robustness margins (J = 4·J0).
     Paper(PaperArgs),
+    /// Write the scenario's SP-H and drive as coefficients for a target:
+    /// Rust consts (`--rust`) or a C `sph_sph_coeffs_t` initialiser (`--c`),
+    /// built there with no f64, division or libm.
+    Export(ExportArgs),
+}
+
+/// `sph-sim export CONFIG.toml --rust|--c [--out FILE]`.
+#[derive(Args)]
+struct ExportArgs {
+    #[command(flatten)]
+    source: Source,
+    /// Rust consts CONTROLLER_SPH, CONTROLLER_DRIVE, CONTROLLER_DELAY_SAMPLES,
+    /// CONTROLLER_TS_S (for `SPH_CONTROLLER_COEFFS` of the firmware example).
+    #[arg(long, required_unless_present = "c", conflicts_with = "c")]
+    rust: bool,
+    /// A C initialiser `static const sph_sph_coeffs_t sph_coeffs` (sph.h).
+    #[arg(long)]
+    c: bool,
+    /// Write to this file [default: stdout].
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
 }
 
 /// `sph-sim paper <fig5|fig6|fig7>`.
@@ -259,10 +280,42 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
             o.push_str(&sph_sim::linear::paper(figure, a.json, a.out.as_deref())?);
             Ok(())
         }
+        Some(Command::Export(a)) => export(o, a),
         Some(Command::Schemes) => {
             for n in sph_core::SCHEME_NAMES {
                 let _ = writeln!(o, "{n}");
             }
+            Ok(())
+        }
+    }
+}
+
+/// `sph-sim export`: SP-H as the scenario configures it (`smith_config`)
+/// and its drive (friction compensator and saturation, as for `sp-h`).
+fn export(o: &mut String, a: ExportArgs) -> Result<()> {
+    let s = a.source.load()?;
+    let drive = sph_sim::sim::motor_drive(&s, "sp-h")?;
+    let design = sph_sim::export::ExportDesign {
+        smith: sph_sim::sim::smith_config(&s)?,
+        friction: drive.friction().map(|f| f.params()),
+        drive_limit_v: drive.saturation().limit_v(),
+    };
+    let text = if a.rust {
+        sph_sim::export::rust_const(&design, "CONTROLLER")
+    } else {
+        sph_sim::export::c_initialiser(&design, "sph_coeffs")
+    }
+    .map_err(|e| Error::Core {
+        context: "export".to_string(),
+        source: e,
+    })?;
+    match &a.out {
+        Some(p) => std::fs::write(p, &text).map_err(|e| Error::Io {
+            path: p.clone(),
+            source: e,
+        }),
+        None => {
+            o.push_str(&text);
             Ok(())
         }
     }

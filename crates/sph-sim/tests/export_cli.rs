@@ -1,0 +1,63 @@
+//! `sph-sim export`: the paper scenario's export is the committed record
+//! the firmware example builds from; an identified configuration changes
+//! it; a delay the C API's line cannot hold is refused.
+
+use std::process::Command;
+
+fn sph_sim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sph-sim"))
+        .args(args)
+        .output()
+        .expect("run sph-sim")
+}
+
+#[test]
+fn export_writes_the_records_the_targets_build_from() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let rust = sph_sim(&["export", "paper", "--rust"]);
+    assert!(
+        rust.status.success(),
+        "{}",
+        String::from_utf8_lossy(&rust.stderr)
+    );
+    let committed =
+        std::fs::read_to_string(format!("{root}/examples/scenario/src/controller_coeffs.rs"))
+            .unwrap();
+    assert_eq!(String::from_utf8(rust.stdout).unwrap(), committed);
+
+    let dir = std::env::temp_dir().join(format!("sph-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = dir.join("ctl.toml");
+    std::fs::write(
+        &cfg,
+        "[model]\nsource = \"identified\"\na = 1500.0\nb = 18.0\ndelay_s = 0.06\nlambda_s = 0.05\n",
+    )
+    .unwrap();
+    let out = dir.join("ctl.h");
+    let c = sph_sim(&[
+        "export",
+        cfg.to_str().unwrap(),
+        "--c",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(c.status.success(), "{}", String::from_utf8_lossy(&c.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.contains("A0 = 1500 rad/(V·s²)")
+            && text.contains("static const sph_sph_coeffs_t sph_coeffs = {")
+    );
+    // 0.06 s = 2.4 samples of 25 ms: whole = 2.
+    assert!(text.contains(".delay_whole = 2u,"), "{text}");
+
+    let far = dir.join("far.toml");
+    std::fs::write(
+        &far,
+        "[model]\nsource = \"identified\"\na = 1500.0\nb = 18.0\ndelay_s = 0.2\nlambda_s = 0.05\n",
+    )
+    .unwrap();
+    let refused = sph_sim(&["export", far.to_str().unwrap(), "--c"]);
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("delay_s"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
