@@ -68,6 +68,27 @@ pub(crate) enum Command {
     /// linear loop, step / ramp input disturbance, all six schemes) and the
     /// Fig. 7 robustness margins (J = 4·J0).
     Paper(PaperArgs),
+    /// Write the scenario's SP-H and drive as coefficients for a target:
+    /// Rust consts (`--rust`) or a C `sph_sph_coeffs_t` initialiser (`--c`),
+    /// built there with no f64, division or libm.
+    Export(ExportArgs),
+}
+
+/// `sph-sim export CONFIG.toml --rust|--c [--out FILE]`.
+#[derive(Args)]
+pub(crate) struct ExportArgs {
+    #[command(flatten)]
+    pub(crate) source: Source,
+    /// Rust consts CONTROLLER_SPH, CONTROLLER_DRIVE, CONTROLLER_DELAY_SAMPLES,
+    /// CONTROLLER_TS_S (for `SPH_CONTROLLER_COEFFS` of the firmware example).
+    #[arg(long, required_unless_present = "c", conflicts_with = "c")]
+    pub(crate) rust: bool,
+    /// A C initialiser `static const sph_sph_coeffs_t sph_coeffs` (sph.h).
+    #[arg(long)]
+    pub(crate) c: bool,
+    /// Write to this file [default: stdout].
+    #[arg(long, value_name = "FILE")]
+    pub(crate) out: Option<PathBuf>,
 }
 
 /// `sph-sim paper <fig5|fig6|fig7>`.
