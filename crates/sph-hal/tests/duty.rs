@@ -62,10 +62,11 @@ fn antiphase_points() {
 }
 
 /// Round half up in f64, clamped to `0..=max`; `None` near a tie, where
-/// the f32 product may fall either side.
+/// the f32 product may fall either side (its relative error is a few f32
+/// ulps, 6e-8 each: the tie zone grows with the duty).
 fn reference_duty(x: f64, max: u16) -> Option<u16> {
     let x = x.clamp(0.0, max as f64);
-    if (x - x.floor() - 0.5).abs() < 1e-3 {
+    if (x - x.floor() - 0.5).abs() < 1e-3 + 1e-6 * x {
         return None;
     }
     Some((x + 0.5).floor() as u16)
