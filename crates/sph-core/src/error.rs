@@ -4,6 +4,7 @@
 use core::fmt;
 
 /// Why a parameter was refused.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Reason {
     /// NaN or ±∞.
@@ -18,6 +19,9 @@ pub enum Reason {
     Unstable,
     /// Outside its physically meaningful range.
     OutOfRange,
+    /// Not one of the names of its registry (a scheme, an in-band rule, ...;
+    /// the value is NaN: the text is not kept).
+    UnknownName,
 }
 
 impl Reason {
@@ -30,6 +34,7 @@ impl Reason {
             Reason::ExceedsCapacity => "exceeds the delay line's capacity",
             Reason::Unstable => "gives an unstable closed loop",
             Reason::OutOfRange => "is out of range",
+            Reason::UnknownName => "is not a known name",
         }
     }
 }
@@ -68,10 +73,7 @@ impl fmt::Display for Error {
     }
 }
 
-#[cfg(feature = "std")]
-extern crate std;
-#[cfg(feature = "std")]
-impl std::error::Error for Error {}
+impl core::error::Error for Error {}
 
 /// Result alias of sph-core.
 pub type Result<T> = core::result::Result<T, Error>;
@@ -102,5 +104,53 @@ pub(crate) fn finite(param: &'static str, x: f64) -> Result<f64> {
         Ok(x)
     } else {
         Err(Error::new(param, Reason::NotFinite, x))
+    }
+}
+
+/// The run-time checks of the coefficient records, in the run-time type
+/// (no `f64` arithmetic: the value is converted only for the error).
+pub(crate) mod rt {
+    use super::{Error, Reason, Result};
+    use crate::real::Real;
+
+    /// `Ok(x)` if finite.
+    #[inline]
+    pub(crate) fn finite<T: Real>(param: &'static str, x: T) -> Result<T> {
+        if x.is_finite_val() {
+            Ok(x)
+        } else {
+            Err(Error::new(param, Reason::NotFinite, x.to_f64()))
+        }
+    }
+
+    /// `Ok(x)` if finite and `> 0`.
+    #[inline]
+    pub(crate) fn positive<T: Real>(param: &'static str, x: T) -> Result<T> {
+        if finite(param, x)? > T::ZERO {
+            Ok(x)
+        } else {
+            Err(Error::new(param, Reason::NotPositive, x.to_f64()))
+        }
+    }
+
+    /// `Ok(x)` if finite and `>= 0`.
+    #[inline]
+    pub(crate) fn non_negative<T: Real>(param: &'static str, x: T) -> Result<T> {
+        if finite(param, x)? >= T::ZERO {
+            Ok(x)
+        } else {
+            Err(Error::new(param, Reason::Negative, x.to_f64()))
+        }
+    }
+
+    /// `Ok(a)` if `|a| < 1`: the pole of a first-order recursion
+    /// `y[k] = a·y[k−1] + …` that stays bounded.
+    #[inline]
+    pub(crate) fn stable_pole<T: Real>(param: &'static str, a: T) -> Result<T> {
+        if finite(param, a)?.abs_val() < T::ONE {
+            Ok(a)
+        } else {
+            Err(Error::new(param, Reason::Unstable, a.to_f64()))
+        }
     }
 }

@@ -1,6 +1,6 @@
 //! Fixed-order IIR filters without heap, and their Tustin design from
 //! `s`-domain rational functions of order ≤ 3. Used by the comparison
-//! schemes ([`crate::sp_f`], [`crate::sp_impact`]).
+//! schemes ([`SpF`](crate::SpF), [`SpImpact`](crate::SpImpact)).
 //!
 //! Design is done in `f64` at construction; the run-time filter only
 //! multiplies and adds in `T`.
@@ -11,19 +11,19 @@
 //! builds that quotient exactly (the `(1 − z⁻¹)` factor of every `s^i`,
 //! `i ≥ 1`, is removed symbolically, not by numerical deflation). Tustin keeps
 //! `dF(z)/dz|₁ = F'(0)/Ts`, so the zero-offset conditions derived in `s`
-//! (`F(0) = 0`, `F'(0) = k`) hold in `z` to rounding (schemes-notes §2).
+//! (`F(0) = 0`, `F'(0) = k`) hold in `z` to rounding (docs/comparison-schemes.md).
 
-use crate::error::{finite, positive, Error, Reason, Result};
+use crate::error::{finite, positive, rt, Error, Reason, Result};
 use crate::real::Real;
 
-/// Largest order the designs accept.
-pub const MAX_ORDER: usize = 3;
+/// Largest order the IIR designs accept.
+pub const IIR_MAX_ORDER: usize = 3;
 
 /// A polynomial in `z⁻¹` (or in `s`), ascending powers, order ≤ 3.
-pub type Poly = [f64; MAX_ORDER + 1];
+pub type Poly = [f64; IIR_MAX_ORDER + 1];
 
 fn mul(a: &Poly, b: &Poly) -> Poly {
-    let mut r = [0.0; MAX_ORDER + 1];
+    let mut r = [0.0; IIR_MAX_ORDER + 1];
     for (i, ai) in a.iter().enumerate() {
         for (j, bj) in b.iter().enumerate() {
             if let Some(slot) = r.get_mut(i + j) {
@@ -143,13 +143,51 @@ pub fn tustin_over_difference(num: &Poly, den: &Poly, ts_s: f64) -> Result<(Poly
 }
 
 /// `p(z⁻¹)` at `z = 1`.
-pub fn at_one(p: &Poly) -> f64 {
+pub(crate) fn at_one(p: &Poly) -> f64 {
     p.iter().sum()
 }
 
 /// `d p/dz` at `z = 1` for `p` in ascending powers of `z⁻¹`: `−Σ i·p_i`.
-pub fn slope_at_one(p: &Poly) -> f64 {
+#[cfg(test)]
+pub(crate) fn slope_at_one(p: &Poly) -> f64 {
     -p.iter().enumerate().map(|(i, c)| i as f64 * c).sum::<f64>()
+}
+
+/// Run-time coefficients of a third-order (or lower) IIR
+/// `(b0 + … + b3 z⁻³)/(1 + a1 z⁻¹ + … + a3 z⁻³)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Iir3Coeffs<T> {
+    /// `b0 … b3`.
+    pub b: [T; 4],
+    /// `a0 … a3` (`a0 = 1`).
+    pub a: [T; 4],
+}
+
+impl<T: Real> Iir3Coeffs<T> {
+    /// From discrete design coefficients (host; `a[0]` must be 1).
+    pub fn of_f64(b: Poly, a: Poly) -> Result<Self> {
+        for c in b.iter().chain(a.iter()) {
+            finite("coefficient", *c)?;
+        }
+        if a[0] != 1.0 {
+            return Err(Error::new("a0", Reason::OutOfRange, a[0]));
+        }
+        Ok(Iir3Coeffs {
+            b: b.map(T::of),
+            a: a.map(T::of),
+        })
+    }
+
+    /// Checks a record built elsewhere: finite, `a0 = 1`.
+    pub(crate) fn check(&self) -> Result<()> {
+        for c in self.b.iter().chain(self.a.iter()) {
+            rt::finite("coefficient", *c)?;
+        }
+        if self.a[0] != T::ONE {
+            return Err(Error::new("a0", Reason::OutOfRange, self.a[0].to_f64()));
+        }
+        Ok(())
+    }
 }
 
 /// A third-order (or lower) IIR `(b0 + … + b3 z⁻³)/(1 + a1 z⁻¹ + … + a3 z⁻³)`,
@@ -159,29 +197,35 @@ pub struct Iir3<T> {
     b: [T; 4],
     a: [T; 4],
     s: [T; 3],
-    design: (Poly, Poly),
 }
 
 impl<T: Real> Iir3<T> {
-    /// From discrete coefficients (`a[0]` must be 1).
+    /// From discrete coefficients (host; `a[0]` must be 1).
     pub fn new(b: Poly, a: Poly) -> Result<Self> {
-        for c in b.iter().chain(a.iter()) {
-            finite("coefficient", *c)?;
-        }
-        if a[0] != 1.0 {
-            return Err(Error::new("a0", Reason::OutOfRange, a[0]));
-        }
+        Self::from_coeffs(Iir3Coeffs::of_f64(b, a)?)
+    }
+
+    /// From run-time coefficients (checked: finite, `a0 = 1`).
+    pub fn from_coeffs(c: Iir3Coeffs<T>) -> Result<Self> {
+        c.check()?;
         Ok(Iir3 {
-            b: [T::of(b[0]), T::of(b[1]), T::of(b[2]), T::of(b[3])],
-            a: [T::of(a[0]), T::of(a[1]), T::of(a[2]), T::of(a[3])],
+            b: c.b,
+            a: c.a,
             s: [T::ZERO; 3],
-            design: (b, a),
         })
     }
 
-    /// The design coefficients `(b, a)` in `f64`.
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> Iir3Coeffs<T> {
+        Iir3Coeffs {
+            b: self.b,
+            a: self.a,
+        }
+    }
+
+    /// The coefficients `(b, a)` in `f64` (exact: the design values for `T = f64`).
     pub fn coefficients(&self) -> (Poly, Poly) {
-        self.design
+        (self.b.map(T::to_f64), self.a.map(T::to_f64))
     }
 
     /// The direct feed-through `b0`.
@@ -206,9 +250,10 @@ impl<T: Real> Iir3<T> {
         self.s[0]
     }
 
-    /// `G(z = 1)` of the design.
+    /// `G(z = 1)`, in `f64`.
     pub fn dc_gain(&self) -> f64 {
-        at_one(&self.design.0) / at_one(&self.design.1)
+        let (b, a) = self.coefficients();
+        at_one(&b) / at_one(&a)
     }
 
     /// Zero state.
@@ -218,7 +263,13 @@ impl<T: Real> Iir3<T> {
 
     /// True if the state is finite.
     pub fn is_finite(&self) -> bool {
-        self.s.iter().all(|v| v.is_finite_val())
+        self.probe() == T::ZERO
+    }
+
+    /// `0` if every state is finite, NaN otherwise (no branch).
+    #[inline]
+    pub fn probe(&self) -> T {
+        (self.s[0] + self.s[1] + self.s[2]).probe()
     }
 }
 

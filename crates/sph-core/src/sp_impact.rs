@@ -18,24 +18,24 @@
 //! `(A0/B0)·[(3T0 + L0)² − 3T0²]/2`. `n = 3` is the smallest order for which
 //! `Q1` is proper with the full second-order model. Default `T0 = λ = 0.05 s`.
 //!
-//! **What follows the source and what is reconstructed.** The seed (§6)
+//! **What follows the source and what is reconstructed.** The paper (§6)
 //! gives only: an observer-type disturbance estimator that can absorb any
 //! class of disturbance, and the five parameters `Kv, L, Kr, T0, n`. The
 //! source's full text was not available. The structure above is rebuilt
 //! from the internal-model principle so that it uses exactly those
-//! parameters (schemes-notes §4, \[R\]). Differences from the published IPDT
-//! form: the model is the full `A0/(s(s+B0))` rather than `Kv/s` (the seed
+//! parameters (docs/comparison-schemes.md). Differences from the published IPDT
+//! form: the model is the full `A0/(s(s+B0))` rather than `Kv/s` (the paper
 //! says every set-point response coincides, which needs the full model with
 //! `Kr = Kp`), hence `n = 3` instead of `n ≥ 2`; and the step-type `W` (Fig. 6
 //! shows a non-zero ramp error for every scheme). `T0` is not given by the
-//! seed; 0.05 s (SP-H's λ) is this project's choice.
+//! paper; 0.05 s (SP-H's λ) is this project's choice.
 //!
 //! **Discretisation.** `W` and `Q1` by Tustin; `Q1` (which has a zero at
 //! `s = 0`) is run on the increments of `e`. The delay inside the `d̂` loop
 //! is the model's, realised as `(1 − φ)·z^(−n) + φ·z^(−n−1)` for
 //! `L0 = (n + φ)·Ts`, whose DC slope is exactly `L0/Ts`, and `α` is computed
 //! from that same `L0`: the double zero at `z = 1` holds to rounding, so the
-//! offset is zero at any fractional delay (schemes-notes §4 "fragility").
+//! offset is zero at any fractional delay (docs/comparison-schemes.md).
 //!
 //! ```
 //! use sph_core::{Scheme, SmithConfig, SpImpact, SpImpactConfig};
@@ -44,16 +44,20 @@
 //! assert!(c.step(1.0, 0.0) > 0.0);
 //! ```
 
-use crate::actuator::Saturation;
+use crate::actuator::{Actuation, Actuator};
+use crate::any::SchemeName;
 use crate::config::SmithConfig;
-use crate::controller::{Pd, PdGains};
+use crate::controller::{Pd, PdCoeffs, PdGains};
 use crate::delay::DelayLine;
-use crate::error::{positive, Error, Reason, Result};
-use crate::iir::{tustin, tustin_over_difference, Iir3};
+use crate::error::{positive, rt, Error, Reason, Result};
+use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
+use crate::iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs};
+use crate::input::Sample;
 use crate::plant::Plant;
 use crate::predictor::Predictor;
 use crate::real::Real;
-use crate::scheme::{Actuation, Actuator, ActuatorInput, Sample, Scheme, Signals, Tracker};
+use crate::scheme::Scheme;
+use crate::zoh::DiscreteModel;
 
 /// Order `n` of `W`'s denominator `(1 + T0 s)^n`.
 pub const IMPACT_ORDER: usize = 3;
@@ -96,6 +100,17 @@ impl SpImpactConfig {
         })
     }
 
+    /// This configuration, validated (as [`SpImpactConfig::new`] validates).
+    pub(crate) fn validated(&self) -> Result<Self> {
+        Self::new(
+            self.model,
+            self.ts_s,
+            self.gains,
+            self.t0_s,
+            self.output_limit_v,
+        )
+    }
+
     /// From a Smith configuration: same model, Ts, C(s) (as `Kr`) and limit;
     /// `T0 = λ`.
     pub fn from_smith(c: &SmithConfig) -> Result<Self> {
@@ -135,41 +150,38 @@ impl SpImpactConfig {
     }
 }
 
-/// SP-IMPACT with a delay line of `N` samples.
-#[derive(Debug, Clone, Copy)]
-pub struct SpImpact<T, const N: usize> {
-    config: SpImpactConfig,
-    kr: Pd<T>,
+/// SP-IMPACT's run-time coefficients ([`SpImpact::from_coeffs`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpImpactCoeffs<T> {
+    /// Predictor (its `whole` is also the estimator loop's), output limit,
+    /// jump limit.
+    pub frame: FrameCoeffs<T>,
+    /// The set-point controller `Kr`.
+    pub kr: PdCoeffs<T>,
     /// `Q1/(1 − z⁻¹)`, driven by Δe.
-    q1: Iir3<T>,
+    pub q1: Iir3Coeffs<T>,
     /// `W(z)`, driven by the delayed `d̂`.
-    w: Iir3<T>,
-    whole: usize,
-    w_a: T,
-    w_b: T,
-    /// `1/(1 − b0_W·w_a)` when `whole = 0` (the loop is then algebraic).
-    g0: T,
-    d_line: DelayLine<T, N>,
-    predictor: Predictor<T, N>,
-    saturation: Saturation<T>,
-    tracker: Tracker<T>,
-    model_error: T,
-    signals: Signals<T>,
+    pub w: Iir3Coeffs<T>,
+    /// Weight `1 − φ` of `d̂[k−n]` in the loop's delay.
+    pub w_a: T,
+    /// Weight `φ` of `d̂[k−n−1]`.
+    pub w_b: T,
+    /// `1/(1 − b0_W·w_a)` when `whole = 0` (the loop is then algebraic), else 1.
+    pub g0: T,
 }
 
-impl<T: Real, const N: usize> SpImpact<T, N> {
-    /// Builds SP-IMPACT; `α` from the delay the predictor really implements.
-    pub fn new(config: &SpImpactConfig) -> Result<Self> {
-        let cfg = SpImpactConfig::new(
-            config.model,
-            config.ts_s,
-            config.gains,
-            config.t0_s,
-            config.output_limit_v,
-        )?;
-        let predictor = Predictor::<T, N>::new(cfg.model, cfg.ts_s)?;
-        let split = predictor.model().split;
-        let l0 = predictor.model_delay_s();
+impl<T: Real> SpImpactCoeffs<T> {
+    /// The design of `config` (host): `α` from the delay the predictor
+    /// really implements.
+    pub fn design(config: &SpImpactConfig) -> Result<Self> {
+        let cfg = config.validated()?;
+        let m = DiscreteModel::new(cfg.model, cfg.ts_s)?;
+        Self::of_model(&cfg, &m)
+    }
+
+    fn of_model(cfg: &SpImpactConfig, m: &DiscreteModel) -> Result<Self> {
+        let split = m.split;
+        let l0 = m.delay_s();
         let (wn, wd) = cfg.w(l0);
         let (wb, wa) = tustin(&wn, &wd, cfg.ts_s)?;
         let (qn, qd) = cfg.q1(l0);
@@ -185,27 +197,92 @@ impl<T: Real, const N: usize> SpImpact<T, N> {
         } else {
             1.0
         };
-        Ok(SpImpact {
-            config: cfg,
-            kr: Pd::new(cfg.gains, cfg.ts_s)?,
-            q1: Iir3::new(qb, qa)?,
-            w: Iir3::new(wb, wa)?,
-            whole: split.whole,
+        Ok(SpImpactCoeffs {
+            frame: FrameCoeffs::design(m, cfg.output_limit_v)?,
+            kr: PdCoeffs::design(cfg.gains, cfg.ts_s)?,
+            q1: Iir3Coeffs::of_f64(qb, qa)?,
+            w: Iir3Coeffs::of_f64(wb, wa)?,
             w_a: T::of(w_a),
             w_b: T::of(w_b),
             g0: T::of(g0),
-            d_line: DelayLine::new(),
-            predictor,
-            saturation: Saturation::new(cfg.output_limit_v)?,
-            tracker: Tracker::with_plant_limit(&cfg.model, cfg.output_limit_v, cfg.ts_s),
-            model_error: T::ZERO,
-            signals: Signals::default(),
         })
+    }
+}
+
+/// SP-IMPACT with a delay line of `N` samples; `D` the design record kept
+/// (see [`SpH`](crate::SpH)).
+#[derive(Debug, Clone, Copy)]
+pub struct SpImpact<T, const N: usize, D = SpImpactConfig> {
+    design: D,
+    frame: SmithFrame<T, N>,
+    kr: Pd<T>,
+    /// `Q1/(1 − z⁻¹)`, driven by Δe.
+    q1: Iir3<T>,
+    /// `W(z)`, driven by the delayed `d̂`.
+    w: Iir3<T>,
+    whole: usize,
+    w_a: T,
+    w_b: T,
+    /// `1/(1 − b0_W·w_a)` when `whole = 0` (the loop is then algebraic).
+    g0: T,
+    d_line: DelayLine<T, N>,
+}
+
+impl<T: Real, const N: usize> SpImpact<T, N> {
+    /// Builds SP-IMPACT (host); `α` from the delay the predictor really
+    /// implements.
+    pub fn new(config: &SpImpactConfig) -> Result<Self> {
+        let cfg = config.validated()?;
+        let m = FrameCoeffs::<T>::discretise(cfg.model, cfg.ts_s, N)?;
+        SpImpact::build(&SpImpactCoeffs::of_model(&cfg, &m)?, cfg)
     }
 
     /// The configuration.
     pub fn config(&self) -> &SpImpactConfig {
-        &self.config
+        &self.design
+    }
+
+    /// The delay the predictor implements, s.
+    pub fn model_delay_s(&self) -> f64 {
+        let c = &self.design;
+        DiscreteModel::new(c.model, c.ts_s).map_or(c.model.delay_s, |m| m.delay_s())
+    }
+}
+
+impl<T: Real, const N: usize> SpImpact<T, N, ()> {
+    /// Builds SP-IMPACT from its run-time coefficients (no `f64`; checked).
+    pub fn from_coeffs(c: &SpImpactCoeffs<T>) -> Result<Self> {
+        SpImpact::build(c, ())
+    }
+}
+
+impl<T: Real, const N: usize, D> SpImpact<T, N, D> {
+    fn build(c: &SpImpactCoeffs<T>, design: D) -> Result<Self> {
+        Ok(SpImpact {
+            design,
+            frame: SmithFrame::from_coeffs(&c.frame)?,
+            kr: Pd::from_coeffs(c.kr)?,
+            q1: Iir3::from_coeffs(c.q1)?,
+            w: Iir3::from_coeffs(c.w)?,
+            whole: c.frame.model.whole as usize,
+            w_a: rt::finite("w_a", c.w_a)?,
+            w_b: rt::finite("w_b", c.w_b)?,
+            g0: rt::finite("g0", c.g0)?,
+            d_line: DelayLine::new(),
+        })
+    }
+
+    /// The run-time coefficients.
+    pub fn coeffs(&self) -> SpImpactCoeffs<T> {
+        SpImpactCoeffs {
+            frame: self.frame.coeffs(),
+            kr: self.kr.coeffs(),
+            q1: self.q1.coeffs(),
+            w: self.w.coeffs(),
+            w_a: self.w_a,
+            w_b: self.w_b,
+            g0: self.g0,
+        }
     }
 
     /// The discrete `W(z)`.
@@ -215,7 +292,7 @@ impl<T: Real, const N: usize> SpImpact<T, N> {
 
     /// The predictor.
     pub fn predictor(&self) -> &Predictor<T, N> {
-        &self.predictor
+        &self.frame.predictor
     }
 
     /// The estimator: `d̂[k]` from `q = Q1·e` and the past `d̂`.
@@ -234,65 +311,48 @@ impl<T: Real, const N: usize> SpImpact<T, N> {
     }
 }
 
-impl<T: Real, const N: usize> Scheme<T> for SpImpact<T, N> {
-    fn name(&self) -> &'static str {
-        "sp-impact"
+impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpImpact<T, N, D> {
+    fn scheme_name(&self) -> SchemeName {
+        SchemeName::SpImpact
     }
 
     #[inline]
     fn step_sample<A: Actuator<T>>(&mut self, s: &Sample<T>, actuator: &mut A) -> Actuation<T> {
         // 1. Model error e = y − ŷ_L (model driven by u_r only).
-        let de = s.measured_increment_rad - self.predictor.delayed_increment_rad();
-        self.model_error += de;
+        let de = self.frame.model_error_increment(s);
         // 2. Set-point loop on the model: r − ŷ = (r − y) + e − δ.
-        let delta = self.predictor.delta_rad();
-        let u_r = self.kr.update(s.error_rad + self.model_error - delta);
+        let e = self.frame.model_error_rad();
+        let u_r = self.kr.update(s.error_rad + e - self.frame.delta_rad());
         // 3. Disturbance estimate and plant input u = u_r − d̂.
         let q = self.q1.update(de);
         let d_hat = self.estimate(q);
-        let command = u_r - d_hat;
-        let act = actuator.actuate(ActuatorInput {
-            command_v: command,
-            error_rad: s.error_rad,
-            disturbance_estimate_v: d_hat,
-        });
-        // 4. The model sees the part of what reached the plant due to u_r.
-        self.predictor.advance(act.linear_v + d_hat);
-        self.d_line.push(d_hat);
-        self.signals = Signals {
-            reference_rad: s.reference_rad,
-            measured_rad: s.measured_rad,
-            prediction_rad: s.measured_rad + delta,
-            model_error_rad: self.model_error,
+        let law = LawOutput {
+            command_v: u_r - d_hat,
             h_v: d_hat,
-            command_v: command,
-            applied_v: act.applied_v,
-            linear_v: act.linear_v,
             disturbance_estimate_v: d_hat,
         };
+        // 4. The model sees the part of what reached the plant due to u_r.
+        let act = self.frame.actuate_set_point_part(s, law, actuator);
+        self.d_line.push(d_hat);
         act
     }
 
-    crate::scheme::scheme_accessors!(saturation);
+    frame_accessors!();
 
     fn reset(&mut self) {
+        self.frame.reset();
         self.kr.reset();
         self.q1.reset();
         self.w.reset();
         self.d_line = DelayLine::new();
-        self.predictor.reset();
-        self.tracker.reset();
-        self.model_error = T::ZERO;
-        self.signals = Signals::default();
     }
 
-    fn is_finite(&self) -> bool {
-        self.kr.is_finite()
-            && self.q1.is_finite()
-            && self.w.is_finite()
-            && self.d_line.is_finite()
-            && self.model_error.is_finite_val()
-            && self.predictor.is_finite()
+    fn probe(&self) -> T {
+        self.frame.probe()
+            + self.kr.probe()
+            + self.q1.probe()
+            + self.w.probe()
+            + self.d_line.probe()
     }
 }
 
@@ -310,7 +370,7 @@ mod tests {
             let cfg = SpImpactConfig::from_smith(&sc).unwrap();
             let c = SpImpact::<f64, 4>::new(&cfg).unwrap();
             let (b, a) = c.w_filter().coefficients();
-            let split = c.predictor().model().split;
+            let split = crate::DelaySplit::new(delay, 0.025).unwrap();
             // F = W·D: F(1) = 1 and F'(1) = W'(1) + D'(1) = 0.
             let w1 = at_one(&b) / at_one(&a);
             let dw = (slope_at_one(&b) * at_one(&a) - at_one(&b) * slope_at_one(&a))

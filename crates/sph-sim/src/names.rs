@@ -1,6 +1,6 @@
 //! The name sets sph-sim uses, each defined once: wheels, the control
 //! schemes and the friction compensator's in-band rules (sph-core's), the
-//! open-loop run's scheme name, and the [`name_set!`] macro that gives the
+//! open-loop run's scheme name, and the `name_set!` macro that gives the
 //! scenario's own choices (`friction.in_band`, `controller.model`,
 //! `model.source`) their `as_str`, `FromStr` and `ALL`.
 //!
@@ -39,11 +39,7 @@ pub fn check_scheme(name: &str) -> Result<&str> {
 /// The spelling of an in-band rule of sph-core's compensator (`zero`,
 /// `hold-last`, `hold-load`), as scenarios, metrics and logs write it.
 pub fn in_band_str(rule: InBand) -> &'static str {
-    match rule {
-        InBand::Zero => "zero",
-        InBand::HoldLast => "hold-last",
-        InBand::HoldLoad => "hold-load",
-    }
+    rule.as_str()
 }
 
 /// Gives a fieldless enum whose values are spelled in a scenario (under the

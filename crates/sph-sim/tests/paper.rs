@@ -43,7 +43,7 @@ fn sph_ends_inside_the_band_the_earlier_scheme_outside_and_sph_tracks_better() {
 fn the_printed_compensator_hunts_and_hold_load_stops() {
     // Eq. 38 as printed holds the last voltage inside the band: with
     // V_f^min = 0.9 V above the 0.85 V break-away it keeps kicking the robot
-    // through the band (docs/in-band-rules.md). Holding the load stops it for good,
+    // through the band (docs/in-band-rules.md#hunting). Holding the load stops it for good,
     // however long the hold.
     let mut s = Scenario::paper();
     s.trajectory.hold_s = 8.0;
@@ -83,12 +83,13 @@ fn the_printed_compensator_hunts_and_hold_load_stops() {
 
 #[test]
 fn closed_loop_converges_far_below_a_pulse() {
-    // Halving the integration step changes the final position by far less
-    // than a pulse (0.796 mm).
+    // The RK4 reference at half the default step (and so the integration
+    // itself) moves the final position by far less than a pulse (0.796 mm).
     let mut s = Scenario::paper();
     s.trajectory.distance_m = 0.3;
     s.trajectory.hold_s = 1.0;
     let a = simulate(&s, Some("sp-h")).unwrap();
+    s.sim.integrator = sph_sim::IntegratorChoice::Rk4;
     s.sim.substeps = 100;
     let b = simulate(&s, Some("sp-h")).unwrap();
     let n = a.series.len();

@@ -4,7 +4,7 @@
 //! A scenario file may give only the keys it changes; every other key comes
 //! from the `paper` scenario (or from the built-in named by an optional
 //! top-level `base = "NAME"`). An unknown key, a value of the wrong type or
-//! a value out of range is an [`Error::Scenario`] naming the dotted key
+//! a value out of range is an [`Error::Scenario`](crate::Error::Scenario) naming the dotted key
 //! (`terrain.slope_deg`) and the reason.
 //!
 //! ```
@@ -43,8 +43,9 @@ pub use self::toml::{keys, NumberKey};
 pub use builtin::BUILTIN_NAMES;
 pub use derived::{MotorScheme, DELAY_LINE};
 pub use spec::{
-    ControllerSpec, ExcitationSpec, FrictionSpec, InBandChoice, ModelPreset, ModelSource,
-    ModelSpec, MotorSpec, RobotSpec, Scenario, SimSpec, Spread, Terrain, TrajectorySpec,
+    ControllerSpec, ExcitationSpec, FrictionSpec, InBandChoice, IntegratorChoice, ModelPreset,
+    ModelSource, ModelSpec, MotorSpec, RobotSpec, Scenario, SimSpec, Spread, Terrain,
+    TrajectorySpec,
 };
 pub use validate::MAX_SAMPLES;
 

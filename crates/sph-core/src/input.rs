@@ -1,0 +1,267 @@
+//! The input stage of every scheme: [`Tracker`] forms a [`Sample`] from
+//! absolute angles or encoder counts, remembering the previous sample, and
+//! refuses samples that are non-finite or that jump further than the motor
+//! can move ([`FaultKind`], [`FaultStatus`]).
+
+use crate::plant::Plant;
+use crate::real::Real;
+use crate::registry::registry;
+
+/// One sample's inputs. Positions are motor-shaft angles, rad.
+///
+/// The schemes only use the bounded quantities `error_rad` and the two
+/// increments, so a firmware working in encoder counts can feed exact values
+/// however far the robot has driven; `reference_rad`/`measured_rad` are kept
+/// for diagnostics only.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Sample<T> {
+    /// Reference θ*, rad (diagnostic).
+    pub reference_rad: T,
+    /// Measured θ, rad (diagnostic).
+    pub measured_rad: T,
+    /// Tracking error `θ* − θ`, rad.
+    pub error_rad: T,
+    /// `θ*[k] − θ*[k−1]`, rad.
+    pub reference_increment_rad: T,
+    /// `θ[k] − θ[k−1]`, rad.
+    pub measured_increment_rad: T,
+}
+
+registry! {
+    /// Why a sample was refused.
+    pub enum FaultKind as "fault" {
+        /// The reference was NaN or ±∞.
+        NonFiniteReference => "non-finite-reference",
+        /// The measurement was NaN or ±∞.
+        NonFiniteMeasurement => "non-finite-measurement",
+        /// The measurement moved more in one sample than the motor physically can.
+        EncoderJump => "encoder-jump",
+        /// An internal state or the output became non-finite (the scheme was re-initialised).
+        NonFiniteState => "non-finite-state",
+    }
+}
+
+/// The fault state of a scheme's input stage.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FaultStatus {
+    /// True while the last sample was refused (the output is the safe 0 V).
+    pub active: bool,
+    /// Refused samples since construction (saturating).
+    pub count: u32,
+    /// The latest fault.
+    pub last: Option<FaultKind>,
+}
+
+/// The previous sample the next increments are taken from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Prev<T> {
+    /// None (start, reset or a refused sample): the next sample is taken
+    /// with zero increments, a re-synchronisation.
+    None,
+    /// Absolute reference and measurement, rad.
+    Rad(T, T),
+    /// Reference pulses (low 32 bits) and fraction, measured pulses (low 32 bits).
+    Counts(i32, T, i32),
+}
+
+/// The input stage of every scheme: forms [`Sample`]s from absolute angles
+/// or encoder counts, remembering the previous sample, and refuses samples
+/// that are non-finite or that jump further than `max_increment_rad`.
+///
+/// A refused sample puts the scheme in a fault state:
+/// [`Scheme::step_with`](crate::Scheme::step_with) outputs 0 V and leaves
+/// every state untouched. The first valid sample after a fault is taken with
+/// zero increments (a re-synchronisation), so the output resumes without a
+/// bump.
+#[derive(Debug, Clone, Copy)]
+pub struct Tracker<T> {
+    max_increment_rad: T,
+    prev: Prev<T>,
+    status: FaultStatus,
+}
+
+impl<T: Real> Default for Tracker<T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<T: Real> Tracker<T> {
+    /// No previous sample (the first gives zero increments), no jump limit
+    /// (the largest finite `f64` for `T = f64`, +∞ for `f32`). Host.
+    pub fn new() -> Self {
+        Self::with_max_increment(T::of(f64::MAX))
+    }
+
+    /// No previous sample, jump limit `max_increment_rad` (rad per sample;
+    /// +∞ or NaN: no limit). No `f64`: for a controller built on the target.
+    pub fn with_max_increment(max_increment_rad: T) -> Self {
+        Tracker {
+            max_increment_rad: if max_increment_rad > T::ZERO {
+                max_increment_rad
+            } else {
+                T::INFINITY
+            },
+            prev: Prev::None,
+            status: FaultStatus {
+                active: false,
+                count: 0,
+                last: None,
+            },
+        }
+    }
+
+    /// A tracker whose jump limit is three times the largest increment the
+    /// plant can make in one sample at full voltage, `(A/B)·V·Ts` (no limit
+    /// when `B = 0`: the plant has no top speed). Host (`f64`).
+    pub fn with_plant_limit(plant: &Plant, limit_v: f64, ts_s: f64) -> Self {
+        let mut t = Self::new();
+        t.set_max_increment_rad(Self::plant_limit_rad(plant, limit_v, ts_s));
+        t
+    }
+
+    /// `3·(A/B)·|V|·Ts`, rad (+∞ when `B = 0`). Host (`f64`).
+    pub fn plant_limit_rad(plant: &Plant, limit_v: f64, ts_s: f64) -> f64 {
+        if plant.b > 0.0 {
+            3.0 * plant.a / plant.b * limit_v.abs() * ts_s
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Sets the largest measured increment per sample accepted, rad (> 0;
+    /// a non-finite or non-positive value removes the limit). Host (`f64`).
+    pub fn set_max_increment_rad(&mut self, max_increment_rad: f64) {
+        self.max_increment_rad = if max_increment_rad.is_finite() && max_increment_rad > 0.0 {
+            T::of(max_increment_rad)
+        } else {
+            T::of(f64::MAX)
+        };
+    }
+
+    /// The jump limit, rad.
+    pub fn max_increment_rad(&self) -> T {
+        self.max_increment_rad
+    }
+
+    /// The fault state.
+    pub fn fault_status(&self) -> FaultStatus {
+        self.status
+    }
+
+    /// Starts from a known previous pair (rad), for bumpless re-initialisation.
+    pub fn start_at(&mut self, reference_rad: T, measured_rad: T) {
+        self.prev = Prev::Rad(reference_rad, measured_rad);
+    }
+
+    /// Forgets the previous sample (the next one is taken with zero
+    /// increments); the fault counter is kept.
+    pub fn reset(&mut self) {
+        self.prev = Prev::None;
+        self.status.active = false;
+    }
+
+    /// Records a fault; the next valid sample re-synchronises.
+    pub fn fault(&mut self, kind: FaultKind) -> FaultKind {
+        self.status.active = true;
+        self.status.count = self.status.count.saturating_add(1);
+        self.status.last = Some(kind);
+        self.prev = Prev::None;
+        kind
+    }
+
+    #[inline]
+    fn accept(&mut self, s: Sample<T>) -> core::result::Result<Sample<T>, FaultKind> {
+        if s.measured_increment_rad.abs_val() > self.max_increment_rad {
+            return Err(self.fault(FaultKind::EncoderJump));
+        }
+        self.status.active = false;
+        Ok(s)
+    }
+
+    /// The sample for absolute `reference_rad`, `measured_rad`, or the fault
+    /// that refuses it.
+    #[inline]
+    pub fn sample(
+        &mut self,
+        reference_rad: T,
+        measured_rad: T,
+    ) -> core::result::Result<Sample<T>, FaultKind> {
+        if !reference_rad.is_finite_val() {
+            return Err(self.fault(FaultKind::NonFiniteReference));
+        }
+        if !measured_rad.is_finite_val() {
+            return Err(self.fault(FaultKind::NonFiniteMeasurement));
+        }
+        let (dr, dy) = match self.prev {
+            Prev::Rad(r0, y0) => (reference_rad - r0, measured_rad - y0),
+            _ => (T::ZERO, T::ZERO),
+        };
+        self.prev = Prev::Rad(reference_rad, measured_rad);
+        self.accept(Sample {
+            reference_rad,
+            measured_rad,
+            error_rad: reference_rad - measured_rad,
+            reference_increment_rad: dr,
+            measured_increment_rad: dy,
+        })
+    }
+
+    /// The sample for a reference of `reference_counts + reference_frac`
+    /// pulses and a measurement of `measured_counts` pulses, `rad_per_count`
+    /// rad each. Errors and increments are formed in integers first, so they
+    /// stay exact however far the robot has driven (the absolute angles in the
+    /// sample are diagnostics only). `reference_frac` must be finite.
+    #[inline]
+    pub fn sample_counts(
+        &mut self,
+        reference_counts: i64,
+        reference_frac: T,
+        measured_counts: i64,
+        rad_per_count: T,
+    ) -> core::result::Result<Sample<T>, FaultKind> {
+        if !reference_frac.is_finite_val() {
+            return Err(self.fault(FaultKind::NonFiniteReference));
+        }
+        // Differences modulo 2³² (two's-complement wrap of the low 32 bits):
+        // exact whenever the true difference is within ±2³¹ pulses (1700 km
+        // on the paper's robot), and cheap on a 32-bit MCU.
+        let (rc, yc) = (reference_counts as i32, measured_counts as i32);
+        let diff = |a: i32, b: i32| T::of_i32(a.wrapping_sub(b));
+        // Without a previous sample, the current one stands in for it: both
+        // increments are then exactly +0 (`frac` is finite).
+        let (rc0, rf0, yc0) = match self.prev {
+            Prev::Counts(rc0, rf0, yc0) => (rc0, rf0, yc0),
+            _ => (rc, reference_frac, yc),
+        };
+        let dr = (diff(rc, rc0) + (reference_frac - rf0)) * rad_per_count;
+        let dy = diff(yc, yc0) * rad_per_count;
+        self.prev = Prev::Counts(rc, reference_frac, yc);
+        let error_rad = (diff(rc, yc) + reference_frac) * rad_per_count;
+        // Diagnostics: absolute angles modulo 2³² pulses (the reference as
+        // the measurement plus the exact error, one addition).
+        let measured_rad = T::of_i32(yc) * rad_per_count;
+        self.accept(Sample {
+            reference_rad: measured_rad + error_rad,
+            measured_rad,
+            error_rad,
+            reference_increment_rad: dr,
+            measured_increment_rad: dy,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fault_names_round_trip() {
+        for k in FaultKind::ALL {
+            assert_eq!(k.as_str().parse::<FaultKind>(), Ok(k));
+        }
+        assert_eq!(FaultKind::EncoderJump.as_str(), "encoder-jump");
+        let e = "jump".parse::<FaultKind>().unwrap_err();
+        assert_eq!((e.param, e.reason), ("fault", crate::Reason::UnknownName));
+    }
+}
