@@ -3,7 +3,8 @@
 //! (`step_counts` through the friction-compensated drive, on its encoder
 //! counts, as the simulator and firmware call it), over
 //! whole runs with stick/slip events, delay switches and a turn, counted by
-//! a global allocator. (This file holds one test: the counter is global.)
+//! a global allocator. The counter is process-wide, so this file is its
+//! own `main` (`harness = false`): no test-harness thread runs beside it.
 
 use sph_core::Scheme;
 use sph_sim::physics::{Integrator, Robot};
@@ -16,7 +17,11 @@ static GLOBAL: &StatsAlloc<std::alloc::System> = &INSTRUMENTED_SYSTEM;
 /// Samples before counting (the command queues reach their size).
 const WARM_UP: usize = 8;
 
-#[test]
+fn main() {
+    a_running_sample_allocates_nothing();
+    println!("alloc: a running sample allocates nothing (4 cases): ok");
+}
+
 fn a_running_sample_allocates_nothing() {
     for (name, integrator) in [
         ("paper", Integrator::Exponential),
