@@ -5,8 +5,8 @@
 //! sph-hal [`MotorChannel`]. The robot drives the move forward, holds,
 //! drives it back, holds, and so on.
 
-use sph_core::Mecanum;
 use sph_core::BodyMove;
+use sph_core::Mecanum;
 use sph_core::{
     Drive, Encoder, Error, FaultStatus, FrictionParams, InBand, Reason, Scheme, SmithConfig, SpH,
 };
