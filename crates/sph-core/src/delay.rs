@@ -72,7 +72,26 @@ impl<T: Real, const N: usize> DelayLine<T, N> {
         }
         s * T::ZERO
     }
+
+    /// As [`probe`](Self::probe) over the `n` newest values only (`get(1)`
+    /// to `get(n)`): the ones a reader of at most `n` samples back still
+    /// uses. Lines of at most [`WHOLE_PROBE_MAX`] slots are probed whole
+    /// (a fixed sum, as cheap); longer ones cost `n` reads, not `N`.
+    #[inline]
+    pub fn probe_newest(&self, n: usize) -> T {
+        if N <= WHOLE_PROBE_MAX {
+            return self.probe();
+        }
+        let mut s = T::ZERO;
+        for j in 1..=n.min(N) {
+            s += self.get(j);
+        }
+        s * T::ZERO
+    }
 }
+
+/// Capacity up to which [`DelayLine::probe_newest`] sums the whole line.
+pub const WHOLE_PROBE_MAX: usize = 16;
 
 #[cfg(test)]
 mod tests {
@@ -89,5 +108,23 @@ mod tests {
         let mut z = DelayLine::<f64, 0>::new();
         z.push(1.0);
         assert_eq!(z.get(1), 0.0);
+    }
+
+    #[test]
+    fn probe_newest_sees_the_newest_values() {
+        let mut d = DelayLine::<f64, 64>::new();
+        d.push(f64::NAN);
+        for v in 1..=3 {
+            d.push(v as f64);
+        }
+        // The NaN is 4 samples back: seen by a reader of 4, not of 3.
+        assert!(d.probe_newest(4).is_nan());
+        assert_eq!(d.probe_newest(3), 0.0);
+        assert!(d.probe().is_nan());
+        // A short line is probed whole.
+        let mut s = DelayLine::<f64, 8>::new();
+        s.push(f64::INFINITY);
+        s.push(1.0);
+        assert!(s.probe_newest(1).is_nan());
     }
 }

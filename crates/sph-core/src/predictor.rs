@@ -166,9 +166,12 @@ impl<T: Real, const N: usize> Predictor<T, N> {
     /// `0` if every state is finite, NaN otherwise: `x·0` is NaN exactly
     /// when `x` is NaN or ±∞, so one sum and one compare check everything
     /// (a sum that overflows also reads as non-finite, which is right).
+    /// Of the delay line, the inputs the delayed model still reads count
+    /// (`u[k−whole]`, `u[k−whole−1]` and the newer ones), so the check does
+    /// not grow with the line's capacity.
     #[inline]
     pub fn probe(&self) -> T {
-        self.line.probe()
+        self.line.probe_newest(self.c.whole + 1)
             + (self.omega_free + self.omega_delayed + self.delta + self.last_delayed_increment)
                 * T::ZERO
     }

@@ -290,7 +290,8 @@ impl<T: Real, const N: usize> Scheme<T> for SpImpact<T, N> {
         self.kr.is_finite()
             && self.q1.is_finite()
             && self.w.is_finite()
-            && self.d_line.is_finite()
+            // The values the estimator still reads (see Predictor::probe).
+            && self.d_line.probe_newest(self.whole + 1) == T::ZERO
             && self.model_error.is_finite_val()
             && self.predictor.is_finite()
     }
