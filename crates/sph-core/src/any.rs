@@ -82,6 +82,35 @@ impl<T: Real, const N: usize> Scheme<T> for AnyScheme<T, N> {
     ) -> Actuation<T> {
         each!(self, s => s.step_sample(sample, actuator))
     }
+    // step_with and step_counts dispatch once, at the top: through the
+    // trait's default methods every call inside them (tracker, step_sample,
+    // is_finite) would dispatch again.
+    #[inline]
+    fn step_with<A: Actuator<T>>(
+        &mut self,
+        reference_rad: T,
+        measured_rad: T,
+        actuator: &mut A,
+    ) -> Actuation<T> {
+        each!(self, s => s.step_with(reference_rad, measured_rad, actuator))
+    }
+    #[inline]
+    fn step_counts<A: Actuator<T>>(
+        &mut self,
+        reference_counts: i64,
+        reference_frac: T,
+        measured_counts: i64,
+        rad_per_count: T,
+        actuator: &mut A,
+    ) -> Actuation<T> {
+        each!(self, s => s.step_counts(
+            reference_counts,
+            reference_frac,
+            measured_counts,
+            rad_per_count,
+            actuator
+        ))
+    }
     fn step(&mut self, reference_rad: T, measured_rad: T) -> T {
         each!(self, s => s.step(reference_rad, measured_rad))
     }

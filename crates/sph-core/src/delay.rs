@@ -82,9 +82,12 @@ impl<T: Real, const N: usize> DelayLine<T, N> {
         if N <= WHOLE_PROBE_MAX {
             return self.probe();
         }
+        // The newest values are at head, head − 1, ..., 0, then N − 1, ...
         let mut s = T::ZERO;
-        for j in 1..=n.min(N) {
-            s += self.get(j);
+        let mut idx = self.head;
+        for _ in 0..n.min(N) {
+            s += self.buf.get(idx).copied().unwrap_or(T::ZERO);
+            idx = if idx == 0 { N - 1 } else { idx - 1 };
         }
         s * T::ZERO
     }
@@ -121,6 +124,24 @@ mod tests {
         assert!(d.probe_newest(4).is_nan());
         assert_eq!(d.probe_newest(3), 0.0);
         assert!(d.probe().is_nan());
+        // Against the definition, wherever the head is and however far back
+        // the NaN sits.
+        for pushes in 20..70 {
+            for nan_at in 1..=20 {
+                let mut d = DelayLine::<f64, 20>::new();
+                for k in 0..pushes {
+                    d.push(if pushes - k == nan_at {
+                        f64::NAN
+                    } else {
+                        k as f64
+                    });
+                }
+                for n in 0..=25 {
+                    let expect = (1..=n).any(|j| d.get(j).is_nan());
+                    assert_eq!(d.probe_newest(n).is_nan(), expect, "{pushes} {nan_at} {n}");
+                }
+            }
+        }
         // A short line is probed whole.
         let mut s = DelayLine::<f64, 8>::new();
         s.push(f64::INFINITY);

@@ -15,7 +15,11 @@ pub(crate) fn array(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     let a = obj
         .extract::<Array1Arg<'_>>()
         .map_err(|e| overflow_to_value(obj.py(), e, "a finite float is needed"))?;
-    Ok(a.as_array().iter().copied().collect())
+    let view = a.as_array();
+    Ok(match view.as_slice() {
+        Some(contiguous) => contiguous.to_vec(),
+        None => view.iter().copied().collect(),
+    })
 }
 
 /// `from_py_with` for optional 1-D float array arguments.
@@ -29,6 +33,14 @@ pub(crate) fn opt_array(obj: &Bound<'_, PyAny>) -> PyResult<Option<Vec<f64>>> {
 
 /// Refuses non-finite entries of the array argument `name`.
 pub(crate) fn finite_vec(name: &str, v: Vec<f64>) -> PyResult<Vec<f64>> {
+    // `x·0` is 0 exactly when x is finite: a branch-free pass over blocks
+    // first, the search for the culprit only when there is one.
+    let all_finite = v
+        .chunks(64)
+        .all(|c| c.iter().fold(0.0, |s, x| s + x * 0.0) == 0.0);
+    if all_finite {
+        return Ok(v);
+    }
     if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
         return Err(param_err(
             name,

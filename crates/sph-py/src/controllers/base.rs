@@ -64,8 +64,19 @@ fn overflow_err(what: &str) -> PyErr {
 fn overflowed(scheme: &Inner) -> bool {
     let f = scheme.fault_status();
     let s = scheme.signals();
-    (f.active && f.last == Some(FaultKind::NonFiniteState))
-        || !SIGNALS.iter().all(|(_, get)| get(s).is_finite())
+    // `x·0` is 0 exactly when x is finite (NaN otherwise), and a sum of
+    // zeros cannot overflow: one compare checks all nine signals.
+    let z = |x: f64| x * 0.0;
+    let probe = z(s.reference_rad)
+        + z(s.measured_rad)
+        + z(s.prediction_rad)
+        + z(s.model_error_rad)
+        + z(s.h_v)
+        + z(s.command_v)
+        + z(s.applied_v)
+        + z(s.linear_v)
+        + z(s.disturbance_estimate_v);
+    (f.active && f.last == Some(FaultKind::NonFiniteState)) || probe != 0.0
 }
 
 /// One call's inputs.
@@ -100,7 +111,7 @@ pub(crate) struct State {
 impl Replay for State {
     type Input = Input;
 
-    #[inline]
+    #[inline(always)]
     fn apply(&mut self, input: Input) -> Result<f64, ()> {
         let v = match &mut self.drive {
             Some(d) => apply_to(&mut self.scheme, d, input),
