@@ -70,7 +70,7 @@ impl<T: Real, const N: usize> DelayLine<T, N> {
         for v in &self.buf {
             s += *v;
         }
-        s * T::ZERO
+        s.probe()
     }
 
     /// As [`probe`](Self::probe) over the `n` newest values only (`get(1)`
@@ -89,7 +89,7 @@ impl<T: Real, const N: usize> DelayLine<T, N> {
             s += self.buf.get(idx).copied().unwrap_or(T::ZERO);
             idx = if idx == 0 { N - 1 } else { idx - 1 };
         }
-        s * T::ZERO
+        s.probe()
     }
 }
 

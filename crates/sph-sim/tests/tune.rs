@@ -17,7 +17,7 @@ fn scratch_dir(name: &str) -> PathBuf {
 /// ±2 pulses of travel, mm (2 · π/2 rad · R/n).
 const BAND_MM: f64 = 2.0 * core::f64::consts::FRAC_PI_2 * 0.038 / 75.0 * 1e3;
 
-/// The two commands of issue 9, through the binary: `sph-sim run identify
+/// The identification round trip (two commands), through the binary: `sph-sim run identify
 /// --out id.mcap`, then `sph-sim identify id.mcap --json --write-config
 /// ctl.toml`; then the configuration is run as a scenario.
 #[test]
@@ -123,7 +123,7 @@ fn identify_scenario_log_recovers_the_robot_and_its_config_tunes_sp_h() {
     let applied = Scenario::paper().with_file(&cfg_path).unwrap();
     assert_eq!(applied.model, tuned.model);
     // ... the controller is built on the identified model with the paper's gains ...
-    let cfg = sph_sim::sim::smith_config(&tuned).unwrap();
+    let cfg = tuned.smith_config().unwrap();
     assert_eq!(cfg.model.a, mean("a"));
     let kp = mean("b") * mean("b") / (4.0 * mean("a"));
     assert!((cfg.gains.kp - kp).abs() < 1e-12 * kp);

@@ -34,11 +34,7 @@ pub(crate) fn h_method_from(name: &str) -> PyResult<HDiscretisation> {
 
 /// The Python name of an H(s) discretisation.
 pub(crate) fn h_method_name(m: HDiscretisation) -> &'static str {
-    match m {
-        HDiscretisation::Tustin => "tustin",
-        HDiscretisation::BackwardEuler => "backward-euler",
-        HDiscretisation::MatchedPole => "matched-pole",
-    }
+    m.as_str()
 }
 
 /// Resolves `kp`, `kd`, `poles` of the Smith-type schemes into C(s)'s
@@ -62,12 +58,11 @@ fn pd_gains(
     match (poles, kp) {
         (Some(_), _) => {
             let poles = parse_poles(model, poles)?;
-            sph_core::tuning::pd_from_poles(model, poles, tf).py()
+            sph_core::pd_from_poles(model, poles, tf).py()
         }
         (None, None) => {
             let mut g =
-                sph_core::tuning::pd_from_poles(model, sph_core::Poles::paper_default(model), tf)
-                    .py()?;
+                sph_core::pd_from_poles(model, sph_core::Poles::paper_default(model), tf).py()?;
             g.kd = kd;
             Ok(g)
         }

@@ -38,12 +38,7 @@ const SIGNALS: [(&str, Get); 9] = [
 
 /// The Python name of a fault.
 fn fault_name(k: FaultKind) -> &'static str {
-    match k {
-        FaultKind::NonFiniteReference => "non-finite-reference",
-        FaultKind::NonFiniteMeasurement => "non-finite-measurement",
-        FaultKind::EncoderJump => "encoder-jump",
-        FaultKind::NonFiniteState => "non-finite-state",
-    }
+    k.as_str()
 }
 
 /// The error raised when a step would leave a non-finite state.
@@ -422,9 +417,7 @@ impl Controller {
     #[getter]
     fn delay_samples(&self) -> PyResult<usize> {
         let (m, ts) = self.model_ts()?;
-        Ok(sph_core::zoh::DelaySplit::new(m.delay_s, ts)
-            .py()?
-            .samples())
+        Ok(sph_core::DelaySplit::new(m.delay_s, ts).py()?.samples())
     }
 
     /// The friction compensator's parameters (a fresh compensator), or None.

@@ -254,7 +254,7 @@ scheme_class! {
     /// The scale d̂ = scale·h, 1/(1 + Kp·A0·L0/B0).
     get disturbance_scale -> f64 {
         let c = s.config();
-        sph_core::tuning::disturbance_scale(&c.model, c.gains.kp, s.predictor().model_delay_s())
+        sph_core::disturbance_scale(&c.model, c.gains.kp, s.predictor().model_delay_s())
     }
     /// Output limit, V.
     get output_limit_v -> f64 { s.config().output_limit_v }
@@ -309,7 +309,7 @@ scheme_class! {
             ));
         }
         let (pole, tf) = pid_defaults(&model, pole_rad_s, tf)?;
-        let mut g = sph_core::tuning::pid_pole_placement(&model, pole, tf).py()?;
+        let mut g = sph_core::pid_pole_placement(&model, pole, tf).py()?;
         g.kp = kp.unwrap_or(g.kp);
         g.ki = ki.unwrap_or(g.ki);
         g.kd = kd.unwrap_or(g.kd);
@@ -369,7 +369,7 @@ scheme_class! {
     fn paper() {
         let c = SpPidConfig::paper_exact().py()?;
         let s = sph_core::SpPid::new(&c).py()?;
-        let sat = sph_core::config::PAPER_SATURATION_V;
+        let sat = sph_core::PAPER_SATURATION_V;
         Controller::build(AnyScheme::SpPid(s), c.command_limit_v, None, ("saturation_v", sat))
     }
     |s, b|
