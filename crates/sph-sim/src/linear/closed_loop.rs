@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use sph_core::{AnyScheme, Error, Plant, Reason, Scheme, SmithConfig, SpPid, SpPidConfig};
 
 use super::disturbance::Disturbance;
-use super::plant::ExactPlant;
+use super::plant::{ExactPlant, IntervalCache};
 use super::{Result, DELAY_CAPACITY, PULSE_RAD};
 
 /// One linear experiment.
@@ -157,11 +157,24 @@ pub fn simulate_linear(name: &str, cfg: &LinearConfig) -> Result<LinearRun> {
     simulate_scheme(build_scheme(name, &cfg.controller)?, cfg)
 }
 
+/// `⌊x⌋` for |x| < 2^63, without libm (x86-64's baseline has no rounding
+/// instruction, and `f64::floor` is a library call there).
+#[inline]
+fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t - 1
+    } else {
+        t
+    }
+}
+
 /// Runs an already-built scheme (for designs [`AnyScheme::by_name`] does not
 /// cover).
 pub fn simulate_scheme<S: Scheme<f64>>(mut scheme: S, cfg: &LinearConfig) -> Result<LinearRun> {
     cfg.validate()?;
     let ts = cfg.controller.ts_s;
+    let inv_ts = 1.0 / ts;
     let l = cfg.plant.delay_s;
     let td = cfg.disturbance_time_s;
     let n = (cfg.duration_s / ts).round() as usize;
@@ -169,27 +182,22 @@ pub fn simulate_scheme<S: Scheme<f64>>(mut scheme: S, cfg: &LinearConfig) -> Res
     let h = ts / m as f64;
     let r = cfg.reference_rad;
     let mut plant = ExactPlant::new(cfg.plant.a, cfg.plant.b);
+    // The loop keeps what depends on it; the other curves follow from the
+    // sample times after it.
     let mut us: Vec<f64> = Vec::with_capacity(n);
-    let mut run = LinearRun {
-        metrics: LinearMetrics {
-            scheme: scheme.name().to_string(),
-            sse_rad: 0.0,
-            peak_error_rad: 0.0,
-            iae_rad_s: 0.0,
-            settling_s: None,
-            drift_rad_s: 0.0,
-        },
-        t_s: Vec::with_capacity(n),
-        reference_rad: Vec::with_capacity(n),
-        output_rad: Vec::with_capacity(n),
-        command_v: Vec::with_capacity(n),
-        disturbance_v: Vec::with_capacity(n),
-        disturbance_estimate_v: Vec::with_capacity(n),
-    };
+    let mut output_rad: Vec<f64> = Vec::with_capacity(n);
+    let mut estimate_v: Vec<f64> = Vec::with_capacity(n);
     // Fine grid of the error, for t ≥ td.
     let mut grid: Vec<(f64, f64)> = Vec::with_capacity(n * m + 1);
-    let mut breaks: Vec<f64> = Vec::with_capacity(8);
-    for k in 0..n {
+    // Breakpoints of the plant input inside a sample, as offsets from its
+    // start: the delayed ZOH edge falls `phase` after every sample instant,
+    // the disturbance's kinks once each. Working in offsets keeps the
+    // interval lengths the same from sample to sample, so `cache` evaluates
+    // each length's closed forms once.
+    let phase = l - (l / ts).floor() * ts;
+    let mut cache = IntervalCache::new(cfg.plant.b);
+    // n ≤ 1e7 (validate): i64 → f64 is one instruction, usize → f64 is not.
+    for k in 0..n as i64 {
         let t0 = k as f64 * ts;
         let y = plant.theta_rad;
         if t0 >= td - 1e-12 {
@@ -200,68 +208,74 @@ pub fn simulate_scheme<S: Scheme<f64>>(mut scheme: S, cfg: &LinearConfig) -> Res
             return Err(Error::new("command_v", Reason::NotFinite, u));
         }
         us.push(u);
-        run.t_s.push(t0);
-        run.reference_rad.push(r);
-        run.output_rad.push(y);
-        run.command_v.push(u);
-        run.disturbance_v.push(cfg.disturbance.at(t0 - td).0);
-        run.disturbance_estimate_v
-            .push(scheme.signals().disturbance_estimate_v);
-        // Breakpoints of the plant input inside (t0, t1).
-        let t1 = t0 + ts;
-        breaks.clear();
-        let j0 = ((t0 - l) / ts).floor() as i64;
-        for j in j0..=j0 + 2 {
-            let te = j as f64 * ts + l;
-            if te > t0 + 1e-12 && te < t1 - 1e-12 {
-                breaks.push(te);
+        output_rad.push(y);
+        estimate_v.push(scheme.signals().disturbance_estimate_v);
+        // At most three breaks (the ZOH edge, two kinks), then the end.
+        let mut breaks = [ts; 4];
+        let mut nb = 0;
+        let inside = |te: f64| te > 1e-12 && te < ts - 1e-12;
+        let [onset, end] = cfg.disturbance.breaks();
+        for te in [phase, td + l + onset - t0, td + l + end - t0] {
+            if let (true, Some(slot)) = (inside(te), breaks.get_mut(nb)) {
+                *slot = te;
+                nb += 1;
             }
         }
-        for b in cfg.disturbance.breaks() {
-            let te = td + l + b;
-            if te > t0 + 1e-12 && te < t1 - 1e-12 {
-                breaks.push(te);
-            }
+        if let Some(found) = breaks.get_mut(..nb) {
+            found.sort_by(f64::total_cmp);
         }
-        breaks.sort_by(f64::total_cmp);
-        breaks.push(t1);
-        let mut ta = t0;
+        let mut ta = 0.0;
         let mut next_grid = 1usize;
-        for &tb in breaks.iter() {
+        for &tb in breaks.iter().take(nb + 1) {
             if tb <= ta {
                 continue;
             }
             // Input on (ta, tb): held u[j] and d, both seen through the delay.
-            let mid = 0.5 * (ta + tb);
-            let j = ((mid - l) / ts).floor();
-            let uj = if j < 0.0 {
-                0.0
-            } else {
-                us.get(j as usize).copied().unwrap_or(0.0)
-            };
+            let mid = t0 + 0.5 * (ta + tb);
+            let uj = usize::try_from(floor_i64((mid - l) * inv_ts))
+                .ok()
+                .and_then(|j| us.get(j).copied())
+                .unwrap_or(0.0);
             let (dm, rho) = cfg.disturbance.at(mid - l - td);
-            let d0 = dm - rho * (mid - ta);
+            let d0 = dm - rho * (0.5 * (tb - ta));
             let u0 = uj + d0;
             // Grid points in (ta, tb].
             while next_grid <= m {
                 let tg = if next_grid == m {
-                    t1
+                    ts
                 } else {
-                    t0 + next_grid as f64 * h
+                    next_grid as f64 * h
                 };
                 if tg > tb + 1e-12 {
                     break;
                 }
-                if tg >= td - 1e-12 && next_grid < m {
-                    let (th, _) = plant.peek(tg - ta, u0, rho);
-                    grid.push((tg, r - th));
+                if t0 + tg >= td - 1e-12 && next_grid < m {
+                    let (th, _) = plant.peek_over(&cache.get(tg - ta), u0, rho);
+                    grid.push((t0 + tg, r - th));
                 }
                 next_grid += 1;
             }
-            plant.advance(tb - ta, u0, rho);
+            plant.advance_over(&cache.get(tb - ta), u0, rho);
             ta = tb;
         }
     }
+    let t_s: Vec<f64> = (0..n as i64).map(|k| k as f64 * ts).collect();
+    let mut run = LinearRun {
+        metrics: LinearMetrics {
+            scheme: scheme.name().to_string(),
+            sse_rad: 0.0,
+            peak_error_rad: 0.0,
+            iae_rad_s: 0.0,
+            settling_s: None,
+            drift_rad_s: 0.0,
+        },
+        reference_rad: vec![r; n],
+        output_rad,
+        command_v: us,
+        disturbance_v: t_s.iter().map(|&t| cfg.disturbance.at(t - td).0).collect(),
+        disturbance_estimate_v: estimate_v,
+        t_s,
+    };
     let t_end = n as f64 * ts;
     grid.push((t_end, r - plant.theta_rad));
     // Metrics.

@@ -52,23 +52,95 @@ impl ExactPlant {
 
     /// The state after `tau_s` (≥ 0) under the input `u0_v + rho_v_s·t`.
     pub fn peek(&self, tau_s: f64, u0_v: f64, rho_v_s: f64) -> (f64, f64) {
-        if tau_s <= 0.0 {
-            return (self.theta_rad, self.omega_rad_s);
-        }
-        let x = self.b * tau_s;
-        let e1 = tau_s * g(1, x);
-        let e2 = tau_s * tau_s * g(2, x);
-        let e3 = tau_s * tau_s * tau_s * g(3, x);
-        let w = (-x).exp() * self.omega_rad_s + self.a * (u0_v * e1 + rho_v_s * e2);
-        let th = self.theta_rad + e1 * self.omega_rad_s + self.a * (u0_v * e2 + rho_v_s * e3);
-        (th, w)
+        self.peek_over(&Interval::new(self.b, tau_s), u0_v, rho_v_s)
     }
 
     /// Advances by `tau_s` under the input `u0_v + rho_v_s·t`.
     pub fn advance(&mut self, tau_s: f64, u0_v: f64, rho_v_s: f64) {
-        let (th, w) = self.peek(tau_s, u0_v, rho_v_s);
+        self.advance_over(&Interval::new(self.b, tau_s), u0_v, rho_v_s);
+    }
+
+    /// As [`peek`](Self::peek) over an interval whose closed forms are
+    /// already evaluated (for this plant's B).
+    #[inline]
+    pub(crate) fn peek_over(&self, iv: &Interval, u0_v: f64, rho_v_s: f64) -> (f64, f64) {
+        if iv.tau_s <= 0.0 {
+            return (self.theta_rad, self.omega_rad_s);
+        }
+        let w = iv.decay * self.omega_rad_s + self.a * (u0_v * iv.e1 + rho_v_s * iv.e2);
+        let th =
+            self.theta_rad + iv.e1 * self.omega_rad_s + self.a * (u0_v * iv.e2 + rho_v_s * iv.e3);
+        (th, w)
+    }
+
+    /// As [`advance`](Self::advance) over an evaluated interval.
+    #[inline]
+    pub(crate) fn advance_over(&mut self, iv: &Interval, u0_v: f64, rho_v_s: f64) {
+        let (th, w) = self.peek_over(iv, u0_v, rho_v_s);
         self.theta_rad = th;
         self.omega_rad_s = w;
+    }
+}
+
+/// The closed forms of one interval `τ` for a pole B: `e1, e2, e3` and
+/// `e^(−Bτ)`, which depend on `τ` and B only.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Interval {
+    tau_s: f64,
+    e1: f64,
+    e2: f64,
+    e3: f64,
+    decay: f64,
+}
+
+impl Interval {
+    /// Evaluates the closed forms for `tau_s` (s) and the pole `b` (1/s).
+    pub(crate) fn new(b: f64, tau_s: f64) -> Self {
+        let x = b * tau_s;
+        Interval {
+            tau_s,
+            e1: tau_s * g(1, x),
+            e2: tau_s * tau_s * g(2, x),
+            e3: tau_s * tau_s * tau_s * g(3, x),
+            decay: (-x).exp(),
+        }
+    }
+}
+
+/// Evaluated intervals of one run, for a pole B: the loop advances the
+/// plant over the same few interval lengths sample after sample (the
+/// offset of the delayed switch inside a sample is fixed, and so are the
+/// points of the metrics grid), so each is evaluated once. Direct-mapped on
+/// the bits of `τ`; a hit returns exactly what [`Interval::new`] would.
+pub(crate) struct IntervalCache {
+    b: f64,
+    slots: [Option<Interval>; 64],
+}
+
+impl IntervalCache {
+    /// An empty cache for the pole `b` (1/s).
+    pub(crate) fn new(b: f64) -> Self {
+        IntervalCache {
+            b,
+            slots: [None; 64],
+        }
+    }
+
+    /// The interval of `tau_s`, evaluated once.
+    #[inline]
+    pub(crate) fn get(&mut self, tau_s: f64) -> Interval {
+        let bits = tau_s.to_bits();
+        // Fibonacci hashing of the bits: the top 6 bits of the product.
+        let slot = (bits.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 58) as usize;
+        match self.slots.get_mut(slot) {
+            Some(Some(iv)) if iv.tau_s.to_bits() == bits => *iv,
+            Some(entry) => {
+                let iv = Interval::new(self.b, tau_s);
+                *entry = Some(iv);
+                iv
+            }
+            None => Interval::new(self.b, tau_s),
+        }
     }
 }
 
@@ -112,6 +184,17 @@ mod tests {
                     t[0]
                 );
                 assert!(rel(w, t[1]) < 1e-12, "a={a} b={b} tau={tau}: {w} {}", t[1]);
+            }
+        }
+    }
+
+    #[test]
+    fn the_cache_returns_what_it_would_compute() {
+        let mut c = IntervalCache::new(19.97);
+        for _ in 0..3 {
+            for k in 0..200 {
+                let tau = 1e-4 * k as f64 + 1e-7;
+                assert_eq!(c.get(tau), Interval::new(19.97, tau));
             }
         }
     }
