@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
-"""Python benchmark of sph (issue 7): the Fig. 5 loop in sph against
-python-control and against a plain numpy loop, and a 1,000-run Monte Carlo
-sweep through ``sph.sweep``.
+"""Python benchmark of sph (issues 7 and 13): the Fig. 5 loop in sph against
+python-control and against a plain numpy loop; one controller sample from
+Python (``SPH.step`` per call, ``SPH.step_many`` over 100k samples) against
+the same SP-H law in plain Python and python-control's ``forced_response``
+of the controller alone; and a 1,000-run Monte Carlo sweep through
+``sph.sweep``.
 
     python benches/python/bench.py            # the full benchmark, a table
     python benches/python/bench.py --smoke    # every path once, seconds
@@ -16,6 +19,16 @@ repetition running the whole loop; python-control is timed twice: building
 the system (``c2d`` + ``interconnect``) plus ``forced_response``, which is
 what one run costs a user, and ``forced_response`` alone on a prebuilt
 system.
+
+The controller rows feed every implementation the same open-loop inputs
+(``fig5.open_loop_inputs``: a reference and a measurement as from a
+recorded log, 100k samples) and check their outputs equal (max |Δu| ≤ 1e-9
+V) before timing: ``SPH.step`` called once per sample from a Python loop,
+next to the same loop calling a plain-Python SP-H (``fig5.PlainSPH``) and
+an empty Python function of the same two arguments (the floor of any
+per-sample call from Python); ``SPH.step_many`` on the whole arrays, next
+to python-control's ``forced_response`` of the controller alone (prebuilt,
+``fig5.control_controller``).
 
 The sweep runs ``sph.sweep`` on the ``paper`` scenario (the whole robot
 run, 4 motors) with 2 threads (both cores of the benchmark machine) and,
@@ -167,11 +180,87 @@ def print_fig5(rows: List[Tuple[str, float, str]], p: fig5.Fig5) -> None:
     fastest = min(t for _, t, _ in rows)
     names = {n: t for n, t, _ in rows}
     pc = names.get("python-control: c2d + interconnect + forced_response")
-    print(f"| implementation | time per run | samples/s | × slower than fastest | python-control ÷ this | max|Δy| / max|Δu| |")
-    print("|---|---|---|---|---|---|")
+    fr = names.get("python-control: forced_response only (prebuilt)")
+    print(
+        "| implementation | time per run | samples/s | × slower than fastest "
+        "| python-control (build + run) ÷ this | forced_response (prebuilt) ÷ this | max|Δy| / max|Δu| |"
+    )
+    print("|---|---|---|---|---|---|---|")
     for name, t, diff in rows:
-        ratio_pc = f"{pc / t:.0f}×" if pc else "-"
-        print(f"| {name} | {fmt_s(t)} | {p.samples / t:,.0f} | {t / fastest:.1f}× | {ratio_pc} | {diff} |")
+        ratio_pc = f"{pc / t:.1f}×" if pc else "-"
+        ratio_fr = f"{fr / t:.1f}×" if fr else "-"
+        print(f"| {name} | {fmt_s(t)} | {p.samples / t:,.0f} | {t / fastest:.1f}× | {ratio_pc} | {ratio_fr} | {diff} |")
+
+
+def controller_rows(p: fig5.Fig5, sph, n: int, repeat: int, min_time_s: float) -> List[Tuple[str, float, str]]:
+    """(implementation, seconds per sample, max|Δu| vs sph's step_many) of
+    one controller sample on `n` open-loop samples."""
+    r, y = fig5.open_loop_inputs(p, n)
+    rl, yl = r.tolist(), y.tolist()
+
+    def new_sph():
+        return sph.SPH(sph.Plant(p.a, p.b, p.delay_s), ts=p.ts, output_limit_v=1e9)
+
+    def sph_step() -> np.ndarray:
+        step = new_sph().step
+        return np.array([step(a, b) for a, b in zip(rl, yl)])
+
+    def plain_step() -> np.ndarray:
+        step = fig5.PlainSPH(p).step
+        return np.array([step(a, b) for a, b in zip(rl, yl)])
+
+    def empty(a: float, b: float) -> float:
+        return a
+
+    def empty_calls() -> None:
+        f = empty
+        [f(a, b) for a, b in zip(rl, yl)]
+
+    def sph_many() -> np.ndarray:
+        return new_sph().step_many(r, y)
+
+    sys_c = fig5.control_controller(p)
+
+    def control_many() -> np.ndarray:
+        return fig5.control_controller_run(p, sys_c, r, y)
+
+    ref = sph_many()
+    cases = [
+        ("sph.SPH.step, one call per sample from a Python loop", sph_step, True),
+        ("plain-Python SP-H (fig5.PlainSPH.step), one call per sample", plain_step, True),
+        ("empty Python function f(r, y), one call per sample (the floor)", empty_calls, False),
+        (f"sph.SPH.step_many, {n:,} samples in one call", sph_many, True),
+        (f"python-control forced_response of the controller (prebuilt), {n:,} samples", control_many, True),
+    ]
+    diffs = []
+    for name, fn, checked in cases:
+        if not checked:
+            diffs.append("-")
+            continue
+        du = float(np.max(np.abs(np.asarray(fn()) - ref)))
+        if not du <= TOL_U_V:
+            sys.exit(f"{name}: outputs differ from sph.SPH.step_many: max|Δu| {du:.3e} V")
+        diffs.append(f"{du:.1e}")
+    rows = []
+    for (name, fn, _), diff in zip(cases, diffs):
+        slow = "python-control" in name or "plain-Python" in name
+        rows.append((name, best_of(fn, 3 if slow else repeat, 0.0 if slow else min_time_s) / n, diff))
+    return rows
+
+
+def print_controller(rows: List[Tuple[str, float, str]], n: int) -> None:
+    print(
+        f"\nOne SP-H sample from Python ({n:,} open-loop samples: reference and measurement "
+        "as from a recorded log; integer 2-sample model delay, no saturation)"
+    )
+    print(f"outputs checked equal to sph.SPH.step_many first: max|Δu| ≤ {TOL_U_V:g} V\n")
+    names = {name: t for name, t, _ in rows}
+    floor = next(t for name, t, _ in rows if name.startswith("empty"))
+    print("| implementation | per sample | samples/s | ÷ empty-call floor | max|Δu| vs step_many |")
+    print("|---|---|---|---|---|")
+    for name, t, diff in rows:
+        print(f"| {name} | {t * 1e9:,.1f} ns | {1 / t:,.0f} | {t / floor:.2f}× | {diff} |")
+    del names
 
 
 def sweep_rows(sph, runs: int, smoke: bool) -> List[Tuple[str, float, int, int]]:
@@ -222,12 +311,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--smoke", action="store_true", help="every path once, quickly (for scripts/bench-smoke)")
     ap.add_argument("--runs", type=int, default=1000, help="Monte Carlo runs of the sweep (default 1000)")
+    ap.add_argument("--samples", type=int, default=100_000, help="samples of the controller rows (default 100,000)")
+    ap.add_argument("--no-sweep", action="store_true", help="skip the Monte Carlo sweep")
     args = ap.parse_args()
     sph = import_sph()
     repeat, min_time_s = (1, 0.0) if args.smoke else (7, 1.0)
     p = fig5.Fig5()
     print_fig5(fig5_rows(p, sph, repeat, min_time_s), p)
-    if sph is not None and hasattr(sph, "sweep"):
+    if sph is not None:
+        n = 2_000 if args.smoke else args.samples
+        print_controller(controller_rows(p, sph, n, repeat, min_time_s), n)
+    if args.no_sweep:
+        print("\nnote: --no-sweep: the Monte Carlo rows are skipped")
+    elif sph is not None and hasattr(sph, "sweep"):
         runs = 4 if args.smoke else args.runs
         simulated_s = float(sph.Scenario("paper").duration_s)
         print_sweep(sweep_rows(sph, runs, args.smoke), simulated_s)

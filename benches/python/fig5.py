@@ -197,3 +197,83 @@ def sph_step_loop(p: Fig5, sph) -> Tuple[np.ndarray, np.ndarray]:
             v += dk
         th, om = th + p12 * om + g1 * v, p22 * om + g2 * v
     return ys, us
+
+
+class PlainSPH:
+    """The SP-H law of `numpy_loop` as a plain-Python object stepped once
+    per sample (scalar floats, no numpy): the peer of `sph.SPH.step` and
+    `step_many` for a user who writes the controller in Python. Same
+    structure as sph's SP-H on the nominal model with an integer delay of
+    N samples: ŷ = G0·u, ŷ_L = z^-N·ŷ, m = y − ŷ_L, H by Tustin,
+    u = Kp·(r − y − (ŷ − ŷ_L)) − H·m; no saturation."""
+
+    def __init__(self, p: Fig5) -> None:
+        (p11, p12), (_, p22) = p.zoh()[0].tolist()
+        self.p12, self.p22 = p12, p22
+        self.g1, self.g2 = p.zoh()[1].tolist()
+        self.ha, self.hb = p.h_coefficients()
+        self.kp = p.kp
+        self.th = self.om = 0.0  # delay-free model ŷ, its velocity
+        self.hist = [0.0] * p.delay_samples  # ŷ[k−N..k−1]
+        self.h = 0.0
+        self.m_prev = 0.0
+
+    def step(self, r: float, y: float) -> float:
+        yhat = self.th
+        hist = self.hist
+        yhat_l = hist[0]
+        m = y - yhat_l
+        h = self.ha * self.h + self.hb * (m - self.m_prev)
+        self.h, self.m_prev = h, m
+        u = self.kp * (r - y - (yhat - yhat_l)) - h
+        hist.append(yhat)
+        del hist[0]
+        om = self.om
+        self.th, self.om = yhat + self.p12 * om + self.g1 * u, self.p22 * om + self.g2 * u
+        return u
+
+
+def open_loop_inputs(p: Fig5, n: int) -> Tuple[np.ndarray, np.ndarray]:
+    """`n` samples of reference and measurement for the controller alone
+    (as from a recorded log): a slow sine from 0 and the same sine 0.1 s
+    late, motor-shaft rad. Both start at 0 (every implementation starts at
+    rest) and are smooth, so no encoder-jump fault is taken."""
+    t = np.arange(n) * p.ts
+    return 20.0 * np.sin(0.3 * t), 20.0 * np.sin(0.3 * np.maximum(t - 0.1, 0.0))
+
+
+def control_controller(p: Fig5):  # -> control.LTI
+    """The SP-H controller alone as one python-control system (inputs r, y;
+    output u): the model, its delay and H interconnected with the law."""
+    import control as ct
+
+    ts, nd = p.ts, p.delay_samples
+    g = ct.c2d(ct.tf([p.a], [1.0, p.b, 0.0]), ts, "zoh")
+    delay = ct.tf([1.0], [1.0] + [0.0] * nd, ts)
+    ha, hb = p.h_coefficients()
+    model = ct.ss(g, inputs="u", outputs="yhat", name="model")
+    model_delay = ct.ss(delay, inputs="yhat", outputs="yhat_l", name="model_delay")
+    h_sys = ct.ss(ct.tf([hb, -hb], [1.0, -ha], ts), inputs="m", outputs="h", name="H")
+    m_sum = ct.summing_junction(inputs=["y", "-yhat_l"], output="m", name="m_sum")
+    kp = p.kp
+    law = ct.ss(
+        [],
+        [],
+        [],
+        [[kp, -kp, -kp, kp, -1.0]],
+        inputs=["r", "y", "yhat", "yhat_l", "h"],
+        outputs="u",
+        name="law",
+        dt=ts,
+    )
+    return ct.interconnect(
+        [model, model_delay, h_sys, m_sum, law], inputs=["r", "y"], outputs=["u"], dt=ts
+    )
+
+
+def control_controller_run(p: Fig5, sys, r: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """`forced_response` of `control_controller(p)` on (r, y): u."""
+    import control as ct
+
+    t = np.arange(len(r)) * p.ts
+    return np.asarray(ct.forced_response(sys, T=t, U=np.vstack([r, y])).outputs).reshape(-1)

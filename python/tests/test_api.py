@@ -242,6 +242,40 @@ def test_overflow_raises_and_leaves_the_state() -> None:
     assert c.signals == before
 
 
+@pytest.mark.parametrize("cls", SCHEMES)
+def test_a_refused_call_is_undone_after_many_accepted_ones(cls) -> None:
+    # Steps work in place; a refused call is undone from a checkpoint taken
+    # every so many calls plus the calls since. Whatever the number of calls
+    # before it, a refused one must leave exactly the state a copy taken
+    # just before it has: same signals, same outputs from then on.
+    kw = {"saturation_v": 1e308, "command_limit_v": 1e308} if cls is sph.SPPID else {"output_limit_v": 1e308}
+    c = cls(P, friction=sph.FrictionCompensator(), **kw)
+    c.max_increment_rad = 0.0
+    rng = np.random.default_rng(3)
+    for calls in (1, 127, 128, 129, 300):
+        for _ in range(calls):
+            c.step(float(rng.normal(0, 30)), float(rng.normal(0, 30)))
+        c.step_counts(int(rng.integers(-50, 50)), int(rng.integers(-50, 50)), 0.5)
+        before = c.copy()
+        with pytest.raises(ValueError, match="finite"):
+            c.step(1e308, -1e308)
+        with pytest.raises(ValueError, match="sample 2"):
+            c.step_many([1.0, 2.0, 1e308], [0.0, 0.5, -1e308])
+        with pytest.raises(ValueError, match="sample 1"):
+            c.run([1.0, 1e308], [0.0, -1e308])
+        assert c.signals == before.signals and c.fault_count == before.fault_count
+        r, y = rng.normal(0, 30, 50), rng.normal(0, 30, 50)
+        np.testing.assert_array_equal(c.copy().step_many(r, y), before.copy().step_many(r, y))
+    # A reset and a new jump limit are kept by a later undo.
+    c.reset()
+    c.max_increment_rad = 1e6
+    before = c.copy()
+    with pytest.raises(ValueError):
+        c.step(1e308, -1e308)
+    assert c.max_increment_rad == before.max_increment_rad
+    assert c.step(1.0, 0.0) == before.step(1.0, 0.0)
+
+
 def test_step_counts_matches_step() -> None:
     a, b = sph.SPH(P), sph.SPH(P)
     rng = np.random.default_rng(5)
