@@ -48,6 +48,10 @@ import time
 from typing import Callable, List, Optional, Tuple
 
 os.environ.setdefault("MPLBACKEND", "Agg")  # `import control` pulls in matplotlib
+# Every loop here is single-threaded: OpenBLAS's idle worker threads would
+# only spin on the second core against whatever is being timed.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 import numpy as np
 

@@ -141,4 +141,12 @@ class LinearResult:
 
     @classmethod
     def _from_raw(cls, raw: Dict[str, Any]) -> "LinearResult":
-        return cls(**{f.name: raw[f.name] for f in fields(cls)})
+        # The frozen __init__ sets every field through object.__setattr__,
+        # several µs per result; `simulate_linear` of a short loop takes
+        # ~80 µs in all, so the instance dictionary is filled directly.
+        obj = object.__new__(cls)
+        obj.__dict__.update({name: raw[name] for name in _LINEAR_FIELDS})
+        return obj
+
+
+_LINEAR_FIELDS = tuple(f.name for f in fields(LinearResult))
