@@ -14,8 +14,12 @@ the numpy loop BEFORE any time is taken: max |Δy| ≤ 1e-9 rad and
 max |Δu| ≤ 1e-9 V (the signals are O(1–20) rad and O(0.1–2) V; what is left
 is floating-point rounding, ~1e-12). A mismatch aborts the run.
 
-Times are the best of several repetitions (``time.perf_counter``), each
-repetition running the whole loop; python-control is timed twice: building
+Times are the best of several rounds (``time.perf_counter``): each round
+times every implementation of a table once, one after the other (a burst
+of calls for the fast ones, ~20 ms), so all of them see the same machine —
+this 2-vCPU guest's speed drifts by up to 2× over seconds, and timing one
+implementation after the other for seconds each would put that drift into
+the ratios. python-control is timed twice: building
 the system (``c2d`` + ``interconnect``) plus ``forced_response``, which is
 what one run costs a user, and ``forced_response`` alone on a prebuilt
 system.
@@ -62,19 +66,22 @@ TOL_Y_RAD = 1e-9
 TOL_U_V = 1e-9
 
 
-def best_of(fn: Callable[[], object], repeat: int, min_time_s: float) -> float:
-    """Best wall time of `fn` over `repeat` repetitions (at least
-    `min_time_s` of calls in total, at least one call), seconds."""
-    best = float("inf")
-    spent = 0.0
-    calls = 0
-    while calls < repeat or (spent < min_time_s and calls < 100 * repeat):
+def interleaved_best(fns: List[Callable[[], object]], rounds: int, burst_s: float = 0.02) -> List[float]:
+    """Best seconds per call of each of `fns`, over `rounds` rounds that
+    each time every function once in turn (a burst of about `burst_s` of
+    calls for the fast ones)."""
+    numbers = []
+    for fn in fns:
         t0 = time.perf_counter()
         fn()
-        dt = time.perf_counter() - t0
-        best = min(best, dt)
-        spent += dt
-        calls += 1
+        numbers.append(max(1, int(burst_s / max(time.perf_counter() - t0, 1e-9))))
+    best = [float("inf")] * len(fns)
+    for _ in range(rounds):
+        for i, (fn, k) in enumerate(zip(fns, numbers)):
+            t0 = time.perf_counter()
+            for _ in range(k):
+                fn()
+            best[i] = min(best[i], (time.perf_counter() - t0) / k)
     return best
 
 
@@ -139,7 +146,7 @@ def sph_simulate_linear(
     return run
 
 
-def fig5_rows(p: fig5.Fig5, sph, repeat: int, min_time_s: float) -> List[Tuple[str, float, str]]:
+def fig5_rows(p: fig5.Fig5, sph, rounds: int) -> List[Tuple[str, float, str]]:
     """(implementation, seconds per run, max|Δy| / max|Δu| vs numpy)."""
     ref = fig5.numpy_loop(p)
     cases: List[Tuple[str, Callable[[], Tuple[np.ndarray, np.ndarray]]]] = []
@@ -161,10 +168,8 @@ def fig5_rows(p: fig5.Fig5, sph, repeat: int, min_time_s: float) -> List[Tuple[s
 
     # Equality first: nothing is timed until every output matches.
     diffs = [check(name, ref, fn()) for name, fn in cases]
-    rows = []
-    for (name, fn), diff in zip(cases, diffs):
-        rows.append((name, best_of(fn, repeat, min_time_s), diff))
-    return rows
+    times = interleaved_best([fn for _, fn in cases], rounds)
+    return [(name, t, diff) for (name, _), t, diff in zip(cases, times, diffs)]
 
 
 def fmt_s(s: float) -> str:
@@ -196,7 +201,7 @@ def print_fig5(rows: List[Tuple[str, float, str]], p: fig5.Fig5) -> None:
         print(f"| {name} | {fmt_s(t)} | {p.samples / t:,.0f} | {t / fastest:.1f}× | {ratio_pc} | {ratio_fr} | {diff} |")
 
 
-def controller_rows(p: fig5.Fig5, sph, n: int, repeat: int, min_time_s: float) -> List[Tuple[str, float, str]]:
+def controller_rows(p: fig5.Fig5, sph, n: int, rounds: int) -> List[Tuple[str, float, str]]:
     """(implementation, seconds per sample, max|Δu| vs sph's step_many) of
     one controller sample on `n` open-loop samples."""
     r, y = fig5.open_loop_inputs(p, n)
@@ -245,11 +250,8 @@ def controller_rows(p: fig5.Fig5, sph, n: int, repeat: int, min_time_s: float) -
         if not du <= TOL_U_V:
             sys.exit(f"{name}: outputs differ from sph.SPH.step_many: max|Δu| {du:.3e} V")
         diffs.append(f"{du:.1e}")
-    rows = []
-    for (name, fn, _), diff in zip(cases, diffs):
-        slow = "python-control" in name or "plain-Python" in name
-        rows.append((name, best_of(fn, 3 if slow else repeat, 0.0 if slow else min_time_s) / n, diff))
-    return rows
+    times = interleaved_best([fn for _, fn, _ in cases], rounds)
+    return [(name, t / n, diff) for (name, _, _), t, diff in zip(cases, times, diffs)]
 
 
 def print_controller(rows: List[Tuple[str, float, str]], n: int) -> None:
@@ -315,16 +317,17 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--smoke", action="store_true", help="every path once, quickly (for scripts/bench-smoke)")
     ap.add_argument("--runs", type=int, default=1000, help="Monte Carlo runs of the sweep (default 1000)")
+    ap.add_argument("--rounds", type=int, default=15, help="timing rounds per table (default 15)")
     ap.add_argument("--samples", type=int, default=100_000, help="samples of the controller rows (default 100,000)")
     ap.add_argument("--no-sweep", action="store_true", help="skip the Monte Carlo sweep")
     args = ap.parse_args()
     sph = import_sph()
-    repeat, min_time_s = (1, 0.0) if args.smoke else (7, 1.0)
+    rounds = 1 if args.smoke else args.rounds
     p = fig5.Fig5()
-    print_fig5(fig5_rows(p, sph, repeat, min_time_s), p)
+    print_fig5(fig5_rows(p, sph, rounds), p)
     if sph is not None:
         n = 2_000 if args.smoke else args.samples
-        print_controller(controller_rows(p, sph, n, repeat, min_time_s), n)
+        print_controller(controller_rows(p, sph, n, rounds), n)
     if args.no_sweep:
         print("\nnote: --no-sweep: the Monte Carlo rows are skipped")
     elif sph is not None and hasattr(sph, "sweep"):
