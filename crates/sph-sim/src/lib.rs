@@ -44,6 +44,7 @@
 use std::path::Path;
 
 pub mod error;
+pub mod export;
 pub mod identify;
 pub mod linear;
 pub mod log;
@@ -63,7 +64,8 @@ pub use log::{read_log, Channel, Log, LoggedRun};
 pub use metrics::{Metrics, PaperFigure, PAPER_FIGURES};
 pub use names::{OPEN_LOOP, WHEEL_NAMES};
 pub use scenario::{
-    ExcitationSpec, InBandChoice, ModelPreset, ModelSource, ModelSpec, Scenario, BUILTIN_NAMES,
+    ExcitationSpec, InBandChoice, IntegratorChoice, ModelPreset, ModelSource, ModelSpec, Scenario,
+    BUILTIN_NAMES,
 };
 pub use series::{ChassisSeries, MotorSeries, Series};
 pub use sim::{simulate, RunResult};

@@ -246,7 +246,7 @@ scheme_class! {
     /// λ, the time constant of H(s), s.
     get lam -> f64 { s.config().lambda_s }
     /// k = Kp·L0 + B0/A0 of H(s) (eq. 36), V·s/rad, from the implemented delay.
-    get k -> f64 { s.h_filter().design().k }
+    get k -> f64 { s.h_design().k }
     /// The discretisation of H(s).
     get h_method -> &'static str { h_method_name(s.config().h_method) }
     /// `(a, b)` of the discrete H: h[k] = a·h[k−1] + b·Δm[k].
@@ -254,7 +254,7 @@ scheme_class! {
     /// The scale d̂ = scale·h, 1/(1 + Kp·A0·L0/B0).
     get disturbance_scale -> f64 {
         let c = s.config();
-        sph_core::disturbance_scale(&c.model, c.gains.kp, s.predictor().model_delay_s())
+        sph_core::disturbance_scale(&c.model, c.gains.kp, s.model_delay_s())
     }
     /// Output limit, V.
     get output_limit_v -> f64 { s.config().output_limit_v }
@@ -467,7 +467,7 @@ scheme_class! {
     /// T_f of the robustness filter, s.
     get filter_s -> f64 { s.config().filter_s }
     /// β of Fr(s), s, from the delay the predictor implements.
-    get beta_s -> f64 { s.config().beta_s(s.predictor().model_delay_s()) }
+    get beta_s -> f64 { s.config().beta_s(s.model_delay_s()) }
     /// Output limit, V.
     get output_limit_v -> f64 { s.config().output_limit_v }
 }
@@ -527,11 +527,11 @@ scheme_class! {
     /// T0 of the estimator filter W(s), s.
     get t0_s -> f64 { s.config().t0_s }
     /// α = 3·T0 + L0 of W(s), s, from the implemented delay.
-    get alpha_s -> f64 { s.config().alpha_s(s.predictor().model_delay_s()) }
+    get alpha_s -> f64 { s.config().alpha_s(s.model_delay_s()) }
     /// The continuous output offset under a unit-slope input ramp,
     /// (A0/B0)·[(3T0 + L0)² − 3T0²]/2, rad per V/s.
     get ramp_offset_rad_per_v_s -> f64 {
-        s.config().ramp_offset(s.predictor().model_delay_s())
+        s.config().ramp_offset(s.model_delay_s())
     }
     /// Output limit, V.
     get output_limit_v -> f64 { s.config().output_limit_v }

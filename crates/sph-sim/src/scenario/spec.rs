@@ -255,12 +255,31 @@ pub struct ExcitationSpec {
     pub ramp_s: f64,
 }
 
+/// How the plant is integrated (see [`crate::physics::Integrator`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorChoice {
+    /// Exact exponential steps between events (Lawson RK4 while the chassis
+    /// turns): the default.
+    Exponential,
+    /// The reference: classical RK4, `substeps` steps per controller sample.
+    Rk4,
+}
+
+name_set!(IntegratorChoice, "sim.integrator", {
+    Exponential => "exponential",
+    Rk4 => "rk4",
+});
+
 /// Integration settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimSpec {
-    /// RK4 steps per controller sample (the step is at most `ts_s/substeps`;
-    /// delay switches and stick/slip events are hit exactly).
+    /// `exponential` (default) or `rk4` (the reference).
+    pub integrator: IntegratorChoice,
+    /// RK4 steps per controller sample for `integrator = "rk4"` (the step is
+    /// at most `ts_s/substeps`; delay switches and stick/slip events are
+    /// hit exactly).
     pub substeps: u32,
 }
 
@@ -417,7 +436,10 @@ impl Default for ExcitationSpec {
 
 impl Default for SimSpec {
     fn default() -> Self {
-        SimSpec { substeps: 50 }
+        SimSpec {
+            integrator: IntegratorChoice::Exponential,
+            substeps: 50,
+        }
     }
 }
 

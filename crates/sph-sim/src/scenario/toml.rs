@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use super::{InBandChoice, ModelPreset, ModelSource, Scenario};
+use super::{InBandChoice, IntegratorChoice, ModelPreset, ModelSource, Scenario};
 use crate::error::{Error, Result};
 
 /// String-valued keys with a fixed set of values.
@@ -14,6 +14,7 @@ const ENUM_KEYS: &[(&str, &[&str])] = &[
     (ModelPreset::KEY, ModelPreset::NAMES),
     (ModelSource::KEY, ModelSource::NAMES),
     (InBandChoice::KEY, InBandChoice::NAMES),
+    (IntegratorChoice::KEY, IntegratorChoice::NAMES),
 ];
 
 impl Scenario {

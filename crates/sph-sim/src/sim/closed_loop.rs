@@ -35,7 +35,7 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
     let rad_per_count = enc.rad_per_count();
     let ts = s.controller.ts_s;
     let h = ts / f64::from(s.sim.substeps);
-    let mut robot = Robot::new(s.robot_model()?, h)?;
+    let mut robot = Robot::new(s.robot_model()?, s.integrator(ts))?;
     let one = s.motor_scheme(scheme)?;
     let mut schemes = [one, one, one, one];
     let mut drives = [s.motor_drive(scheme)?; 4];

@@ -23,8 +23,7 @@ pub fn simulate_open_loop(scenario: &Scenario) -> Result<RunResult> {
     let ex = &s.excitation;
     let enc = s.encoder()?;
     let dt = ex.sample_s;
-    let h = dt.min(s.controller.ts_s / f64::from(s.sim.substeps));
-    let mut robot = Robot::new(s.robot_model()?, h)?;
+    let mut robot = Robot::new(s.robot_model()?, s.integrator(dt))?;
     let n = ((ex.duration_s() / dt) - 1e-9).ceil().max(0.0) as usize;
     let mut series = Series::default();
     for k in 0..=n {

@@ -8,8 +8,10 @@
 //! | `paper` | `paper fig5|fig6|fig7` |
 //! | `identify` | `identify LOG.mcap` |
 //! | `sweep` | `sweep` |
+//! | `export` | `export CONFIG.toml --rust|--c` |
 
 mod args;
+mod export;
 mod identify;
 mod paper;
 mod present;
@@ -86,6 +88,7 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
             o.push_str(&paper::paper(&a)?);
             Ok(())
         }
+        Some(Command::Export(a)) => export::export(o, a),
         Some(Command::Schemes) => {
             for n in scheme_names() {
                 let _ = writeln!(o, "{n}");
