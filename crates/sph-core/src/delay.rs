@@ -91,7 +91,46 @@ impl<T: Real, const N: usize> DelayLine<T, N> {
         }
         s.probe()
     }
+
+    /// As [`push`](Self::push) for a reader of at most `n` samples back:
+    /// a long line (more than [`WHOLE_LINE_MAX`] slots: the Python
+    /// bindings' holds 512) shifts its `n` newest values only, so a push
+    /// costs `n` moves, not `N`; the values beyond them are left as they
+    /// were and no longer read as `x[k−j]`. Short lines (the firmware's,
+    /// the simulators') shift whole, with the same code as `push`.
+    #[inline]
+    pub fn push_newest(&mut self, value: T, n: usize) {
+        if N <= WHOLE_LINE_MAX {
+            return self.push(value);
+        }
+        if let Some(newest) = self.buf.get_mut(..n.min(N)) {
+            let mut carry = value;
+            for slot in newest.iter_mut() {
+                carry = core::mem::replace(slot, carry);
+            }
+        }
+    }
+
+    /// As [`probe`](Self::probe) over the `n` newest values only (`get(1)`
+    /// to `get(n)`): the ones a reader of at most `n` samples back still
+    /// uses. Lines of at most [`WHOLE_LINE_MAX`] slots are probed whole
+    /// (a fixed sum, as cheap); longer ones cost `n` reads, not `N`.
+    #[inline]
+    pub fn probe_newest(&self, n: usize) -> T {
+        if N <= WHOLE_LINE_MAX {
+            return self.probe();
+        }
+        let mut s = T::ZERO;
+        for v in self.buf.get(..n.min(N)).unwrap_or(&[]) {
+            s += *v;
+        }
+        s.probe()
+    }
 }
+
+/// Capacity up to which [`DelayLine::push_newest`] and
+/// [`DelayLine::probe_newest`] work on the whole line.
+pub const WHOLE_LINE_MAX: usize = 16;
 
 #[cfg(test)]
 mod tests {
@@ -118,5 +157,61 @@ mod tests {
         let mut z = DelayLine::<f64, 0>::new();
         z.push(1.0);
         assert_eq!((z.get(1), z.pair(0, 2.0)), (0.0, (2.0, 0.0)));
+    }
+
+    #[test]
+    fn push_newest_keeps_the_newest_values() {
+        let mut long = DelayLine::<f64, 64>::new();
+        let mut whole = DelayLine::<f64, 64>::new();
+        for k in 0..200 {
+            long.push_newest(k as f64, 3);
+            whole.push(k as f64);
+            for j in 1..=3 {
+                assert_eq!(long.get(j), whole.get(j), "{k} {j}");
+            }
+            assert_eq!(long.pair(2, 0.5), whole.pair(2, 0.5));
+            assert_eq!(long.probe_newest(3), 0.0);
+        }
+        // A short line shifts whole, whatever n.
+        let mut short = DelayLine::<f64, 8>::new();
+        for k in 0..20 {
+            short.push_newest(k as f64, 1);
+        }
+        assert_eq!(short.get(8), 12.0);
+    }
+
+    #[test]
+    fn probe_newest_sees_the_newest_values() {
+        let mut d = DelayLine::<f64, 64>::new();
+        d.push(f64::NAN);
+        for v in 1..=3 {
+            d.push(v as f64);
+        }
+        // The NaN is 4 samples back: seen by a reader of 4, not of 3.
+        assert!(d.probe_newest(4).is_nan());
+        assert_eq!(d.probe_newest(3), 0.0);
+        assert!(d.probe().is_nan());
+        // Against the definition, however far back the NaN sits.
+        for pushes in 20..70 {
+            for nan_at in 1..=20 {
+                let mut d = DelayLine::<f64, 20>::new();
+                for k in 0..pushes {
+                    d.push(if pushes - k == nan_at {
+                        f64::NAN
+                    } else {
+                        k as f64
+                    });
+                }
+                for n in 0..=25 {
+                    let expect = (1..=n).any(|j| d.get(j).is_nan());
+                    assert_eq!(d.probe_newest(n).is_nan(), expect, "{pushes} {nan_at} {n}");
+                }
+            }
+        }
+        // A short line is probed whole.
+        let mut s = DelayLine::<f64, 8>::new();
+        s.push(f64::INFINITY);
+        s.push(1.0);
+        assert!(s.probe_newest(1).is_nan());
     }
 }

@@ -180,7 +180,7 @@ impl<T: Real, const N: usize> Predictor<T, N> {
         self.omega_delayed = c.phi22 * self.omega_delayed + c.ga_om * ua + c.gb_om * ub;
         self.delta += d_free - d_del;
         self.last_delayed_increment = d_del;
-        self.line.push(u_v);
+        self.line.push_newest(u_v, c.whole as usize + 1);
     }
 
     /// Zero state (models at rest, empty delay line).
@@ -215,9 +215,13 @@ impl<T: Real, const N: usize> Predictor<T, N> {
     }
 
     /// `0` if every state is finite, NaN otherwise (see [`Real::probe`]).
+    /// Of the delay line, the inputs the delayed model still reads count
+    /// (`u[k−whole]`, `u[k−whole−1]` and the newer ones), so the check does
+    /// not grow with the line's capacity.
     #[inline]
     pub fn probe(&self) -> T {
-        self.line.probe() + (self.velocity_delta_sum() + self.last_delayed_increment).probe()
+        self.line.probe_newest(self.c.whole as usize + 1)
+            + (self.velocity_delta_sum() + self.last_delayed_increment).probe()
     }
 
     /// `ω + ω_L + δ`: finite exactly when the states that a step with a

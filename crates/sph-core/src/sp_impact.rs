@@ -333,7 +333,7 @@ impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpImpact<T, N, D> {
         };
         // 4. The model sees the part of what reached the plant due to u_r.
         let act = self.frame.actuate_set_point_part(s, law, actuator);
-        self.d_line.push(d_hat);
+        self.d_line.push_newest(d_hat, self.whole + 1);
         act
     }
 
@@ -352,7 +352,8 @@ impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpImpact<T, N, D> {
             + self.kr.probe()
             + self.q1.probe()
             + self.w.probe()
-            + self.d_line.probe()
+            // The values the estimator still reads (see Predictor::probe).
+            + self.d_line.probe_newest(self.whole + 1)
     }
 }
 
