@@ -93,7 +93,7 @@ impl<T: Real, const N: usize> DelayLine<T, N> {
     }
 
     /// As [`push`](Self::push) for a reader of at most `n` samples back:
-    /// a long line (more than [`WHOLE_LINE_MAX`] slots: the Python
+    /// a long line (more than `WHOLE_LINE_MAX` = 16 slots: the Python
     /// bindings' holds 512) shifts its `n` newest values only, so a push
     /// costs `n` moves, not `N`; the values beyond them are left as they
     /// were and no longer read as `x[k−j]`. Short lines (the firmware's,
@@ -113,7 +113,7 @@ impl<T: Real, const N: usize> DelayLine<T, N> {
 
     /// As [`probe`](Self::probe) over the `n` newest values only (`get(1)`
     /// to `get(n)`): the ones a reader of at most `n` samples back still
-    /// uses. Lines of at most [`WHOLE_LINE_MAX`] slots are probed whole
+    /// uses. Lines of at most `WHOLE_LINE_MAX` = 16 slots are probed whole
     /// (a fixed sum, as cheap); longer ones cost `n` reads, not `N`.
     #[inline]
     pub fn probe_newest(&self, n: usize) -> T {
@@ -130,7 +130,7 @@ impl<T: Real, const N: usize> DelayLine<T, N> {
 
 /// Capacity up to which [`DelayLine::push_newest`] and
 /// [`DelayLine::probe_newest`] work on the whole line.
-pub const WHOLE_LINE_MAX: usize = 16;
+pub(crate) const WHOLE_LINE_MAX: usize = 16;
 
 #[cfg(test)]
 mod tests {
