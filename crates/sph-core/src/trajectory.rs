@@ -12,22 +12,59 @@
 //! assert_eq!(t.position(100.0), 1.0);
 //! ```
 
-use crate::error::{non_negative, positive, Result};
+use crate::error::{non_negative, positive, rt, Result};
 use crate::kinematics::Mecanum;
+use crate::real::Real;
+use core::ops::Div;
 
-/// A trapezoidal profile for a signed distance.
+/// A trapezoidal profile for a signed distance, in the scalar `T`.
+///
+/// `Trapezoid<f64>` (the default) is the design: [`Trapezoid::new`]
+/// computes the profile's times and peak speed (divisions, a square root).
+/// A target evaluates it in `f32` without that design maths: the host
+/// writes [`Trapezoid::coeffs`], the target builds
+/// [`Trapezoid::from_coeffs`] from the record, and [`position`](Self::position)
+/// and [`velocity`](Self::velocity) use only `+ − ×` and comparisons in `T`.
+///
+/// ```
+/// use sph_core::{Trapezoid, TrapezoidCoeffs};
+/// let design = Trapezoid::new(1.0, 0.1, 0.2, 3.0).unwrap();
+/// let record: TrapezoidCoeffs<f32> = design.coeffs();
+/// let t = Trapezoid::<f32>::from_coeffs(&record).unwrap();
+/// assert!((t.position(5.25) - 0.5).abs() < 1e-6);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Trapezoid {
-    distance: f64,
-    sign: f64,
-    v_peak: f64,
-    accel: f64,
-    t_acc: f64,
-    t_flat: f64,
-    hold_s: f64,
+pub struct Trapezoid<T: Real = f64> {
+    distance: T,
+    sign: T,
+    v_peak: T,
+    accel: T,
+    t_acc: T,
+    t_flat: T,
+    hold_s: T,
 }
 
-impl Trapezoid {
+/// The run-time parameters of a [`Trapezoid`], as the host's design
+/// ([`Trapezoid::coeffs`]) gives them to a target
+/// ([`Trapezoid::from_coeffs`]). Units are the profile's (m, m/s, m/s² for
+/// travel; rad, rad/s, rad/s² for yaw); times in s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrapezoidCoeffs<T> {
+    /// The signed distance.
+    pub distance: T,
+    /// Peak speed (`v_max`, or less for a triangular profile), ≥ 0.
+    pub v_peak: T,
+    /// Acceleration, > 0.
+    pub accel: T,
+    /// Duration of the acceleration (and of the deceleration), s.
+    pub t_acc_s: T,
+    /// Duration of the cruise, s.
+    pub t_flat_s: T,
+    /// Hold after the motion, s.
+    pub hold_s: T,
+}
+
+impl Trapezoid<f64> {
     /// `distance` (any sign), `v_max > 0`, `a_max > 0`, `hold_s ≥ 0` after the motion.
     pub fn new(distance: f64, v_max: f64, a_max: f64, hold_s: f64) -> Result<Self> {
         let d = crate::error::finite("distance", distance)?;
@@ -52,52 +89,86 @@ impl Trapezoid {
         })
     }
 
+    /// The profile's run-time parameters in `U`, each rounded once (host
+    /// side: the record a target builds [`Trapezoid::from_coeffs`] from).
+    pub fn coeffs<U: Real>(&self) -> TrapezoidCoeffs<U> {
+        TrapezoidCoeffs {
+            distance: U::of(self.distance),
+            v_peak: U::of(self.v_peak),
+            accel: U::of(self.accel),
+            t_acc_s: U::of(self.t_acc),
+            t_flat_s: U::of(self.t_flat),
+            hold_s: U::of(self.hold_s),
+        }
+    }
+}
+
+impl<T: Real> Trapezoid<T> {
+    /// The profile of a record [`Trapezoid::coeffs`] wrote, with no `f64`,
+    /// division or libm: checks that every value is finite, the
+    /// acceleration positive and the speed and times non-negative (the
+    /// consistency of the times with the distance is the design's).
+    pub fn from_coeffs(c: &TrapezoidCoeffs<T>) -> Result<Self> {
+        let d = rt::finite("distance", c.distance)?;
+        Ok(Trapezoid {
+            distance: d,
+            sign: if d < T::ZERO { -T::ONE } else { T::ONE },
+            v_peak: rt::non_negative("v_peak", c.v_peak)?,
+            accel: rt::positive("accel", c.accel)?,
+            t_acc: rt::non_negative("t_acc_s", c.t_acc_s)?,
+            t_flat: rt::non_negative("t_flat_s", c.t_flat_s)?,
+            hold_s: rt::non_negative("hold_s", c.hold_s)?,
+        })
+    }
+
     /// Duration of the motion (without the hold), s.
-    pub fn motion_s(&self) -> f64 {
-        2.0 * self.t_acc + self.t_flat
+    pub fn motion_s(&self) -> T {
+        // 2·t_acc, exactly.
+        self.t_acc + self.t_acc + self.t_flat
     }
 
     /// Duration including the hold, s.
-    pub fn total_s(&self) -> f64 {
+    pub fn total_s(&self) -> T {
         self.motion_s() + self.hold_s
     }
 
     /// The signed distance.
-    pub fn distance(&self) -> f64 {
+    pub fn distance(&self) -> T {
         self.distance
     }
 
     /// Position at time `t_s` (0 before the start, `distance` after the end).
-    pub fn position(&self, t_s: f64) -> f64 {
+    pub fn position(&self, t_s: T) -> T {
         let (ta, tf, a, vp) = (self.t_acc, self.t_flat, self.accel, self.v_peak);
-        let p = if t_s.is_nan() || t_s <= 0.0 {
-            0.0
+        let half = T::of(0.5);
+        let p = if t_s.is_nan_val() || t_s <= T::ZERO {
+            T::ZERO
         } else if t_s < ta {
-            0.5 * a * t_s * t_s
+            half * a * t_s * t_s
         } else if t_s < ta + tf {
-            0.5 * a * ta * ta + vp * (t_s - ta)
-        } else if t_s < 2.0 * ta + tf {
-            let r = 2.0 * ta + tf - t_s;
-            self.distance.abs() - 0.5 * a * r * r
+            half * a * ta * ta + vp * (t_s - ta)
+        } else if t_s < ta + ta + tf {
+            let r = ta + ta + tf - t_s;
+            self.distance.abs_val() - half * a * r * r
         } else {
-            self.distance.abs()
+            self.distance.abs_val()
         };
         self.sign * p
     }
 
     /// Velocity at time `t_s`.
-    pub fn velocity(&self, t_s: f64) -> f64 {
+    pub fn velocity(&self, t_s: T) -> T {
         let (ta, tf, a) = (self.t_acc, self.t_flat, self.accel);
-        let v = if t_s.is_nan() || t_s <= 0.0 {
-            0.0
+        let v = if t_s.is_nan_val() || t_s <= T::ZERO {
+            T::ZERO
         } else if t_s < ta {
             a * t_s
         } else if t_s < ta + tf {
             self.v_peak
-        } else if t_s < 2.0 * ta + tf {
-            a * (2.0 * ta + tf - t_s)
+        } else if t_s < ta + ta + tf {
+            a * (ta + ta + tf - t_s)
         } else {
-            0.0
+            T::ZERO
         };
         self.sign * v
     }
@@ -116,6 +187,13 @@ impl Trapezoid {
 /// translation together the world path is a curve (the body frame turns
 /// under the commanded heading).
 ///
+/// In the scalar `T`: `BodyMove<f64>` (the default) is the design
+/// ([`BodyMove::new`], [`BodyMove::straight`]: the profiles, the heading's
+/// cosine and sine); a target builds `BodyMove<f32>` from the record the
+/// host wrote ([`BodyMove::coeffs`], [`BodyMove::from_coeffs`]) and
+/// evaluates it with `+ − ×`, comparisons and, in the kinematics, one
+/// division.
+///
 /// ```
 /// use sph_core::Mecanum;
 /// use sph_core::BodyMove;
@@ -124,17 +202,37 @@ impl Trapezoid {
 /// assert!((m.total_s() - 13.5).abs() < 1e-12);
 /// let th = m.motor_angles_rad(&Mecanum::paper(), 100.0);
 /// assert!(th.iter().all(|a| (a - 75.0 / 0.038).abs() < 1e-9)); // θ* = n·x/R
+/// // The same move in f32 on a target, from the host's record.
+/// let m32 = BodyMove::<f32>::from_coeffs(&m.coeffs()).unwrap();
+/// let th = m32.motor_angles_rad(&Mecanum::paper().cast(), 100.0);
+/// assert!(th.iter().all(|a| (a - 75.0 / 0.038).abs() < 1e-3));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BodyMove {
-    translation: Trapezoid,
-    rotation: Trapezoid,
-    cos_h: f64,
-    sin_h: f64,
-    hold_s: f64,
+pub struct BodyMove<T: Real = f64> {
+    translation: Trapezoid<T>,
+    rotation: Trapezoid<T>,
+    cos_h: T,
+    sin_h: T,
+    hold_s: T,
 }
 
-impl BodyMove {
+/// The run-time parameters of a [`BodyMove`], as the host's design
+/// ([`BodyMove::coeffs`]) gives them to a target ([`BodyMove::from_coeffs`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyMoveCoeffs<T> {
+    /// The translation's profile, m.
+    pub translation: TrapezoidCoeffs<T>,
+    /// The rotation's profile, rad.
+    pub rotation: TrapezoidCoeffs<T>,
+    /// Cosine of the heading.
+    pub cos_heading: T,
+    /// Sine of the heading.
+    pub sin_heading: T,
+    /// Hold after the longer component ends, s.
+    pub hold_s: T,
+}
+
+impl BodyMove<f64> {
     /// A move from its two profiles (their own `hold_s` is ignored; the
     /// move holds for `hold_s ≥ 0` after the longer of the two ends).
     /// `translation` is in m, `rotation` in rad; `heading_rad` finite.
@@ -169,37 +267,71 @@ impl BodyMove {
         Self::new(t, heading_rad, r, hold_s)
     }
 
+    /// The move's run-time parameters in `U`, each rounded once (host
+    /// side: the record a target builds [`BodyMove::from_coeffs`] from).
+    pub fn coeffs<U: Real>(&self) -> BodyMoveCoeffs<U> {
+        BodyMoveCoeffs {
+            translation: self.translation.coeffs(),
+            rotation: self.rotation.coeffs(),
+            cos_heading: U::of(self.cos_h),
+            sin_heading: U::of(self.sin_h),
+            hold_s: U::of(self.hold_s),
+        }
+    }
+}
+
+impl<T: Real> BodyMove<T> {
+    /// The move of a record [`BodyMove::coeffs`] wrote, with no `f64`,
+    /// division or libm (the checks of [`Trapezoid::from_coeffs`], finite
+    /// heading cosine and sine, `hold_s ≥ 0`).
+    pub fn from_coeffs(c: &BodyMoveCoeffs<T>) -> Result<Self> {
+        Ok(BodyMove {
+            translation: Trapezoid::from_coeffs(&c.translation)?,
+            rotation: Trapezoid::from_coeffs(&c.rotation)?,
+            cos_h: rt::finite("cos_heading", c.cos_heading)?,
+            sin_h: rt::finite("sin_heading", c.sin_heading)?,
+            hold_s: rt::non_negative("hold_s", c.hold_s)?,
+        })
+    }
+
     /// Duration of the motion (the longer component), s.
-    pub fn motion_s(&self) -> f64 {
-        self.translation.motion_s().max(self.rotation.motion_s())
+    pub fn motion_s(&self) -> T {
+        let (t, r) = (self.translation.motion_s(), self.rotation.motion_s());
+        if r > t {
+            r
+        } else {
+            t
+        }
     }
 
     /// Duration including the hold, s.
-    pub fn total_s(&self) -> f64 {
+    pub fn total_s(&self) -> T {
         self.motion_s() + self.hold_s
     }
 
     /// Body-frame odometric displacement at `t_s`: `(x_m, y_m, yaw_rad)`.
-    pub fn displacement(&self, t_s: f64) -> (f64, f64, f64) {
+    pub fn displacement(&self, t_s: T) -> (T, T, T) {
         let s = self.translation.position(t_s);
         (s * self.cos_h, s * self.sin_h, self.rotation.position(t_s))
     }
 
     /// Body-frame velocity at `t_s`: `(vx_m_s, vy_m_s, yaw_rate_rad_s)`.
-    pub fn velocity(&self, t_s: f64) -> (f64, f64, f64) {
+    pub fn velocity(&self, t_s: T) -> (T, T, T) {
         let v = self.translation.velocity(t_s);
         (v * self.cos_h, v * self.sin_h, self.rotation.velocity(t_s))
     }
+}
 
+impl<T: Real + Div<Output = T>> BodyMove<T> {
     /// The four motor-angle references (FL, FR, BL, BR), rad at the motor
     /// shaft, by inverse kinematics of [`displacement`](Self::displacement).
-    pub fn motor_angles_rad(&self, kinematics: &Mecanum, t_s: f64) -> [f64; 4] {
+    pub fn motor_angles_rad(&self, kinematics: &Mecanum<T>, t_s: T) -> [T; 4] {
         let (x, y, yaw) = self.displacement(t_s);
         kinematics.inverse(x, y, yaw)
     }
 
     /// The four motor-speed references, rad/s at the motor shaft.
-    pub fn motor_speeds_rad_s(&self, kinematics: &Mecanum, t_s: f64) -> [f64; 4] {
+    pub fn motor_speeds_rad_s(&self, kinematics: &Mecanum<T>, t_s: T) -> [T; 4] {
         let (vx, vy, w) = self.velocity(t_s);
         kinematics.inverse(vx, vy, w)
     }
@@ -238,6 +370,52 @@ mod tests {
         assert!(BodyMove::new(t, f64::NAN, r, 0.0).is_err());
         assert!(BodyMove::straight(1.0, 0.0, 0.1, 0.2, -1.0).is_err());
     }
+    #[test]
+    fn records_rebuild_the_design_and_its_f32_twin_tracks_it() {
+        let k = Mecanum::paper();
+        for m in [
+            BodyMove::straight(1.0, 0.0, 0.1, 0.2, 3.0).unwrap(),
+            BodyMove::straight(-1.0, 0.0, 0.1, 0.2, 3.0).unwrap(),
+            // Triangular translation (never reaches v_max), sideways, turning.
+            BodyMove::new(
+                Trapezoid::new(0.01, 0.1, 0.2, 0.0).unwrap(),
+                0.7,
+                Trapezoid::new(-1.2, 0.5, 1.0, 0.0).unwrap(),
+                0.5,
+            )
+            .unwrap(),
+        ] {
+            // In f64 the record gives back the design, bit for bit.
+            assert_eq!(BodyMove::from_coeffs(&m.coeffs::<f64>()).unwrap(), m);
+            let m32 = BodyMove::<f32>::from_coeffs(&m.coeffs()).unwrap();
+            let k32 = k.cast::<f32>();
+            assert!((m32.total_s() as f64 - m.total_s()).abs() < 1e-5);
+            let n = 2000;
+            for i in 0..=n {
+                let t = m.total_s() * 1.1 * i as f64 / n as f64;
+                let (a, a32) = (m.motor_angles_rad(&k, t), m32.motor_angles_rad(&k32, t as f32));
+                let (w, w32) = (m.motor_speeds_rad_s(&k, t), m32.motor_speeds_rad_s(&k32, t as f32));
+                for j in 0..4 {
+                    // ~2000 rad per metre at the motor: f32 keeps ~1e-3 rad,
+                    // far below the encoder's π/2 rad per count.
+                    assert!((a[j] - a32[j] as f64).abs() < 2e-3, "{t} {j}: {} {}", a[j], a32[j]);
+                    // The profile's speed is continuous: ~200 rad/s, f32 to ~1e-4.
+                    assert!((w[j] - w32[j] as f64).abs() < 1e-3, "{t} {j}: {} {}", w[j], w32[j]);
+                }
+            }
+        }
+        // A record the design cannot have written is refused.
+        let mut bad = Trapezoid::new(1.0, 0.1, 0.2, 0.0).unwrap().coeffs::<f32>();
+        bad.accel = 0.0;
+        assert!(Trapezoid::from_coeffs(&bad).is_err());
+        bad.accel = 0.2;
+        bad.t_flat_s = f32::NAN;
+        assert!(Trapezoid::from_coeffs(&bad).is_err());
+        let mut mv = BodyMove::straight(1.0, 0.0, 0.1, 0.2, 3.0).unwrap().coeffs::<f32>();
+        mv.hold_s = -1.0;
+        assert!(BodyMove::from_coeffs(&mv).is_err());
+    }
+
     #[test]
     fn velocity_integrates_to_position() {
         for &(d, v, a) in &[(1.0, 0.1, 0.2), (-0.3, 0.5, 0.2), (0.01, 0.1, 0.2)] {

@@ -430,8 +430,8 @@ mod tests {
             .join(rel)
     }
 
-    /// The committed exports (the firmware example's Rust const, the C
-    /// test's initialiser) are this module's output for the paper's design;
+    /// The committed exports (the firmware and board examples' Rust const,
+    /// the C test's initialiser) are this module's output for the paper's design;
     /// `SPH_BLESS=1 cargo test -p sph-sim --lib export` rewrites them.
     #[test]
     fn committed_exports_are_current() {
@@ -439,6 +439,10 @@ mod tests {
         for (rel, text) in [
             (
                 "examples/scenario/src/controller_coeffs.rs",
+                rust_const(&d, "CONTROLLER").unwrap(),
+            ),
+            (
+                "examples/board-stm32f4/src/controller_coeffs.rs",
                 rust_const(&d, "CONTROLLER").unwrap(),
             ),
             (

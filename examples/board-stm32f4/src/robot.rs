@@ -5,30 +5,44 @@
 //! sph-hal [`MotorChannel`]. The robot drives the move forward, holds,
 //! drives it back, holds, and so on.
 
-use sph_core::BodyMove;
-use sph_core::Mecanum;
 use sph_core::{
-    Drive, Encoder, Error, FaultStatus, FrictionParams, InBand, Reason, Scheme, SmithConfig, SpH,
+    BodyMove, BodyMoveCoeffs, Drive, Error, FaultStatus, Mecanum, Reason, Scheme, SpH,
+    TrapezoidCoeffs,
 };
 use sph_hal::{ChannelError, ChannelStep, CountSource, MotorChannel, MotorOutput};
 
-/// Sample period, s (the paper's Ts = 25 ms; the timer task runs at 40 Hz).
-pub const TS_S: f64 = 0.025;
+/// The controllers' coefficient record, exported on the host by `sph-sim
+/// export paper --rust` (`CONTROLLER_SPH`, `CONTROLLER_DRIVE`,
+/// `CONTROLLER_DELAY_SAMPLES`, `CONTROLLER_TS_S`): the paper's Table 1
+/// design, committed in `src/controller_coeffs.rs` (sph-sim's test
+/// `committed_exports_are_current` fails if it differs from what `sph-sim
+/// export` writes today).
+mod coeffs {
+    include!("controller_coeffs.rs");
+}
+use coeffs::{CONTROLLER_DELAY_SAMPLES, CONTROLLER_DRIVE, CONTROLLER_SPH, CONTROLLER_TS_S};
+
+/// The reference's records, designed on the host by `build.rs` (`LEGS`,
+/// `KINEMATICS`, `RAD_PER_COUNT`, `COUNTS_PER_RAD`).
+#[allow(clippy::approx_constant)] // exact f32 bits of π/2 and 2/π
+mod reference {
+    use super::{BodyMoveCoeffs, Mecanum, TrapezoidCoeffs};
+    include!(concat!(env!("OUT_DIR"), "/reference.rs"));
+}
+pub use reference::{COUNTS_PER_RAD, KINEMATICS, LEGS, RAD_PER_COUNT};
+
+/// Sample period, s: the record's (the paper's Ts = 25 ms; the timer task
+/// runs at 40 Hz). Rounded to `f32` by the compiler.
+pub const TS_S: f32 = CONTROLLER_TS_S as f32;
 
 /// Delay-line capacity of SP-H, samples (`⌈53.9 ms / 25 ms⌉ = 3 ≤ 4`).
 pub const DELAY_LINE: usize = 4;
 
-/// The controller of each motor.
-pub type Controller = SpH<f32, DELAY_LINE>;
+const _: () = assert!(CONTROLLER_DELAY_SAMPLES <= DELAY_LINE);
 
-/// Travel of one leg, m (the paper's 1 m; the return leg is −1 m).
-pub const LEG_M: f64 = 1.0;
-/// Cruise speed, m/s.
-pub const SPEED_M_S: f64 = 0.1;
-/// Acceleration, m/s².
-pub const ACCEL_M_S2: f64 = 0.2;
-/// Hold at the end of each leg, s.
-pub const HOLD_S: f64 = 3.0;
+/// The controller of each motor: SP-H built from coefficients (no design
+/// record on the target).
+pub type Controller = SpH<f32, DELAY_LINE, ()>;
 
 /// Wheel names in the kinematics' order, for the log.
 pub const WHEELS: [&str; 4] = ["FL", "FR", "BL", "BR"];
@@ -68,40 +82,49 @@ pub type MotorResult<O, S> =
 /// Four motors on one 25 ms clock.
 pub struct Robot<O, S: CountSource> {
     motors: [Motor<O, S>; 4],
-    kinematics: Mecanum,
-    counts_per_rad: f64,
-    rad_per_count: f32,
+    kinematics: Mecanum<f32>,
     /// The forward and the return leg.
-    legs: [BodyMove; 2],
+    legs: [BodyMove<f32>; 2],
     /// Index of the current leg in `legs`.
     leg: usize,
-    /// Motor angles at the start of the current leg, rad.
-    base_rad: [f64; 4],
+    /// Motor angles at the start of the current leg: whole counts…
+    base_counts: [i64; 4],
+    /// …plus a fraction of a count in `[0, 1]`.
+    base_frac: [f32; 4],
     /// Samples since the start of the current leg.
     leg_tick: u32,
     references: [Reference; 4],
 }
 
-/// SP-H with `SmithConfig::paper_exact()` and the drive of eq. 38
-/// ([`InBand::HoldLoad`], ±8.7 V), as the QEMU firmware builds it.
+/// SP-H and the drive of eq. 38 ([`sph_core::InBand::HoldLoad`], ±8.7 V)
+/// from the exported record, as the QEMU firmware builds them: no `f64`,
+/// no division, no libm.
 fn controller() -> sph_core::Result<(Controller, Drive<f32>)> {
-    let config = SmithConfig::paper_exact();
-    let ctl = Controller::new(&config)?;
-    let drive = Drive::new(
-        Some(FrictionParams::paper(InBand::HoldLoad)),
-        config.output_limit_v,
-    )?;
-    Ok((ctl, drive))
+    Ok((
+        Controller::from_coeffs(&CONTROLLER_SPH)?,
+        Drive::from_coeffs(&CONTROLLER_DRIVE)?,
+    ))
 }
 
-/// `⌊x⌋` for `|x| < 2⁶³` without libm.
-fn floor_i64(x: f64) -> i64 {
-    let t = x as i64;
-    if (t as f64) > x {
+/// `⌊x⌋` for `|x| < 2³¹` in `f32` arithmetic (no libm).
+#[inline]
+fn floor_i32(x: f32) -> i32 {
+    let t = x as i32;
+    if (t as f32) > x {
         t - 1
     } else {
         t
     }
+}
+
+/// `base + angle`, in counts: `(whole, fraction in [0, 1])`. The angle
+/// is relative to the leg's start (|angle| ≤ ~2000 rad, ~1300 counts), so
+/// `f32` keeps it to ~1e-4 count; the whole counts accumulate exactly.
+#[inline]
+fn add_counts(base_counts: i64, base_frac: f32, angle_rad: f32) -> (i64, f32) {
+    let q = base_frac + angle_rad * COUNTS_PER_RAD;
+    let whole = floor_i32(q);
+    (base_counts + whole as i64, q - whole as f32)
 }
 
 impl<O: MotorOutput, S: CountSource> Robot<O, S> {
@@ -110,17 +133,22 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
     /// channels' present counts (taken as 0).
     ///
     /// # Errors
-    /// A controller or trajectory parameter sph-core refuses, or a bridge
-    /// supply (`supply_v`) below the controller's output limit: the bridge
-    /// would saturate first and the models would be fed voltages the motor
-    /// never saw.
+    /// A coefficient record sph-core refuses, or a bridge supply
+    /// (`supply_v`) below the controller's output limit: the bridge would
+    /// saturate first and the models would be fed voltages the motor never
+    /// saw.
     pub fn new(channels: [MotorChannel<O, S>; 4]) -> sph_core::Result<Self> {
         let [c0, c1, c2, c3] = channels;
-        let limit_v = SmithConfig::paper_exact().output_limit_v;
+        let limit_v = CONTROLLER_DRIVE.limit_v;
         let motor = |channel: MotorChannel<O, S>| -> sph_core::Result<Motor<O, S>> {
-            let supply_v = channel.output().scale().supply_v() as f64;
-            if supply_v < limit_v {
-                return Err(Error::new("supply_v", Reason::OutOfRange, supply_v));
+            let supply_v = channel.output().scale().supply_v();
+            // NaN fails the comparison: refused too.
+            if supply_v.partial_cmp(&limit_v).is_none_or(|o| o.is_lt()) {
+                return Err(Error::new(
+                    "supply_v",
+                    Reason::OutOfRange,
+                    sph_core::Real::to_f64(supply_v),
+                ));
             }
             let (ctl, drive) = controller()?;
             Ok(Motor {
@@ -129,18 +157,16 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
                 drive,
             })
         };
-        let encoder = Encoder::paper();
         Ok(Robot {
             motors: [motor(c0)?, motor(c1)?, motor(c2)?, motor(c3)?],
-            kinematics: Mecanum::paper(),
-            counts_per_rad: 1.0 / encoder.rad_per_count(),
-            rad_per_count: encoder.rad_per_count() as f32,
+            kinematics: KINEMATICS,
             legs: [
-                BodyMove::straight(LEG_M, 0.0, SPEED_M_S, ACCEL_M_S2, HOLD_S)?,
-                BodyMove::straight(-LEG_M, 0.0, SPEED_M_S, ACCEL_M_S2, HOLD_S)?,
+                BodyMove::from_coeffs(&LEGS[0])?,
+                BodyMove::from_coeffs(&LEGS[1])?,
             ],
             leg: 0,
-            base_rad: [0.0; 4],
+            base_counts: [0; 4],
+            base_frac: [0.0; 4],
             leg_tick: 0,
             references: [Reference {
                 counts: 0,
@@ -149,14 +175,21 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
         })
     }
 
-    /// Advances the trajectory by one sample and forms the four references.
+    /// Advances the trajectory by one sample and forms the four references,
+    /// in `f32` (no `f64`, no libm): the leg's motor angles relative to its
+    /// start, added to the start in counts.
     fn advance_reference(&mut self) {
         let mut leg = self.legs[self.leg];
-        let mut t_s = self.leg_tick as f64 * TS_S;
+        let mut t_s = self.leg_tick as f32 * TS_S;
         if t_s > leg.total_s() {
             let end = leg.motor_angles_rad(&self.kinematics, leg.total_s());
-            for (b, e) in self.base_rad.iter_mut().zip(end) {
-                *b += e;
+            for ((c, f), e) in self
+                .base_counts
+                .iter_mut()
+                .zip(&mut self.base_frac)
+                .zip(end)
+            {
+                (*c, *f) = add_counts(*c, *f, e);
             }
             self.leg = 1 - self.leg;
             leg = self.legs[self.leg];
@@ -165,13 +198,15 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
         }
         self.leg_tick += 1;
         let angles = leg.motor_angles_rad(&self.kinematics, t_s);
-        for ((r, a), b) in self.references.iter_mut().zip(angles).zip(self.base_rad) {
-            let q = (b + a) * self.counts_per_rad;
-            let counts = floor_i64(q);
-            *r = Reference {
-                counts,
-                frac: (q - counts as f64) as f32,
-            };
+        for (((r, a), c), f) in self
+            .references
+            .iter_mut()
+            .zip(angles)
+            .zip(self.base_counts)
+            .zip(self.base_frac)
+        {
+            let (counts, frac) = add_counts(c, f, a);
+            *r = Reference { counts, frac };
         }
     }
 
@@ -181,7 +216,7 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
     /// is at its zero output (see [`MotorChannel::step`]); the others run.
     pub fn tick(&mut self) -> [MotorResult<O, S>; 4] {
         self.advance_reference();
-        let rpc = self.rad_per_count;
+        let rpc = RAD_PER_COUNT;
         let [r0, r1, r2, r3] = self.references;
         let [m0, m1, m2, m3] = &mut self.motors;
         [
