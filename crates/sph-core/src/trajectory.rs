@@ -393,14 +393,30 @@ mod tests {
             let n = 2000;
             for i in 0..=n {
                 let t = m.total_s() * 1.1 * i as f64 / n as f64;
-                let (a, a32) = (m.motor_angles_rad(&k, t), m32.motor_angles_rad(&k32, t as f32));
-                let (w, w32) = (m.motor_speeds_rad_s(&k, t), m32.motor_speeds_rad_s(&k32, t as f32));
+                let (a, a32) = (
+                    m.motor_angles_rad(&k, t),
+                    m32.motor_angles_rad(&k32, t as f32),
+                );
+                let (w, w32) = (
+                    m.motor_speeds_rad_s(&k, t),
+                    m32.motor_speeds_rad_s(&k32, t as f32),
+                );
                 for j in 0..4 {
                     // ~2000 rad per metre at the motor: f32 keeps ~1e-3 rad,
                     // far below the encoder's π/2 rad per count.
-                    assert!((a[j] - a32[j] as f64).abs() < 2e-3, "{t} {j}: {} {}", a[j], a32[j]);
+                    assert!(
+                        (a[j] - a32[j] as f64).abs() < 2e-3,
+                        "{t} {j}: {} {}",
+                        a[j],
+                        a32[j]
+                    );
                     // The profile's speed is continuous: ~200 rad/s, f32 to ~1e-4.
-                    assert!((w[j] - w32[j] as f64).abs() < 1e-3, "{t} {j}: {} {}", w[j], w32[j]);
+                    assert!(
+                        (w[j] - w32[j] as f64).abs() < 1e-3,
+                        "{t} {j}: {} {}",
+                        w[j],
+                        w32[j]
+                    );
                 }
             }
         }
@@ -411,7 +427,9 @@ mod tests {
         bad.accel = 0.2;
         bad.t_flat_s = f32::NAN;
         assert!(Trapezoid::from_coeffs(&bad).is_err());
-        let mut mv = BodyMove::straight(1.0, 0.0, 0.1, 0.2, 3.0).unwrap().coeffs::<f32>();
+        let mut mv = BodyMove::straight(1.0, 0.0, 0.1, 0.2, 3.0)
+            .unwrap()
+            .coeffs::<f32>();
         mv.hold_s = -1.0;
         assert!(BodyMove::from_coeffs(&mv).is_err());
     }

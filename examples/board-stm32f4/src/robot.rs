@@ -85,7 +85,7 @@ pub struct Robot<O, S: CountSource> {
     kinematics: Mecanum<f32>,
     /// The forward and the return leg.
     legs: [BodyMove<f32>; 2],
-    /// Index of the current leg in `legs`.
+    /// Index of the current leg in `legs` (0 or 1).
     leg: usize,
     /// Motor angles at the start of the current leg: whole counts…
     base_counts: [i64; 4],
@@ -179,8 +179,10 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
     /// in `f32` (no `f64`, no libm): the leg's motor angles relative to its
     /// start, added to the start in counts.
     fn advance_reference(&mut self) {
-        let mut leg = self.legs[self.leg];
         let mut t_s = self.leg_tick as f32 * TS_S;
+        // `& 1`: the index is provably in bounds (no panic path), and the
+        // legs are not copied.
+        let leg = &self.legs[self.leg & 1];
         if t_s > leg.total_s() {
             let end = leg.motor_angles_rad(&self.kinematics, leg.total_s());
             for ((c, f), e) in self
@@ -191,13 +193,12 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
             {
                 (*c, *f) = add_counts(*c, *f, e);
             }
-            self.leg = 1 - self.leg;
-            leg = self.legs[self.leg];
+            self.leg ^= 1;
             self.leg_tick = 0;
             t_s = 0.0;
         }
         self.leg_tick += 1;
-        let angles = leg.motor_angles_rad(&self.kinematics, t_s);
+        let angles = self.legs[self.leg & 1].motor_angles_rad(&self.kinematics, t_s);
         for (((r, a), c), f) in self
             .references
             .iter_mut()

@@ -3,17 +3,23 @@
 //! can compare the two bit for bit. Lines starting with `#` are
 //! platform-specific (type sizes) and are not compared.
 //!
-//! `sph-firmware-host` prints the report; `--quiet` leaves out the
-//! per-sample lines.
+//! `sph-firmware-host` prints the report of `sph-firmware`;
+//! `--four-motor` that of `sph-firmware-four-motor` (the four-motor robot);
+//! `--quiet` leaves out the per-sample lines.
 
 use std::io::Write as _;
 
 fn main() -> std::process::ExitCode {
     let per_step = !std::env::args().any(|a| a == "--quiet");
     let mut out = String::new();
-    let result = sph_scenario::run(&mut out, per_step);
-    // Writing into a String cannot fail.
-    let _ = sph_scenario::footprint::Footprint::measure().write(&mut out, "host");
+    let result = if std::env::args().any(|a| a == "--four-motor") {
+        sph_scenario::four_motor::run(&mut out, per_step)
+    } else {
+        let r = sph_scenario::run(&mut out, per_step).map(|_| ());
+        // Writing into a String cannot fail.
+        let _ = sph_scenario::footprint::Footprint::measure().write(&mut out, "host");
+        r
+    };
     if let Err(e) = &result {
         out.push_str(&format!("scenario failed: {e:?}\n"));
     }

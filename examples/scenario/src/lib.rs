@@ -36,6 +36,7 @@
 #![deny(missing_docs)]
 
 pub mod footprint;
+pub mod four_motor;
 
 use core::fmt::{self, Write};
 use sph_core::{
