@@ -3,31 +3,43 @@
 //! *Alex. Eng. J.* 61 (2022) 10119–10137; the paper's ref. \[28\]).
 //!
 //! ```text
-//! x = ŷ = Ĝ0·u_m,   e = r − x,   m = y − Ĝ0·e^(−L0 s)·u_m,   u_m = u + h
+//! x = ŷ + m = y + δ,  e = r − x,   m = y − Ĝ0·e^(−L0 s)·u,   model fed with the total u
 //! σ = λ1·e + λ0·∫e dt − dx/dt                      (PID-type surface)
 //! u_SMC = (1/A0)·[(B0 − λ1)·dx/dt + λ0·e] + K_D·sat(σ/δ)
-//! h = H_PD(s)·m = Kc·(1 + s/B0)/(1 + T_d s)·m       (inner loop)
-//! u = u_SMC − h
+//! u = u_SMC − H_PD(s)·m,   H_PD = Kc + Kd·s/(1 + T_d s)   (inner loop)
 //! ```
-//! The sliding-mode controller closes the set-point loop on the delay-free
-//! model (as in Matausek & Micic's modified SP for integrating processes);
-//! the PD compensator closes the disturbance loop on the model error. In
-//! steady state under a constant input disturbance d, `h → d` (so `d̂ = h`)
-//! and the output is off by `d/Kc`: reduced, not removed, as the paper says.
-//! Under a ramp disturbance the error grows at `ρ/Kc`.
+//! The sliding-mode controller closes the loop on the Smith prediction `x`
+//! (as SP-H's C does), the PD compensator closes the disturbance loop on the
+//! model error, and the model is fed with everything that reached the plant.
+//!
+//! **Steady state** (linear regime `|σ| < δ`, where `u_D = (K_D/δ)·σ`). The
+//! SMC is then a 2-DOF PID with integral gain `Ki = (K_D/δ)·λ0 = p·Kp`. Under
+//! a constant input disturbance d the plant input settles at `−d`, the model
+//! (fed with it) ramps, `m` ramps at `(A0/B0)·d`, `H_PD·m` ramps at
+//! `Kc·(A0/B0)·d`, so `u_SMC` must ramp with it: `Ki·e∞ = Kc·(A0/B0)·d`. With
+//! `x = y + δ` and `δ → −(A0/B0)·d·L0` the output settles off by
+//! `y∞ − r = (A0/B0)·(L0 − Kc/Ki)·d` ([`DsmcIsConfig::step_offset_per_v`]):
+//! reduced from the SP+PI offset `(A0/B0)·L0·d` but not zero unless
+//! `Kc = Ki·L0`, as the paper reports. Under a ramp disturbance the error
+//! grows at that offset per V/s. Outside the linear regime (`|σ| ≥ δ`, the
+//! switching term at `±K_D`) the required ramp of `u_SMC` can only come from
+//! `e` and the output drifts; the default `K_D` is the output limit, so the
+//! loop stays in the linear regime for as long as the ramp fits under it
+//! (at the default tuning, `Kc·(A0/B0)·d ≈ 0.013 V/s` for d = 2 V).
 //!
 //! **Tuning** ([`DsmcIsConfig::from_smith`]).
 //! - `λ1 = B0 + A0·Kd`, `λ0 = A0·Kp` from C(s): with the paper's `C = Kp`
 //!   this is `λ1 = B0`, `λ0 = B0²/4`, the `dx/dt` term vanishes, and the
 //!   sliding dynamics are `(s + B0/2)²`, SP-H's double pole.
-//! - `K_D = (0.51/|K|)·(τ/t0)^0.76` (Camacho & Smith 2000, FOPDT rule, recalled,
-//!   not checked), `K = A0/B0`, `τ = 1/B0`, `t0 = L0`.
-//! - `δ = A0·K_D/p` with reaching pole `p = 0.05 1/s`: in the boundary layer
-//!   the set-point response is SP-H's times `1 + (4p/B0)·s/(s+p)`, about 1 %
-//!   overshoot — the paper's "set up so that the system performs equivalent".
-//! - Inner PD: zero on the model pole, `Kc = 1/(e·K·(L0 + T_d))`, the largest
-//!   gain for which the loop `Kc·K·e^(−(L0+T_d)s)/s` is still non-oscillatory
-//!   (a double real root), `T_d = 5 ms`.
+//! - Boundary layer: `K_D` = the output limit, `δ = A0·K_D/p` with reaching
+//!   pole `p = 0.05 1/s`: in the boundary layer the set-point response is
+//!   SP-H's times `1 + (4p/B0)·s/(s+p)`, about 1 % overshoot — the paper's
+//!   "set up so that the system performs equivalent".
+//! - Inner PD: `Kc = Ki·L0/2` (the offset half the SP+PI one: "considerably
+//!   reduced but not zero"), `Kd = k` and `T_d = λ` of SP-H's H (eq. 36).
+//!   `Kd` is the free parameter: the matched-robustness comparison of
+//!   `sph-sim paper --tuning matched` sets it so that DSMC-IS's `min Φ/|Δ|`
+//!   equals SP-H's (docs/comparison.md).
 //!
 //! **What follows the source and what is reconstructed.** From the paper: an
 //! SP, a sliding-mode main controller tuned for a set-point response
@@ -36,14 +48,15 @@
 //! earlier SP-SMC for integrating processes (Camacho & De la Cruz 2004,
 //! abstract only): a PID-type sliding surface on an IFOPDT model. Everything
 //! else — the placement of the two loops, the surface constants, the PD's
-//! form and gains, and the division-free boundary layer `sat(σ/δ)` in place
-//! of Camacho's `σ/(|σ| + δ)` (the same slope at `σ = 0`) — is
-//! reconstructed (docs/comparison-schemes.md); the original paper's text was not
-//! available. The "D" (dynamic SMC, switching on `du/dt`) is not modelled.
+//! form and gains, `K_D` and `δ`, and the division-free boundary layer
+//! `sat(σ/δ)` in place of Camacho's `σ/(|σ| + δ)` (the same slope at
+//! `σ = 0`) — is reconstructed (docs/comparison-schemes.md); the original
+//! paper's text was not available. The "D" (dynamic SMC, switching on
+//! `du/dt`) is not modelled.
 //!
-//! **Discretisation.** `∫e` by forward accumulation, `dx/dt` is the model's
-//! exact velocity state, `H_PD` by backward Euler on the increments of `m`
-//! ([`crate::Pd`]).
+//! **Discretisation.** `∫e` by forward accumulation, `dx/dt` as the
+//! backward difference `(Δy + Δδ)/Ts` (bounded: increments only), `H_PD` by
+//! backward Euler ([`crate::Pd`]).
 //!
 //! ```
 //! use sph_core::{DsmcIs, DsmcIsConfig, Scheme, SmithConfig};
@@ -63,12 +76,11 @@ use crate::plant::Plant;
 use crate::predictor::Predictor;
 use crate::real::Real;
 use crate::scheme::Scheme;
+use crate::tuning::h_gain;
 use crate::zoh::DiscreteModel;
 
 /// Default reaching pole `p` of the boundary layer, 1/s.
 pub const DSMC_REACHING_POLE_PER_S: f64 = 0.05;
-/// Default derivative filter of the inner PD, s.
-pub const DSMC_PD_FILTER_S: f64 = 0.005;
 
 /// Configuration of DSMC-IS.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,7 +98,7 @@ pub struct DsmcIsConfig {
     /// Boundary-layer width `δ`, rad/s (> 0).
     pub boundary_rad_s: f64,
     /// Inner-loop PD `H_PD = Kc + Kd·s/(1 + T_d s)` on the model error
-    /// (`kp` = Kc, V/rad; `kd`, V·s/rad; `tf_s` = T_d, s).
+    /// (`kp` = Kc > 0, V/rad; `kd`, V·s/rad; `tf_s` = T_d, s).
     pub compensator: PdGains,
     /// Output limit of [`Scheme::step`], V.
     pub output_limit_v: f64,
@@ -141,29 +153,32 @@ impl DsmcIsConfig {
         )
     }
 
-    /// The tuning described in the module docs, from the model, Ts, C(s)
-    /// and limit of `c`. Needs `B0 > 0` and `L0 > 0`.
+    /// The tuning described in the module docs, from the model, Ts, C(s),
+    /// λ (the inner PD's `T_d`) and limit of `c`. Needs `B0 > 0` and
+    /// `L0 > 0`.
     pub fn from_smith(c: &SmithConfig) -> Result<Self> {
         let m = Plant::new(c.model.a, c.model.b, c.model.delay_s)?;
-        let b = positive("b", m.b)?;
+        positive("b", m.b)?;
         let l0 = positive("delay_s", m.delay_s)?;
-        positive("kp", c.gains.kp)?;
-        let k = m.a / b;
-        let tau = 1.0 / b;
-        let kd_switch = 0.51 / k * libm::pow(tau / l0, 0.76);
-        let delta = m.a * kd_switch / DSMC_REACHING_POLE_PER_S;
-        let td = DSMC_PD_FILTER_S;
-        let kc = 1.0 / (core::f64::consts::E * k * (l0 + td));
+        let kp = positive("kp", c.gains.kp)?;
+        let limit = positive("output_limit_v", c.output_limit_v)?;
+        let td = positive("lambda_s", c.lambda_s)?;
+        let p = DSMC_REACHING_POLE_PER_S;
+        let kd_switch = limit;
+        let delta = m.a * kd_switch / p;
+        let lambda0 = m.a * kp;
+        // Ki = (K_D/δ)·λ0 = p·Kp; Kc = Ki·L0/2.
+        let kc = p * kp * l0 / 2.0;
         let compensator = PdGains {
             kp: kc,
-            kd: kc * (1.0 / b - td),
+            kd: h_gain(&m, kp, l0)?,
             tf_s: td,
         };
         Self::new(
             m,
             c.ts_s,
             m.b + m.a * c.gains.kd,
-            m.a * c.gains.kp,
+            lambda0,
             kd_switch,
             delta,
             compensator,
@@ -171,15 +186,31 @@ impl DsmcIsConfig {
         )
     }
 
+    /// This configuration with the inner PD's derivative gain `Kd` set to
+    /// `kd` (V·s/rad), the free parameter of the matched-robustness
+    /// comparison.
+    pub fn with_compensator_kd(mut self, kd: f64) -> Result<Self> {
+        self.compensator.kd = kd;
+        self.validated()
+    }
+
     /// The reaching pole `p = A0·K_D/δ` of the boundary layer, 1/s.
     pub fn reaching_pole(&self) -> f64 {
         self.model.a * self.switching_gain_v / self.boundary_rad_s
     }
 
-    /// The linear-regime step offset `d/Kc` per volt of input disturbance,
-    /// rad/V.
+    /// The integral gain `Ki = (K_D/δ)·λ0` of the sliding-mode controller in
+    /// its linear regime, V/(rad·s).
+    pub fn integral_gain(&self) -> f64 {
+        self.switching_gain_v / self.boundary_rad_s * self.lambda0_per_s2
+    }
+
+    /// The linear-regime step offset `y∞ − r = (A0/B0)·(L0 − Kc/Ki)` per volt
+    /// of input disturbance, rad/V (the final-value theorem; see the module
+    /// docs). Infinite when `Ki = 0` with `Kc > 0`.
     pub fn step_offset_per_v(&self) -> f64 {
-        1.0 / self.compensator.kp
+        let m = &self.model;
+        m.a / m.b * (m.delay_s - self.compensator.kp / self.integral_gain())
     }
 }
 
@@ -202,6 +233,8 @@ pub struct DsmcIsCoeffs<T> {
     pub inv_delta: T,
     /// `Ts`, s.
     pub ts: T,
+    /// `1/Ts`, 1/s.
+    pub inv_ts: T,
     /// The inner PD `H_PD`.
     pub hpd: PdCoeffs<T>,
 }
@@ -225,6 +258,7 @@ impl<T: Real> DsmcIsCoeffs<T> {
             k_d: T::of(c.switching_gain_v),
             inv_delta: T::of(1.0 / c.boundary_rad_s),
             ts: T::of(c.ts_s),
+            inv_ts: T::of(1.0 / c.ts_s),
             hpd: PdCoeffs::design(c.compensator, c.ts_s)?,
         })
     }
@@ -243,7 +277,9 @@ pub struct DsmcIs<T, const N: usize, D = DsmcIsConfig> {
     k_d: T,
     inv_delta: T,
     ts: T,
+    inv_ts: T,
     integral: T,
+    prev_delta: T,
     hpd: Pd<T>,
 }
 
@@ -280,7 +316,9 @@ impl<T: Real, const N: usize, D> DsmcIs<T, N, D> {
             k_d: rt::non_negative("k_d", c.k_d)?,
             inv_delta: rt::positive("inv_delta", c.inv_delta)?,
             ts: rt::positive("ts", c.ts)?,
+            inv_ts: rt::positive("inv_ts", c.inv_ts)?,
             integral: T::ZERO,
+            prev_delta: T::ZERO,
             hpd: Pd::from_coeffs(c.hpd)?,
         })
     }
@@ -296,6 +334,7 @@ impl<T: Real, const N: usize, D> DsmcIs<T, N, D> {
             k_d: self.k_d,
             inv_delta: self.inv_delta,
             ts: self.ts,
+            inv_ts: self.inv_ts,
             hpd: self.hpd.coeffs(),
         }
     }
@@ -316,22 +355,26 @@ impl<T: Real, const N: usize, D: Copy> Scheme<T> for DsmcIs<T, N, D> {
         let f = &mut self.frame;
         // 1. Model error and the inner PD on it.
         f.model_error_increment(s);
-        let m = f.model_error_rad();
-        let h = self.hpd.update(m);
-        // 2. Sliding surface on the delay-free model: e = r − ŷ = (r − y) + m − δ.
-        let e = s.error_rad + m - f.delta_rad();
+        let h = self.hpd.update(f.model_error_rad());
+        // 2. Sliding surface on the Smith prediction x = y + δ:
+        //    e = r − x = (r − y) − δ, Δx = Δy + Δδ (bounded quantities only).
+        let delta = f.delta_rad();
+        let e = s.error_rad - delta;
+        let w = (s.measured_increment_rad + delta - self.prev_delta) * self.inv_ts;
+        self.prev_delta = delta;
         self.integral += self.ts * e;
-        let w = f.predictor.free_velocity_rad_s();
         let sigma = self.lambda1 * e + self.lambda0 * self.integral - w;
         let u_smc =
             self.c_e * e + self.c_w * w + self.k_d * (sigma * self.inv_delta).clamp_sym(T::ONE);
-        // 3. The model sees the part of what reached the plant due to u_SMC.
+        // 3. u = u_SMC − H_PD·m; the models see all that reached the plant.
+        //    In steady state u = −d: the load estimate is −u.
+        let command = u_smc - h;
         let law = LawOutput {
-            command_v: u_smc - h,
+            command_v: command,
             h_v: h,
-            disturbance_estimate_v: h,
+            disturbance_estimate_v: -command,
         };
-        f.actuate_set_point_part(s, law, actuator)
+        f.actuate(s, law, actuator)
     }
 
     frame_accessors!();
@@ -339,11 +382,12 @@ impl<T: Real, const N: usize, D: Copy> Scheme<T> for DsmcIs<T, N, D> {
     fn reset(&mut self) {
         self.frame.reset();
         self.integral = T::ZERO;
+        self.prev_delta = T::ZERO;
         self.hpd.reset();
     }
 
     fn probe(&self) -> T {
-        self.frame.probe() + self.integral.probe() + self.hpd.probe()
+        self.frame.probe() + self.integral.probe() + self.prev_delta.probe() + self.hpd.probe()
     }
 }
 
@@ -354,19 +398,23 @@ mod tests {
     #[test]
     fn paper_tuning() {
         let c = DsmcIsConfig::from_smith(&SmithConfig::paper_exact()).unwrap();
-        let b = 19.97;
+        let (a, b, l0) = (1631.32, 19.97, 0.0539);
+        let kp = b * b / (4.0 * a);
         assert!((c.lambda1_per_s - b).abs() < 1e-12);
         assert!((c.lambda0_per_s2 - b * b / 4.0).abs() < 1e-9);
         assert!((c.reaching_pole() - DSMC_REACHING_POLE_PER_S).abs() < 1e-12);
-        // Kc·K·(L0 + Td) = 1/e.
-        let k = 1631.32 / b;
-        assert!((c.compensator.kp * k * (0.0539 + 0.005) - (-1.0f64).exp()).abs() < 1e-12);
-        // PD zero on the model pole: (Kc·Td + Kd)/Kc = 1/B.
-        let g = c.compensator;
-        assert!(((g.kp * g.tf_s + g.kd) / g.kp - 1.0 / b).abs() < 1e-12);
+        assert!((c.switching_gain_v - 8.7).abs() < 1e-12);
+        // Ki = p·Kp, Kc = Ki·L0/2, Kd = SP-H's k, T_d = λ.
+        assert!((c.integral_gain() - 0.05 * kp).abs() < 1e-15);
+        assert!((c.compensator.kp - 0.05 * kp * l0 / 2.0).abs() < 1e-15);
+        assert!((c.compensator.kd - (kp * l0 + b / a)).abs() < 1e-12);
+        assert!((c.compensator.tf_s - 0.05).abs() < 1e-15);
+        // Offset half of SP+PI's (A/B)·L0.
+        assert!((c.step_offset_per_v() - a / b * l0 / 2.0).abs() < 1e-9);
         let mut bad = c;
         bad.boundary_rad_s = 0.0;
         assert!(DsmcIs::<f64, 4>::new(&bad).is_err());
+        assert!(c.with_compensator_kd(f64::NAN).is_err());
         let mut no_delay = SmithConfig::paper_exact();
         no_delay.model.delay_s = 0.0;
         assert!(DsmcIsConfig::from_smith(&no_delay).is_err());

@@ -51,17 +51,35 @@ fn sp_f_and_impact_reject_the_step_to_rounding() {
     );
 }
 
+/// DSMC-IS's linear-regime offset against the final-value theorem,
+/// `y∞ − r = (A0/B0)·(L0 − Kc/Ki)·d` with `Ki = (K_D/δ)·λ0`, written out
+/// here from the configuration's fields: at the default `Kc = Ki·L0/2`, at
+/// `Kc → 0` (the SP+PI offset `(A0/B0)·L0·d`, 8.81 rad) and at `Kc = Ki·L0`
+/// (zero).
 #[test]
-fn dsmc_is_leaves_d_over_kc() {
-    let n = 1200;
-    let cfg = DsmcIsConfig::from_smith(&unlimited()).unwrap();
-    let (y, _) = run(DsmcIs::<f64, 4>::new(&cfg).unwrap(), n, D);
-    let expected = D * cfg.step_offset_per_v();
-    let off = y[n - 1] - R;
-    assert!(
-        (off - expected).abs() / expected < 1e-3,
-        "{off} vs {expected}"
-    );
+fn dsmc_is_offset_is_the_final_value() {
+    let n = 16_000; // 400 s: the reaching pole p = 0.05 1/s has decayed to 1e-8
+    let base = DsmcIsConfig::from_smith(&unlimited()).unwrap();
+    let m = base.model;
+    let ki = base.switching_gain_v / base.boundary_rad_s * base.lambda0_per_s2;
+    for (kc, want_rad) in [
+        (base.compensator.kp, m.a / m.b * m.delay_s * D / 2.0),
+        (1e-9 * ki * m.delay_s, m.a / m.b * m.delay_s * D * (1.0 - 1e-9)),
+        (ki * m.delay_s, 0.0),
+    ] {
+        let mut cfg = base;
+        cfg.compensator.kp = kc;
+        let want = m.a / m.b * (m.delay_s - kc / ki) * D;
+        assert!((want - want_rad).abs() < 1e-9);
+        let (y, _) = run(DsmcIs::<f64, 4>::new(&cfg).unwrap(), n, D);
+        let off = y[n - 1] - R;
+        assert!(
+            (off - want).abs() <= 1e-6 * want.abs().max(1.0),
+            "Kc = {kc}: {off} vs {want}"
+        );
+        assert!((cfg.step_offset_per_v() * D - want).abs() < 1e-9);
+    }
+    assert!((base.step_offset_per_v() * D - 4.4030).abs() < 1e-3);
 }
 
 #[test]
