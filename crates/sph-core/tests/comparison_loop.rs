@@ -64,7 +64,10 @@ fn dsmc_is_offset_is_the_final_value() {
     let ki = base.switching_gain_v / base.boundary_rad_s * base.lambda0_per_s2;
     for (kc, want_rad) in [
         (base.compensator.kp, m.a / m.b * m.delay_s * D / 2.0),
-        (1e-9 * ki * m.delay_s, m.a / m.b * m.delay_s * D * (1.0 - 1e-9)),
+        (
+            1e-9 * ki * m.delay_s,
+            m.a / m.b * m.delay_s * D * (1.0 - 1e-9),
+        ),
         (ki * m.delay_s, 0.0),
     ] {
         let mut cfg = base;

@@ -1,5 +1,6 @@
-//! `sph-sim paper fig5|fig6|fig7 [--json] [--out F.mcap]`: the documented
-//! JSON keys, the MCAP curves, and the refusals.
+//! `sph-sim paper fig5|fig6|fig7 [--tuning matched|lambda]
+//! [--inertia-factor F] [--json] [--out F.mcap]`: the documented JSON keys,
+//! the matched margins, the MCAP curves, and the refusals.
 
 use std::process::Command;
 
@@ -54,7 +55,7 @@ fn fig7_json_has_every_robust_scheme_and_fig6_text_one_line_each() {
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(
-        text.contains("sp-impact") && text.lines().count() == 7,
+        text.contains("sp-impact") && text.contains("tuning matched") && text.lines().count() == 8,
         "{text}"
     );
 }
@@ -72,4 +73,82 @@ fn fig7_text_and_refusals() {
     assert_eq!(out.status.code(), Some(2));
     let out = bin().args(["paper", "fig9"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = bin().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn rows<'a>(v: &'a serde_json::Value, key: &str) -> &'a Vec<serde_json::Value> {
+    v[key].as_array().unwrap()
+}
+
+fn find<'a>(rows: &'a [serde_json::Value], name: &str) -> &'a serde_json::Value {
+    rows.iter().find(|r| r["scheme"] == name).unwrap()
+}
+
+/// `matched` (the default): every comparison scheme's min Φ/|Δ| equals
+/// SP-H's within 0.5 %, at the paper's J = 4·J0 and at the real robot's
+/// 1.2·J0; `lambda`: every free parameter at 50 ms (DSMC-IS's Kd = SP-H's
+/// k). Fig. 5 rows carry the same design as the Fig. 7 rows.
+#[test]
+fn matched_and_lambda_tunings() {
+    for f in ["4", "1.2"] {
+        let v = json(&["paper", "fig7", "--json", "--inertia-factor", f]);
+        assert_eq!(v["tuning"], "matched");
+        assert_eq!(
+            v["inertia_factor"].as_f64().unwrap(),
+            f.parse::<f64>().unwrap()
+        );
+        let c = rows(&v, "curves");
+        let sph = find(c, "sp-h")["min_margin"].as_f64().unwrap();
+        for (name, param) in [
+            ("sp-impact", "t0_s"),
+            ("sp-f", "filter_s"),
+            ("dsmc-is", "compensator_kd"),
+        ] {
+            let r = find(c, name);
+            assert_eq!(r["free_parameter"], param);
+            let m = r["min_margin"].as_f64().unwrap();
+            assert!(
+                (m / sph - 1.0).abs() <= 0.005,
+                "{name} at F = {f}: {m} vs {sph}"
+            );
+        }
+        for name in ["sp", "sp-pid"] {
+            assert!(find(c, name)["free_parameter"].is_null());
+            assert!(find(c, name)["free_value"].is_null());
+        }
+        let fig5 = json(&["paper", "fig5", "--json", "--inertia-factor", f]);
+        for r in rows(&fig5, "runs") {
+            let same = find(c, r["scheme"].as_str().unwrap());
+            for k in ["free_parameter", "free_value", "min_margin"] {
+                assert_eq!(r[k], same[k], "{k}");
+            }
+            assert!(r.get("sse_rad").is_some());
+        }
+    }
+    let v = json(&["paper", "fig7", "--json", "--tuning", "lambda"]);
+    assert_eq!(v["tuning"], "lambda");
+    let c = rows(&v, "curves");
+    for name in ["sp-h", "sp-impact", "sp-f"] {
+        assert_eq!(find(c, name)["free_value"].as_f64().unwrap(), 0.05);
+    }
+    // SP-IMPACT at T0 = 50 ms fails eq. 23 at J = 4·J0 (margin 0.85).
+    let m = find(c, "sp-impact")["min_margin"].as_f64().unwrap();
+    assert!((m - 0.851).abs() < 2e-3, "{m}");
+    for bad in [
+        &["paper", "fig7", "--tuning", "best"][..],
+        &["paper", "fig7", "--inertia-factor", "0"][..],
+        &["paper", "fig5", "--inertia-factor", "nan"][..],
+    ] {
+        let out = bin().args(bad).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+    }
 }

@@ -55,7 +55,7 @@ pub fn design_of<const N: usize>(
                 kd: (c.lambda1_per_s - c.model.b) / c.model.a,
                 tf_s: 0.0,
             };
-            let sc = smith(c.model, c.ts_s, gains, 0.05, c.output_limit_v);
+            let sc = smith(c.model, c.ts_s, gains, c.compensator.tf_s, c.output_limit_v);
             let d = DsmcIsConfig::from_smith(&sc)?;
             let same = |x: f64, y: f64| (x - y).abs() <= 1e-12 * x.abs().max(y.abs());
             if !(same(d.switching_gain_v, c.switching_gain_v)

@@ -63,13 +63,25 @@ pub fn margin_curve(
     plant: &Plant,
     grid: &FrequencyGrid,
 ) -> Result<MarginCurve> {
+    curve_with(scheme, &cfg.model, plant, grid, |w| phi(scheme, cfg, w))
+}
+
+/// As [`margin_curve`], with Φ(ω) given by `phi_of` for a design whose
+/// model is `model`.
+pub(crate) fn curve_with(
+    scheme: &str,
+    model: &Plant,
+    plant: &Plant,
+    grid: &FrequencyGrid,
+    phi_of: impl Fn(f64) -> Result<f64>,
+) -> Result<MarginCurve> {
     let omegas = grid.omegas()?;
     let mut phis = Vec::with_capacity(omegas.len());
     let mut deltas = Vec::with_capacity(omegas.len());
     let (mut best, mut at) = (f64::INFINITY, f64::NAN);
     for &w in &omegas {
-        let p = phi(scheme, cfg, w)?;
-        let d = delta(&cfg.model, plant, w).norm();
+        let p = phi_of(w)?;
+        let d = delta(model, plant, w).norm();
         let r = p / d;
         if r < best {
             best = r;

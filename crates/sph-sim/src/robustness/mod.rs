@@ -16,7 +16,7 @@
 //! | `sp-h` (SP-H + P) | `|1 + C Ĝ0| / |(C + H) Ĝ0|` |
 //! | `sp-f` | `|1 + C Ĝ0| / |C·Fr·Ĝ0|` (`H = C·(Fr − 1)`) |
 //! | `sp-impact` | `1/|W|` (the set-point loop is closed on the model only) |
-//! | `dsmc-is` | `|1 + H_PD Ĝ0 e^(−jωL0)| / |H_PD Ĝ0|` (linear regime) |
+//! | `dsmc-is` | `|1 + C_x Ĝ0| / |(C_x + H_PD) Ĝ0|`, C_x the SMC's linear-regime PID on x |
 //!
 //! The default mismatch is the paper's: `J = 4·J0`, which divides both A and
 //! B by 4 (`A = K_m/J`, `B = ν/J`; the velocity gain A/B is unchanged, so `Δ → 0` as
@@ -44,18 +44,25 @@
 //! | `discrete` | the sampled loop's poles (Ho–Kalman) |
 //! | `lambda` | the smallest λ meeting a margin |
 //! | `design` | the Smith configuration that rebuilds a built scheme's design |
+//! | `matched` | the matched-robustness comparison (`--tuning matched|lambda`) |
 
 mod design;
 mod discrete;
 mod lambda;
 mod margins;
+mod matched;
 mod phi;
 
 pub use design::design_of;
 pub use discrete::{discrete_stability, era_poles, DiscreteStability};
 pub use lambda::{smallest_lambda, LambdaChoice};
 pub use margins::{fig7, fig7_curves, margin_curve, MarginCurve, MarginSummary, RobustnessTable};
-pub use phi::{delta, inertia_mismatch, phi, FrequencyGrid};
+pub use matched::{
+    free_parameter, margin_with, match_margin, scheme_with, tuned_designs, tuned_fig7, tuned_runs,
+    TunedDesign, TunedMargins, TunedRun, TunedTable, Tuning, DEFAULT_INERTIA_FACTOR,
+    MATCH_TOLERANCE,
+};
+pub use phi::{delta, inertia_mismatch, phi, phi_dsmc_is, FrequencyGrid};
 
 /// The schemes Fig. 7 plots (SP + P, SP + PID of ref. \[12\], SP-H + P).
 pub const FIG7_SCHEMES: [&str; 3] = ["sp", "sp-pid", "sp-h"];

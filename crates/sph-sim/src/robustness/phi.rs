@@ -110,14 +110,31 @@ pub fn phi(scheme: &str, cfg: &SmithConfig, omega_rad_s: f64) -> Result<f64> {
             let (num, den) = f.w(m.delay_s);
             1.0 / (eval(&num, s) / eval(&den, s)).norm()
         }
-        "dsmc-is" => {
-            let d = DsmcIsConfig::from_smith(cfg)?;
-            let h = pd(&d.compensator, s);
-            let l0 = (-s * m.delay_s).exp();
-            (1.0 + h * g0 * l0).norm() / (h * g0).norm()
-        }
+        "dsmc-is" => phi_dsmc_is(&DsmcIsConfig::from_smith(cfg)?, omega_rad_s)?,
         _ => return Err(Error::new("scheme", Reason::OutOfRange, f64::NAN)),
     };
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(Error::new("omega_rad_s", Reason::OutOfRange, omega_rad_s))
+    }
+}
+
+/// Φ(ω) of DSMC-IS with configuration `d`, in its linear regime: the
+/// sliding-mode controller is then the feedback `C_x(s) = c_e + g·λ1 +
+/// g·λ0/s + (g − c_w)·s` on the prediction x (`g = K_D/δ`, `c_e = λ0/A0`,
+/// `c_w = (B0 − λ1)/A0`), the inner PD `H_PD` acts on the model error, so
+/// as for SP-H `Φ = |1 + C_x Ĝ0| / |(C_x + H_PD) Ĝ0|`.
+pub fn phi_dsmc_is(d: &DsmcIsConfig, omega_rad_s: f64) -> Result<f64> {
+    let m = &d.model;
+    let s = jw(omega_rad_s);
+    let g0 = g_hat(m, s);
+    let g = d.switching_gain_v / d.boundary_rad_s;
+    let c_e = d.lambda0_per_s2 / m.a;
+    let c_w = (m.b - d.lambda1_per_s) / m.a;
+    let cx = c_e + g * d.lambda1_per_s + g * d.lambda0_per_s2 / s + (g - c_w) * s;
+    let h = pd(&d.compensator, s);
+    let v = (1.0 + cx * g0).norm() / ((cx + h) * g0).norm();
     if v.is_finite() {
         Ok(v)
     } else {

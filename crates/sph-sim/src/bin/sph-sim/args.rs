@@ -97,12 +97,31 @@ pub(crate) struct PaperArgs {
     /// fig5 (step disturbance), fig6 (ramp disturbance) or fig7 (margins).
     #[arg(value_enum)]
     pub(crate) figure: Figure,
-    /// Print {"runs": [...]} (fig5/fig6) or {"curves": [...]} (fig7).
+    /// Print {"tuning", "inertia_factor", "runs": [...]} (fig5/fig6) or
+    /// {..., "curves": [...]} (fig7).
     #[arg(long)]
     pub(crate) json: bool,
     /// fig5/fig6: write the curves to this MCAP file.
     #[arg(long, value_name = "FILE.mcap")]
     pub(crate) out: Option<PathBuf>,
+    /// matched: each comparison scheme's free parameter (SP-IMPACT T0, SP-F
+    /// T_f, DSMC-IS's inner-PD Kd) set so that its min Φ/|Δ| at
+    /// J = F·J0 equals SP-H's; lambda: every filter at λ = 50 ms.
+    #[arg(long, value_enum, default_value = "matched")]
+    pub(crate) tuning: TuningArg,
+    /// F of the inertia mismatch J = F·J0 the margins are taken at (the
+    /// paper's 4; the real 7.08-kg robot is ≈ 1.2).
+    #[arg(long, value_name = "F", default_value_t = 4.0)]
+    pub(crate) inertia_factor: f64,
+}
+
+/// `--tuning` of `sph-sim paper`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub(crate) enum TuningArg {
+    /// Matched robustness (the default).
+    Matched,
+    /// λ = 50 ms for every filter.
+    Lambda,
 }
 
 /// The figures of `sph-sim paper`.
@@ -112,7 +131,7 @@ pub(crate) enum Figure {
     Fig5,
     /// Fig. 6: ramp input disturbance of 1 V/s from 2 s.
     Fig6,
-    /// Fig. 7: smallest Φ/|Δ| for J = 4·J0.
+    /// Fig. 7: smallest Φ/|Δ| for J = F·J0.
     Fig7,
 }
 

@@ -1,41 +1,50 @@
-//! `sph-sim paper fig5|fig6|fig7 [--json] [--out F.mcap]`: the paper's
-//! linear figures (Section 6) as a table or JSON.
+//! `sph-sim paper fig5|fig6|fig7 [--tuning matched|lambda]
+//! [--inertia-factor F] [--json] [--out F.mcap]`: the paper's linear figures
+//! (Section 6) as a table or JSON.
 
-use sph_sim::{linear, log, robustness, Error, Result};
+use sph_sim::linear::LinearConfig;
+use sph_sim::robustness::{tuned_fig7, tuned_runs, Tuning};
+use sph_sim::{log, Error, Result};
 
-use crate::args::{Figure, PaperArgs};
-use crate::present::{linear_table, margins_table};
+use crate::args::{Figure, PaperArgs, TuningArg};
+use crate::present::{tuned_linear_table, tuned_margins_table};
 use crate::pretty_json;
 
-/// What `sph-sim paper` prints: the Fig. 5 or Fig. 6 table
-/// (`sph_sim::linear::fig5`, `fig6`) or the Fig. 7 margins
-/// (`sph_sim::robustness::fig7`), as text or as pretty JSON (`{"runs":
-/// [...]}` / `{"curves": [...]}`), ending in a newline. For Fig. 5/6, `out`
-/// also writes the curves as MCAP; Fig. 7 has no time series, so `out` is
-/// refused there.
+/// What `sph-sim paper` prints: the Fig. 5 or Fig. 6 table or the Fig. 7
+/// margins (`sph_sim::robustness::tuned_runs`, `tuned_fig7`) under the
+/// tuning asked for, as text or as pretty JSON (`{"tuning",
+/// "inertia_factor", "runs": [...]}` / `{..., "curves": [...]}`, each row
+/// with `free_parameter`, `free_value` and `min_margin`), ending in a
+/// newline. For Fig. 5/6, `out` also writes the curves as MCAP; Fig. 7 has
+/// no time series, so `out` is refused there.
 pub(crate) fn paper(a: &PaperArgs) -> Result<String> {
     let core = |e: sph_core::Error| Error::Core {
         context: "paper".to_string(),
         source: e,
     };
+    let tuning = match a.tuning {
+        TuningArg::Matched => Tuning::Matched,
+        TuningArg::Lambda => Tuning::Lambda,
+    };
+    let f = a.inertia_factor;
+    if !(f.is_finite() && f > 0.0) {
+        return Err(Error::key("inertia-factor", "must be a positive number"));
+    }
     let mut text = match a.figure {
         Figure::Fig5 | Figure::Fig6 => {
-            let runs = if matches!(a.figure, Figure::Fig5) {
-                linear::fig5_runs()
+            let cfg = if matches!(a.figure, Figure::Fig5) {
+                LinearConfig::fig5()
             } else {
-                linear::fig6_runs()
-            }
-            .map_err(core)?;
+                LinearConfig::fig6()
+            };
+            let (runs, t) = tuned_runs(&cfg, tuning, f).map_err(core)?;
             if let Some(path) = &a.out {
                 log::write_linear_log(path, &runs)?;
             }
-            let t = linear::LinearTable {
-                runs: runs.into_iter().map(|r| r.metrics).collect(),
-            };
             if a.json {
                 pretty_json(&t)?
             } else {
-                linear_table(&t)
+                tuned_linear_table(&t)
             }
         }
         Figure::Fig7 => {
@@ -45,11 +54,11 @@ pub(crate) fn paper(a: &PaperArgs) -> Result<String> {
                     "fig7 has no time series to log (use --json for its table)",
                 ));
             }
-            let t = robustness::fig7().map_err(core)?;
+            let t = tuned_fig7(tuning, f).map_err(core)?;
             if a.json {
                 pretty_json(&t)?
             } else {
-                margins_table(&t)
+                tuned_margins_table(&t)
             }
         }
     };

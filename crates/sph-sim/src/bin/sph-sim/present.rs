@@ -2,9 +2,8 @@
 
 use std::fmt::Write as _;
 
-use sph_sim::linear::LinearTable;
 use sph_sim::metrics::paper_figure;
-use sph_sim::robustness::RobustnessTable;
+use sph_sim::robustness::{TunedMargins, TunedTable};
 use sph_sim::{RunResult, Scenario};
 
 /// True if `s` is the paper's physical setup (whatever its controller).
@@ -79,31 +78,59 @@ pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
     }
 }
 
-/// The Fig. 5/6 table: a fixed-width line per scheme.
-pub(crate) fn linear_table(t: &LinearTable) -> String {
-    let mut s =
-        String::from("scheme       sse_rad   peak_error_rad  iae_rad_s  settling_s  drift_rad_s\n");
-    for r in &t.runs {
+fn free(p: &Option<String>, v: Option<f64>) -> String {
+    match (p, v) {
+        (Some(p), Some(v)) => format!("{p}={v:.5}"),
+        _ => "-".to_string(),
+    }
+}
+
+/// The Fig. 5/6 table: a header naming the tuning, a fixed-width line per
+/// scheme.
+pub(crate) fn tuned_linear_table(t: &TunedTable) -> String {
+    let mut s = format!(
+        "tuning {}, margins at J = {}·J0\n\
+         scheme       sse_rad   peak_error_rad  iae_rad_s  settling_s  drift_rad_s  min_margin  free parameter\n",
+        t.tuning.name(),
+        t.inertia_factor
+    );
+    for row in &t.runs {
+        let r = &row.metrics;
         let settle = r
             .settling_s
             .map_or_else(|| "-".to_string(), |v| format!("{v:.3}"));
         let _ = writeln!(
             s,
-            "{:<10} {:>10.4} {:>14.4} {:>10.4} {:>11} {:>12.4}",
-            r.scheme, r.sse_rad, r.peak_error_rad, r.iae_rad_s, settle, r.drift_rad_s
+            "{:<10} {:>10.4} {:>14.4} {:>10.4} {:>11} {:>12.4} {:>11.4}  {}",
+            r.scheme,
+            r.sse_rad,
+            r.peak_error_rad,
+            r.iae_rad_s,
+            settle,
+            r.drift_rad_s,
+            row.min_margin,
+            free(&row.free_parameter, row.free_value)
         );
     }
     s
 }
 
-/// The Fig. 7 table: a fixed-width line per scheme.
-pub(crate) fn margins_table(t: &RobustnessTable) -> String {
-    let mut s = String::from("scheme      min_margin  omega_at_min_rad_s\n");
+/// The Fig. 7 table: a header naming the tuning, a fixed-width line per
+/// scheme.
+pub(crate) fn tuned_margins_table(t: &TunedMargins) -> String {
+    let mut s = format!(
+        "tuning {}, J = {}·J0\nscheme      min_margin  omega_at_min_rad_s  free parameter\n",
+        t.tuning.name(),
+        t.inertia_factor
+    );
     for c in &t.curves {
         let _ = writeln!(
             s,
-            "{:<10} {:>11.4} {:>19.4}",
-            c.scheme, c.min_margin, c.omega_at_min_rad_s
+            "{:<10} {:>11.4} {:>19.4}  {}",
+            c.scheme,
+            c.min_margin,
+            c.omega_at_min_rad_s,
+            free(&c.free_parameter, c.free_value)
         );
     }
     s
