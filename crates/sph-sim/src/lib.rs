@@ -16,6 +16,7 @@
 //! | `robot_model` | the plant's parameters from a scenario ([`Scenario::robot_model`]) |
 //! | [`sim`] | the closed loop through `Scheme::step_counts`, and the open-loop step tests; [`RunResult`] |
 //! | [`metrics`], [`series`] | the figures of merit; every signal as `Vec<f64>` |
+//! | [`rest_window`] | where the earlier scheme can rest outside the band (stiction), from the scenario |
 //! | [`log`] | the one atomic MCAP writer (robot runs, linear curves) and the reader ([`read_log`]) |
 //! | [`sweep`] | Monte Carlo: spec, counter-based draws, parallel runner, columnar result |
 //! | [`linear`], [`robustness`] | the paper's Section 6 (Fig. 5–7) on the linear plant |
@@ -51,6 +52,7 @@ pub mod log;
 pub mod metrics;
 pub mod names;
 pub mod physics;
+pub mod rest_window;
 mod robot_model;
 pub mod robustness;
 pub mod scenario;

@@ -31,9 +31,30 @@ fn no_arguments_compares_the_paper_and_writes_paper_mcap() {
     let out = bin().current_dir(&dir).output().unwrap();
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    for want in ["sp-pid", "sp-h", "7.18", "27.54", "23.09", "paper.mcap"] {
+    for want in [
+        "sp-pid",
+        "sp-h",
+        "hold-load",
+        "hold-last",
+        "along mm",
+        "rest states",
+        "7.18",
+        "27.54",
+        "23.09",
+        "paper.mcap",
+    ] {
         assert!(text.contains(want), "{want} missing in\n{text}");
     }
+    // The headline: sp-pid (zero), sp-h (hold-load), sp-h (hold-last).
+    let rows: Vec<&str> = text
+        .lines()
+        .filter(|l| (l.starts_with("sp-pid ") || l.starts_with("sp-h ")) && l.contains('│'))
+        .collect();
+    assert_eq!(rows.len(), 3, "{text}");
+    for (row, rule) in rows.iter().zip(["zero", "hold-load", "hold-last"]) {
+        assert_eq!(row.split_whitespace().nth(1), Some(rule), "{row}");
+    }
+    // One logged run per scheme.
     let log = sph_sim::read_log(&dir.join("paper.mcap")).unwrap();
     assert_eq!(log.runs.len(), 2);
     std::fs::remove_dir_all(&dir).unwrap();
@@ -57,9 +78,23 @@ fn json_output_has_the_contract_keys() {
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let runs = v["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 2);
-    assert_eq!(runs[0]["scheme"], "sp-pid");
-    assert_eq!(runs[1]["scheme"], "sp-h");
+    assert_eq!(runs.len(), 3);
+    for (r, (scheme, rule)) in runs.iter().zip([
+        ("sp-pid", "zero"),
+        ("sp-h", "hold-load"),
+        ("sp-h", "hold-last"),
+    ]) {
+        assert_eq!(r["scheme"], scheme);
+        assert_eq!(r["friction"], rule);
+        assert!(r["along_track_sse_mm"].as_f64().is_some());
+        // The signed error is the unsigned one, up to its sign (and a
+        // cross-track part the unsigned one includes).
+        let (a, u) = (
+            r["along_track_sse_mm"].as_f64().unwrap(),
+            r["sse_mm"].as_f64().unwrap(),
+        );
+        assert!(a.abs() <= u + 1e-9, "{a} {u}");
+    }
     for r in runs {
         for k in KEYS {
             assert!(r.get(k).is_some(), "{k}");

@@ -25,10 +25,12 @@ use std::process::ExitCode;
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sph_sim::names::scheme_names;
-use sph_sim::{Error, Metrics, Result, RunResult, Scenario, BUILTIN_NAMES, DEFAULT_COMPARE};
+use sph_sim::{
+    Error, InBandChoice, Metrics, Result, RunResult, Scenario, BUILTIN_NAMES, DEFAULT_COMPARE,
+};
 
 use args::{Cli, Command, CompareArgs, DefaultArgs, RunArgs, Source};
-use present::{print_header, print_table};
+use present::{print_header, print_rest_window, print_table};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -185,16 +187,50 @@ pub(crate) fn progress(total: usize) -> Option<ProgressBar> {
     Some(pb)
 }
 
+/// One row of `compare`: a scheme and the in-band rule it runs with
+/// (`None`: the scenario's `friction.in_band`).
+type CompareRow = (&'static str, Option<InBandChoice>);
+
+/// The headline of `compare` without `--schemes` (on a scenario whose
+/// `friction.in_band` is left at `auto`): the earlier scheme as the paper
+/// ran it (zero in the band), SP-H with sph's default rule and SP-H with
+/// eq. 38 as printed. A list, so a new rule is one more row.
+pub(crate) const HEADLINE_ROWS: [CompareRow; 3] = [
+    ("sp-pid", Some(InBandChoice::Zero)),
+    ("sp-h", Some(InBandChoice::HoldLoad)),
+    ("sp-h", Some(InBandChoice::HoldLast)),
+];
+
+/// The rows `compare` runs: the schemes asked for under the scenario's rule,
+/// or [`HEADLINE_ROWS`] (with a compensator and `friction.in_band = auto`),
+/// or `DEFAULT_COMPARE`.
+fn compare_rows(s: &Scenario, asked: &[String]) -> Vec<(String, Option<InBandChoice>)> {
+    if asked.is_empty() && s.friction.enabled && s.friction.in_band == InBandChoice::Auto {
+        return HEADLINE_ROWS
+            .iter()
+            .map(|(n, r)| (n.to_string(), *r))
+            .collect();
+    }
+    schemes_or_default(asked)
+        .into_iter()
+        .map(|n| (n, None))
+        .collect()
+}
+
 fn compare(o: &mut String, a: CompareArgs) -> Result<()> {
     let s = a.source.load()?;
-    let schemes = schemes_or_default(&a.schemes);
-    let pb = progress(schemes.len());
+    let rows = compare_rows(&s, &a.schemes);
+    let pb = progress(rows.len());
     let mut runs: Vec<RunResult> = Vec::new();
-    for name in &schemes {
+    for (name, rule) in &rows {
         if let Some(pb) = &pb {
             pb.set_message(name.clone());
         }
-        runs.push(sph_sim::simulate(&s, Some(name))?);
+        let mut sc = s.clone();
+        if let Some(r) = rule {
+            sc.friction.in_band = *r;
+        }
+        runs.push(sph_sim::simulate(&sc, Some(name))?);
         if let Some(pb) = &pb {
             pb.inc(1);
         }
@@ -210,9 +246,15 @@ fn compare(o: &mut String, a: CompareArgs) -> Result<()> {
                 .unwrap_or_else(|| PathBuf::from(format!("{}.mcap", s.name))),
         )
     };
+    // The log's topics are per scheme: the first run of each scheme is logged.
+    let mut logged: Vec<&RunResult> = Vec::new();
+    for r in &runs {
+        if !logged.iter().any(|l| l.metrics.scheme == r.metrics.scheme) {
+            logged.push(r);
+        }
+    }
     if let Some(p) = &out {
-        let refs: Vec<&RunResult> = runs.iter().collect();
-        sph_sim::log::write_log(p, &refs)?;
+        sph_sim::log::write_log(p, &logged)?;
     }
     if a.json {
         return json_out(
@@ -225,8 +267,15 @@ fn compare(o: &mut String, a: CompareArgs) -> Result<()> {
     print_header(o, &s);
     let refs: Vec<&RunResult> = runs.iter().collect();
     print_table(o, &s, &refs);
+    if runs.iter().any(|r| r.metrics.scheme == "sp-pid") {
+        print_rest_window(o, &s)?;
+    }
     if let Some(p) = &out {
-        let _ = writeln!(o, "log: {} ({} runs)", p.display(), runs.len());
+        let _ = write!(o, "log: {} ({} runs", p.display(), logged.len());
+        if logged.len() < runs.len() {
+            let _ = write!(o, "; one run per scheme, the first of each");
+        }
+        let _ = writeln!(o, ")");
     }
     Ok(())
 }

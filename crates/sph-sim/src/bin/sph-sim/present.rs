@@ -27,10 +27,11 @@ pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
     let paper = is_paper_setup(s);
     let _ = write!(
         o,
-        "{:8} {:10} {:>8} {:>8} {:>8} {:>10} {:>9} {:>7} {:>9}",
+        "{:8} {:10} {:>8} {:>9} {:>8} {:>8} {:>10} {:>9} {:>7} {:>9}",
         "scheme",
         "in-band",
         "SSE mm",
+        "along mm",
         "RMSE mm",
         "max mm",
         "band mm",
@@ -46,10 +47,11 @@ pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
         let m = &r.metrics;
         let _ = write!(
             o,
-            "{:8} {:10} {:>8.2} {:>8.2} {:>8.2} {:>10.2} {:>9} {:>7.1} {:>9}",
+            "{:8} {:10} {:>8.2} {:>+9.2} {:>8.2} {:>8.2} {:>10.2} {:>9} {:>7.1} {:>9}",
             m.scheme,
             m.friction,
             m.sse_mm,
+            m.along_track_sse_mm,
             m.rmse_mm,
             m.max_error_mm,
             m.hold_band_mm,
@@ -72,8 +74,9 @@ pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
     }
     if paper {
         let _ = writeln!(o,
-            "SSE: position error at the end of the hold; band: largest error over its last second; \
-             restarts: wheel break-aways during the hold; ±2 pulses = 1.6 mm."
+            "SSE: position error at the end of the hold (along: signed along the travel, > 0 short \
+             of the target); band: largest error over its last second; restarts: wheel \
+             break-aways during the hold; ±2 pulses = 1.6 mm."
         );
     }
 }
@@ -83,6 +86,33 @@ fn free(p: &Option<String>, v: Option<f64>) -> String {
         (Some(p), Some(v)) => format!("{p}={v:.5}"),
         _ => "-".to_string(),
     }
+}
+
+/// The earlier scheme's rest-state window on `s`
+/// ([`Scenario::rest_window`]), one line.
+pub(crate) fn print_rest_window(o: &mut String, s: &Scenario) -> sph_sim::Result<()> {
+    match s.rest_window()? {
+        Some(w) => {
+            let _ = writeln!(
+                o,
+                "sp-pid rest states (stiction holds the wheels outside the band, load {:.2} V): \
+                 measured error ({:.2}, {:.2}] rad = {:.2}–{:.2} mm short of the target; \
+                 where a run stops in it depends on the approach.",
+                w.load_v,
+                w.measured_min_rad,
+                w.measured_max_rad,
+                w.position_min_mm,
+                w.position_max_mm
+            );
+        }
+        None => {
+            let _ = writeln!(
+                o,
+                "sp-pid rest states: none outside the band on this scenario."
+            );
+        }
+    }
+    Ok(())
 }
 
 /// The Fig. 5/6 table: a header naming the tuning, a fixed-width line per
