@@ -16,13 +16,35 @@
 //!
 //! Discretisation: integrator by forward accumulation (`I += Ki·Ts·e`),
 //! filtered derivative by backward Euler, prefilter by Tustin.
+//!
+//! **Bounded arithmetic.** The law never uses an absolute angle: the
+//! prefiltered error is `F·r − y = e + (F − 1)·r`, and `(F − 1)·r` (the
+//! prefilter's lag, bounded by the reference's speed) is computed as one
+//! stable filter `(F − 1)/(1 − z⁻¹)` (Tustin, the `z = 1` factor removed
+//! exactly, [`crate::tustin_over_difference`]) driven by the reference's
+//! increments. At the first sample after construction or a reset the
+//! filter is driven by the error `e` instead (the error enters as a
+//! reference step, as a prefilter starting at rest from `r = y` would see
+//! it): from rest that is the original set-point response, and a
+//! re-initialisation after a fault at a non-zero reference starts from the
+//! error the robot has, without a bump. A re-synchronised sample (zero
+//! increments) leaves the filter's state as it was.
+//!
+//! **What follows the source and what is reconstructed.** From the paper
+//! (§7.3) and the stored abstract of ref. \[12\]: PID + prefilter + SP +
+//! antiwindup + the Coulomb compensator (zero inside the band), and the
+//! set-point response equal to SP-H's. Reconstructed: the PID's form, its
+//! pole placement, the prefilter's exact form and the back-calculation
+//! anti-windup. It has no free parameter in the comparison: the pole
+//! placement fixes every gain from the model.
 
 use crate::actuator::{Actuation, Actuator};
 use crate::any::SchemeName;
-use crate::biquad::{Biquad, BiquadCoeffs};
 use crate::config::{PAPER_SATURATION_V, PAPER_TS_S};
 use crate::controller::{Pd, PdCoeffs, PdGains};
 use crate::error::{positive, rt, Result};
+use crate::biquad::BiquadCoeffs;
+use crate::iir::{tustin_over_difference, Iir3, Iir3Coeffs};
 use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
 use crate::input::Sample;
 use crate::plant::Plant;
@@ -109,8 +131,9 @@ pub struct SpPidCoeffs<T> {
     pub ki_ts: T,
     /// Back-calculation gain `Ts/Tt`.
     pub aw: T,
-    /// The prefilter F(z).
-    pub prefilter: BiquadCoeffs<T>,
+    /// The prefilter's lag `(F(z) − 1)/(1 − z⁻¹)`, driven by reference
+    /// increments.
+    pub prefilter: Iir3Coeffs<T>,
 }
 
 impl<T: Real> SpPidCoeffs<T> {
@@ -123,6 +146,13 @@ impl<T: Real> SpPidCoeffs<T> {
     fn of_model(config: &SpPidConfig, m: &DiscreteModel) -> Result<Self> {
         let g = config.gains;
         let (num, den) = config.prefilter();
+        // F(z) itself is checked as before (its denominator must be usable).
+        BiquadCoeffs::<f64>::tustin(num, den, config.ts_s)?;
+        // (F − 1)(s) in ascending powers of s: (num − den)/den, its zero at
+        // s = 0 exact (F(0) = 1, as the prefilter's design requires).
+        let lag_num = [0.0, num[1] - den[1], num[0] - den[0], 0.0];
+        let lag_den = [den[2], den[1], den[0], 0.0];
+        let (lb, la) = tustin_over_difference(&lag_num, &lag_den, config.ts_s)?;
         let tt = positive("tracking_time_s", config.tracking_time_s)?;
         Ok(SpPidCoeffs {
             frame: FrameCoeffs::design(m, config.command_limit_v)?,
@@ -136,7 +166,7 @@ impl<T: Real> SpPidCoeffs<T> {
             )?,
             ki_ts: T::of(positive("ki", g.ki)? * config.ts_s),
             aw: T::of(config.ts_s / tt),
-            prefilter: BiquadCoeffs::tustin(num, den, config.ts_s)?,
+            prefilter: Iir3Coeffs::of_f64(lb, la)?,
         })
     }
 }
@@ -152,7 +182,8 @@ pub struct SpPid<T, const N: usize, D = SpPidConfig> {
     ki_ts: T,
     aw: T,
     integral: T,
-    prefilter: Biquad<T>,
+    prefilter: Iir3<T>,
+    started: bool,
 }
 
 impl<T: Real, const N: usize> SpPid<T, N> {
@@ -184,7 +215,8 @@ impl<T: Real, const N: usize, D> SpPid<T, N, D> {
             ki_ts: rt::positive("ki_ts", c.ki_ts)?,
             aw: rt::non_negative("aw", c.aw)?,
             integral: T::ZERO,
-            prefilter: Biquad::from_coeffs(c.prefilter)?,
+            prefilter: Iir3::from_coeffs(c.prefilter)?,
+            started: false,
         })
     }
 
@@ -209,9 +241,17 @@ impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpPid<T, N, D> {
     fn step_sample<A: Actuator<T>>(&mut self, s: &Sample<T>, actuator: &mut A) -> Actuation<T> {
         let f = &mut self.frame;
         f.model_error_increment(s);
-        // Prefiltered reference; e = F·r − (ŷ + m) = F·r − y − δ.
-        let filtered = self.prefilter.update(s.reference_rad);
-        let e = filtered - s.measured_rad - f.delta_rad();
+        // Prefiltered error F·r − y = e + (F − 1)·r, the lag from the
+        // reference increments (the error itself at the first sample);
+        // the PID sees F·r − (ŷ + m) = F·r − y − δ.
+        let input = if self.started {
+            s.reference_increment_rad
+        } else {
+            s.error_rad
+        };
+        self.started = true;
+        let lag = self.prefilter.update(input);
+        let e = s.error_rad + lag - f.delta_rad();
         self.integral += self.ki_ts * e;
         let pid = self.pd.update(e) + self.integral;
         let command = f.limit.apply(pid);
@@ -233,6 +273,7 @@ impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpPid<T, N, D> {
         self.pd.reset();
         self.integral = T::ZERO;
         self.prefilter.reset();
+        self.started = false;
     }
 
     fn probe(&self) -> T {
