@@ -40,12 +40,12 @@
 
 use crate::actuator::{Actuation, Actuator};
 use crate::any::SchemeName;
+use crate::biquad::BiquadCoeffs;
 use crate::config::{PAPER_SATURATION_V, PAPER_TS_S};
 use crate::controller::{Pd, PdCoeffs, PdGains};
 use crate::error::{positive, rt, Result};
-use crate::biquad::BiquadCoeffs;
-use crate::iir::{tustin_over_difference, Iir3, Iir3Coeffs};
 use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
+use crate::iir::{tustin_over_difference, Iir3, Iir3Coeffs};
 use crate::input::Sample;
 use crate::plant::Plant;
 use crate::real::Real;
@@ -218,6 +218,11 @@ impl<T: Real, const N: usize, D> SpPid<T, N, D> {
             prefilter: Iir3::from_coeffs(c.prefilter)?,
             started: false,
         })
+    }
+
+    /// The predictor.
+    pub fn predictor(&self) -> &crate::Predictor<T, N> {
+        &self.frame.predictor
     }
 
     /// The run-time coefficients.

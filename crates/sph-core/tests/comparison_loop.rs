@@ -109,3 +109,48 @@ fn set_point_responses_equal_sph() {
         assert!(worst <= tol, "{name}: max |y − y_SP-H| = {worst:e}");
     }
 }
+
+/// The earlier scheme re-initialised (as the guard does after a
+/// non-finite state) while holding at a reference far from zero: the
+/// output continues from the error the robot has, with no bump (its law
+/// uses no absolute angle). The plant is at rest at the target, so after
+/// the reset the command must stay near the 2-V load it holds, and the
+/// position must stay within a pulse.
+#[test]
+fn sp_pid_is_bumpless_after_a_reset_far_from_zero() {
+    let p = Plant::paper();
+    let mut s =
+        sph_core::SpPid::<f64, 4>::new(&sph_core::SpPidConfig::exact(p, TS).unwrap()).unwrap();
+    let mut plant = ExactPlant::new(p.a, p.b, p.delay_s);
+    let target = 5000.0;
+    // Reference ramps to 5000 rad in 10 s, holds; load 0 V; reset at 16 s.
+    let n = 1000;
+    let k_reset = 640;
+    let (y, u) = run_loop(&mut plant, TS, n, 0.0, 0.0, |k, y| {
+        if k == k_reset {
+            s.reset();
+        }
+        let t = k as f64 * TS;
+        let r = target * (t / 10.0).min(1.0);
+        s.step(r, y)
+    });
+    let before = u[k_reset - 1];
+    let worst_u = u[k_reset..]
+        .iter()
+        .map(|v| (v - before).abs())
+        .fold(0.0, f64::max);
+    let worst_y = y[k_reset..]
+        .iter()
+        .map(|v| (v - target).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        (y[k_reset - 1] - target).abs() < 1e-3,
+        "not at rest: {}",
+        y[k_reset - 1]
+    );
+    assert!(worst_u < 0.05, "bump of {worst_u} V after the reset");
+    assert!(
+        worst_y < core::f64::consts::FRAC_PI_2,
+        "moved {worst_y} rad"
+    );
+}

@@ -1,6 +1,8 @@
-//! Long runs of the f32 SP-H on encoder counts (docs/model-inputs.md): 24 h of
-//! back-and-forth moves, and 10 km driven one way. At every rest the error
-//! stays within ±2 pulses and every internal state stays bounded.
+//! Long runs of the f32 SP-H and of the earlier scheme (SP-PID) on encoder
+//! counts (docs/model-inputs.md): 24 h of back-and-forth moves, and 10 km
+//! driven one way. At every rest SP-H's error stays within ±2 pulses and
+//! SP-PID's at its linear offset `(A0/B0)·L0·d` (zero on flat ground), and
+//! every internal state stays bounded.
 //!
 //! Millions of samples: run in release with
 //! `cargo test --release -p sph-core --test long_runs -- --ignored`
@@ -9,7 +11,7 @@
 mod common;
 use common::RingPlant;
 use sph_core::Trapezoid;
-use sph_core::{Drive, Encoder, Plant, Scheme, SmithConfig, SpH};
+use sph_core::{Drive, Encoder, Plant, Predictor, Scheme, SmithConfig, SpH, SpPid, SpPidConfig};
 
 const TS: f64 = 0.025;
 const PULSE_RAD: f64 = core::f64::consts::FRAC_PI_2;
@@ -22,11 +24,50 @@ struct Bounds {
     samples: u64,
 }
 
+/// A scheme under test and how to reach its predictor.
+trait WithPredictor: Scheme<f32> {
+    fn model(&self) -> &Predictor<f32, 4>;
+}
+
+impl WithPredictor for SpH<f32, 4> {
+    fn model(&self) -> &Predictor<f32, 4> {
+        self.predictor()
+    }
+}
+
+impl WithPredictor for SpPid<f32, 4> {
+    fn model(&self) -> &Predictor<f32, 4> {
+        self.predictor()
+    }
+}
+
 /// Drives `legs` (signed distances, m) one after another, each a trapezoid
 /// at `v_max` with a 2-s hold, until `duration_s` has elapsed (legs repeat).
 fn drive(legs: &[f64], v_max: f64, duration_s: f64, load_v: f64) -> Bounds {
+    let c = SpH::<f32, 4>::new(&SmithConfig::paper_exact()).unwrap();
+    drive_with(c, legs, v_max, duration_s, load_v, 0.0)
+}
+
+/// As [`drive`] for the earlier scheme: its rest error is its linear offset
+/// `(A0/B0)·L0·d`, in pulses `offset_pulses`, which the bounds subtract.
+fn drive_pid(legs: &[f64], v_max: f64, duration_s: f64, load_v: f64) -> Bounds {
+    let p = Plant::paper();
+    let c = SpPid::<f32, 4>::new(&SpPidConfig::exact(p, TS).unwrap()).unwrap();
+    // The load enters the plant as u + load_v; the output settles off by
+    // (A/B)·L0·load_v, so the error r − θ is −(A/B)·L0·load_v.
+    let offset_pulses = p.a / p.b * p.delay_s * load_v / PULSE_RAD;
+    drive_with(c, legs, v_max, duration_s, load_v, offset_pulses)
+}
+
+fn drive_with<S: WithPredictor>(
+    mut c: S,
+    legs: &[f64],
+    v_max: f64,
+    duration_s: f64,
+    load_v: f64,
+    offset_pulses: f64,
+) -> Bounds {
     let plant = Plant::paper();
-    let mut c = SpH::<f32, 4>::new(&SmithConfig::paper_exact()).unwrap();
     let mut drive = Drive::<f32>::new(None, 8.7).unwrap();
     let mut p = RingPlant::new(plant, TS);
     let enc = Encoder::paper();
@@ -62,7 +103,7 @@ fn drive(legs: &[f64], v_max: f64, duration_s: f64, load_v: f64) -> Bounds {
                 )
                 .applied_v;
             p.advance(u as f64 + load_v);
-            let pr = c.predictor();
+            let pr = c.model();
             b.delta = b.delta.max(pr.delta_rad().abs());
             b.omega = b
                 .omega
@@ -74,7 +115,7 @@ fn drive(legs: &[f64], v_max: f64, duration_s: f64, load_v: f64) -> Bounds {
         // At rest at the end of the hold: error in pulses.
         let end = origin_frac + d * pulses_per_m;
         let target = origin_pulses as f64 + end;
-        let e = target - p.theta / PULSE_RAD;
+        let e = target - p.theta / PULSE_RAD + offset_pulses;
         b.worst_rest_error_pulses = b.worst_rest_error_pulses.max(e.abs());
         let whole = end.floor();
         origin_pulses += whole as i64;
@@ -126,4 +167,28 @@ fn one_leg_sanity() {
     let b = drive(&[1.0], 0.1, 1.0, -1.31);
     check(&b);
     assert!(b.worst_rest_error_pulses <= 2.0);
+}
+
+#[test]
+#[ignore = "millions of samples: run in release (scripts/test does)"]
+fn sp_pid_back_and_forth_for_24_hours() {
+    let b = drive_pid(&[1.0, -1.0], 0.1, 24.0 * 3600.0, 0.0);
+    assert!(b.samples >= 3_456_000);
+    check(&b);
+}
+
+#[test]
+#[ignore = "millions of samples: run in release (scripts/test does)"]
+fn sp_pid_ten_km_one_way_uphill() {
+    // At 0.25 m/s: the earlier scheme's command is limited to 8.7 − 0.29 V,
+    // which against the 1.31-V load cannot hold 0.3 m/s (it would fall
+    // behind on every leg, a speed limit, not an arithmetic one).
+    let b = drive_pid(&[100.0], 0.25, 100.0 * (100.0 / 0.25 + 4.0), -1.31);
+    check(&b);
+}
+
+#[test]
+fn sp_pid_one_leg_sanity() {
+    let b = drive_pid(&[1.0], 0.1, 1.0, -1.31);
+    check(&b);
 }
