@@ -28,7 +28,7 @@
 //! says every set-point response coincides, which needs the full model with
 //! `Kr = Kp`), hence `n = 3` instead of `n ≥ 2`; and the step-type `W` (Fig. 6
 //! shows a non-zero ramp error for every scheme). `T0` is not given by the
-//! paper; 0.05 s (SP-H's λ) is this project's choice.
+//! paper; 0.05 s (SP-H's λ) is the default of [`SpImpactConfig::from_smith`].
 //!
 //! **Discretisation.** `W` and `Q1` by Tustin; `Q1` (which has a zero at
 //! `s = 0`) is run on the increments of `e`. The delay inside the `d̂` loop
@@ -36,6 +36,16 @@
 //! `L0 = (n + φ)·Ts`, whose DC slope is exactly `L0/Ts`, and `α` is computed
 //! from that same `L0`: the double zero at `z = 1` holds to rounding, so the
 //! offset is zero at any fractional delay (docs/comparison-schemes.md).
+//! The interpolation is not the exact fractional delay: its frequency
+//! response differs from `e^(−jωL0)` by at most `φ(1 − φ)(ωTs)²/2` (to
+//! second order; 1.6 % at W's corner `1/T0` for the paper's `φ = 0.156`,
+//! bounded by a unit test). The predictor's models are exact (modified
+//! z-transform); the estimator loop delays a sampled signal, `d̂`, for which
+//! the interpolation is the first-order hold of its samples.
+//!
+//! **Free parameter.** `T0`. `sph-sim paper --tuning matched` sets it so
+//! that SP-IMPACT's `min Φ/|Δ|` equals SP-H's (86.9 ms at J = 4·J0,
+//! 83.7 ms at 1.2·J0); `--tuning lambda` uses 50 ms (docs/comparison.md).
 //!
 //! ```
 //! use sph_core::{Scheme, SmithConfig, SpImpact, SpImpactConfig};
@@ -380,6 +390,35 @@ mod tests {
             assert!((w1 - 1.0).abs() < 1e-12, "{w1}");
             assert!((dw + dd).abs() < 1e-9, "delay {delay}: {dw} {dd}");
         }
+    }
+
+    /// The estimator loop's fractional delay: the interpolation
+    /// `(1 − φ)·z^(−n) + φ·z^(−n−1)` against the exact `e^(−jω(n+φ)Ts)`.
+    /// Their difference is `|1 − φ + φ·e^(−jωTs) − e^(−jωφTs)|`, which a
+    /// Taylor expansion bounds by `φ(1 − φ)(ωTs)²/2` (plus `O((ωTs)³)`);
+    /// checked here on the design's own weights up to the Nyquist-side
+    /// `ω = 1/Ts`, and at W's corner `1/T0` (20 rad/s) it is under 2 %.
+    #[test]
+    fn interpolated_delay_error_is_bounded() {
+        let cfg = SpImpactConfig::from_smith(&SmithConfig::paper_exact()).unwrap();
+        let k = SpImpactCoeffs::<f64>::design(&cfg).unwrap();
+        let (wa, wb) = (k.w_a, k.w_b);
+        let phi = wb;
+        assert!((wa + wb - 1.0).abs() < 1e-15 && phi > 0.1 && phi < 0.2);
+        let ts = cfg.ts_s;
+        let err = |w: f64| {
+            let x = w * ts;
+            let re = wa + wb * libm::cos(x) - libm::cos(phi * x);
+            let im = -wb * libm::sin(x) + libm::sin(phi * x);
+            libm::sqrt(re * re + im * im)
+        };
+        for i in 1..=400 {
+            let w = i as f64 / 400.0 / ts;
+            let x = w * ts;
+            let bound = phi * (1.0 - phi) * x * x / 2.0;
+            assert!(err(w) <= bound * (1.0 + x) + 1e-15, "ω = {w}: {} > {bound}", err(w));
+        }
+        assert!(err(1.0 / cfg.t0_s) < 0.02, "{}", err(1.0 / cfg.t0_s));
     }
 
     #[test]
