@@ -2,6 +2,10 @@
 //! `u = C(s)·(r − ŷ − m)`, `m = y − ŷ_L`. Under a step input disturbance d
 //! on an integrating plant it leaves the offset `d·(1/Kp + A0·L0/B0)`
 //! (case 2b of Section 5.1) — the reason SP-H exists.
+//!
+//! Follows the source (the paper's eq. 14–17) entirely; it has no free
+//! parameter in the comparison (C = Kp is the paper's, shared by every
+//! scheme).
 
 use crate::actuator::{Actuation, Actuator};
 use crate::any::SchemeName;

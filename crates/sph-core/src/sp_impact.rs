@@ -416,7 +416,11 @@ mod tests {
             let w = i as f64 / 400.0 / ts;
             let x = w * ts;
             let bound = phi * (1.0 - phi) * x * x / 2.0;
-            assert!(err(w) <= bound * (1.0 + x) + 1e-15, "ω = {w}: {} > {bound}", err(w));
+            assert!(
+                err(w) <= bound * (1.0 + x) + 1e-15,
+                "ω = {w}: {} > {bound}",
+                err(w)
+            );
         }
         assert!(err(1.0 / cfg.t0_s) < 0.02, "{}", err(1.0 / cfg.t0_s));
     }

@@ -140,9 +140,17 @@ fn matched_and_lambda_tunings() {
     for name in ["sp-h", "sp-impact", "sp-f"] {
         assert_eq!(find(c, name)["free_value"].as_f64().unwrap(), 0.05);
     }
-    // SP-IMPACT at T0 = 50 ms fails eq. 23 at J = 4·J0 (margin 0.85).
+    // SP-IMPACT at T0 = 50 ms fails eq. 23 at J = 4·J0 (margin 0.85) and
+    // its sampled loop is unstable there; at the matched T0 it is stable.
     let m = find(c, "sp-impact")["min_margin"].as_f64().unwrap();
     assert!((m - 0.851).abs() < 2e-3, "{m}");
+    let z = |v: &serde_json::Value| {
+        find(rows(v, "curves"), "sp-impact")["sampled_spectral_radius"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(z(&v) > 1.0, "{}", z(&v));
+    assert!(z(&json(&["paper", "fig7", "--json"])) < 1.0);
     for bad in [
         &["paper", "fig7", "--tuning", "best"][..],
         &["paper", "fig7", "--inertia-factor", "0"][..],

@@ -4,9 +4,9 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
-use sph_core::{Error, Plant, Reason, SmithConfig};
+use sph_core::{Error, Plant, Reason, Scheme, SmithConfig};
 
-use crate::linear::{simulate_linear, Disturbance, LinearConfig, Result};
+use crate::linear::{build_scheme, simulate_scheme, Disturbance, LinearConfig, Result};
 
 /// The sampled closed loop's stability under a mismatch.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -42,10 +42,25 @@ pub fn discrete_stability(
 ) -> Result<DiscreteStability> {
     let mut ctl = *controller;
     ctl.output_limit_v = 1e12;
-    let ts = ctl.ts_s;
+    let built = build_scheme(scheme, &ctl)?;
+    discrete_stability_of(scheme, built, ctl.ts_s, plant)
+}
+
+/// As [`discrete_stability`] for an already-built scheme `built` (named
+/// `scheme`, sample time `ts_s`; build it without an output limit).
+pub fn discrete_stability_of<S: Scheme<f64>>(
+    scheme: &str,
+    built: S,
+    ts_s: f64,
+    plant: &Plant,
+) -> Result<DiscreteStability> {
+    let ts = ts_s;
+    let mut controller = SmithConfig::paper_exact();
+    controller.ts_s = ts;
+    controller.output_limit_v = 1e12;
     let cfg = LinearConfig {
         plant: *plant,
-        controller: ctl,
+        controller,
         reference_rad: 0.0,
         disturbance: Disturbance::Pulse {
             amplitude_v: 1.0,
@@ -55,7 +70,7 @@ pub fn discrete_stability(
         duration_s: ts * (4 * ERA_SAMPLES) as f64,
         substeps: 1,
     };
-    let run = simulate_linear(scheme, &cfg)?;
+    let run = simulate_scheme(built, &cfg)?;
     let y = &run.output_rad;
     let (poles, order) = era_poles(&y[1..])?;
     let radius = poles.first().map_or(0.0, |p| p.norm());

@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 use sph_core::{AnyScheme, DsmcIs, DsmcIsConfig, Error, Plant, Reason, SmithConfig};
 
+use super::discrete::discrete_stability_of;
 use super::margins::{curve_with, margin_curve, MarginCurve};
 use super::phi::{inertia_mismatch, phi_dsmc_is, FrequencyGrid};
 use crate::linear::{
@@ -68,6 +69,9 @@ pub struct TunedDesign {
     pub min_margin: f64,
     /// Where the minimum is, rad/s.
     pub omega_at_min_rad_s: f64,
+    /// Largest pole magnitude of the sampled loop (Ts of the design) on the
+    /// mismatched plant (< 1: stable; [`discrete_stability_of`]).
+    pub sampled_spectral_radius: f64,
 }
 
 /// The default value of `scheme`'s free parameter under `cfg` (the
@@ -201,12 +205,17 @@ pub fn tuned_designs(
                 _ => lambda_value(name, cfg)?,
             };
             let c = margin_with(name, cfg, value, &plant, &grid)?;
+            let mut unlimited = *cfg;
+            unlimited.output_limit_v = 1e12;
+            let built = scheme_with(name, &unlimited, value)?;
+            let d = discrete_stability_of(name, built, cfg.ts_s, &plant)?;
             Ok(TunedDesign {
                 scheme: name.to_string(),
                 free_parameter: free_parameter(name).map(str::to_string),
                 free_value: value,
                 min_margin: c.min_margin,
                 omega_at_min_rad_s: c.omega_at_min_rad_s,
+                sampled_spectral_radius: d.spectral_radius,
             })
         })
         .collect()

@@ -54,7 +54,7 @@ mod matched;
 mod phi;
 
 pub use design::design_of;
-pub use discrete::{discrete_stability, era_poles, DiscreteStability};
+pub use discrete::{discrete_stability, discrete_stability_of, era_poles, DiscreteStability};
 pub use lambda::{smallest_lambda, LambdaChoice};
 pub use margins::{fig7, fig7_curves, margin_curve, MarginCurve, MarginSummary, RobustnessTable};
 pub use matched::{

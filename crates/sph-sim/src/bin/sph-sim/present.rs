@@ -149,17 +149,19 @@ pub(crate) fn tuned_linear_table(t: &TunedTable) -> String {
 /// scheme.
 pub(crate) fn tuned_margins_table(t: &TunedMargins) -> String {
     let mut s = format!(
-        "tuning {}, J = {}·J0\nscheme      min_margin  omega_at_min_rad_s  free parameter\n",
+        "tuning {}, J = {}·J0 (sampled |z|max: the Ts = 25 ms loop's largest pole on it)\n\
+         scheme      min_margin  omega_at_min_rad_s  sampled |z|max  free parameter\n",
         t.tuning.name(),
         t.inertia_factor
     );
     for c in &t.curves {
         let _ = writeln!(
             s,
-            "{:<10} {:>11.4} {:>19.4}  {}",
+            "{:<10} {:>11.4} {:>19.4} {:>15.4}  {}",
             c.scheme,
             c.min_margin,
             c.omega_at_min_rad_s,
+            c.sampled_spectral_radius,
             free(&c.free_parameter, c.free_value)
         );
     }
