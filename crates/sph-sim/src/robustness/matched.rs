@@ -141,7 +141,7 @@ pub fn match_margin(
     plant: &Plant,
     grid: &FrequencyGrid,
 ) -> Result<f64> {
-    let (lo, hi) = match scheme {
+    let (lo, hi): (f64, f64) = match scheme {
         "sp-impact" | "sp-f" => (1e-3, 10.0),
         "dsmc-is" => (1e-5, 10.0),
         _ => return Err(Error::new("scheme", Reason::OutOfRange, f64::NAN)),
@@ -150,7 +150,7 @@ pub fn match_margin(
         Ok((margin_with(scheme, cfg, Some(v), plant, grid)?.min_margin / target).ln())
     };
     let n = 40;
-    let at = |i: usize| lo * (hi / lo as f64).powf(i as f64 / n as f64);
+    let at = |i: usize| lo * (hi / lo).powf(i as f64 / n as f64);
     let mut prev = (at(0), f(at(0))?);
     for i in 1..=n {
         let v = at(i);
