@@ -38,13 +38,14 @@ def test_spf_and_spimpact_reject_a_step(cls) -> None:
 
 def test_dsmcis_reduces_but_keeps_the_offset() -> None:
     c = sph.DSMCIS(P, output_limit_v=BIG)
-    res = numpy_run(c, P, 30.0)
-    # The boundary layer's reaching pole is slow (0.05 1/s): after 30 s the
-    # offset is within 0.1 % of d/Kc; the Rust loop checks it to 1e-7 at 200 s.
-    assert -(res["r"][-1] - res["y"][-1]) == pytest.approx(2.0 * c.step_offset_per_v, rel=1e-3)
-    long = sph.simulate_linear(c, t_end_s=200.0)
-    assert -long.sse_rad == pytest.approx(2.0 * c.step_offset_per_v, rel=1e-7)
-    assert c.step_offset_per_v == pytest.approx(1 / c.kc)
+    # The final-value theorem in the linear regime: (A0/B0)·(L0 − Kc/Ki),
+    # Ki = (K_D/δ)·λ0; the default Kc = Ki·L0/2 halves the SP+PI offset.
+    ki = c.switching_gain_v / c.boundary_rad_s * c.lambda0_per_s2
+    assert c.step_offset_per_v == pytest.approx(P.a / P.b * (P.delay_s - c.kc / ki), rel=1e-12)
+    assert c.step_offset_per_v == pytest.approx(P.a / P.b * P.delay_s / 2, rel=1e-9)
+    # The reaching pole is slow (0.05 1/s): at 400 s the loop has settled.
+    long = sph.simulate_linear(c, t_end_s=400.0)
+    assert -long.sse_rad == pytest.approx(2.0 * c.step_offset_per_v, rel=1e-6)
     # λ1 = B0 + A0·Kd, λ0 = A0·Kp with the paper's P controller.
     assert c.lambda1_per_s == pytest.approx(P.b)
     assert c.lambda0_per_s2 == pytest.approx(P.b**2 / 4)

@@ -631,7 +631,8 @@ scheme_class! {
     get td_s -> f64 { s.config().compensator.tf_s }
     /// The boundary layer's reaching pole A0·K_D/δ, 1/s.
     get reaching_pole -> f64 { s.config().reaching_pole() }
-    /// The linear-regime step offset d/Kc per volt of disturbance, rad/V.
+    /// The linear-regime step offset (A0/B0)·(L0 − Kc/Ki) per volt of
+    /// disturbance, rad/V (Ki = K_D·λ0/δ).
     get step_offset_per_v -> f64 { s.config().step_offset_per_v() }
     /// Output limit, V.
     get output_limit_v -> f64 { s.config().output_limit_v }
