@@ -2,7 +2,8 @@
 //! delays, sample times and filter time constants: SP-F and SP-IMPACT
 //! reject a constant input disturbance to rounding (their zero-offset
 //! conditions are built from the delay the predictor implements), DSMC-IS
-//! leaves exactly `d/Kc`, and no configuration, valid or not, panics.
+//! leaves exactly its linear-regime offset `(A0/B0)·(L0 − Kc/Ki)·d`, and no
+//! configuration, valid or not, panics.
 
 mod common;
 use common::SampledPlant;

@@ -539,9 +539,10 @@ scheme_class! {
 
 scheme_class! {
     /// DSMC-IS (Espin et al.; the paper's reference 28): a Smith predictor with a
-    /// sliding-mode set-point controller on the delay-free model and the PD
-    /// compensator `H_PD = Kc + compensator_kd·s/(1 + td_s·s)` on the model
-    /// error. Reduces the step offset to d/Kc, does not remove it.
+    /// sliding-mode controller on the prediction x = y + δ, the PD compensator
+    /// `H_PD = Kc + compensator_kd·s/(1 + td_s·s)` on the model error, and the
+    /// models fed with the whole u. Reduces the step offset to
+    /// (A0/B0)·(L0 − Kc/Ki)·d (step_offset_per_v), does not remove it.
     ///
     /// Args:
     ///     plant: the model inside the predictor (B0 > 0, L0 > 0 for the defaults).
@@ -550,8 +551,9 @@ scheme_class! {
     ///         (λ1 = B0 + A0·Kd, λ0 = A0·Kp); None: the paper's rule.
     ///     lambda1_per_s, lambda0_per_s2: override the surface weights.
     ///     switching_gain_v: K_D, V; boundary_rad_s: δ, rad/s.
-    ///     kc: the inner PD's gain, V/rad; compensator_kd: its derivative gain,
-    ///         V·s/rad; td_s: its filter, s.
+    ///     kc: the inner PD's gain, V/rad (default Ki·L0/2); compensator_kd:
+    ///         its derivative gain, V·s/rad (default SP-H's k); td_s: its
+    ///         filter, s (default 0.05).
     ///     output_limit_v: saturation of the output, V.
     ///     friction: an optional FrictionCompensator (eq. 38).
     ///
