@@ -31,7 +31,7 @@
 //! - `λ1 = B0 + A0·Kd`, `λ0 = A0·Kp` from C(s): with the paper's `C = Kp`
 //!   this is `λ1 = B0`, `λ0 = B0²/4`, the `dx/dt` term vanishes, and the
 //!   sliding dynamics are `(s + B0/2)²`, SP-H's double pole.
-//! - Boundary layer: `K_D` = the output limit, `δ = A0·K_D/p` with reaching
+//! - Boundary layer: `K_D` = the output limit (at most 1e12 V), `δ = A0·K_D/p` with reaching
 //!   pole `p = 0.05 1/s`: in the boundary layer the set-point response is
 //!   SP-H's times `1 + (4p/B0)·s/(s+p)`, about 1 % overshoot — the paper's
 //!   "set up so that the system performs equivalent".
@@ -79,6 +79,9 @@ use crate::scheme::Scheme;
 use crate::tuning::h_gain;
 use crate::zoh::DiscreteModel;
 
+/// The largest default switching gain `K_D`, V (the output limit is used up
+/// to this, so that `δ = A0·K_D/p` stays finite for an unlimited output).
+pub const DSMC_MAX_SWITCHING_GAIN_V: f64 = 1e12;
 /// Default reaching pole `p` of the boundary layer, 1/s.
 pub const DSMC_REACHING_POLE_PER_S: f64 = 0.05;
 
@@ -164,7 +167,8 @@ impl DsmcIsConfig {
         let limit = positive("output_limit_v", c.output_limit_v)?;
         let td = positive("lambda_s", c.lambda_s)?;
         let p = DSMC_REACHING_POLE_PER_S;
-        let kd_switch = limit;
+        // The whole output range, capped so that δ stays finite.
+        let kd_switch = limit.min(DSMC_MAX_SWITCHING_GAIN_V);
         let delta = m.a * kd_switch / p;
         let lambda0 = m.a * kp;
         // Ki = (K_D/δ)·λ0 = p·Kp; Kc = Ki·L0/2.
@@ -418,5 +422,13 @@ mod tests {
         let mut no_delay = SmithConfig::paper_exact();
         no_delay.model.delay_s = 0.0;
         assert!(DsmcIsConfig::from_smith(&no_delay).is_err());
+        // An unlimited output: K_D capped, δ finite, p unchanged.
+        let mut open = SmithConfig::paper_exact();
+        open.output_limit_v = 1e308;
+        let u = DsmcIsConfig::from_smith(&open).unwrap();
+        assert_eq!(u.switching_gain_v, DSMC_MAX_SWITCHING_GAIN_V);
+        assert!(u.boundary_rad_s.is_finite());
+        assert!((u.reaching_pole() - DSMC_REACHING_POLE_PER_S).abs() < 1e-12);
+        assert!((u.step_offset_per_v() - c.step_offset_per_v()).abs() < 1e-12);
     }
 }

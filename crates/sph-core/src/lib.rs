@@ -87,7 +87,9 @@ pub use config::{SmithConfig, PAPER_LAMBDA_S, PAPER_SATURATION_V, PAPER_TS_S};
 pub use controller::{Pd, PdCoeffs, PdGains};
 pub use delay::DelayLine;
 pub use drive::{Drive, DriveCoeffs, Saturation};
-pub use dsmc_is::{DsmcIs, DsmcIsCoeffs, DsmcIsConfig, DSMC_REACHING_POLE_PER_S};
+pub use dsmc_is::{
+    DsmcIs, DsmcIsCoeffs, DsmcIsConfig, DSMC_MAX_SWITCHING_GAIN_V, DSMC_REACHING_POLE_PER_S,
+};
 pub use encoder::{wrap_diff_u16, wrap_diff_u32, CountTracker, Encoder, PAPER_COUNTS_PER_TURN};
 pub use error::{Error, Reason, Result};
 pub use frame::FrameCoeffs;

@@ -16,10 +16,10 @@ use sph_sim::robustness::{
 /// sympy: coefficients of Y/D(s) = c0 + c1·s + … (rad/V, rad per V/s).
 const C0_SP: f64 = 20.76526185;
 const C0_PID: f64 = 4.403011918;
-/// DSMC-IS's linear-regime offset `(A0/B0)·(L0 − Kc/Ki)` at its default
-/// `Kc = Ki·L0/2`: half of SP-PID's (the final-value theorem; its loop
+/// DSMC-IS's linear-regime offset at its default `Kc = Ki·L0/2` (sympy;
+/// the closed form `(A0/B0)·(L0 − Kc/Ki)` is half of SP-PID's; its loop
 /// check is sph-core's `comparison_loop`).
-const C0_DSMC: f64 = C0_PID / 2.0;
+const C0_DSMC: f64 = 2.201505959;
 const C1_SPH: f64 = 2.858191044;
 const C1_SPF: f64 = 4.100675469;
 const C1_IMPACT: f64 = 1.391776955;
@@ -52,6 +52,8 @@ fn fig5_step_offsets_match_the_final_values() {
     let r = row(&t, "dsmc-is");
     let ds = -r.sse_rad;
     assert!(ds > 1.0 && ds < 2.0 * C0_DSMC, "{ds}");
+    let dc = sph_core::DsmcIsConfig::from_smith(&SmithConfig::paper_exact()).unwrap();
+    assert!(rel(dc.step_offset_per_v(), C0_DSMC) < 1e-8);
     assert!(
         r.drift_rad_s < 0.0 && r.drift_rad_s > -0.2,
         "{}",
@@ -86,7 +88,7 @@ fn fig6_every_scheme_keeps_an_error_under_the_ramp() {
     // Unbounded: the error grows at c0·ρ, exact at any Ts (a DC quantity).
     assert!(rel(-row(&t, "sp").drift_rad_s, C0_SP) < 1e-6);
     assert!(rel(-row(&t, "sp-pid").drift_rad_s, C0_PID) < 1e-6);
-    // DSMC-IS: on its way to C0_DSMC per V/s (slow reaching pole).
+    // DSMC-IS: on its way to C0_DSMC per V/s (slow reaching pole p = 0.05).
     let dr = -row(&t, "dsmc-is").drift_rad_s;
     assert!(dr > 0.5 * C0_DSMC && dr < C0_DSMC, "{dr}");
 }
@@ -162,12 +164,12 @@ fn phi_and_delta_match_python_control() {
     let plant = inertia_mismatch(&cfg.model, 4.0).unwrap();
     #[rustfmt::skip]
     let table: [(f64, [f64; 6], f64); 4] = [
-        (0.5, [1.00250751691, 0.991418348415, 0.990221485501, 0.987763331088, 0.995776073966, 1.00084669619], 0.0747387866383),
-        (5.0, [1.25075169088, 0.708264538289, 0.75789770298, 0.653410638743, 0.766909828343, 1.0846150159], 0.530727982498),
-        (30.0, [10.0270608717, 1.96898517578, 4.81908870866, 3.05331746967, 0.945277723114, 3.88075493442], 0.739825413909),
-        (200.0, [402.20270541, 66.4289165463, 200.852901649, 573.381913473, 24.8830896078, 46.1301922036], 0.749766436747),
+        (0.5, [1.00250751691, 0.991418348415, 0.990221485501, 0.987763331088, 0.995776073966, 0.992711695809], 0.0747387866383),
+        (5.0, [1.25075169088, 0.708264538289, 0.75789770298, 0.653410638743, 0.766909828343, 0.70696586326], 0.530727982498),
+        (30.0, [10.0270608717, 1.96898517578, 4.81908870866, 3.05331746967, 0.945277723114, 1.96272371362], 0.739825413909),
+        (200.0, [402.20270541, 66.4289165463, 200.852901649, 573.381913473, 24.8830896078, 66.2053709157], 0.749766436747),
     ];
-    let names = ["sp", "sp-h", "sp-pid", "sp-f", "sp-impact"];
+    let names = ["sp", "sp-h", "sp-pid", "sp-f", "sp-impact", "dsmc-is"];
     for (w, phis, d) in table {
         for (name, want) in names.iter().zip(phis) {
             let got = phi(name, &cfg, w).unwrap();

@@ -46,11 +46,15 @@ Kpp = 2 * Tf * a_ * b_ * (a_ + b_) / An - Ki * Tf
 Kd = (Tf * (a_**2 + 4 * a_ * b_ + b_**2) - Bn) / An - Kpp * Tf
 Cpid = Kpp + Ki / s + Kd * s / (1 + Tf * s)
 td['sp-pid'] = G0 * E * (1 + Cpid * G0 * (1 - E)) / (1 + Cpid * G0)
-# DSMC-IS as reconstructed: Y/D = G0 e^{-Ls} / (1 + H_PD G0 e^{-Ls})
-Td = sp.Rational(5, 1000)
-Kc = 1 / (sp.E * (An / Bn) * (Ln + Td))
-Hpd = Kc * (1 + s / Bn) / (1 + Td * s)
-td['dsmc-is'] = G0 * E / (1 + Hpd * G0 * E)
+# DSMC-IS as reconstructed (linear regime): SP-H's structure with C -> C_x,
+# the SMC's PID on x = y + delta, and H -> H_PD; reaching pole p = 0.05,
+# Ki = p*Kp, Kc = Ki*L0/2, Kd = k, Td = lambda.
+p_ = sp.Rational(1, 20)
+Kis = p_ * Kps
+Kc = Kis * Ln / 2
+Cx = Kps + p_ * Bn / An + Kis / s + (p_ / An) * s
+Hpd = Kc + k * s / (1 + lams * s)
+td['dsmc-is'] = G0 * E * (1 + G0 * (Cx - (Hpd + Cx) * E)) / (1 + Cx * G0)
 
 print("# final values: c_-1, c0, c1, c2 of Y/D about s=0")
 for name, expr in td.items():
@@ -68,8 +72,9 @@ beta_f = 2 * lam + L + B / (Kp * A)
 Fr_t = (1 + beta_f * s_) / (1 + lam * s_)**2
 W_t = (1 + (3 * lam + L) * s_) / (1 + lam * s_)**3
 Gt = (A / 4) / (s_ * (s_ + B / 4))
-kc_ = 1 / (math.e * (A / B) * (L + 0.005))
-Hpd_t = kc_ * (1 + s_ / B) / (1 + 0.005 * s_)
+p_f = 0.05
+Cx_t = Kp + p_f * B / A + p_f * Kp / s_ + (p_f / A) * s_
+Hpd_t = p_f * Kp * L / 2 + (Kp * L + B / A) * s_ / (1 + lam * s_)
 
 def fr(sys, w):
     return complex(sys(1j * w))
@@ -83,8 +88,8 @@ for w in [0.5, 2.0, 5.0, 9.3325, 30.0, 200.0]:
     phi_pid = abs(1 + cp * g0) / abs(cp * g0)
     phi_f = abs(1 + Ct * g0) / abs(Ct * fr(Fr_t, w) * g0)
     phi_imp = 1 / abs(fr(W_t, w))
-    h = fr(Hpd_t, w)
-    phi_dsmc = abs(1 + h * g0 * np.exp(-1j * w * L)) / abs(h * g0)
+    cx = fr(Cx_t, w)
+    phi_dsmc = abs(1 + cx * g0) / abs((cx + fr(Hpd_t, w)) * g0)
     delta = abs(fr(Gt, w) / g0 - 1)
     print(f"w={w}: sp={phi_sp:.12g} sp-h={phi_sph:.12g} sp-pid={phi_pid:.12g} "
           f"sp-f={phi_f:.12g} sp-impact={phi_imp:.12g} dsmc-is={phi_dsmc:.12g} delta={delta:.12g}")
