@@ -51,17 +51,38 @@ fn sp_f_and_impact_reject_the_step_to_rounding() {
     );
 }
 
+/// DSMC-IS's linear-regime offset against the final-value theorem,
+/// `y∞ − r = (A0/B0)·(L0 − Kc/Ki)·d` with `Ki = (K_D/δ)·λ0`, written out
+/// here from the configuration's fields: at the default `Kc = Ki·L0/2`, at
+/// `Kc → 0` (the SP+PI offset `(A0/B0)·L0·d`, 8.81 rad) and at `Kc = Ki·L0`
+/// (zero).
 #[test]
-fn dsmc_is_leaves_d_over_kc() {
-    let n = 1200;
-    let cfg = DsmcIsConfig::from_smith(&unlimited()).unwrap();
-    let (y, _) = run(DsmcIs::<f64, 4>::new(&cfg).unwrap(), n, D);
-    let expected = D * cfg.step_offset_per_v();
-    let off = y[n - 1] - R;
-    assert!(
-        (off - expected).abs() / expected < 1e-3,
-        "{off} vs {expected}"
-    );
+fn dsmc_is_offset_is_the_final_value() {
+    let n = 16_000; // 400 s: the reaching pole p = 0.05 1/s has decayed to 1e-8
+    let base = DsmcIsConfig::from_smith(&unlimited()).unwrap();
+    let m = base.model;
+    let ki = base.switching_gain_v / base.boundary_rad_s * base.lambda0_per_s2;
+    for (kc, want_rad) in [
+        (base.compensator.kp, m.a / m.b * m.delay_s * D / 2.0),
+        (
+            1e-9 * ki * m.delay_s,
+            m.a / m.b * m.delay_s * D * (1.0 - 1e-9),
+        ),
+        (ki * m.delay_s, 0.0),
+    ] {
+        let mut cfg = base;
+        cfg.compensator.kp = kc;
+        let want = m.a / m.b * (m.delay_s - kc / ki) * D;
+        assert!((want - want_rad).abs() < 1e-9);
+        let (y, _) = run(DsmcIs::<f64, 4>::new(&cfg).unwrap(), n, D);
+        let off = y[n - 1] - R;
+        assert!(
+            (off - want).abs() <= 1e-6 * want.abs().max(1.0),
+            "Kc = {kc}: {off} vs {want}"
+        );
+        assert!((cfg.step_offset_per_v() * D - want).abs() < 1e-9);
+    }
+    assert!((base.step_offset_per_v() * D - 4.4030).abs() < 1e-3);
 }
 
 #[test]
@@ -87,4 +108,49 @@ fn set_point_responses_equal_sph() {
         };
         assert!(worst <= tol, "{name}: max |y − y_SP-H| = {worst:e}");
     }
+}
+
+/// The earlier scheme re-initialised (as the guard does after a
+/// non-finite state) while holding at a reference far from zero: the
+/// output continues from the error the robot has, with no bump (its law
+/// uses no absolute angle). The plant is at rest at the target, so after
+/// the reset the command must stay near the 2-V load it holds, and the
+/// position must stay within a pulse.
+#[test]
+fn sp_pid_is_bumpless_after_a_reset_far_from_zero() {
+    let p = Plant::paper();
+    let mut s =
+        sph_core::SpPid::<f64, 4>::new(&sph_core::SpPidConfig::exact(p, TS).unwrap()).unwrap();
+    let mut plant = ExactPlant::new(p.a, p.b, p.delay_s);
+    let target = 5000.0;
+    // Reference ramps to 5000 rad in 10 s, holds; load 0 V; reset at 16 s.
+    let n = 1000;
+    let k_reset = 640;
+    let (y, u) = run_loop(&mut plant, TS, n, 0.0, 0.0, |k, y| {
+        if k == k_reset {
+            s.reset();
+        }
+        let t = k as f64 * TS;
+        let r = target * (t / 10.0).min(1.0);
+        s.step(r, y)
+    });
+    let before = u[k_reset - 1];
+    let worst_u = u[k_reset..]
+        .iter()
+        .map(|v| (v - before).abs())
+        .fold(0.0, f64::max);
+    let worst_y = y[k_reset..]
+        .iter()
+        .map(|v| (v - target).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        (y[k_reset - 1] - target).abs() < 1e-3,
+        "not at rest: {}",
+        y[k_reset - 1]
+    );
+    assert!(worst_u < 0.05, "bump of {worst_u} V after the reset");
+    assert!(
+        worst_y < core::f64::consts::FRAC_PI_2,
+        "moved {worst_y} rad"
+    );
 }

@@ -2,9 +2,8 @@
 
 use std::fmt::Write as _;
 
-use sph_sim::linear::LinearTable;
 use sph_sim::metrics::paper_figure;
-use sph_sim::robustness::RobustnessTable;
+use sph_sim::robustness::{TunedMargins, TunedTable};
 use sph_sim::{RunResult, Scenario};
 
 /// True if `s` is the paper's physical setup (whatever its controller).
@@ -28,10 +27,11 @@ pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
     let paper = is_paper_setup(s);
     let _ = write!(
         o,
-        "{:8} {:10} {:>8} {:>8} {:>8} {:>10} {:>9} {:>7} {:>9}",
+        "{:8} {:10} {:>8} {:>9} {:>8} {:>8} {:>10} {:>9} {:>7} {:>9}",
         "scheme",
         "in-band",
         "SSE mm",
+        "along mm",
         "RMSE mm",
         "max mm",
         "band mm",
@@ -47,10 +47,11 @@ pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
         let m = &r.metrics;
         let _ = write!(
             o,
-            "{:8} {:10} {:>8.2} {:>8.2} {:>8.2} {:>10.2} {:>9} {:>7.1} {:>9}",
+            "{:8} {:10} {:>8.2} {:>+9.2} {:>8.2} {:>8.2} {:>10.2} {:>9} {:>7.1} {:>9}",
             m.scheme,
             m.friction,
             m.sse_mm,
+            m.along_track_sse_mm,
             m.rmse_mm,
             m.max_error_mm,
             m.hold_band_mm,
@@ -73,37 +74,95 @@ pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
     }
     if paper {
         let _ = writeln!(o,
-            "SSE: position error at the end of the hold; band: largest error over its last second; \
-             restarts: wheel break-aways during the hold; ±2 pulses = 1.6 mm."
+            "SSE: position error at the end of the hold (along: signed along the travel, > 0 short \
+             of the target); band: largest error over its last second; restarts: wheel \
+             break-aways during the hold; ±2 pulses = 1.6 mm."
         );
     }
 }
 
-/// The Fig. 5/6 table: a fixed-width line per scheme.
-pub(crate) fn linear_table(t: &LinearTable) -> String {
-    let mut s =
-        String::from("scheme       sse_rad   peak_error_rad  iae_rad_s  settling_s  drift_rad_s\n");
-    for r in &t.runs {
+fn free(p: &Option<String>, v: Option<f64>) -> String {
+    match (p, v) {
+        (Some(p), Some(v)) => format!("{p}={v:.5}"),
+        _ => "-".to_string(),
+    }
+}
+
+/// The earlier scheme's rest-state window on `s`
+/// ([`Scenario::rest_window`]), one line.
+pub(crate) fn print_rest_window(o: &mut String, s: &Scenario) -> sph_sim::Result<()> {
+    match s.rest_window()? {
+        Some(w) => {
+            let _ = writeln!(
+                o,
+                "sp-pid rest states (stiction holds the wheels outside the band, load {:.2} V): \
+                 measured error ({:.2}, {:.2}] rad = {:.2}–{:.2} mm short of the target; \
+                 where a run stops in it depends on the approach.",
+                w.load_v,
+                w.measured_min_rad,
+                w.measured_max_rad,
+                w.position_min_mm,
+                w.position_max_mm
+            );
+        }
+        None => {
+            let _ = writeln!(
+                o,
+                "sp-pid rest states: none outside the band on this scenario."
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The Fig. 5/6 table: a header naming the tuning, a fixed-width line per
+/// scheme.
+pub(crate) fn tuned_linear_table(t: &TunedTable) -> String {
+    let mut s = format!(
+        "tuning {}, margins at J = {}·J0\n\
+         scheme       sse_rad   peak_error_rad  iae_rad_s  settling_s  drift_rad_s  min_margin  free parameter\n",
+        t.tuning.name(),
+        t.inertia_factor
+    );
+    for row in &t.runs {
+        let r = &row.metrics;
         let settle = r
             .settling_s
             .map_or_else(|| "-".to_string(), |v| format!("{v:.3}"));
         let _ = writeln!(
             s,
-            "{:<10} {:>10.4} {:>14.4} {:>10.4} {:>11} {:>12.4}",
-            r.scheme, r.sse_rad, r.peak_error_rad, r.iae_rad_s, settle, r.drift_rad_s
+            "{:<10} {:>10.4} {:>14.4} {:>10.4} {:>11} {:>12.4} {:>11.4}  {}",
+            r.scheme,
+            r.sse_rad,
+            r.peak_error_rad,
+            r.iae_rad_s,
+            settle,
+            r.drift_rad_s,
+            row.min_margin,
+            free(&row.free_parameter, row.free_value)
         );
     }
     s
 }
 
-/// The Fig. 7 table: a fixed-width line per scheme.
-pub(crate) fn margins_table(t: &RobustnessTable) -> String {
-    let mut s = String::from("scheme      min_margin  omega_at_min_rad_s\n");
+/// The Fig. 7 table: a header naming the tuning, a fixed-width line per
+/// scheme.
+pub(crate) fn tuned_margins_table(t: &TunedMargins) -> String {
+    let mut s = format!(
+        "tuning {}, J = {}·J0 (sampled |z|max: the Ts = 25 ms loop's largest pole on it)\n\
+         scheme      min_margin  omega_at_min_rad_s  sampled |z|max  free parameter\n",
+        t.tuning.name(),
+        t.inertia_factor
+    );
     for c in &t.curves {
         let _ = writeln!(
             s,
-            "{:<10} {:>11.4} {:>19.4}",
-            c.scheme, c.min_margin, c.omega_at_min_rad_s
+            "{:<10} {:>11.4} {:>19.4} {:>15.4}  {}",
+            c.scheme,
+            c.min_margin,
+            c.omega_at_min_rad_s,
+            c.sampled_spectral_radius,
+            free(&c.free_parameter, c.free_value)
         );
     }
     s
