@@ -10,6 +10,18 @@ use super::schemas::LINEAR_SAMPLE_SCHEMA;
 use crate::error::Result;
 use crate::linear::LinearRun;
 
+/// `sph.LinearSample`.
+#[derive(serde::Serialize)]
+struct LinearSample {
+    t_s: f64,
+    reference_rad: f64,
+    output_rad: f64,
+    error_rad: f64,
+    command_v: f64,
+    disturbance_v: f64,
+    disturbance_estimate_v: f64,
+}
+
 /// Writes the curves of `runs` as MCAP at `path`, atomically (temporary
 /// name, then rename), through the same writer as the robot logs.
 pub fn write_linear_log(path: &Path, runs: &[LinearRun]) -> Result<()> {
@@ -19,15 +31,15 @@ pub fn write_linear_log(path: &Path, runs: &[LinearRun]) -> Result<()> {
             let m = &run.metrics;
             let ch = f.channel(schema, &format!("/{}/linear", m.scheme))?;
             for k in 0..run.t_s.len() {
-                let msg = serde_json::json!({
-                    "t_s": run.t_s[k],
-                    "reference_rad": run.reference_rad[k],
-                    "output_rad": run.output_rad[k],
-                    "error_rad": run.reference_rad[k] - run.output_rad[k],
-                    "command_v": run.command_v[k],
-                    "disturbance_v": run.disturbance_v[k],
-                    "disturbance_estimate_v": run.disturbance_estimate_v[k],
-                });
+                let msg = LinearSample {
+                    t_s: run.t_s[k],
+                    reference_rad: run.reference_rad[k],
+                    output_rad: run.output_rad[k],
+                    error_rad: run.reference_rad[k] - run.output_rad[k],
+                    command_v: run.command_v[k],
+                    disturbance_v: run.disturbance_v[k],
+                    disturbance_estimate_v: run.disturbance_estimate_v[k],
+                };
                 f.json(ch, k as u32, run.t_s[k], &msg)?;
             }
             let mut meta = BTreeMap::new();

@@ -3,6 +3,21 @@
 //! under a temporary name in the target's directory and renamed only after
 //! the footer is written and synced, so a failed write leaves no file that
 //! looks complete (and no temporary file either).
+//!
+//! **Encoding.** Each message is a typed value (`serde::Serialize`, derived
+//! or written out field by field, never a `serde_json::Value` tree)
+//! serialised by serde_json straight into one buffer the writer reuses for
+//! every message: no allocation per message. JSON rather than protobuf:
+//! the same files as before (every reader, the Python `mcap` package with
+//! plain `json.loads`, the Foxglove layout, `read_log`) stay valid without
+//! compiled schemas, and with the typed writer the encoding is no longer
+//! what a logged run spends its time on (`BENCHMARKS.md`).
+//!
+//! **Compression.** zstd level 1 in the calling thread: the sample series
+//! compress about as well as at the library's default level 3
+//! (`BENCHMARKS.md` gives the sizes) at a fraction of the time, and no
+//! compression threads compete with a sweep's or a test run's other
+//! threads for the cores.
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -11,15 +26,32 @@ use std::path::{Path, PathBuf};
 
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Compression, WriteOptions, Writer};
-use serde_json::Value;
+use serde::Serialize;
 
 use crate::error::{Error, Result};
+
+/// zstd level of the chunks (see the module docs).
+const ZSTD_LEVEL: u32 = 1;
 
 /// An MCAP file being written (see [`write_atomically`]).
 pub(crate) struct McapFile {
     w: Writer<BufWriter<File>>,
     path: PathBuf,
     none: BTreeMap<String, String>,
+    /// The message being encoded, reused for every message.
+    buf: Vec<u8>,
+}
+
+/// An MCAP error on the file `path`; an I/O error (a full disk, a failed
+/// write) as the typed [`Error::Io`] naming the file.
+fn mcap_error(path: &Path, source: mcap::McapError) -> Error {
+    match source {
+        mcap::McapError::Io(e) => Error::io(path, e),
+        source => Error::Mcap {
+            path: path.to_path_buf(),
+            source,
+        },
+    }
 }
 
 /// Simulated time `t_s` as MCAP log time, ns (negative clamps to 0).
@@ -29,10 +61,7 @@ pub(crate) fn ns(t_s: f64) -> u64 {
 
 impl McapFile {
     fn mcap_err(&self, source: mcap::McapError) -> Error {
-        Error::Mcap {
-            path: self.path.clone(),
-            source,
-        }
+        mcap_error(&self.path, source)
     }
 
     /// Adds a JSON-Schema schema; returns its id.
@@ -49,15 +78,20 @@ impl McapFile {
             .map_err(|e| self.mcap_err(e))
     }
 
-    /// Writes `msg` on `channel` at simulated time `t_s`.
-    pub(crate) fn json(
+    /// Writes `msg`, as JSON, on `channel` at simulated time `t_s`.
+    pub(crate) fn json<T: Serialize + ?Sized>(
         &mut self,
         channel: u16,
         sequence: u32,
         t_s: f64,
-        msg: &Value,
+        msg: &T,
     ) -> Result<()> {
         let t = ns(t_s);
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, msg).map_err(|e| Error::Log {
+            path: self.path.clone(),
+            reason: e.to_string(),
+        })?;
         self.w
             .write_to_known_channel(
                 &MessageHeader {
@@ -66,7 +100,7 @@ impl McapFile {
                     log_time: t,
                     publish_time: t,
                 },
-                msg.to_string().as_bytes(),
+                &self.buf,
             )
             .map_err(|e| self.mcap_err(e))
     }
@@ -126,17 +160,17 @@ fn write_to(tmp: &Path, path: &Path, body: impl FnOnce(&mut McapFile) -> Result<
     let file = File::create(tmp).map_err(|e| Error::io(tmp, e))?;
     let w = WriteOptions::new()
         .compression(Some(Compression::Zstd))
+        .compression_level(ZSTD_LEVEL)
+        .compression_threads(0)
         .profile("")
         .library(format!("sph-sim {}", env!("CARGO_PKG_VERSION")))
         .create(BufWriter::new(file))
-        .map_err(|source| Error::Mcap {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        .map_err(|source| mcap_error(path, source))?;
     let mut f = McapFile {
         w,
         path: path.to_path_buf(),
         none: BTreeMap::new(),
+        buf: Vec::with_capacity(1024),
     };
     body(&mut f)?;
     f.w.finish().map_err(|e| f.mcap_err(e))?;

@@ -5,7 +5,8 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use serde_json::{json, Map, Value};
+use serde::ser::SerializeStruct;
+use serde::Serialize;
 
 use super::mcap_file::{ns, write_atomically, McapFile};
 use super::schemas;
@@ -26,19 +27,122 @@ pub fn run_topics() -> Vec<String> {
     t
 }
 
-fn stamp(t_s: f64) -> Value {
-    let n = ns(t_s);
-    json!({"sec": n / 1_000_000_000, "nsec": n % 1_000_000_000})
+/// Foxglove `time`.
+#[derive(Serialize)]
+struct Stamp {
+    sec: u64,
+    nsec: u64,
 }
 
-fn pose_msg(t_s: f64, x: f64, y: f64, yaw: f64) -> Value {
+fn stamp(t_s: f64) -> Stamp {
+    let n = ns(t_s);
+    Stamp {
+        sec: n / 1_000_000_000,
+        nsec: n % 1_000_000_000,
+    }
+}
+
+/// Foxglove `Vector3`.
+#[derive(Serialize)]
+struct Vector3 {
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+/// Foxglove `Quaternion`.
+#[derive(Serialize)]
+struct Quaternion {
+    x: f64,
+    y: f64,
+    z: f64,
+    w: f64,
+}
+
+/// Foxglove `Pose`.
+#[derive(Serialize)]
+struct Pose {
+    position: Vector3,
+    orientation: Quaternion,
+}
+
+/// Foxglove `PoseInFrame`.
+#[derive(Serialize)]
+struct PoseInFrame {
+    timestamp: Stamp,
+    frame_id: &'static str,
+    pose: Pose,
+}
+
+/// Foxglove `FrameTransform`.
+#[derive(Serialize)]
+struct FrameTransform {
+    timestamp: Stamp,
+    parent_frame_id: &'static str,
+    child_frame_id: &'static str,
+    translation: Vector3,
+    rotation: Quaternion,
+}
+
+fn pose_msg(t_s: f64, x: f64, y: f64, yaw: f64) -> PoseInFrame {
     let (s, c) = (0.5 * yaw).sin_cos();
-    json!({
-        "timestamp": stamp(t_s),
-        "frame_id": "slope",
-        "pose": {"position": {"x": x, "y": y, "z": 0.0},
-                 "orientation": {"x": 0.0, "y": 0.0, "z": s, "w": c}}
-    })
+    PoseInFrame {
+        timestamp: stamp(t_s),
+        frame_id: "slope",
+        pose: Pose {
+            position: Vector3 { x, y, z: 0.0 },
+            orientation: Quaternion {
+                x: 0.0,
+                y: 0.0,
+                z: s,
+                w: c,
+            },
+        },
+    }
+}
+
+/// `sph.MotorSample`: `t_s`, then the [`MOTOR_FIELDS`] in order (`counts`
+/// and `stuck` as integers).
+struct MotorMsg {
+    t_s: f64,
+    values: [f64; MOTOR_FIELDS.len()],
+}
+
+impl Serialize for MotorMsg {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut st = ser.serialize_struct("sph.MotorSample", 1 + MOTOR_FIELDS.len())?;
+        st.serialize_field("t_s", &self.t_s)?;
+        for (name, &x) in MOTOR_FIELDS.iter().zip(&self.values) {
+            if *name == "counts" || *name == "stuck" {
+                st.serialize_field(name, &(x as i64))?;
+            } else {
+                st.serialize_field(name, &x)?;
+            }
+        }
+        st.end()
+    }
+}
+
+/// `sph.ChassisVelocity`.
+#[derive(Serialize)]
+struct ChassisVelocity {
+    t_s: f64,
+    vx_m_s: f64,
+    vy_m_s: f64,
+    yaw_rate_rad_s: f64,
+}
+
+/// `sph.ChassisState`.
+#[derive(Serialize)]
+struct ChassisState {
+    t_s: f64,
+    x_m: f64,
+    y_m: f64,
+    yaw_rad: f64,
+    ref_x_m: f64,
+    ref_y_m: f64,
+    ref_yaw_rad: f64,
+    error_mm: f64,
 }
 
 /// The schema ids of a run log.
@@ -71,11 +175,22 @@ pub fn write_log(path: &Path, runs: &[&RunResult]) -> Result<()> {
             let t = &first.scenario.terrain;
             let (a, b) = (t.slope_deg.to_radians(), t.ascent_heading_deg.to_radians());
             let (sa, ca) = (0.5 * a).sin_cos();
-            let msg = json!({
-                "timestamp": stamp(0.0), "parent_frame_id": "world", "child_frame_id": "slope",
-                "translation": {"x": 0.0, "y": 0.0, "z": 0.0},
-                "rotation": {"x": b.sin() * sa, "y": -b.cos() * sa, "z": 0.0, "w": ca}
-            });
+            let msg = FrameTransform {
+                timestamp: stamp(0.0),
+                parent_frame_id: "world",
+                child_frame_id: "slope",
+                translation: Vector3 {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.0,
+                },
+                rotation: Quaternion {
+                    x: b.sin() * sa,
+                    y: -b.cos() * sa,
+                    z: 0.0,
+                    w: ca,
+                },
+            };
             f.json(ch, 0, 0.0, &msg)?;
         }
         for run in runs {
@@ -112,22 +227,16 @@ fn write_run(f: &mut McapFile, ids: &Schemas, run: &RunResult) -> Result<()> {
     let s = &run.series;
     let c = &s.chassis;
     let err = s.position_error_mm();
+    let fields: Vec<_> = s.motors.iter().map(|m| m.fields()).collect();
     for k in 0..s.len() {
         let t = s.time_s[k];
         let seq = k as u32;
-        for (i, m) in s.motors.iter().enumerate() {
-            let mut o = Map::new();
-            o.insert("t_s".into(), json!(t));
-            for (name, v) in MOTOR_FIELDS.iter().zip(m.fields()) {
-                let x = v[k];
-                let val = if *name == "counts" || *name == "stuck" {
-                    json!(x as i64)
-                } else {
-                    json!(x)
-                };
-                o.insert((*name).into(), val);
-            }
-            f.json(motor_ch[i], seq, t, &Value::Object(o))?;
+        for (ch, m) in motor_ch.iter().zip(&fields) {
+            let msg = MotorMsg {
+                t_s: t,
+                values: std::array::from_fn(|j| m[j][k]),
+            };
+            f.json(*ch, seq, t, &msg)?;
         }
         f.json(
             pose_ch,
@@ -145,15 +254,27 @@ fn write_run(f: &mut McapFile, ids: &Schemas, run: &RunResult) -> Result<()> {
             vel_ch,
             seq,
             t,
-            &json!({"t_s": t, "vx_m_s": c.vx_m_s[k], "vy_m_s": c.vy_m_s[k], "yaw_rate_rad_s": c.yaw_rate_rad_s[k]}),
+            &ChassisVelocity {
+                t_s: t,
+                vx_m_s: c.vx_m_s[k],
+                vy_m_s: c.vy_m_s[k],
+                yaw_rate_rad_s: c.yaw_rate_rad_s[k],
+            },
         )?;
         f.json(
             st_ch,
             seq,
             t,
-            &json!({"t_s": t, "x_m": c.x_m[k], "y_m": c.y_m[k], "yaw_rad": c.yaw_rad[k],
-                    "ref_x_m": c.ref_x_m[k], "ref_y_m": c.ref_y_m[k], "ref_yaw_rad": c.ref_yaw_rad[k],
-                    "error_mm": err[k]}),
+            &ChassisState {
+                t_s: t,
+                x_m: c.x_m[k],
+                y_m: c.y_m[k],
+                yaw_rad: c.yaw_rad[k],
+                ref_x_m: c.ref_x_m[k],
+                ref_y_m: c.ref_y_m[k],
+                ref_yaw_rad: c.ref_yaw_rad[k],
+                error_mm: err[k],
+            },
         )?;
     }
     Ok(())

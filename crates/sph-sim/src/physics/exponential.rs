@@ -35,7 +35,7 @@ use crate::error::Result;
 pub(super) const YAW_PER_STEP_RAD: f64 = 1e-3;
 
 /// Cached step matrices per stuck set.
-const SLOTS: usize = 6;
+const SLOTS: usize = 16;
 
 /// Two step lengths within this relative difference share their matrices
 /// (the same segment of different samples differs in the last bits of
