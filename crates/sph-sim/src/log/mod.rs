@@ -2,7 +2,7 @@
 //! by [`read_log`].
 //!
 //! **Layout.** Messages are JSON with JSON-Schema schemas, zstd-compressed
-//! chunks, log time = simulated time (ns from the start). Every run's topics
+//! indexed chunks, log time = simulated time (ns from the start). Every run's topics
 //! sit under `/<scheme>/` (a `run` file holds one run, a `compare` file one
 //! per scheme):
 //!
@@ -28,12 +28,14 @@
 //!
 //! | file | idea |
 //! |---|---|
-//! | `mcap_file` | the one atomic MCAP writer |
+//! | `mcap_file` | the one atomic MCAP writer (records, chunks, indexes) |
+//! | `json` | the per-sample messages' JSON text, written in place |
 //! | `schemas` | the JSON Schemas of the messages |
 //! | `run` | robot runs as MCAP |
 //! | `linear` | the linear loop's curves as MCAP |
 //! | `read` | reading a log back |
 
+mod json;
 mod linear;
 mod mcap_file;
 mod read;

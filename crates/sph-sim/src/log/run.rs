@@ -5,8 +5,9 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use serde::ser::SerializeStruct;
 use serde::Serialize;
+
+use super::json::{Obj, WriteJson};
 
 use super::mcap_file::{ns, write_atomically, McapFile};
 use super::schemas;
@@ -60,14 +61,12 @@ struct Quaternion {
 }
 
 /// Foxglove `Pose`.
-#[derive(Serialize)]
 struct Pose {
     position: Vector3,
     orientation: Quaternion,
 }
 
 /// Foxglove `PoseInFrame`.
-#[derive(Serialize)]
 struct PoseInFrame {
     timestamp: Stamp,
     frame_id: &'static str,
@@ -108,23 +107,72 @@ struct MotorMsg {
     values: [f64; MOTOR_FIELDS.len()],
 }
 
-impl Serialize for MotorMsg {
-    fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
-        let mut st = ser.serialize_struct("sph.MotorSample", 1 + MOTOR_FIELDS.len())?;
-        st.serialize_field("t_s", &self.t_s)?;
+impl WriteJson for MotorMsg {
+    fn write_json(&self, out: &mut Vec<u8>) {
+        let mut o = Obj::new(out);
+        o.num("t_s", self.t_s);
         for (name, &x) in MOTOR_FIELDS.iter().zip(&self.values) {
             if *name == "counts" || *name == "stuck" {
-                st.serialize_field(name, &(x as i64))?;
+                o.int(name, x as i64);
             } else {
-                st.serialize_field(name, &x)?;
+                o.num(name, x);
             }
         }
-        st.end()
+        o.end();
+    }
+}
+
+impl WriteJson for PoseInFrame {
+    fn write_json(&self, out: &mut Vec<u8>) {
+        let p = &self.pose;
+        Obj::new(out)
+            .obj("timestamp", |o| {
+                o.int("sec", self.timestamp.sec as i64)
+                    .int("nsec", self.timestamp.nsec as i64);
+            })
+            .str("frame_id", self.frame_id)
+            .obj("pose", |o| {
+                o.obj("position", |o| {
+                    o.num("x", p.position.x)
+                        .num("y", p.position.y)
+                        .num("z", p.position.z);
+                })
+                .obj("orientation", |o| {
+                    let q = &p.orientation;
+                    o.num("x", q.x).num("y", q.y).num("z", q.z).num("w", q.w);
+                });
+            })
+            .end();
+    }
+}
+
+impl WriteJson for ChassisVelocity {
+    fn write_json(&self, out: &mut Vec<u8>) {
+        Obj::new(out)
+            .num("t_s", self.t_s)
+            .num("vx_m_s", self.vx_m_s)
+            .num("vy_m_s", self.vy_m_s)
+            .num("yaw_rate_rad_s", self.yaw_rate_rad_s)
+            .end();
+    }
+}
+
+impl WriteJson for ChassisState {
+    fn write_json(&self, out: &mut Vec<u8>) {
+        Obj::new(out)
+            .num("t_s", self.t_s)
+            .num("x_m", self.x_m)
+            .num("y_m", self.y_m)
+            .num("yaw_rad", self.yaw_rad)
+            .num("ref_x_m", self.ref_x_m)
+            .num("ref_y_m", self.ref_y_m)
+            .num("ref_yaw_rad", self.ref_yaw_rad)
+            .num("error_mm", self.error_mm)
+            .end();
     }
 }
 
 /// `sph.ChassisVelocity`.
-#[derive(Serialize)]
 struct ChassisVelocity {
     t_s: f64,
     vx_m_s: f64,
@@ -133,7 +181,6 @@ struct ChassisVelocity {
 }
 
 /// `sph.ChassisState`.
-#[derive(Serialize)]
 struct ChassisState {
     t_s: f64,
     x_m: f64,
@@ -236,21 +283,21 @@ fn write_run(f: &mut McapFile, ids: &Schemas, run: &RunResult) -> Result<()> {
                 t_s: t,
                 values: std::array::from_fn(|j| m[j][k]),
             };
-            f.json(*ch, seq, t, &msg)?;
+            f.json_fast(*ch, seq, t, &msg)?;
         }
-        f.json(
+        f.json_fast(
             pose_ch,
             seq,
             t,
             &pose_msg(t, c.x_m[k], c.y_m[k], c.yaw_rad[k]),
         )?;
-        f.json(
+        f.json_fast(
             ref_ch,
             seq,
             t,
             &pose_msg(t, c.ref_x_m[k], c.ref_y_m[k], c.ref_yaw_rad[k]),
         )?;
-        f.json(
+        f.json_fast(
             vel_ch,
             seq,
             t,
@@ -261,7 +308,7 @@ fn write_run(f: &mut McapFile, ids: &Schemas, run: &RunResult) -> Result<()> {
                 yaw_rate_rad_s: c.yaw_rate_rad_s[k],
             },
         )?;
-        f.json(
+        f.json_fast(
             st_ch,
             seq,
             t,
