@@ -7,6 +7,9 @@
 //! simulator used before (`Ts/50`). Also the Fig. 5 linear loop
 //! (`sph_sim::linear::simulate_linear`, what `sph.simulate_linear` runs)
 //! with the default metrics grid (25 points per sample) and without it.
+//! And the Monte Carlo sweep of `benches/python/bench.py` (`sph.sweep`'s
+//! engine: slope 0–15°, payload 0–3 kg, ±10 % motors, ±5 ms delays, SP-H),
+//! 50 runs on both cores and on one, with its runs per second.
 //!
 //! ```text
 //! cargo bench -p sph-benches --bench paper_run
@@ -19,6 +22,7 @@ use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use sph_sim::linear::{simulate_linear, LinearConfig};
+use sph_sim::sweep::{Range, SweepSpec};
 use sph_sim::{run, IntegratorChoice, Scenario};
 
 const SCHEME: &str = "sp-h";
@@ -112,6 +116,50 @@ fn fig5_linear(c: &mut Criterion) {
     g.finish();
 }
 
+/// The sweep of `benches/python/bench.py`, `runs` runs.
+fn sweep_spec(runs: usize) -> SweepSpec {
+    let mut spec = SweepSpec::new(Scenario::paper(), runs);
+    spec.seed = 7;
+    spec.schemes = vec![SCHEME.into()];
+    spec.slope_deg = Some(Range::new(0.0, 15.0));
+    spec.payload_kg = Some(Range::new(0.0, 3.0));
+    spec.motor_spread = 0.1;
+    spec.delay_spread_s = 0.005;
+    spec
+}
+
+fn sweep(c: &mut Criterion) {
+    const RUNS: usize = 50;
+    let spec = sweep_spec(RUNS);
+    let mut g = c.benchmark_group("sweep");
+    g.sample_size(10);
+    for threads in [2, 1] {
+        g.bench_function(format!("sp-h/{RUNS}-runs/{threads}-threads"), |b| {
+            b.iter(|| {
+                let t = spec.run(threads, None).expect("sweep");
+                assert!(t.failures.is_empty(), "{:?}", t.failures);
+                black_box(t.runs)
+            })
+        });
+    }
+    g.finish();
+    let test_mode = std::env::args().any(|a| a == "--test");
+    let reps = if test_mode { 1 } else { 5 };
+    for threads in [2, 1] {
+        let mut best = f64::INFINITY;
+        for _ in 0..reps {
+            let t0 = Instant::now();
+            black_box(spec.run(threads, None).expect("sweep"));
+            best = best.min(t0.elapsed().as_secs_f64());
+        }
+        println!(
+            "sweep ({SCHEME}, {RUNS} runs, {threads} thread(s)): best of {reps} {:.1} ms, {:.0} runs/s",
+            best * 1e3,
+            RUNS as f64 / best
+        );
+    }
+}
+
 fn config() -> Criterion {
     Criterion::default()
         .warm_up_time(Duration::from_secs(1))
@@ -122,6 +170,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = paper_run, fig5_linear
+    targets = paper_run, fig5_linear, sweep
 }
 criterion_main!(benches);

@@ -3,7 +3,8 @@
 python-control and against a plain numpy loop; one controller sample from
 Python (``SPH.step`` per call, ``SPH.step_many`` over 100k samples) against
 the same SP-H law in plain Python and python-control's ``forced_response``
-of the controller alone; and a 1,000-run Monte Carlo sweep through
+of the controller alone; the ``paper`` robot run (``sph.simulate``) with
+and without its MCAP log; and a 1,000-run Monte Carlo sweep through
 ``sph.sweep``.
 
     python benches/python/bench.py            # the full benchmark, a table
@@ -269,6 +270,38 @@ def print_controller(rows: List[Tuple[str, float, str]], n: int) -> None:
     del names
 
 
+def robot_rows(sph, rounds: int) -> List[Tuple[str, float]]:
+    """(label, seconds per run) of ``sph.simulate("paper", scheme="sp-h")``
+    without a log and with ``out=`` an MCAP file (in the system's temporary
+    directory), timed in interleaved rounds; both give the same metrics,
+    and the log is read back (``sph.read_log``) before anything is timed."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="sph-bench-") as d:
+        path = os.path.join(d, "run.mcap")
+        plain = sph.simulate("paper", scheme="sp-h")
+        logged = sph.simulate("paper", scheme="sp-h", out=path)
+        if plain.metrics["rmse_mm"] != logged.metrics["rmse_mm"]:
+            sys.exit("robot run: the logged run's metrics differ from the plain run's")
+        log = sph.read_log(path)
+        if list(log.runs) != ["sp-h"] or log.runs["sp-h"].metrics["rmse_mm"] != logged.metrics["rmse_mm"]:
+            sys.exit(f"robot run: the log holds {list(log.runs)}, not the sp-h run with its metrics")
+        cases = [
+            ('`sph.simulate("paper", scheme="sp-h")`, no log', lambda: sph.simulate("paper", scheme="sp-h")),
+            ('same with `out="run.mcap"`', lambda: sph.simulate("paper", scheme="sp-h", out=path)),
+        ]
+        times = interleaved_best([fn for _, fn in cases], rounds, burst_s=0.1)
+    return [(label, t) for (label, _), t in zip(cases, times)]
+
+
+def print_robot(rows: List[Tuple[str, float]], simulated_s: float) -> None:
+    print(f"\nThe `paper` robot run (SP-H, 4 motors, {simulated_s:g} s simulated), best of interleaved rounds\n")
+    print("| run | wall per run | simulated s per wall s |")
+    print("|---|---|---|")
+    for label, t in rows:
+        print(f"| {label} | {fmt_s(t)} | {simulated_s / t:,.0f}× |")
+
+
 def sweep_rows(sph, runs: int, smoke: bool) -> List[Tuple[str, float, int, int]]:
     """(label, seconds, runs, failed runs) of `sph.sweep` on the `paper`
     scenario (the whole 1 m trajectory, 4 motors, SP-H): slope uniform in
@@ -328,6 +361,8 @@ def main() -> None:
     if sph is not None:
         n = 2_000 if args.smoke else args.samples
         print_controller(controller_rows(p, sph, n, rounds), n)
+    if sph is not None and hasattr(sph, "simulate"):
+        print_robot(robot_rows(sph, rounds), float(sph.Scenario("paper").duration_s))
     if args.no_sweep:
         print("\nnote: --no-sweep: the Monte Carlo rows are skipped")
     elif sph is not None and hasattr(sph, "sweep"):
