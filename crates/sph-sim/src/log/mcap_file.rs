@@ -572,7 +572,8 @@ fn write_to(tmp: &Path, path: &Path, body: impl FnOnce(&mut McapFile) -> Result<
     f.emit_data(&header)?;
     body(&mut f)?;
     let file = f.finish()?;
-    file.sync_all().map_err(|e| Error::io(path, e))?;
+    // The data (and the size, which fdatasync includes) before the rename.
+    file.sync_data().map_err(|e| Error::io(path, e))?;
     Ok(())
 }
 
