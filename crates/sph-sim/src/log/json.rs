@@ -1,6 +1,6 @@
 //! The JSON text of the per-sample messages, written straight into the
-//! chunk being built: keys are this crate's own identifiers (written as
-//! they are, no escaping pass), numbers through serde_json's own
+//! MCAP writer's reused message buffer: keys are this crate's own
+//! identifiers (written as they are, no escaping pass), numbers through serde_json's own
 //! formatter (the same digits as `serde_json::to_writer`: shortest
 //! round-trip, non-finite as `null`). A message type implements
 //! [`WriteJson`]; the rare messages go through serde.

@@ -28,7 +28,7 @@
 //!
 //! | file | idea |
 //! |---|---|
-//! | `mcap_file` | the one atomic MCAP writer (records, chunks, indexes) |
+//! | `mcap_file` | the one atomic MCAP writer (the `mcap` crate's `Writer`) |
 //! | `json` | the per-sample messages' JSON text, written in place |
 //! | `schemas` | the JSON Schemas of the messages |
 //! | `run` | robot runs as MCAP |
