@@ -1,25 +1,67 @@
 //! The one MCAP writer every sph log goes through: JSON messages with
 //! JSON-Schema schemas, zstd chunks, log time = simulated time; written
 //! under a temporary name in the target's directory and renamed only after
-//! the footer is written and synced, so a failed write leaves no file that
-//! looks complete (and no temporary file either).
+//! the footer is written and the data synced, so a failed write leaves no
+//! file that looks complete (and no temporary file either).
+//!
+//! **Encoding.** Each message is a typed value — the per-sample messages
+//! write their own JSON text ([`WriteJson`]), the rare ones go through
+//! `serde::Serialize`, never a `serde_json::Value` tree — serialised into
+//! one buffer reused for every message: no allocation per message. JSON
+//! rather than protobuf: the files stay what they were (every reader — the
+//! Python `mcap` package with plain `json.loads`, the Foxglove layout,
+//! [`read_log`](super::read_log) — keeps working without compiled schemas),
+//! and with the typed writer the encoding is no longer the larger part of a
+//! logged run (`BENCHMARKS.md`).
+//!
+//! **The records** — header, schemas, channels, zstd chunks with their
+//! message indexes, metadata, chunk and metadata indexes, statistics, the
+//! summary and its offsets, the CRCs — are written by the `mcap` crate's
+//! [`Writer`]; this module only hands it the message bytes. Chunks of
+//! 1 MiB uncompressed, zstd level 1 in the calling thread: the sample
+//! series compress about as well as at zstd's default level 3
+//! (`BENCHMARKS.md` gives the sizes) at a fraction of the time, and no
+//! compression threads compete with a sweep's or a test run's other
+//! threads for the cores.
 
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Compression, WriteOptions, Writer};
-use serde_json::Value;
+use serde::Serialize;
 
+use super::json::WriteJson;
 use crate::error::{Error, Result};
+
+/// zstd level of the chunks (see the module docs).
+const ZSTD_LEVEL: u32 = 1;
+
+/// A chunk is closed once its uncompressed records reach this size, bytes.
+const CHUNK_SIZE: u64 = 1 << 20;
 
 /// An MCAP file being written (see [`write_atomically`]).
 pub(crate) struct McapFile {
     w: Writer<BufWriter<File>>,
+    /// The target's path (errors name it).
     path: PathBuf,
     none: BTreeMap<String, String>,
+    /// The message being encoded, reused for every message.
+    buf: Vec<u8>,
+}
+
+/// An MCAP error on the file `path`; an I/O error (a full disk, a failed
+/// write) as the typed [`Error::Io`] naming the file.
+fn mcap_error(path: &Path, source: mcap::McapError) -> Error {
+    match source {
+        mcap::McapError::Io(e) => Error::io(path, e),
+        source => Error::Mcap {
+            path: path.to_path_buf(),
+            source,
+        },
+    }
 }
 
 /// Simulated time `t_s` as MCAP log time, ns (negative clamps to 0).
@@ -29,10 +71,7 @@ pub(crate) fn ns(t_s: f64) -> u64 {
 
 impl McapFile {
     fn mcap_err(&self, source: mcap::McapError) -> Error {
-        Error::Mcap {
-            path: self.path.clone(),
-            source,
-        }
+        mcap_error(&self.path, source)
     }
 
     /// Adds a JSON-Schema schema; returns its id.
@@ -49,14 +88,40 @@ impl McapFile {
             .map_err(|e| self.mcap_err(e))
     }
 
-    /// Writes `msg` on `channel` at simulated time `t_s`.
-    pub(crate) fn json(
+    /// Writes `msg`, as JSON by serde, on `channel` at simulated time `t_s`.
+    pub(crate) fn json<T: Serialize + ?Sized>(
         &mut self,
         channel: u16,
         sequence: u32,
         t_s: f64,
-        msg: &Value,
+        msg: &T,
     ) -> Result<()> {
+        self.buf.clear();
+        if let Err(e) = serde_json::to_writer(&mut self.buf, msg) {
+            return Err(Error::Log {
+                path: self.path.clone(),
+                reason: e.to_string(),
+            });
+        }
+        self.write_buf(channel, sequence, t_s)
+    }
+
+    /// Writes `msg` (its own JSON text) on `channel` at simulated time `t_s`.
+    pub(crate) fn json_fast<T: WriteJson>(
+        &mut self,
+        channel: u16,
+        sequence: u32,
+        t_s: f64,
+        msg: &T,
+    ) -> Result<()> {
+        self.buf.clear();
+        msg.write_json(&mut self.buf);
+        self.write_buf(channel, sequence, t_s)
+    }
+
+    /// Writes the encoded message in the buffer on `channel` at simulated
+    /// time `t_s`.
+    fn write_buf(&mut self, channel: u16, sequence: u32, t_s: f64) -> Result<()> {
         let t = ns(t_s);
         self.w
             .write_to_known_channel(
@@ -66,12 +131,13 @@ impl McapFile {
                     log_time: t,
                     publish_time: t,
                 },
-                msg.to_string().as_bytes(),
+                &self.buf,
             )
-            .map_err(|e| self.mcap_err(e))
+            .map_err(|e| mcap_error(&self.path, e))
     }
 
-    /// Writes a metadata record.
+    /// Writes a metadata record (the crate's writer closes the chunk being
+    /// built first).
     pub(crate) fn metadata(
         &mut self,
         name: &str,
@@ -96,11 +162,24 @@ impl McapFile {
 
 /// Writes the MCAP file `path`: `body` adds the schemas, channels, messages
 /// and metadata; then the footer is written, the file synced and renamed
-/// over `path`. On any error the temporary file is removed.
+/// over `path`. On any error — a full disk included, as [`Error::Io`]
+/// naming `path` — the temporary file is removed and `path` is untouched.
 pub(crate) fn write_atomically(
     path: &Path,
     body: impl FnOnce(&mut McapFile) -> Result<()>,
 ) -> Result<()> {
+    let tmp = temp_path(path)?;
+    let result = write_to(&tmp, path, body)
+        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// The temporary name `path` is written under: `.<name>.partial-<pid>` in
+/// the same directory.
+pub(crate) fn temp_path(path: &Path) -> Result<PathBuf> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -113,39 +192,34 @@ pub(crate) fn write_atomically(
         })?
         .to_string_lossy()
         .into_owned();
-    let tmp = dir.join(format!(".{file_name}.partial-{}", std::process::id()));
-    let result = write_to(&tmp, path, body)
-        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    Ok(dir.join(format!(".{file_name}.partial-{}", std::process::id())))
 }
 
 fn write_to(tmp: &Path, path: &Path, body: impl FnOnce(&mut McapFile) -> Result<()>) -> Result<()> {
-    let file = File::create(tmp).map_err(|e| Error::io(tmp, e))?;
+    let file = File::create(tmp).map_err(|e| Error::io(path, e))?;
     let w = WriteOptions::new()
         .compression(Some(Compression::Zstd))
+        .compression_level(ZSTD_LEVEL)
+        .compression_threads(0)
+        .chunk_size(Some(CHUNK_SIZE))
         .profile("")
         .library(format!("sph-sim {}", env!("CARGO_PKG_VERSION")))
-        .create(BufWriter::new(file))
-        .map_err(|source| Error::Mcap {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        .create(BufWriter::with_capacity(1 << 16, file))
+        .map_err(|source| mcap_error(path, source))?;
     let mut f = McapFile {
         w,
         path: path.to_path_buf(),
         none: BTreeMap::new(),
+        buf: Vec::with_capacity(1024),
     };
     body(&mut f)?;
     f.w.finish().map_err(|e| f.mcap_err(e))?;
-    let mut buf = f.w.into_inner();
-    buf.flush().map_err(|e| Error::io(tmp, e))?;
-    let file = buf
-        .into_inner()
-        .map_err(|e| Error::io(tmp, e.into_error()))?;
-    file.sync_all().map_err(|e| Error::io(tmp, e))?;
+    let file =
+        f.w.into_inner()
+            .into_inner()
+            .map_err(|e| Error::io(path, e.into_error()))?;
+    // The data (and the size, which fdatasync includes) before the rename.
+    file.sync_data().map_err(|e| Error::io(path, e))?;
     Ok(())
 }
 
@@ -153,10 +227,16 @@ fn write_to(tmp: &Path, path: &Path, body: impl FnOnce(&mut McapFile) -> Result<
 mod tests {
     use super::*;
 
+    fn scratch_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("sph-sim-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
     #[test]
     fn a_failed_write_leaves_nothing() {
-        let dir = std::env::temp_dir().join(format!("sph-sim-atomic-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch_dir("atomic");
         let path = dir.join("x.mcap");
         let e = write_atomically(&path, |_| Err(Error::key("k", "refused"))).unwrap_err();
         assert_eq!(e.to_string(), "k: refused");
@@ -178,6 +258,132 @@ mod tests {
             .map(|m| m.unwrap().log_time)
             .collect();
         assert_eq!(msgs, [500_000_000]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// The file through the `mcap` crate's indexed reader: summary,
+    /// statistics, every chunk index and message index pointing at the
+    /// message it names (a sample of them), metadata by its index; chunks split at
+    /// [`CHUNK_SIZE`] and around metadata.
+    #[test]
+    fn the_summary_and_indexes_find_every_message() {
+        let dir = scratch_dir("indexed");
+        let path = dir.join("y.mcap");
+        let n = 6000u32;
+        let (mut a, mut b) = (0, 0);
+        write_atomically(&path, |f| {
+            let s = f.schema("sph.T", br#"{"type":"object"}"#)?;
+            a = f.channel(s, "/a")?;
+            b = f.channel(s, "/b")?;
+            let pad = "p".repeat(200);
+            for k in 0..n {
+                let t = 0.01 * f64::from(k);
+                f.json(a, k, t, &serde_json::json!({"k": k, "pad": pad}))?;
+                if k % 2 == 0 {
+                    f.json(b, k / 2, t, &serde_json::json!({"k": k}))?;
+                }
+                if k == 10 {
+                    let mut m = BTreeMap::new();
+                    m.insert("key".to_string(), "value".to_string());
+                    f.metadata("meta", m)?;
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let stats = summary.stats.as_ref().unwrap();
+        assert_eq!(stats.message_count, u64::from(n + n / 2));
+        assert_eq!(stats.channel_message_counts[&a], u64::from(n));
+        assert_eq!(stats.channel_message_counts[&b], u64::from(n / 2));
+        assert_eq!(stats.message_end_time, 10_000_000 * u64::from(n - 1));
+        assert_eq!(summary.channels.len(), 2);
+        assert_eq!(summary.schemas.len(), 1);
+        // 1.4 MB of messages: a chunk before the metadata, then two.
+        assert!(
+            summary.chunk_indexes.len() >= 3,
+            "{}",
+            summary.chunk_indexes.len()
+        );
+        let mut seen = 0;
+        for ci in &summary.chunk_indexes {
+            assert_eq!(ci.compression, "zstd");
+            let indexes = summary.read_message_indexes(&bytes, ci).unwrap();
+            for (channel, entries) in indexes {
+                assert!(entries.windows(2).all(|w| w[0].log_time <= w[1].log_time));
+                for (j, e) in entries.iter().enumerate() {
+                    seen += 1;
+                    // Seeking decompresses the chunk: a sample of them.
+                    if j % 250 != 0 && j + 1 != entries.len() {
+                        continue;
+                    }
+                    let m = summary.seek_message(&bytes, ci, e).unwrap();
+                    assert_eq!(m.channel.id, channel.id);
+                    assert_eq!(m.log_time, e.log_time);
+                    let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+                    let k = v["k"].as_u64().unwrap();
+                    assert_eq!(m.log_time, 10_000_000 * k);
+                }
+            }
+        }
+        assert_eq!(seen, n + n / 2);
+        assert_eq!(summary.metadata_indexes.len(), 1);
+        let md = mcap::read::metadata(&bytes, &summary.metadata_indexes[0]).unwrap();
+        assert_eq!(md.metadata["key"], "value");
+        // The linear reader, CRCs checked, sees them in order.
+        let times: Vec<u64> = mcap::MessageStream::new(&bytes)
+            .unwrap()
+            .map(|m| m.unwrap().log_time)
+            .collect();
+        assert_eq!(times.len() as u32, n + n / 2);
+        assert!(times.windows(2).all(|w| w[0] <= w[1]));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A full disk: the temporary name is a link to `/dev/full`, so every
+    /// write fails with ENOSPC once the buffer is flushed. The error is
+    /// the typed I/O error naming the target; neither the target nor the
+    /// temporary file exists afterwards, and a file already at the target
+    /// is left as it was.
+    #[cfg(unix)]
+    #[test]
+    fn a_full_disk_is_an_io_error_naming_the_file_and_leaves_nothing() {
+        if !Path::new("/dev/full").exists() {
+            return;
+        }
+        let dir = scratch_dir("full");
+        for old in [None, Some(&b"the previous log"[..])] {
+            let path = dir.join("z.mcap");
+            if let Some(old) = old {
+                std::fs::write(&path, old).unwrap();
+            }
+            let tmp = temp_path(&path).unwrap();
+            std::os::unix::fs::symlink("/dev/full", &tmp).unwrap();
+            let e = write_atomically(&path, |f| {
+                let s = f.schema("t", b"{}")?;
+                let c = f.channel(s, "/t")?;
+                for k in 0..100_000u32 {
+                    f.json(c, k, f64::from(k), &serde_json::json!({"k": k}))?;
+                }
+                Ok(())
+            })
+            .unwrap_err();
+            match &e {
+                Error::Io { path: p, source } => {
+                    assert_eq!(p, &path);
+                    assert_eq!(source.raw_os_error(), Some(28), "{source}"); // ENOSPC
+                }
+                other => panic!("not an I/O error: {other:?}"),
+            }
+            assert!(e.to_string().contains("z.mcap"), "{e}");
+            assert!(std::fs::symlink_metadata(&tmp).is_err(), "temporary left");
+            match old {
+                None => assert!(!path.exists()),
+                Some(old) => assert_eq!(std::fs::read(&path).unwrap(), old),
+            }
+            let _ = std::fs::remove_file(&path);
+        }
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
