@@ -61,6 +61,7 @@ extern "C" {
 #define SPH_IN_BAND_ZERO 0      /* zero (the earlier scheme) */
 #define SPH_IN_BAND_HOLD_LAST 1 /* hold the last output (eq. 38 as printed) */
 #define SPH_IN_BAND_HOLD_LOAD 2 /* hold the load voltage -d_hat (default) */
+#define SPH_IN_BAND_HOLD_LOAD_PULSE 3 /* hold -d_hat; pulse out of stiction */
 
 /* sph_fault_t.last: why the input stage refused a sample. */
 #define SPH_FAULT_NONE 0

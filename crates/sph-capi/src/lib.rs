@@ -87,6 +87,8 @@ pub mod in_band {
     pub const HOLD_LAST: i32 = 1;
     /// Hold the load-equivalent voltage −d̂ (sph's default).
     pub const HOLD_LOAD: i32 = 2;
+    /// Hold −d̂, and pulse out of stiction just outside the band.
+    pub const HOLD_LOAD_PULSE: i32 = 3;
 }
 
 /// `sph_fault_t.last` values (`SPH_FAULT_*`).
@@ -125,7 +127,11 @@ const _: () = {
         InBand::ALL[in_band::HOLD_LOAD as usize],
         InBand::HoldLoad
     ));
-    assert!(InBand::ALL.len() == 3);
+    assert!(matches!(
+        InBand::ALL[in_band::HOLD_LOAD_PULSE as usize],
+        InBand::HoldLoadPulse
+    ));
+    assert!(InBand::ALL.len() == 4);
     use FaultKind as F;
     assert!(matches!(
         F::ALL[fault::NON_FINITE_REFERENCE as usize - 1],

@@ -442,6 +442,10 @@ fn header_matches_the_rust_constants() {
         ("SPH_IN_BAND_ZERO", sph_capi::in_band::ZERO),
         ("SPH_IN_BAND_HOLD_LAST", sph_capi::in_band::HOLD_LAST),
         ("SPH_IN_BAND_HOLD_LOAD", sph_capi::in_band::HOLD_LOAD),
+        (
+            "SPH_IN_BAND_HOLD_LOAD_PULSE",
+            sph_capi::in_band::HOLD_LOAD_PULSE,
+        ),
         ("SPH_FAULT_NONE", fault::NONE),
         (
             "SPH_FAULT_NON_FINITE_REFERENCE",

@@ -17,7 +17,7 @@
 
 use crate::actuator::{Actuation, Actuator, ActuatorInput};
 use crate::error::{positive, rt, Error, Reason, Result};
-use crate::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams};
+use crate::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams, ModelDrive};
 use crate::real::Real;
 
 /// Symmetric saturation `±limit_v`.
@@ -155,34 +155,26 @@ impl<T: Real> Actuator<T> for Drive<T> {
     fn actuate(&mut self, input: ActuatorInput<T>) -> Actuation<T> {
         let vr = input.command_v;
         let sat = self.saturation;
-        // Each case computes its own linear voltage (no flag carried over).
-        let linear = |vc: T, vs: T| vs - (vc - vr);
         match &mut self.friction {
             Some(f) => {
-                match f.compensate_holding(vr, input.error_rad, input.disturbance_estimate_v) {
-                    (vc, true) => {
-                        let vs = sat.apply(vc);
-                        Actuation {
-                            applied_v: vs,
-                            linear_v: vs,
-                            compensated_v: vc,
-                        }
-                    }
-                    (vc, false) => {
-                        let vs = sat.apply(vc);
-                        Actuation {
-                            applied_v: vs,
-                            linear_v: linear(vc, vs),
-                            compensated_v: vc,
-                        }
-                    }
+                let (vc, m) =
+                    f.compensate_for_models(vr, input.error_rad, input.disturbance_estimate_v);
+                let vs = sat.apply(vc);
+                let linear_v = match m {
+                    ModelDrive::Held(h) => sat.apply(h),
+                    ModelDrive::Offset(o) => vs - o,
+                };
+                Actuation {
+                    applied_v: vs,
+                    linear_v,
+                    compensated_v: vc,
                 }
             }
             None => {
                 let vs = sat.apply(vr);
                 Actuation {
                     applied_v: vs,
-                    linear_v: linear(vr, vs),
+                    linear_v: vs,
                     compensated_v: vr,
                 }
             }
@@ -304,5 +296,154 @@ mod tests {
             }
         }
         assert!((v[0] + v[1]).abs() < 1e-9 && v[0] > 0.5, "{v:?}");
+    }
+
+    #[test]
+    fn pulse_rule_holds_the_load_and_pulses_out_of_stiction() {
+        use crate::{PULSE_PERIOD_SAMPLES, PULSE_REST_SAMPLES, PULSE_STEP_V};
+        use core::f64::consts::PI;
+        let mut d =
+            Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLoadPulse)), 8.7).unwrap();
+        // 3 pulses (1.5π rad) outside a 2-pulse band, held: the error never
+        // changes. d̂ = −1.2 V (a climb), the command 1.6 V.
+        let held = ActuatorInput {
+            command_v: 1.6,
+            error_rad: 1.5 * PI,
+            disturbance_estimate_v: -1.2,
+        };
+        let rest = PULSE_REST_SAMPLES as usize;
+        let period = PULSE_PERIOD_SAMPLES as usize;
+        let mut pulses = 0;
+        for k in 0..rest + 4 * period {
+            let a = d.actuate(held);
+            if k < rest {
+                // Not yet known to be at rest: eq. 38's third row, V_r to the models.
+                assert!(
+                    (a.applied_v - 1.8898).abs() < 1e-12 && a.linear_v == 1.6,
+                    "k={k}: {a:?}"
+                );
+            } else if (k - rest) % period == 0 {
+                let height = 0.9 + PULSE_STEP_V * pulses as f64;
+                assert!((a.applied_v - (1.2 + height)).abs() < 1e-12, "k={k}: {a:?}");
+                assert_eq!(a.linear_v, 1.2, "the pulse is not fed to the models");
+                pulses += 1;
+            } else {
+                assert_eq!((a.applied_v, a.linear_v), (1.2, 1.2), "k={k}");
+            }
+        }
+        assert_eq!(pulses, 4);
+        // It moved (the error changed): eq. 38 again, and the ladder restarts
+        // at V_f^min, toward the reference (now behind: negative pulses).
+        let behind = ActuatorInput {
+            command_v: 0.4,
+            error_rad: -1.5 * PI,
+            ..held
+        };
+        for k in 0..=rest {
+            let a = d.actuate(behind);
+            if k < rest {
+                assert!((a.applied_v - 0.9).abs() < 1e-12, "k={k}: {a:?}");
+            } else {
+                assert!((a.applied_v - (1.2 - 0.9)).abs() < 1e-12, "{a:?}");
+                assert_eq!(a.linear_v, 1.2);
+            }
+        }
+        // Inside the band: hold −d̂, as HoldLoad does.
+        let a = d.actuate(ActuatorInput {
+            error_rad: 0.5 * PI,
+            ..held
+        });
+        assert_eq!((a.applied_v, a.linear_v), (1.2, 1.2));
+        // Saturation bounds the pulse, and the models see sat(−d̂).
+        let mut d =
+            Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLoadPulse)), 8.7).unwrap();
+        let steep = ActuatorInput {
+            disturbance_estimate_v: -8.5,
+            ..held
+        };
+        for _ in 0..=rest + period {
+            let a = d.actuate(steep);
+            assert!(a.applied_v <= 8.7);
+        }
+        // The ladder stops at 10·V_f^min (the compensator alone, no saturation).
+        let mut f =
+            FrictionCompensator::<f64>::new(FrictionParams::paper(InBand::HoldLoadPulse)).unwrap();
+        let mut top: f64 = 0.0;
+        for _ in 0..1000 {
+            top = top.max(f.compensate(1.6, 1.5 * PI, -1.2));
+        }
+        assert!((top - (1.2 + 9.0)).abs() < 1e-9, "{top}");
+        // Reset forgets the rest count.
+        d.reset();
+        let a = d.actuate(held);
+        assert!((a.applied_v - 1.8898).abs() < 1e-12);
+    }
+
+    /// SP-H on a plant held by stiction 3 pulses short of its reference (the
+    /// measurement never changes). With `HoldLoad` the command drives the
+    /// models outside the band and the loop integrates: the voltage ramps at
+    /// the analytic rate until it saturates. With `HoldLoadPulse` the held
+    /// loop freezes (`d̂ = −u` is an equilibrium) and only the scheduled
+    /// one-sample pulses stand out, on their ladder.
+    #[test]
+    fn sph_held_outside_the_band_ramps_unless_it_pulses() {
+        use crate::PULSE_STEP_V;
+        use crate::{Scheme, SmithConfig, SpH, PULSE_PERIOD_SAMPLES, PULSE_REST_SAMPLES};
+        let run = |rule: InBand| {
+            let mut c = SpH::<f64, 4>::new(&SmithConfig::paper_exact()).unwrap();
+            c.start_at(0.0, 0.0, -1.3);
+            let mut d = Drive::<f64>::new(Some(FrictionParams::paper(rule)), 8.7).unwrap();
+            let mut out = [[0.0; 2]; 200];
+            for o in out.iter_mut() {
+                let a = c.step_with(1.5 * core::f64::consts::PI, 0.0, &mut d);
+                *o = [a.applied_v, c.signals().disturbance_estimate_v];
+            }
+            out
+        };
+        let old = run(InBand::HoldLoad);
+        // The loop around a frozen plant driven by V_r is an integrator (its
+        // characteristic D(s) = 1 + Ĝ0·[Kp(1 − e^(−L0 s)) − H·e^(−L0 s)] has
+        // D(0) = 0 by H's design): V_r and d̂ ramp at Kp·e/D'(0), with
+        // D'(0) = (A0/B0)·[k(λ + L0) + 1/A0 − Kp·L0²/2] plus half a sample for
+        // the ZOH, until saturation.
+        let cfg = SmithConfig::paper_exact();
+        let (a0, b0, l0) = (cfg.model.a, cfg.model.b, cfg.model.delay_s);
+        let (kp, lam, ts) = (cfg.gains.kp, cfg.lambda_s, cfg.ts_s);
+        let k = kp * l0 + b0 / a0;
+        let d1 = (a0 / b0) * (k * (lam + l0) + 1.0 / a0 - kp * l0 * l0 / 2.0) + ts / 2.0;
+        let rate = kp * 1.5 * core::f64::consts::PI / d1 * ts;
+        assert!((rate / ts - 1.54).abs() < 0.01, "{} V/s", rate / ts);
+        for k in [40, 80, 120] {
+            let v = (old[k + 20][0] - old[k][0]) / 20.0;
+            let dd = (old[k + 20][1] - old[k][1]) / 20.0;
+            assert!(
+                (v - rate).abs() < 2e-3 * rate,
+                "k={k}: {v} vs {rate} V/sample"
+            );
+            assert!((dd + rate).abs() < 2e-3 * rate, "k={k}: d̂ {dd}");
+        }
+        assert_eq!(old[199][0], 8.7, "saturates");
+
+        let new = run(InBand::HoldLoadPulse);
+        let rest = PULSE_REST_SAMPLES as usize;
+        let period = PULSE_PERIOD_SAMPLES as usize;
+        let hold = new[199][0];
+        let d_hat = new[199][1];
+        assert!(
+            (hold + d_hat).abs() < 1e-9 && hold > 0.5 && hold < 2.0,
+            "{:?}",
+            new[199]
+        );
+        for (k, [v, d]) in new.iter().copied().enumerate().skip(40) {
+            assert!((d - d_hat).abs() < 1e-9, "k={k}: d̂ moved: {d}");
+            let pulse = (k - rest) % period == 0;
+            if pulse {
+                let n = (k - rest) / period;
+                let height = (0.9 + PULSE_STEP_V * n as f64).min(9.0);
+                assert!((v - (hold + height).min(8.7)).abs() < 1e-9, "k={k}: {v}");
+            } else {
+                assert!((v - hold).abs() < 1e-9, "k={k}: {v}");
+            }
+        }
     }
 }

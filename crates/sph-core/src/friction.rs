@@ -8,6 +8,27 @@
 //! | otherwise | `V_r + V_f^K·sign(V_r)` |
 //!
 //! [`Drive`](crate::Drive) composes it with saturation.
+//!
+//! [`InBand::HoldLoadPulse`] applies the argument for holding `−d̂` just
+//! *outside* the band too. On a Mecanum chassis three stuck wheels hold the
+//! fourth: a wheel can stop a fraction of a pulse outside its band with the
+//! chassis at rest. Its plant is then frozen, and driven by `V_r` its loop
+//! ramps (about 1.5 V/s at 3 pulses) while `d̂` soaks up the static friction
+//! of the other wheels; the chassis breaks free only when this one wheel
+//! overcomes them, and the voltage stored by then — in `d̂` and in the
+//! models, released only after the delay — throws the chassis 3–5 pulses
+//! past, knocking another wheel out of its band (a stick-slip cycle of about
+//! 1 s). So, once the error has not changed for [`PULSE_REST_SAMPLES`]
+//! samples outside the band, the rule holds `−d̂` and drives the models with
+//! it (nothing ramps), and breaks the stiction with one-sample pulses
+//! `−d̂ + sign(e)·V_p` every [`PULSE_PERIOD_SAMPLES`] samples: `V_p = V_f^min`
+//! first, [`PULSE_STEP_V`] more after each pulse that moved nothing (at most
+//! [`PULSE_MAX_MIN_V`]`·V_f^min`), back to `V_f^min` as soon as the error
+//! changes. A pulse's effect is bounded by its height times `Ts` whatever
+//! the delay (the delay only shifts it), and the ladder breaks the chassis
+//! at most one step above its threshold, so it moves about a pulse at a
+//! time. The pulse is not fed to the models (stiction takes most of it, like
+//! the Coulomb offset of the third row). docs/in-band-rules.md.
 
 use crate::error::{non_negative, rt, Result};
 use crate::real::Real;
@@ -27,7 +48,46 @@ registry! {
         /// estimate: stops cleanly (sph's default).
         #[default]
         HoldLoad => "hold-load",
+        /// [`InBand::HoldLoad`] inside the band; outside it, once the error
+        /// has not changed for [`PULSE_REST_SAMPLES`] samples (held by
+        /// stiction), hold `−d̂` too and add, every [`PULSE_PERIOD_SAMPLES`]
+        /// samples, a one-sample pulse `sign(e)·V_p` toward the reference,
+        /// `V_p` starting at `V_f^min` and growing by [`PULSE_STEP_V`] per
+        /// pulse that moved nothing (to at most
+        /// [`PULSE_MAX_MIN_V`]`·V_f^min`). The models see `−d̂` throughout.
+        /// Needs a scheme whose `d̂` is the load (SP-H, SP-F): with `d̂ = 0`
+        /// on a slope the motor slides back between pulses.
+        HoldLoadPulse => "hold-load-pulse",
     }
+}
+
+/// Samples of unchanged error after which [`InBand::HoldLoadPulse`] treats
+/// a motor outside the band as held by stiction.
+pub const PULSE_REST_SAMPLES: u16 = 2;
+/// Samples between two pulses of [`InBand::HoldLoadPulse`] (one pulse, then
+/// the hold: long enough for the pulse to pass the delay and show in the
+/// counts).
+pub const PULSE_PERIOD_SAMPLES: u16 = 5;
+/// Growth of the pulse height per pulse that moved nothing, V.
+pub const PULSE_STEP_V: f64 = 0.15;
+/// The pulse height grows to at most this many times `V_f^min` (9 V with the
+/// paper's 0.9 V: beyond the 8.7 V saturation).
+pub const PULSE_MAX_MIN_V: f64 = 10.0;
+
+/// Minimum-kick row: drive the models with `V_c − V_f^K·sign(V_c)` (what
+/// reaches the plant) instead of `V_r`.
+const MIN_KICK_MODELS_SEE_PLANT: bool = false;
+
+/// What drives the predictor's models for one output of the compensator
+/// (docs/model-inputs.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ModelDrive<T> {
+    /// The output holds the load: the models see the held voltage `−d̂`
+    /// (saturated), not the command nor any pulse on top of it.
+    Held(T),
+    /// The compensator added this offset to the command on its way to the
+    /// plant (V): the models see `sat(V_c)` minus it.
+    Offset(T),
 }
 
 /// Friction compensator parameters (eq. 38).
@@ -94,6 +154,13 @@ impl<T: Real> FrictionCoeffs<T> {
 pub struct FrictionCompensator<T> {
     c: FrictionCoeffs<T>,
     last_v: T,
+    /// Error at the last sample (pulse rule: unchanged = at rest).
+    last_error: T,
+    /// Samples with an unchanged error: counts to [`PULSE_REST_SAMPLES`],
+    /// then cycles through one pulse period (never saturates).
+    rest_samples: u16,
+    /// Height of the next pulse, V.
+    pulse_v: T,
 }
 
 impl<T: Real> FrictionCompensator<T> {
@@ -105,7 +172,13 @@ impl<T: Real> FrictionCompensator<T> {
     /// From run-time coefficients (checked: finite and ≥ 0).
     pub fn from_coeffs(c: FrictionCoeffs<T>) -> Result<Self> {
         c.check()?;
-        Ok(FrictionCompensator { c, last_v: T::ZERO })
+        Ok(FrictionCompensator {
+            c,
+            last_v: T::ZERO,
+            last_error: T::ZERO,
+            rest_samples: 0,
+            pulse_v: c.min_v,
+        })
     }
 
     /// The run-time coefficients.
@@ -138,7 +211,7 @@ impl<T: Real> FrictionCompensator<T> {
     }
 
     /// [`compensate`](Self::compensate), and whether the output holds the
-    /// load ([`InBand::HoldLoad`] inside the band).
+    /// load (then the models see `−d̂`, see [`ModelDrive::Held`]).
     #[inline]
     pub fn compensate_holding(
         &mut self,
@@ -146,36 +219,93 @@ impl<T: Real> FrictionCompensator<T> {
         error_rad: T,
         disturbance_v: T,
     ) -> (T, bool) {
+        let (v, m) = self.compensate_for_models(command_v, error_rad, disturbance_v);
+        (v, matches!(m, ModelDrive::Held(_)))
+    }
+
+    /// [`compensate`](Self::compensate), and what the models must be driven
+    /// by (docs/model-inputs.md): the held `−d̂` while a load-holding rule
+    /// holds, otherwise the output minus the Coulomb offset `V_f^K·sign(V_c)`
+    /// the plant's friction takes (the third row's `V_c − V_f^K·sign(V_r)` is
+    /// exactly `V_r`; in the minimum-kick row it is `V_f^min − V_f^K`, what
+    /// reaches the plant, not `V_r`).
+    #[inline]
+    pub fn compensate_for_models(
+        &mut self,
+        command_v: T,
+        error_rad: T,
+        disturbance_v: T,
+    ) -> (T, ModelDrive<T>) {
+        let pulse_rule = self.c.in_band == InBand::HoldLoadPulse;
+        if pulse_rule {
+            if error_rad == self.last_error {
+                self.rest_samples = self.rest_samples.saturating_add(1);
+                if self.rest_samples >= PULSE_REST_SAMPLES + PULSE_PERIOD_SAMPLES {
+                    self.rest_samples = PULSE_REST_SAMPLES;
+                }
+            } else {
+                self.rest_samples = 0;
+                self.pulse_v = self.c.min_v;
+            }
+            self.last_error = error_rad;
+        }
         let c = &self.c;
-        let (v, holding) = if self.in_band(error_rad) {
+        let (v, m) = if self.in_band(error_rad) {
             match c.in_band {
-                InBand::Zero => (T::ZERO, false),
-                InBand::HoldLast => (self.last_v, false),
-                InBand::HoldLoad => (-disturbance_v, true),
+                InBand::Zero => (T::ZERO, ModelDrive::Offset(-command_v)),
+                InBand::HoldLast => (self.last_v, ModelDrive::Offset(self.last_v - command_v)),
+                InBand::HoldLoad | InBand::HoldLoadPulse => {
+                    (-disturbance_v, ModelDrive::Held(-disturbance_v))
+                }
+            }
+        } else if pulse_rule && self.rest_samples >= PULSE_REST_SAMPLES {
+            let held = -disturbance_v;
+            if self.rest_samples == PULSE_REST_SAMPLES {
+                let p = self.pulse_v;
+                let next = p + T::of(PULSE_STEP_V);
+                let cap = T::of(PULSE_MAX_MIN_V) * c.min_v;
+                self.pulse_v = if next > cap { cap } else { next };
+                (held + p * error_rad.signum0(), ModelDrive::Held(held))
+            } else {
+                (held, ModelDrive::Held(held))
             }
         } else if command_v == T::ZERO {
             // sign(0) = 0.
-            (T::ZERO, false)
+            (T::ZERO, ModelDrive::Offset(T::ZERO))
         } else {
             // `V_f^min·sign(V_r)` or `V_r + V_f^K·sign(V_r)`: the larger
             // magnitude, with the sign of V_r (`V_r + V_f^K·sign(V_r)` is
             // exactly `sign(V_r)·(|V_r| + V_f^K)`).
             let kicked = command_v.abs_val() + c.coulomb_v;
-            let magnitude = if kicked <= c.min_v { c.min_v } else { kicked };
+            let min_kick = kicked <= c.min_v;
+            let magnitude = if min_kick { c.min_v } else { kicked };
             let v = if command_v < T::ZERO {
                 -magnitude
             } else {
                 magnitude
             };
-            (v, false)
+            if min_kick && MIN_KICK_MODELS_SEE_PLANT {
+                // What reaches the plant: V_c − V_f^K·sign(V_c).
+                let k = if command_v < T::ZERO {
+                    -c.coulomb_v
+                } else {
+                    c.coulomb_v
+                };
+                (v, ModelDrive::Offset(k))
+            } else {
+                (v, ModelDrive::Offset(v - command_v))
+            }
         };
         self.last_v = v;
-        (v, holding)
+        (v, m)
     }
 
     /// Clears the held voltage.
     pub fn reset(&mut self) {
         self.last_v = T::ZERO;
+        self.last_error = T::ZERO;
+        self.rest_samples = 0;
+        self.pulse_v = self.c.min_v;
     }
 }
 
@@ -208,7 +338,10 @@ mod tests {
 
     #[test]
     fn in_band_names() {
-        assert_eq!(InBand::NAMES, ["zero", "hold-last", "hold-load"]);
+        assert_eq!(
+            InBand::NAMES,
+            ["zero", "hold-last", "hold-load", "hold-load-pulse"]
+        );
         assert_eq!(InBand::default(), InBand::HoldLoad);
         for r in InBand::ALL {
             assert_eq!(r.as_str().parse::<InBand>(), Ok(r));

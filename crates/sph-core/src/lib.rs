@@ -91,7 +91,10 @@ pub use dsmc_is::{DsmcIs, DsmcIsCoeffs, DsmcIsConfig, DSMC_PD_FILTER_S, DSMC_REA
 pub use encoder::{wrap_diff_u16, wrap_diff_u32, CountTracker, Encoder, PAPER_COUNTS_PER_TURN};
 pub use error::{Error, Reason, Result};
 pub use frame::FrameCoeffs;
-pub use friction::{FrictionCoeffs, FrictionCompensator, FrictionParams, InBand};
+pub use friction::{
+    FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, ModelDrive, PULSE_MAX_MIN_V,
+    PULSE_PERIOD_SAMPLES, PULSE_REST_SAMPLES, PULSE_STEP_V,
+};
 pub use iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs, Poly, IIR_MAX_ORDER};
 pub use input::{FaultKind, FaultStatus, Sample, Tracker};
 pub use kinematics::Mecanum;

@@ -9,7 +9,7 @@ use crate::error::{check_finite, param_err, IntoPy};
 use crate::util::{finite_vec, same_len};
 
 /// In-band rule names, as Python spells them.
-pub(crate) const IN_BAND_NAMES: [&str; 3] = ["zero", "hold-last", "hold-load"];
+pub(crate) const IN_BAND_NAMES: [&str; 4] = InBand::NAMES;
 
 /// Parses an in-band rule name.
 pub(crate) fn in_band_from(name: &str) -> PyResult<InBand> {
@@ -17,6 +17,7 @@ pub(crate) fn in_band_from(name: &str) -> PyResult<InBand> {
         "zero" => Ok(InBand::Zero),
         "hold-last" => Ok(InBand::HoldLast),
         "hold-load" => Ok(InBand::HoldLoad),
+        "hold-load-pulse" => Ok(InBand::HoldLoadPulse),
         _ => Err(param_err(
             "in_band",
             "is not a known rule",
@@ -39,7 +40,9 @@ pub(crate) fn in_band_name(r: InBand) -> &'static str {
 /// - `|e| <= band_rad`: the in-band rule: "zero" (the earlier scheme),
 ///   "hold-last" (hold the last output: eq. 38 as printed) or "hold-load"
 ///   (hold the load-equivalent voltage −d̂ from the scheme's disturbance
-///   estimate: sph's default, which stops cleanly under stiction);
+///   estimate: sph's default, which stops cleanly under stiction) or
+///   "hold-load-pulse" ("hold-load", and outside the band, once held by
+///   stiction, hold −d̂ with one-sample pulses toward the reference);
 /// - `|V_r| + coulomb_v <= min_v`: the minimum kick `min_v·sign(V_r)`;
 /// - otherwise `V_r + coulomb_v·sign(V_r)`.
 ///
@@ -47,7 +50,7 @@ pub(crate) fn in_band_name(r: InBand) -> &'static str {
 ///     min_v: minimum kick V_f^min, V, >= 0 (paper: 0.9).
 ///     coulomb_v: Coulomb equivalent V_f^K, V, >= 0 (paper: 0.2898).
 ///     band_rad: error band e_min, motor-shaft rad, >= 0 (paper: 2 pulses = π).
-///     in_band: "zero", "hold-last" or "hold-load".
+///     in_band: "zero", "hold-last", "hold-load" or "hold-load-pulse".
 #[pyclass(module = "sph._sph")]
 #[derive(Debug, Clone, Copy)]
 pub struct FrictionCompensator {

@@ -37,7 +37,7 @@ pub fn check_scheme(name: &str) -> Result<&str> {
 }
 
 /// The spelling of an in-band rule of sph-core's compensator (`zero`,
-/// `hold-last`, `hold-load`), as scenarios, metrics and logs write it.
+/// `hold-last`, `hold-load`, `hold-load-pulse`), as scenarios, metrics and logs write it.
 pub fn in_band_str(rule: InBand) -> &'static str {
     rule.as_str()
 }
@@ -95,9 +95,8 @@ mod tests {
 
     #[test]
     fn every_in_band_rule_has_a_distinct_spelling() {
-        let all = [InBand::Zero, InBand::HoldLast, InBand::HoldLoad];
-        let names: Vec<&str> = all.iter().map(|r| in_band_str(*r)).collect();
-        assert_eq!(names, ["zero", "hold-last", "hold-load"]);
+        let names: Vec<&str> = InBand::ALL.iter().map(|r| in_band_str(*r)).collect();
+        assert_eq!(names, ["zero", "hold-last", "hold-load", "hold-load-pulse"]);
     }
 
     #[test]

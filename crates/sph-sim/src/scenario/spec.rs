@@ -144,6 +144,10 @@ pub enum InBandChoice {
     Auto,
     /// Hold `−d̂`, the load-equivalent voltage from the disturbance estimate.
     HoldLoad,
+    /// Hold `−d̂` inside the band, and outside it while held by stiction,
+    /// with one-sample pulses toward the reference
+    /// (`sph_core::InBand::HoldLoadPulse`, docs/in-band-rules.md).
+    HoldLoadPulse,
     /// Hold the last voltage: eq. 38 as printed (hunts, docs/in-band-rules.md).
     HoldLast,
     /// Zero inside the band: the earlier scheme's compensator.
@@ -156,6 +160,7 @@ impl InBandChoice {
         match self {
             InBandChoice::Auto if scheme == "sp-pid" => InBand::Zero,
             InBandChoice::Auto | InBandChoice::HoldLoad => InBand::HoldLoad,
+            InBandChoice::HoldLoadPulse => InBand::HoldLoadPulse,
             InBandChoice::HoldLast => InBand::HoldLast,
             InBandChoice::Zero => InBand::Zero,
         }
@@ -165,6 +170,7 @@ impl InBandChoice {
 name_set!(InBandChoice, "friction.in_band", {
     Auto => "auto",
     HoldLoad => "hold-load",
+    HoldLoadPulse => "hold-load-pulse",
     HoldLast => "hold-last",
     Zero => "zero",
 });
