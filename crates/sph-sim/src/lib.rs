@@ -18,6 +18,7 @@
 //! | [`metrics`], [`series`] | the figures of merit; every signal as `Vec<f64>` |
 //! | [`log`] | the one atomic MCAP writer (robot runs, linear curves) and the reader ([`read_log`]) |
 //! | [`sweep`] | Monte Carlo: spec, counter-based draws, parallel runner, columnar result |
+//! | [`envelope`] | the operating envelope: per slope heading and scheme, the in-band fraction, worst errors and runs (sweeps) |
 //! | [`linear`], [`robustness`] | the paper's Section 6 (Fig. 5–7) on the linear plant |
 //! | [`identify`], [`tune`] | Section 4.2: A, B, L and friction from a log, and the tuned configuration |
 //!
@@ -43,6 +44,7 @@
 
 use std::path::Path;
 
+pub mod envelope;
 pub mod error;
 pub mod export;
 pub mod identify;

@@ -57,6 +57,12 @@ pub(crate) enum Command {
     /// KEY=LO:HI ...), summarised per scheme; or one key over a list of
     /// values (--key KEY --values a,b,...).
     Sweep(SweepArgs),
+    /// The operating envelope: N random runs at each of 8 slope headings
+    /// (0°, 45°, … 315°; slope 0–20°, payload 0–3.28 kg, ±10 % motor and
+    /// ±5 ms delay spread, trajectories of 0.3–2 m at any heading), per
+    /// heading and scheme the fraction ending inside the band, the worst
+    /// errors, the median RMSE and the worst runs with the line replaying each.
+    Envelope(EnvelopeArgs),
     /// List the control schemes.
     Schemes,
     /// Identify A, B, L and the friction voltages of every motor from a
@@ -238,6 +244,28 @@ pub(crate) struct SweepArgs {
     #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
     pub(crate) schemes: Vec<String>,
     /// Print {"runs": [...]} (grid form: {"key": ..., "runs": [...]}).
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+/// `sph-sim envelope [--runs N] [--seed S] [--schemes A,B] [--json]`.
+#[derive(Args)]
+pub(crate) struct EnvelopeArgs {
+    #[command(flatten)]
+    pub(crate) source: Source,
+    /// Runs per heading.
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    pub(crate) runs: usize,
+    /// Seed of the draws (the same draws at every heading).
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub(crate) seed: u64,
+    /// Schemes, comma-separated [default: sp-pid,sp-h].
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
+    pub(crate) schemes: Vec<String>,
+    /// Threads [default: every core].
+    #[arg(long, value_name = "N")]
+    pub(crate) threads: Option<usize>,
+    /// Print {"cells": [...]}.
     #[arg(long)]
     pub(crate) json: bool,
 }

@@ -8,9 +8,11 @@
 //! | `paper` | `paper fig5|fig6|fig7` |
 //! | `identify` | `identify LOG.mcap` |
 //! | `sweep` | `sweep` |
+//! | `envelope` | `envelope` |
 //! | `export` | `export CONFIG.toml --rust|--c` |
 
 mod args;
+mod envelope;
 mod export;
 mod identify;
 mod paper;
@@ -83,6 +85,7 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
             Ok(())
         }
         Some(Command::Sweep(a)) => sweep::sweep(o, a),
+        Some(Command::Envelope(a)) => envelope::envelope(o, a),
         Some(Command::Identify(a)) => identify::identify(o, a),
         Some(Command::Paper(a)) => {
             o.push_str(&paper::paper(&a)?);

@@ -1,0 +1,338 @@
+//! The operating envelope (docs/envelope.md): Monte Carlo sweeps of a
+//! scenario over slope, payload, motor and delay spread and the trajectory
+//! (length and travel heading), one sweep per direction of the slope, run by
+//! the [`sweep`](crate::sweep) engine; per (heading, scheme) the fraction of
+//! runs ending inside the band, the worst final errors, the median RMSE and
+//! the worst runs with the keys that replay each.
+//!
+//! "In band" (issue 16's definition): the measured (encoder odometry) error
+//! at the end within ±[`BAND_ENCODER_PULSES`] pulses and the true error
+//! within [`BAND_TRUE_PULSES`] pulses.
+//!
+//! Every heading draws the same runs (same seed, same run indices): the
+//! cells of one scheme differ only by the direction of the slope.
+//!
+//! ```
+//! use sph_sim::envelope::EnvelopeSpec;
+//! use sph_sim::Scenario;
+//! let base = Scenario::paper()
+//!     .with_assignments(&["trajectory.hold_s = 0.5"])
+//!     .unwrap();
+//! let mut spec = EnvelopeSpec::new(base, 2);
+//! spec.headings_deg = vec![0.0, 180.0];
+//! spec.schemes = vec!["sp-h".into()];
+//! spec.distance_m = sph_sim::sweep::Range::new(0.05, 0.1);
+//! let e = spec.run(1, None).unwrap();
+//! assert_eq!(e.cells.len(), 2);
+//! assert_eq!(e.cells[1].ascent_heading_deg, 180.0);
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::scenario::{keys, Scenario};
+use crate::sweep::{quantile, Range, SweepSpec, SweepTable, Vary};
+
+/// Measured error band at the end, encoder pulses of travel.
+pub const BAND_ENCODER_PULSES: f64 = 2.0;
+/// True error band at the end, pulses of travel.
+pub const BAND_TRUE_PULSES: f64 = 3.0;
+/// Worst runs kept per cell (the runs outside the band first).
+pub const WORST_RUNS: usize = 5;
+
+/// What the envelope draws, and over which directions of the slope.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EnvelopeSpec {
+    /// The scenario every run starts from (its `terrain.ascent_heading_deg`
+    /// is set per cell).
+    pub scenario: Scenario,
+    /// Runs per heading.
+    pub runs: usize,
+    /// Seed of the draws (the same draws at every heading).
+    pub seed: u64,
+    /// Schemes run on every draw.
+    pub schemes: Vec<String>,
+    /// Directions of steepest ascent, degrees (0: the robot's 0° travel
+    /// heading points uphill).
+    pub headings_deg: Vec<f64>,
+    /// Slope, degrees (0–20).
+    pub slope_deg: Range,
+    /// Payload, kg (0–3.28).
+    pub payload_kg: Range,
+    /// Motor-to-motor spread of every scale (0.1: ±10 %).
+    pub motor_spread: f64,
+    /// Delay spread, s (0.005: ±5 ms).
+    pub delay_spread_s: f64,
+    /// Trajectory length, m (0.3–2).
+    pub distance_m: Range,
+    /// Travel heading, degrees (0–360).
+    pub travel_heading_deg: Range,
+}
+
+impl EnvelopeSpec {
+    /// Issue 16's envelope: `runs` draws at each of the 8 headings 0°, 45°,
+    /// … 315°, schemes `sp-pid` and `sp-h`, seed 0.
+    pub fn new(scenario: Scenario, runs: usize) -> Self {
+        EnvelopeSpec {
+            scenario,
+            runs,
+            seed: 0,
+            schemes: vec!["sp-pid".into(), "sp-h".into()],
+            headings_deg: (0..8).map(|k| 45.0 * f64::from(k)).collect(),
+            slope_deg: Range::new(0.0, 20.0),
+            payload_kg: Range::new(0.0, 3.28),
+            motor_spread: 0.1,
+            delay_spread_s: 0.005,
+            distance_m: Range::new(0.3, 2.0),
+            travel_heading_deg: Range::new(0.0, 360.0),
+        }
+    }
+
+    /// The sweep of heading `heading_deg`.
+    pub fn sweep(&self, heading_deg: f64) -> Result<SweepSpec> {
+        if !heading_deg.is_finite() {
+            return Err(Error::key(
+                "headings_deg",
+                format!("must be finite (got {heading_deg})"),
+            ));
+        }
+        let mut s = self.scenario.clone();
+        s.terrain.ascent_heading_deg = heading_deg;
+        let mut spec = SweepSpec::new(s, self.runs);
+        spec.schemes = self.schemes.clone();
+        spec.seed = self.seed;
+        spec.slope_deg = Some(self.slope_deg);
+        spec.payload_kg = Some(self.payload_kg);
+        spec.motor_spread = self.motor_spread;
+        spec.delay_spread_s = self.delay_spread_s;
+        spec.vary = vec![
+            Vary {
+                key: "trajectory.distance_m".into(),
+                range: self.distance_m,
+            },
+            Vary {
+                key: "trajectory.heading_deg".into(),
+                range: self.travel_heading_deg,
+            },
+        ];
+        Ok(spec)
+    }
+
+    /// Checks every heading's sweep before any run.
+    pub fn validate(&self) -> Result<()> {
+        if self.headings_deg.is_empty() {
+            return Err(Error::key("headings_deg", "must not be empty"));
+        }
+        for h in &self.headings_deg {
+            self.sweep(*h)?.validate()?;
+        }
+        Ok(())
+    }
+
+    /// The scenario of run `run` at heading `heading_deg`, exactly as run.
+    pub fn scenario(&self, heading_deg: f64, run: usize) -> Result<Scenario> {
+        self.sweep(heading_deg)?.scenario(run)
+    }
+
+    /// The `KEY=VALUE` assignments that turn [`EnvelopeSpec::scenario`]'s
+    /// base into run `run` at `heading_deg` (for `sph-sim run ... --set`):
+    /// the heading, the slope, the payload, the five spreads, the delay
+    /// offsets, the trajectory's length and heading.
+    pub fn replay_keys(&self, heading_deg: f64, run: usize) -> Result<Vec<String>> {
+        let s = self.scenario(heading_deg, run)?;
+        let k = keys(&s)?;
+        let names = [
+            "terrain.ascent_heading_deg",
+            "terrain.slope_deg",
+            "robot.payload_kg",
+            "spread.torque_constant_scale",
+            "spread.rotor_inertia_scale",
+            "spread.viscous_scale",
+            "spread.stiction_scale",
+            "spread.coulomb_scale",
+            "spread.delay_offset_s",
+            "trajectory.distance_m",
+            "trajectory.heading_deg",
+        ];
+        Ok(names
+            .iter()
+            .filter_map(|n| k.get(*n).map(|v| format!("{n}={v}")))
+            .map(|s| s.replace(' ', ""))
+            .collect())
+    }
+
+    /// Runs every heading on `threads` threads; `progress` gets the runs
+    /// done so far (over all headings).
+    pub fn run(
+        &self,
+        threads: usize,
+        progress: Option<&(dyn Fn(usize) + Sync)>,
+    ) -> Result<Envelope> {
+        self.validate()?;
+        let pulse_mm = self.scenario.pulse_mm()?;
+        let mut cells = Vec::new();
+        for (j, h) in self.headings_deg.iter().enumerate() {
+            let spec = self.sweep(*h)?;
+            let offset = j * self.runs;
+            let tick = |done: usize| {
+                if let Some(p) = progress {
+                    p(offset + done);
+                }
+            };
+            let t = spec.run(threads, Some(&tick))?;
+            for scheme in &self.schemes {
+                cells.push(cell(&t, *h, scheme, pulse_mm));
+            }
+        }
+        Ok(Envelope { pulse_mm, cells })
+    }
+}
+
+/// One run of a cell (a worst or failing one).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EnvelopeRun {
+    /// Run index (replay it with [`EnvelopeSpec::replay_keys`]).
+    pub run: usize,
+    /// Measured (encoder odometry) final error, mm (NaN if the run failed).
+    pub encoder_sse_mm: f64,
+    /// True final error, mm.
+    pub sse_mm: f64,
+    /// RMSE, mm.
+    pub rmse_mm: f64,
+    /// Inside the band.
+    pub in_band: bool,
+}
+
+/// One (heading, scheme) cell.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EnvelopeCell {
+    /// Direction of steepest ascent, degrees.
+    pub ascent_heading_deg: f64,
+    /// Scheme.
+    pub scheme: String,
+    /// In-band rule the scheme ran with.
+    pub friction: String,
+    /// Runs.
+    pub runs: usize,
+    /// Runs inside the band / runs (a failed run is outside).
+    pub in_band_fraction: f64,
+    /// Largest measured final error, mm.
+    pub worst_encoder_sse_mm: f64,
+    /// Largest true final error, mm.
+    pub worst_sse_mm: f64,
+    /// Median RMSE over the runs, mm.
+    pub median_rmse_mm: f64,
+    /// Runs that failed (no metrics).
+    pub failed: usize,
+    /// Up to [`WORST_RUNS`] runs: every one outside the band first (largest
+    /// measured error first), then the worst inside.
+    pub worst_runs: Vec<EnvelopeRun>,
+    /// Every run outside the band (indices).
+    pub outside_runs: Vec<usize>,
+}
+
+/// The envelope: one cell per (heading, scheme), headings in order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Envelope {
+    /// One encoder pulse of travel, mm.
+    pub pulse_mm: f64,
+    /// The cells.
+    pub cells: Vec<EnvelopeCell>,
+}
+
+/// True if a run's final errors (mm) are inside the band (`pulse_mm` a pulse).
+pub fn in_band(encoder_sse_mm: f64, sse_mm: f64, pulse_mm: f64) -> bool {
+    encoder_sse_mm <= BAND_ENCODER_PULSES * pulse_mm && sse_mm <= BAND_TRUE_PULSES * pulse_mm
+}
+
+fn cell(t: &SweepTable, heading_deg: f64, scheme: &str, pulse_mm: f64) -> EnvelopeCell {
+    let col = |name: &str| t.metric(scheme, name).unwrap_or_default().to_vec();
+    let (enc, sse, rmse) = (col("encoder_sse_mm"), col("sse_mm"), col("rmse_mm"));
+    let n = t.runs;
+    let get = |v: &[f64], k: usize| v.get(k).copied().unwrap_or(f64::NAN);
+    let mut runs: Vec<EnvelopeRun> = (0..n)
+        .map(|k| EnvelopeRun {
+            run: t.first_run + k,
+            encoder_sse_mm: get(&enc, k),
+            sse_mm: get(&sse, k),
+            rmse_mm: get(&rmse, k),
+            in_band: in_band(get(&enc, k), get(&sse, k), pulse_mm),
+        })
+        .collect();
+    let inside = runs.iter().filter(|r| r.in_band).count();
+    let max = |v: &[f64]| {
+        v.iter()
+            .copied()
+            .filter(|x| !x.is_nan())
+            .fold(f64::NAN, f64::max)
+    };
+    let mut r: Vec<f64> = rmse.iter().copied().filter(|x| !x.is_nan()).collect();
+    r.sort_by(f64::total_cmp);
+    // Outside first, then by measured error (a failed run, NaN, first).
+    runs.sort_by(|a, b| {
+        a.in_band.cmp(&b.in_band).then(
+            b.encoder_sse_mm
+                .total_cmp(&a.encoder_sse_mm)
+                .then(b.sse_mm.total_cmp(&a.sse_mm)),
+        )
+    });
+    let outside_runs = runs.iter().filter(|r| !r.in_band).map(|r| r.run).collect();
+    runs.truncate(WORST_RUNS);
+    EnvelopeCell {
+        ascent_heading_deg: heading_deg,
+        scheme: scheme.to_string(),
+        friction: t
+            .scheme(scheme)
+            .map_or_else(String::new, |m| m.friction.clone()),
+        runs: n,
+        in_band_fraction: if n == 0 {
+            f64::NAN
+        } else {
+            inside as f64 / n as f64
+        },
+        worst_encoder_sse_mm: max(&enc),
+        worst_sse_mm: max(&sse),
+        median_rmse_mm: quantile(&r, 0.5),
+        failed: t.failures.iter().filter(|f| f.scheme == scheme).count(),
+        worst_runs: runs,
+        outside_runs,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_band_is_two_measured_and_three_true_pulses() {
+        assert!(in_band(2.0, 3.0, 1.0));
+        assert!(!in_band(2.01, 0.0, 1.0));
+        assert!(!in_band(0.0, 3.01, 1.0));
+        assert!(!in_band(f64::NAN, 0.0, 1.0));
+    }
+
+    #[test]
+    fn replay_keys_rebuild_the_run() {
+        let base = Scenario::paper();
+        let spec = EnvelopeSpec::new(base.clone(), 3);
+        let s = spec.scenario(225.0, 2).unwrap();
+        let keys = spec.replay_keys(225.0, 2).unwrap();
+        let again = base.with_assignments(&keys).unwrap();
+        assert_eq!(again, s);
+        assert_eq!(s.terrain.ascent_heading_deg, 225.0);
+        assert!((0.3..=2.0).contains(&s.trajectory.distance_m));
+    }
+
+    #[test]
+    fn bad_headings_name_the_key() {
+        let mut spec = EnvelopeSpec::new(Scenario::paper(), 1);
+        spec.headings_deg = vec![f64::NAN];
+        assert!(spec
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("headings_deg"));
+        spec.headings_deg.clear();
+        assert!(spec.validate().is_err());
+    }
+}
