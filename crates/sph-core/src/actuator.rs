@@ -40,3 +40,20 @@ pub trait Actuator<T> {
     /// Clears any memory.
     fn reset(&mut self);
 }
+
+/// An actuator that changes nothing: whatever it is commanded, it reports
+/// the [`Actuation`] it holds. For a sample whose control task did not run
+/// (an overrun): the motor keeps the last voltage, and stepping the scheme
+/// through `Held(last)` tells it that one sample passed under that voltage
+/// (its models advance with what the plant really got; the command it
+/// computes is dropped).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Held<T>(pub Actuation<T>);
+
+impl<T: Copy> Actuator<T> for Held<T> {
+    #[inline]
+    fn actuate(&mut self, _input: ActuatorInput<T>) -> Actuation<T> {
+        self.0
+    }
+    fn reset(&mut self) {}
+}

@@ -79,7 +79,7 @@ mod trajectory;
 mod tuning;
 mod zoh;
 
-pub use actuator::{Actuation, Actuator, ActuatorInput};
+pub use actuator::{Actuation, Actuator, ActuatorInput, Held};
 pub use any::{AnyScheme, SchemeName, SCHEME_NAMES};
 pub use biquad::{Biquad, BiquadCoeffs};
 pub use compensator::{HCoeffs, HDesign, HDiscretisation, HFilter};

@@ -9,6 +9,11 @@ use super::linalg::solve;
 use super::robot::Robot;
 use super::{AT_REST_RAD_S, NULL_TWIST};
 
+/// The holding torque of a wheel blocked by an obstacle, N·m at the motor
+/// shaft: finite (the mode rules divide by it), and far beyond anything a
+/// motor or the chassis' weight can exert.
+pub(super) const BLOCKED_NM: f64 = 1e9;
+
 /// What a wheel's friction is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WheelMode {
@@ -47,6 +52,9 @@ impl Robot {
     /// The friction limit a stuck wheel may use (with a relative tolerance
     /// so that a just-accepted mode is not rejected by rounding).
     pub(super) fn stiction_bound(&self, i: usize) -> f64 {
+        if self.blocked[i] {
+            return BLOCKED_NM;
+        }
         self.model.motors[i].stiction_nm * (1.0 + 1e-9) + 1e-15
     }
 

@@ -32,6 +32,8 @@ pub struct Robot {
     pub(super) pending: [VecDeque<(f64, f64)>; 4],
     pub(super) events: u64,
     pub(super) fallbacks: u64,
+    /// Wheels blocked by an obstacle: stuck, held whatever the torque.
+    pub(super) blocked: [bool; 4],
 }
 
 impl Robot {
@@ -59,6 +61,7 @@ impl Robot {
             pending: std::array::from_fn(|_| VecDeque::with_capacity(16)),
             events: 0,
             fallbacks: 0,
+            blocked: [false; 4],
         };
         robot.resolve([true; 4]);
         Ok(robot)
@@ -136,6 +139,26 @@ impl Robot {
                 .push_back((self.t_s + self.model.motors[i].delay_s, v.clamp(-sat, sat)));
         }
         self.apply_due();
+    }
+
+    /// Blocks wheel `wheel` (0–3: FL, FR, BL, BR) by an obstacle now
+    /// (`true`): it stops at once (an inelastic impact: the chassis keeps
+    /// only the motion that does not turn it) and stays stuck whatever the
+    /// torque; or frees it (`false`): its own stiction holds it again, and
+    /// it breaks away when that is exceeded. An index above 3 is ignored.
+    pub fn set_blocked(&mut self, wheel: usize, blocked: bool) {
+        if wheel >= 4 || self.blocked[wheel] == blocked {
+            return;
+        }
+        self.blocked[wheel] = blocked;
+        let mut at_rest = [false; 4];
+        at_rest[wheel] = blocked;
+        self.resolve(at_rest);
+    }
+
+    /// The blocked wheels (see [`set_blocked`](Robot::set_blocked)).
+    pub fn blocked(&self) -> [bool; 4] {
+        self.blocked
     }
 
     /// Integrates to `t_end_s` (≥ the current time).

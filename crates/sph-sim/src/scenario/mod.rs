@@ -1,5 +1,5 @@
-//! Scenarios: robot, motors, terrain, trajectory, controller and friction
-//! compensator, in TOML.
+//! Scenarios: robot, motors, terrain, trajectory, controller, friction
+//! compensator and faults, in TOML.
 //!
 //! A scenario file may give only the keys it changes; every other key comes
 //! from the `paper` scenario (or from the built-in named by an optional
@@ -43,9 +43,9 @@ pub use self::toml::{keys, NumberKey};
 pub use builtin::BUILTIN_NAMES;
 pub use derived::{MotorScheme, DELAY_LINE};
 pub use spec::{
-    ControllerSpec, ExcitationSpec, FrictionSpec, InBandChoice, IntegratorChoice, ModelPreset,
-    ModelSource, ModelSpec, MotorSpec, RobotSpec, Scenario, SimSpec, Spread, Terrain,
-    TrajectorySpec,
+    ControllerSpec, ExcitationSpec, FaultSpec, FrictionSpec, InBandChoice, IntegratorChoice,
+    ModelPreset, ModelSource, ModelSpec, MotorSpec, RobotSpec, Scenario, SimSpec, Spread,
+    StallWheel, Terrain, TrajectorySpec,
 };
 pub use validate::MAX_SAMPLES;
 

@@ -289,6 +289,94 @@ pub struct SimSpec {
     pub substeps: u32,
 }
 
+/// The wheel `faults.stall_wheel` blocks (`none`: no stall).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StallWheel {
+    /// No stall.
+    #[default]
+    None,
+    /// Front left.
+    Fl,
+    /// Front right.
+    Fr,
+    /// Back left.
+    Bl,
+    /// Back right.
+    Br,
+}
+
+impl StallWheel {
+    /// The wheel's index (FL, FR, BL, BR), or `None`.
+    pub fn index(self) -> Option<usize> {
+        match self {
+            StallWheel::None => None,
+            StallWheel::Fl => Some(0),
+            StallWheel::Fr => Some(1),
+            StallWheel::Bl => Some(2),
+            StallWheel::Br => Some(3),
+        }
+    }
+}
+
+name_set!(StallWheel, "faults.stall_wheel", {
+    None => "none",
+    Fl => "fl",
+    Fr => "fr",
+    Bl => "bl",
+    Br => "br",
+});
+
+/// Real-world faults (docs/envelope.md), all off by default. The random
+/// ones are drawn from the run's own stream: a function of the whole
+/// scenario (its TOML text), so the same scenario always meets the same
+/// faults and every draw of a sweep meets its own.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FaultSpec {
+    /// Each control instant moves uniformly within ± this, s (`[0, Ts/2)`).
+    pub sample_jitter_s: f64,
+    /// Probability that a control step is skipped (task overrun): the last
+    /// voltage stays applied and the controller's next step knows one
+    /// sample passed (`[0, 1)`).
+    pub missed_sample_rate: f64,
+    /// Probability that an encoder reading is off by ±1 count for one
+    /// sample, per wheel and sample (`[0, 1]`).
+    pub encoder_glitch_rate: f64,
+    /// The wheel blocked (an obstacle) from `stall_from_s` to `stall_to_s`.
+    pub stall_wheel: StallWheel,
+    /// Start of the stall, s.
+    pub stall_from_s: f64,
+    /// End of the stall, s (≥ `stall_from_s`).
+    pub stall_to_s: f64,
+    /// The true delay of every motor exceeds the model's by this much, s
+    /// (`[0, 1]`).
+    pub extra_delay_s: f64,
+}
+
+impl FaultSpec {
+    /// True if any random fault (jitter, missed samples, glitches) is on.
+    pub fn any_random(&self) -> bool {
+        self.sample_jitter_s > 0.0
+            || self.missed_sample_rate > 0.0
+            || self.encoder_glitch_rate > 0.0
+    }
+}
+
+impl Default for FaultSpec {
+    fn default() -> Self {
+        FaultSpec {
+            sample_jitter_s: 0.0,
+            missed_sample_rate: 0.0,
+            encoder_glitch_rate: 0.0,
+            stall_wheel: StallWheel::None,
+            stall_from_s: 0.0,
+            stall_to_s: 0.0,
+            extra_delay_s: 0.0,
+        }
+    }
+}
+
 /// A complete scenario. Build one with [`Scenario::builtin`],
 /// [`Scenario::from_toml_str`], [`Scenario::from_path`] or [`Scenario::load`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -318,6 +406,8 @@ pub struct Scenario {
     pub excitation: ExcitationSpec,
     /// Integrator.
     pub sim: SimSpec,
+    /// Faults (all off by default).
+    pub faults: FaultSpec,
 }
 
 impl Default for Terrain {
@@ -466,6 +556,7 @@ impl Default for Scenario {
             model: ModelSpec::default(),
             excitation: ExcitationSpec::default(),
             sim: SimSpec::default(),
+            faults: FaultSpec::default(),
         }
     }
 }

@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use super::{InBandChoice, IntegratorChoice, ModelPreset, ModelSource, Scenario};
+use super::{InBandChoice, IntegratorChoice, ModelPreset, ModelSource, Scenario, StallWheel};
 use crate::error::{Error, Result};
 
 /// String-valued keys with a fixed set of values.
@@ -15,6 +15,7 @@ const ENUM_KEYS: &[(&str, &[&str])] = &[
     (ModelSource::KEY, ModelSource::NAMES),
     (InBandChoice::KEY, InBandChoice::NAMES),
     (IntegratorChoice::KEY, IntegratorChoice::NAMES),
+    (StallWheel::KEY, StallWheel::NAMES),
 ];
 
 impl Scenario {

@@ -101,6 +101,54 @@ impl Scenario {
         if self.sim.substeps == 0 || self.sim.substeps > 1000 {
             return Err(Error::key("sim.substeps", "must be in [1, 1000]"));
         }
+        let fa = &self.faults;
+        let ts = self.controller.ts_s;
+        if !(fa.sample_jitter_s.is_finite()
+            && fa.sample_jitter_s >= 0.0
+            && fa.sample_jitter_s < 0.5 * ts)
+        {
+            return Err(Error::key(
+                "faults.sample_jitter_s",
+                format!(
+                    "must be in [0, controller.ts_s/2) = [0, {}) (got {})",
+                    0.5 * ts,
+                    fa.sample_jitter_s
+                ),
+            ));
+        }
+        if !(fa.missed_sample_rate.is_finite() && (0.0..1.0).contains(&fa.missed_sample_rate)) {
+            return Err(Error::key(
+                "faults.missed_sample_rate",
+                format!("must be in [0, 1) (got {})", fa.missed_sample_rate),
+            ));
+        }
+        range(
+            "faults.encoder_glitch_rate",
+            fa.encoder_glitch_rate,
+            0.0,
+            1.0,
+        )?;
+        non_negative("faults.stall_from_s", fa.stall_from_s)?;
+        non_negative("faults.stall_to_s", fa.stall_to_s)?;
+        if fa.stall_to_s < fa.stall_from_s {
+            return Err(Error::key(
+                "faults.stall_to_s",
+                format!(
+                    "must not be before faults.stall_from_s ({} s; got {} s)",
+                    fa.stall_from_s, fa.stall_to_s
+                ),
+            ));
+        }
+        range("faults.extra_delay_s", fa.extra_delay_s, 0.0, 1.0)?;
+        for (i, wheel) in WHEEL_NAMES.iter().enumerate() {
+            let d = m.delay_s + sp.delay_offset_s[i] + fa.extra_delay_s;
+            if d > 1.0 {
+                return Err(Error::key(
+                    "faults.extra_delay_s",
+                    format!("delay of motor {wheel} would be {d} s, beyond 1 s"),
+                ));
+            }
+        }
         let md = &self.model;
         if md.source == ModelSource::Identified {
             positive("model.a", md.a)?;

@@ -4,8 +4,18 @@
 //! [`Scheme::step_counts`] on its reference (whole pulses and a fraction)
 //! and its measured pulses — the firmware's input stage — and the four
 //! voltages are commanded; each reaches its motor `L_i` later.
+//!
+//! With `[faults]` (docs/envelope.md): the control instant of sample `k` is
+//! `k·Ts` plus a uniform jitter (the controller still takes its reference at
+//! `k·Ts`: its clock is the sample counter); a missed sample leaves the last
+//! voltages applied and steps each controller through [`Held`] on its last
+//! reading (so its models advance one sample under the voltage the motor
+//! really kept); a glitch adds ±1 to one reading; the stalled wheel is
+//! blocked in its window (`Robot::set_blocked`); the extra delay is added
+//! to every motor's true delay, not to the model's. The random faults are
+//! drawn from a stream keyed by the scenario itself ([`fault_seed`]).
 
-use sph_core::{FaultKind, Scheme};
+use sph_core::{Actuation, FaultKind, Held, Scheme};
 
 use super::reference::ReferencePose;
 use super::RunResult;
@@ -15,6 +25,7 @@ use crate::names::WHEEL_NAMES;
 use crate::physics::{Robot, WheelMode};
 use crate::scenario::Scenario;
 use crate::series::{MotorSample, Series};
+use crate::sweep::stream::unit;
 
 /// A reference angle as firmware holds it: whole pulses (toward −∞) and
 /// the fraction of a pulse in `[0, 1)`.
@@ -23,6 +34,22 @@ fn reference_counts(reference_rad: f64, rad_per_count: f64) -> (i64, f64) {
     let whole = x.floor();
     (whole as i64, x - whole)
 }
+
+/// The seed of a scenario's fault stream: FNV-1a of its TOML text (the
+/// same scenario always meets the same faults).
+fn fault_seed(s: &Scenario) -> Result<u64> {
+    let text = s.to_toml()?;
+    Ok(text.bytes().fold(0xCBF2_9CE4_8422_2325u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3)
+    }))
+}
+
+/// Dimensions of the fault stream (per sample `k`): jitter, missed sample,
+/// then per wheel a glitch and its sign.
+const DIM_JITTER: u64 = 0;
+const DIM_MISSED: u64 = 1;
+const DIM_GLITCH: u64 = 2;
+const DIM_GLITCH_SIGN: u64 = 6;
 
 /// Runs `scenario.controller.scheme` on `scenario` (validated first).
 pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
@@ -35,7 +62,25 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
     let rad_per_count = enc.rad_per_count();
     let ts = s.controller.ts_s;
     let h = ts / f64::from(s.sim.substeps);
-    let mut robot = Robot::new(s.robot_model()?, s.integrator(ts))?;
+    let faults = &s.faults;
+    let mut model = s.robot_model()?;
+    for m in model.motors.iter_mut() {
+        m.delay_s += faults.extra_delay_s;
+    }
+    let mut robot = Robot::new(model, s.integrator(ts))?;
+    let seed = if faults.any_random() {
+        fault_seed(s)?
+    } else {
+        0
+    };
+    let draw = |k: usize, dim: u64| unit(seed, k as u64, dim);
+    let stall = faults
+        .stall_wheel
+        .index()
+        .filter(|_| faults.stall_to_s > faults.stall_from_s);
+    let (mut stall_on, mut stall_done) = (false, false);
+    let mut last_act = [Actuation::<f64>::default(); 4];
+    let mut last_counts = [0i64; 4];
     let one = s.motor_scheme(scheme)?;
     let mut schemes = [one, one, one, one];
     let mut drives = [s.motor_drive(scheme)?; 4];
@@ -47,7 +92,27 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
 
     for k in 0..=n {
         let t = k as f64 * ts;
-        robot.advance_to(t)?;
+        let t_now = if faults.sample_jitter_s > 0.0 {
+            let j = (2.0 * draw(k, DIM_JITTER) - 1.0) * faults.sample_jitter_s;
+            (t + j).max(robot.time_s())
+        } else {
+            t
+        };
+        if let Some(w) = stall {
+            if !stall_on && faults.stall_from_s <= t_now {
+                robot.advance_to(faults.stall_from_s.max(robot.time_s()))?;
+                robot.set_blocked(w, true);
+                stall_on = true;
+            }
+            if stall_on && !stall_done && faults.stall_to_s <= t_now {
+                robot.advance_to(faults.stall_to_s.max(robot.time_s()))?;
+                robot.set_blocked(w, false);
+                stall_done = true;
+            }
+        }
+        robot.advance_to(t_now)?;
+        let missed =
+            faults.missed_sample_rate > 0.0 && draw(k, DIM_MISSED) < faults.missed_sample_rate;
         let theta = robot.motor_angles_rad();
         let speed = robot.motor_speeds_rad_s();
         let terminal = robot.terminal_voltages_v();
@@ -55,10 +120,35 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
         let refs = mv.motor_angles_rad(&kin, t);
         let mut applied = [0.0; 4];
         for i in 0..4 {
-            let counts = enc.rad_to_counts(theta[i]);
+            let mut counts = enc.rad_to_counts(theta[i]);
+            let dim = i as u64;
+            if faults.encoder_glitch_rate > 0.0
+                && draw(k, DIM_GLITCH + dim) < faults.encoder_glitch_rate
+            {
+                counts += if draw(k, DIM_GLITCH_SIGN + dim) < 0.5 {
+                    -1
+                } else {
+                    1
+                };
+            }
             let (ref_counts, ref_frac) = reference_counts(refs[i], rad_per_count);
             let ctl = &mut schemes[i];
-            let act = ctl.step_counts(ref_counts, ref_frac, counts, rad_per_count, &mut drives[i]);
+            let act = if missed {
+                // The task did not run: the motor keeps its voltage, and the
+                // controller steps once under it on its last reading.
+                let mut held = Held(last_act[i]);
+                ctl.step_counts(
+                    ref_counts,
+                    ref_frac,
+                    last_counts[i],
+                    rad_per_count,
+                    &mut held,
+                )
+            } else {
+                last_counts[i] = counts;
+                ctl.step_counts(ref_counts, ref_frac, counts, rad_per_count, &mut drives[i])
+            };
+            last_act[i] = act;
             let fault = ctl.fault_status();
             if fault.active && fault.last == Some(FaultKind::NonFiniteState) {
                 return Err(Error::Simulation {
@@ -86,7 +176,9 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
                 stuck: modes[i] == WheelMode::Stuck,
             });
         }
-        robot.command(applied);
+        if !missed {
+            robot.command(applied);
+        }
         series
             .chassis
             .push(robot.pose(), robot.body_velocity(), ref_pose.at(t));
