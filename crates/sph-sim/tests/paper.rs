@@ -12,7 +12,9 @@ fn sph_ends_inside_the_band_the_earlier_scheme_outside_and_sph_tracks_better() {
     let s = Scenario::paper();
     let sph = simulate(&s, Some("sp-h")).unwrap().metrics;
     let pid = simulate(&s, Some("sp-pid")).unwrap().metrics;
-    assert_eq!(sph.friction, "hold-load");
+    // sph's default for SP-H (docs/in-band-rules.md): hold the load, and
+    // pulse out of stiction just outside the band.
+    assert_eq!(sph.friction, "hold-load-pulse");
     assert_eq!(pid.friction, "zero");
     assert!(sph.sse_mm <= BAND_MM, "SP-H SSE {} mm", sph.sse_mm);
     assert!(

@@ -140,7 +140,9 @@ pub struct ControllerSpec {
 #[serde(rename_all = "kebab-case")]
 pub enum InBandChoice {
     /// Per scheme: `zero` for the earlier scheme `sp-pid` (as the paper ran
-    /// it), `hold-load` for every other.
+    /// it), `hold-load-pulse` for SP-H (`sp-h`: inside its band over the
+    /// whole operating envelope, docs/envelope.md), `hold-load` for every
+    /// other.
     Auto,
     /// Hold `−d̂`, the load-equivalent voltage from the disturbance estimate.
     HoldLoad,
@@ -159,6 +161,7 @@ impl InBandChoice {
     pub fn resolve(self, scheme: &str) -> InBand {
         match self {
             InBandChoice::Auto if scheme == "sp-pid" => InBand::Zero,
+            InBandChoice::Auto if scheme == "sp-h" => InBand::HoldLoadPulse,
             InBandChoice::Auto | InBandChoice::HoldLoad => InBand::HoldLoad,
             InBandChoice::HoldLoadPulse => InBand::HoldLoadPulse,
             InBandChoice::HoldLast => InBand::HoldLast,
