@@ -1,0 +1,248 @@
+//! The `[faults]` scenario table (docs/envelope.md): each fault does what it
+//! says in the series, SP-H still ends in its band under them, and bad values
+//! are refused naming the key.
+
+use std::process::Command;
+
+use sph_sim::envelope::EnvelopeSpec;
+use sph_sim::{simulate, Metrics, RunResult, Scenario};
+
+/// One encoder pulse of travel, mm: (π/2 rad)·R/n.
+const PULSE_MM: f64 = std::f64::consts::FRAC_PI_2 * 38.0 / 75.0;
+
+fn in_band(m: &Metrics) -> bool {
+    m.encoder_sse_mm <= 2.0 * PULSE_MM && m.sse_mm <= 3.0 * PULSE_MM
+}
+
+fn paper_with(keys: &[&str]) -> RunResult {
+    let s = Scenario::paper().with_assignments(keys).unwrap();
+    simulate(&s, Some("sp-h")).unwrap()
+}
+
+/// Samples of the motion phase (before the hold), where every voltage
+/// changes from one sample to the next.
+fn motion_samples(r: &RunResult) -> usize {
+    let n = r.series.len();
+    let hold = r.scenario.trajectory.hold_s;
+    let t_end = r.series.time_s[n - 1];
+    r.series.time_s.iter().filter(|t| **t < t_end - hold).count()
+}
+
+/// `k` of `n` Bernoulli(p) trials is within 4 standard deviations of `n·p`.
+fn binomial_ok(k: usize, n: usize, p: f64) -> bool {
+    let mean = n as f64 * p;
+    let sd = (n as f64 * p * (1.0 - p)).sqrt();
+    (k as f64 - mean).abs() <= 4.0 * sd
+}
+
+#[test]
+fn every_fault_is_off_by_default() {
+    let s = Scenario::paper();
+    let f = &s.faults;
+    assert_eq!(
+        (
+            f.sample_jitter_s,
+            f.missed_sample_rate,
+            f.encoder_glitch_rate,
+            f.extra_delay_s
+        ),
+        (0.0, 0.0, 0.0, 0.0)
+    );
+    assert_eq!(f.stall_wheel, sph_sim::scenario::StallWheel::None);
+    // And the scenario file says so.
+    let text = s.to_toml().unwrap();
+    assert!(text.contains("[faults]") && text.contains("stall_wheel = \"none\""));
+}
+
+#[test]
+fn glitches_move_one_reading_by_one_count_at_the_rate_asked() {
+    let r = paper_with(&["faults.encoder_glitch_rate = 0.05"]);
+    let again = paper_with(&["faults.encoder_glitch_rate = 0.05"]);
+    assert_eq!(r.metrics, again.metrics, "the fault stream is the run's own");
+    let rpc = std::f64::consts::FRAC_PI_2;
+    let (mut off, mut n) = (0, 0);
+    for m in &r.series.motors {
+        for k in 0..m.counts.len() {
+            let true_counts = (m.angle_rad[k] / rpc).floor();
+            let d = m.counts[k] - true_counts;
+            assert!(d.abs() <= 1.0, "a glitch is one count: {d}");
+            off += usize::from(d != 0.0);
+            n += 1;
+        }
+    }
+    assert!(binomial_ok(off, n, 0.05), "{off} glitches in {n} readings");
+    assert!(in_band(&r.metrics), "{:?}", r.metrics);
+}
+
+#[test]
+fn a_missed_sample_keeps_the_voltage_and_the_models_in_step() {
+    let clean = paper_with(&[]);
+    let r = paper_with(&["faults.missed_sample_rate = 0.1"]);
+    let n = motion_samples(&r);
+    // During the motion every voltage changes each sample; a missed one
+    // repeats the last.
+    let m0 = &r.series.motors[0];
+    let repeats = (1..n)
+        .filter(|&k| m0.applied_v[k] == m0.applied_v[k - 1])
+        .count();
+    let clean_repeats = (1..n)
+        .filter(|&k| clean.series.motors[0].applied_v[k] == clean.series.motors[0].applied_v[k - 1])
+        .count();
+    assert!(clean_repeats <= 2, "{clean_repeats}");
+    assert!(binomial_ok(repeats, n - 1, 0.1), "{repeats} of {n}");
+    // The models advanced under the voltage the motor kept: the model error
+    // stays as small as without the fault (within a pulse), not a sample of
+    // motion off for every miss.
+    let worst = |r: &RunResult| {
+        r.series.motors[0].model_error_rad[..n]
+            .iter()
+            .fold(0.0f64, |a, b| a.max(b.abs()))
+    };
+    assert!(
+        worst(&r) <= worst(&clean) + std::f64::consts::FRAC_PI_2,
+        "{} vs {}",
+        worst(&r),
+        worst(&clean)
+    );
+    assert!(in_band(&r.metrics), "{:?}", r.metrics);
+}
+
+#[test]
+fn jitter_changes_the_run_within_its_bound_and_stays_in_band() {
+    let clean = paper_with(&[]);
+    let r = paper_with(&["faults.sample_jitter_s = 0.002"]);
+    assert_ne!(r.metrics.rmse_mm, clean.metrics.rmse_mm);
+    // 2 ms at 0.1 m/s is 0.2 mm of reference: the tracking hardly moves.
+    assert!((r.metrics.rmse_mm - clean.metrics.rmse_mm).abs() < 0.5);
+    assert!(in_band(&r.metrics), "{:?}", r.metrics);
+}
+
+#[test]
+fn the_envelope_under_jitter_missed_samples_and_glitches_stays_in_band() {
+    // 8 headings × 6 draws (a fixed seed) with 2 ms jitter, 1 % missed
+    // samples and 1 % glitches: every run in band, as the fault-free ones.
+    let faults = [
+        "faults.sample_jitter_s = 0.002",
+        "faults.missed_sample_rate = 0.01",
+        "faults.encoder_glitch_rate = 0.01",
+    ];
+    let base = Scenario::paper().with_assignments(&faults).unwrap();
+    let mut spec = EnvelopeSpec::new(base, 6);
+    spec.schemes = vec!["sp-h".into()];
+    spec.seed = 16;
+    let e = spec.run(2, None).unwrap();
+    for c in &e.cells {
+        assert_eq!(
+            c.in_band_fraction, 1.0,
+            "{}°: runs {:?}",
+            c.ascent_heading_deg, c.outside_runs
+        );
+    }
+}
+
+#[test]
+fn a_one_second_stall_saturates_nothing_and_the_wheels_end_in_band() {
+    let clean = paper_with(&[]);
+    let r = paper_with(&[
+        "faults.stall_wheel = \"fl\"",
+        "faults.stall_from_s = 4",
+        "faults.stall_to_s = 5",
+    ]);
+    let ts = r.scenario.controller.ts_s;
+    let at = |t: f64| (t / ts).round() as usize;
+    let fl = &r.series.motors[0];
+    // Blocked: stuck, at rest, its angle frozen through the window.
+    for k in at(4.0) + 1..at(5.0) {
+        assert_eq!(fl.stuck[k], 1.0, "k={k}");
+        assert_eq!(fl.speed_rad_s[k], 0.0);
+        assert_eq!(fl.angle_rad[k], fl.angle_rad[at(4.0) + 1]);
+    }
+    let sat = r.scenario.motor.saturation_v;
+    // A blocked motor's load is what it is driven with: |d̂| stays within
+    // the ±8.7 V the drive can apply, and H's output (d̂ through the
+    // filter's transient) within twice that: nothing integrates the
+    // growing error.
+    for (w, m) in r.series.motors.iter().enumerate() {
+        let max = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        assert!(max(&m.disturbance_estimate_v) <= sat, "wheel {w}");
+        assert!(max(&m.h_v) <= 2.0 * sat, "wheel {w}: {}", max(&m.h_v));
+    }
+    // After it clears, no voltage step beyond the largest one the fault-free
+    // run takes (its start) plus the released wheels' own catch-up,
+    // bounded by the saturation change of one sample.
+    let clean_step = clean.series.motors[0]
+        .applied_v
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(0.0, f64::max);
+    for (w, m) in r.series.motors.iter().enumerate() {
+        let after = m.applied_v[at(5.0)..at(6.0)]
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max);
+        assert!(after <= 2.5 * clean_step, "wheel {w}: {after} V vs {clean_step} V");
+    }
+    // Back in the band by the end, as measured by the encoders. (The true
+    // pose is off by the chassis' turn during the stall, which wheel-angle
+    // references cannot see: docs/envelope.md.)
+    assert!(
+        r.metrics.encoder_sse_mm <= 2.0 * PULSE_MM,
+        "{:?}",
+        r.metrics
+    );
+    let rpc = std::f64::consts::FRAC_PI_2;
+    let n = r.series.len();
+    for m in &r.series.motors {
+        let e = (m.reference_rad[n - 1] - m.measured_rad[n - 1]) / rpc;
+        assert!(e.abs() <= 2.0, "a wheel ends {e} pulses off");
+    }
+}
+
+#[test]
+fn extra_delay_is_absorbed_by_the_disturbance_estimate_and_stays_in_band() {
+    // The true delay exceeds the model's: during the ramps the model error
+    // is the mismatch, which SP-H's H takes as a disturbance and rejects, so
+    // the peak error grows with the extra delay but only by a fraction of a
+    // millimetre, and every run ends in band (docs/envelope.md).
+    let peaks: Vec<f64> = [0.0, 0.02, 0.05]
+        .iter()
+        .map(|d| {
+            let r = paper_with(&[&format!("faults.extra_delay_s = {d}")]);
+            assert!(in_band(&r.metrics), "{d} s: {:?}", r.metrics);
+            r.metrics.max_error_mm
+        })
+        .collect();
+    assert!(peaks[0] < peaks[1] && peaks[1] < peaks[2], "{peaks:?}");
+    assert!(peaks[2] - peaks[0] < 2.0, "{peaks:?}");
+}
+
+#[test]
+fn bad_fault_values_name_the_key_on_one_line_and_exit_2() {
+    for (set, key) in [
+        ("faults.sample_jitter_s=0.02", "faults.sample_jitter_s"),
+        ("faults.sample_jitter_s=-0.001", "faults.sample_jitter_s"),
+        ("faults.missed_sample_rate=1", "faults.missed_sample_rate"),
+        ("faults.encoder_glitch_rate=1.5", "faults.encoder_glitch_rate"),
+        ("faults.stall_wheel=\"fx\"", "faults.stall_wheel"),
+        ("faults.stall_wheel=3", "faults.stall_wheel"),
+        ("faults.stall_from_s=-1", "faults.stall_from_s"),
+        ("faults.stall_to_s=nan", "faults.stall_to_s"),
+        ("faults.extra_delay_s=-0.01", "faults.extra_delay_s"),
+        ("faults.extra_delay_s=0.99", "faults.extra_delay_s"),
+        ("faults.jitter_s=0.001", "faults.jitter_s"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_sph-sim"))
+            .args(["run", "paper", "--set", set])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{set}: {err}");
+        assert_eq!(err.lines().count(), 1, "{set}: {err}");
+        assert!(err.contains(key), "{set}: {err}");
+    }
+    // A stall ending before it starts names its end.
+    let e = Scenario::paper()
+        .with_assignments(&["faults.stall_from_s = 5", "faults.stall_to_s = 4"])
+        .unwrap_err();
+    assert!(e.to_string().starts_with("faults.stall_to_s"), "{e}");
+}
