@@ -11,6 +11,9 @@ state, so it works headless (no display needed) and in notebooks.
   and SP-H against |Δ(jω)| (eq. 24) for a rotational inertia 4·J0.
 - :func:`fig9`: the slope experiment of Section 7, the earlier scheme
   (SP-PID, zero in the band) against SP-H on the 15° ramp with 7.08 kg.
+- :func:`envelope`: the operating envelope (docs/envelope.md), the fraction
+  of runs ending inside the band against the slope and against its heading,
+  SP-PID against SP-H, from a live sweep (:func:`envelope_sweep`).
 
 Units: angles in motor-shaft rad, positions in m (detail in mm), voltages
 in V, time in s, frequencies in rad/s.
@@ -234,6 +237,84 @@ def fig9(
 
     title = f"Fig. 9 — scenario {first.scenario.name!r}: {first.scenario.description}"
     fig.suptitle(textwrap.fill(title, 110), fontsize=9)
+    return fig
+
+
+#: The envelope's ranges (issue 16): slope, payload, motor and delay spread,
+#: and the keys drawn besides (the heading of the slope, the trajectory).
+ENVELOPE_VARY: Dict[str, Any] = {
+    "terrain.ascent_heading_deg": (0.0, 360.0),
+    "trajectory.distance_m": (0.3, 2.0),
+    "trajectory.heading_deg": (0.0, 360.0),
+}
+
+
+def envelope_sweep(
+    n: int = 2000, seed: int = 0, schemes: Sequence[str] = ("sp-pid", "sp-h"), **kw: Any
+) -> "sph.SweepResult":
+    """The envelope as one sweep of ``n`` draws: slope 0–20°, payload
+    0–3.28 kg, ±10 % motor spread, ±5 ms delay spread, the slope's heading
+    0–360°, trajectories of 0.3–2 m at any heading. ``kw`` goes to
+    :func:`sph.sweep` (``threads``, ``executor``, ...)."""
+    return sph.sweep(
+        "paper",
+        n,
+        seed=seed,
+        schemes=list(schemes),
+        slope_deg=(0.0, 20.0),
+        payload_kg=(0.0, 3.28),
+        motor_spread=0.1,
+        delay_spread_s=0.005,
+        vary=ENVELOPE_VARY,
+        **kw,
+    )
+
+
+def envelope_in_band(r: "sph.SweepResult", scheme: str) -> npt.NDArray[np.bool_]:
+    """Per run: inside the band as the envelope counts it (the measured
+    error at the end within ±2 encoder pulses and the true one within 3).
+    A failed run is not."""
+    pulse = float(r.scenario.pulse_mm)
+    m = r.metrics[scheme]
+    with np.errstate(invalid="ignore"):
+        return np.asarray((m["encoder_sse_mm"] <= 2.0 * pulse) & (m["sse_mm"] <= 3.0 * pulse), dtype=bool)
+
+
+def _binned(x: npt.NDArray[np.float64], ok: npt.NDArray[np.bool_], edges: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    idx = np.clip(np.digitize(x, edges) - 1, 0, len(edges) - 2)
+    return np.array([ok[idx == b].mean() if np.any(idx == b) else np.nan for b in range(len(edges) - 1)])
+
+
+def envelope(result: Optional["sph.SweepResult"] = None, n: int = 2000, seed: int = 0) -> "Figure":
+    """The operating envelope: in-band fraction (%) against the slope (2°
+    bins) and against the heading of the slope (eight 45° sectors centred on
+    0°, 45°, … 315°; 0° = the robot's 0° points uphill), one line per scheme.
+    Without ``result`` it runs :func:`envelope_sweep` (``n`` draws)."""
+    r = result if result is not None else envelope_sweep(n, seed)
+    slope = np.asarray(r.parameters["slope_deg"], dtype=float)
+    heading = np.mod(np.asarray(r.parameters["terrain.ascent_heading_deg"], dtype=float) + 22.5, 360.0) - 22.5
+    slope_edges = np.linspace(0.0, 20.0, 11)
+    heading_edges = np.linspace(-22.5, 337.5, 9)
+    fig = _figure(figsize=(10, 4), layout="constrained")
+    ax1, ax2 = fig.subplots(1, 2, sharey=True)
+    for s in r.schemes:
+        ok = envelope_in_band(r, s)
+        label = f"{LABELS.get(s, s)}: {100 * ok.mean():.1f} %"
+        c = COLOURS.get(s)
+        ax1.plot(0.5 * (slope_edges[1:] + slope_edges[:-1]), 100 * _binned(slope, ok, slope_edges), "o-", color=c, label=label)
+        ax2.plot(0.5 * (heading_edges[1:] + heading_edges[:-1]), 100 * _binned(heading, ok, heading_edges), "s-", color=c, label=label)
+    ax1.set(xlabel="slope (°)", ylabel="runs ending in band (%)", title="Against the slope")
+    ax2.set(xlabel="heading of the slope's ascent (°; 0 = the robot's 0° uphill)", title="Against the heading")
+    ax2.set_xticks(np.arange(0, 360, 45))
+    for a in (ax1, ax2):
+        a.set_ylim(-2, 102)
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=8, loc="lower left")
+    fig.suptitle(
+        f"Operating envelope: {r.n} runs (seed {r.seed}), slope 0–20°, payload 0–3.28 kg, ±10 % motors, "
+        "±5 ms delays, 0.3–2 m at any heading; in band: measured ±2 pulses, true ±3",
+        fontsize=9,
+    )
     return fig
 
 

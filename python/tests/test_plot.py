@@ -86,3 +86,55 @@ def test_figures_cli_writes_pngs(tmp_path: Path) -> None:
         text=True,
     )
     assert bad.returncode == 2 and "invalid choice" in bad.stderr
+
+
+def test_envelope_plots_a_live_sweep_and_counts_the_band_as_the_cli() -> None:
+    r = plot.envelope_sweep(6, seed=2, threads=2)
+    assert r.schemes == ["sp-pid", "sp-h"]
+    ok = plot.envelope_in_band(r, "sp-h")
+    pulse = float(r.scenario.pulse_mm)
+    m = r.metrics["sp-h"]
+    p = r.parameters
+    for i in range(r.n):
+        # Each run again, from its drawn keys, through sph.simulate: the
+        # band as the envelope counts it (measured ±2 pulses, true ±3).
+        one = sph.simulate(
+            sph.Scenario(
+                "paper",
+                {
+                    "terrain.slope_deg": float(p["slope_deg"][i]),
+                    "robot.payload_kg": float(p["payload_kg"][i]),
+                    "terrain.ascent_heading_deg": float(p["terrain.ascent_heading_deg"][i]),
+                    "trajectory.distance_m": float(p["trajectory.distance_m"][i]),
+                    "trajectory.heading_deg": float(p["trajectory.heading_deg"][i]),
+                    "spread": {
+                        k: [float(x) for x in p[k][i]]
+                        for k in (
+                            "torque_constant_scale",
+                            "rotor_inertia_scale",
+                            "viscous_scale",
+                            "stiction_scale",
+                            "coulomb_scale",
+                            "delay_offset_s",
+                        )
+                    },
+                },
+            ),
+            "sp-h",
+        )
+        inside = one.metrics["encoder_sse_mm"] <= 2 * pulse and one.metrics["sse_mm"] <= 3 * pulse
+        assert bool(ok[i]) == inside, i
+        assert one.metrics["sse_mm"] == m["sse_mm"][i]
+    assert 0.3 <= r.parameters["trajectory.distance_m"].min() <= r.parameters["trajectory.distance_m"].max() <= 2.0
+    fig = plot.envelope(r)
+    a1, a2 = fig.axes[:2]
+    assert len(a1.lines) == 2 and len(a2.lines) == 2
+    assert "SP-H" in a1.get_legend().get_texts()[1].get_text()
+
+
+def test_faults_pass_through_scenario_overrides() -> None:
+    s = sph.Scenario("paper", {"faults.encoder_glitch_rate": 0.05, "faults.stall_wheel": "fl"})
+    d = s.to_dict()["faults"]
+    assert d["encoder_glitch_rate"] == 0.05 and d["stall_wheel"] == "fl"
+    with pytest.raises(sph.ParameterError, match="faults.missed_sample_rate"):
+        sph.Scenario("paper", {"faults.missed_sample_rate": 1.0})
