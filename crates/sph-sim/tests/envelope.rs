@@ -82,7 +82,10 @@ fn sph_defaults_to_the_pulse_rule_the_earlier_scheme_to_zero() {
         simulate(&s, Some("sp-h")).unwrap().metrics.friction,
         "hold-load-pulse"
     );
-    assert_eq!(simulate(&s, Some("sp-pid")).unwrap().metrics.friction, "zero");
+    assert_eq!(
+        simulate(&s, Some("sp-pid")).unwrap().metrics.friction,
+        "zero"
+    );
 }
 
 #[test]
@@ -120,11 +123,23 @@ fn envelope_cells_agree_with_their_runs_replayed() {
 #[test]
 fn envelope_cli_json_has_the_issue_keys() {
     let out = Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-        .args(["envelope", "--runs", "1", "--seed", "3", "--schemes", "sp-pid,sp-h"])
+        .args([
+            "envelope",
+            "--runs",
+            "1",
+            "--seed",
+            "3",
+            "--schemes",
+            "sp-pid,sp-h",
+        ])
         .args(["--threads", "2", "--json"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let cells = v["cells"].as_array().unwrap();
     assert_eq!(cells.len(), 16, "8 headings × 2 schemes");
@@ -144,7 +159,10 @@ fn envelope_cli_json_has_the_issue_keys() {
         assert_eq!(c["scheme"], ["sp-pid", "sp-h"][j % 2]);
         assert_eq!(c["runs"], 1);
         let replay = c["worst_runs"][0]["replay"].as_str().unwrap();
-        assert!(replay.starts_with("sph-sim run paper --scheme "), "{replay}");
+        assert!(
+            replay.starts_with("sph-sim run paper --scheme "),
+            "{replay}"
+        );
         assert!(replay.contains("--set trajectory.heading_deg="), "{replay}");
     }
     // Bad input: one line naming what is wrong, exit 2.

@@ -25,7 +25,11 @@ fn motion_samples(r: &RunResult) -> usize {
     let n = r.series.len();
     let hold = r.scenario.trajectory.hold_s;
     let t_end = r.series.time_s[n - 1];
-    r.series.time_s.iter().filter(|t| **t < t_end - hold).count()
+    r.series
+        .time_s
+        .iter()
+        .filter(|t| **t < t_end - hold)
+        .count()
 }
 
 /// `k` of `n` Bernoulli(p) trials is within 4 standard deviations of `n·p`.
@@ -58,7 +62,10 @@ fn every_fault_is_off_by_default() {
 fn glitches_move_one_reading_by_one_count_at_the_rate_asked() {
     let r = paper_with(&["faults.encoder_glitch_rate = 0.05"]);
     let again = paper_with(&["faults.encoder_glitch_rate = 0.05"]);
-    assert_eq!(r.metrics, again.metrics, "the fault stream is the run's own");
+    assert_eq!(
+        r.metrics, again.metrics,
+        "the fault stream is the run's own"
+    );
     let rpc = std::f64::consts::FRAC_PI_2;
     let (mut off, mut n) = (0, 0);
     for m in &r.series.motors {
@@ -168,19 +175,24 @@ fn a_one_second_stall_saturates_nothing_and_the_wheels_end_in_band() {
         assert!(max(&m.h_v) <= 2.0 * sat, "wheel {w}: {}", max(&m.h_v));
     }
     // After it clears, no voltage step beyond the largest one the fault-free
-    // run takes (its start) plus the released wheels' own catch-up,
-    // bounded by the saturation change of one sample.
+    // run takes (the trajectory's start), but for eq. 38's minimum kick
+    // reversing sign (2·V_f^min) on a wheel the released chassis pushes past
+    // its reference.
     let clean_step = clean.series.motors[0]
         .applied_v
         .windows(2)
         .map(|w| (w[1] - w[0]).abs())
         .fold(0.0, f64::max);
+    let kick_flip = 2.0 * r.scenario.friction.min_v;
     for (w, m) in r.series.motors.iter().enumerate() {
         let after = m.applied_v[at(5.0)..at(6.0)]
             .windows(2)
             .map(|w| (w[1] - w[0]).abs())
             .fold(0.0, f64::max);
-        assert!(after <= 2.5 * clean_step, "wheel {w}: {after} V vs {clean_step} V");
+        assert!(
+            after <= clean_step.max(kick_flip) + 1e-9,
+            "wheel {w}: {after} V vs {clean_step} V"
+        );
     }
     // Back in the band by the end, as measured by the encoders. (The true
     // pose is off by the chassis' turn during the stall, which wheel-angle
@@ -222,7 +234,10 @@ fn bad_fault_values_name_the_key_on_one_line_and_exit_2() {
         ("faults.sample_jitter_s=0.02", "faults.sample_jitter_s"),
         ("faults.sample_jitter_s=-0.001", "faults.sample_jitter_s"),
         ("faults.missed_sample_rate=1", "faults.missed_sample_rate"),
-        ("faults.encoder_glitch_rate=1.5", "faults.encoder_glitch_rate"),
+        (
+            "faults.encoder_glitch_rate=1.5",
+            "faults.encoder_glitch_rate",
+        ),
         ("faults.stall_wheel=\"fx\"", "faults.stall_wheel"),
         ("faults.stall_wheel=3", "faults.stall_wheel"),
         ("faults.stall_from_s=-1", "faults.stall_from_s"),

@@ -28,7 +28,7 @@ pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
     let paper = is_paper_setup(s);
     let _ = write!(
         o,
-        "{:8} {:10} {:>8} {:>8} {:>8} {:>10} {:>9} {:>7} {:>9}",
+        "{:8} {:15} {:>8} {:>8} {:>8} {:>10} {:>9} {:>7} {:>9}",
         "scheme",
         "in-band",
         "SSE mm",
@@ -47,7 +47,7 @@ pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
         let m = &r.metrics;
         let _ = write!(
             o,
-            "{:8} {:10} {:>8.2} {:>8.2} {:>8.2} {:>10.2} {:>9} {:>7.1} {:>9}",
+            "{:8} {:15} {:>8.2} {:>8.2} {:>8.2} {:>10.2} {:>9} {:>7.1} {:>9}",
             m.scheme,
             m.friction,
             m.sse_mm,
