@@ -223,6 +223,38 @@ mod tests {
     }
 
     #[test]
+    fn every_row_drives_the_models_as_docs_model_inputs_says() {
+        // (rule, V_r, e, d̂) → (applied, models), docs/model-inputs.md's table.
+        let pi = core::f64::consts::PI;
+        let cases: [(InBand, f64, f64, f64, f64, f64); 7] = [
+            // Minimum kick: the plant gets V_f^min, the models V_r.
+            (InBand::HoldLoad, 0.3, 10.0, -1.0, 0.9, 0.3),
+            (InBand::HoldLoad, -0.3, -10.0, -1.0, -0.9, -0.3),
+            // Coulomb offset: V_r + V_f^K to the plant, V_r to the models.
+            (InBand::Zero, 2.0, 10.0, 0.0, 2.2898, 2.0),
+            // In band: Zero and HoldLast keep V_r for the models.
+            (InBand::Zero, 0.4, 1.0, -1.0, 0.0, 0.4),
+            (InBand::HoldLast, 0.4, 1.0, -1.0, 0.0, 0.4),
+            // HoldLoad, HoldLoadPulse: the held −d̂ for both.
+            (InBand::HoldLoad, 0.4, 1.0, -1.0, 1.0, 1.0),
+            (InBand::HoldLoadPulse, 0.4, 0.5 * pi, -1.0, 1.0, 1.0),
+        ];
+        for (rule, vr, e, d, applied, models) in cases {
+            let mut dr = Drive::<f64>::new(Some(FrictionParams::paper(rule)), 8.7).unwrap();
+            let a = dr.actuate(ActuatorInput {
+                command_v: vr,
+                error_rad: e,
+                disturbance_estimate_v: d,
+            });
+            assert!(
+                (a.applied_v - applied).abs() < 1e-12,
+                "{rule:?} {vr}: {a:?}"
+            );
+            assert!((a.linear_v - models).abs() < 1e-12, "{rule:?} {vr}: {a:?}");
+        }
+    }
+
+    #[test]
     fn holding_the_load_drives_the_models_with_the_held_voltage() {
         let mut d = Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLoad)), 8.7).unwrap();
         let inside = ActuatorInput {

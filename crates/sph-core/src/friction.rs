@@ -74,10 +74,6 @@ pub const PULSE_STEP_V: f64 = 0.15;
 /// paper's 0.9 V: beyond the 8.7 V saturation).
 pub const PULSE_MAX_MIN_V: f64 = 10.0;
 
-/// Minimum-kick row: drive the models with `V_c − V_f^K·sign(V_c)` (what
-/// reaches the plant) instead of `V_r`.
-const MIN_KICK_MODELS_SEE_PLANT: bool = false;
-
 /// What drives the predictor's models for one output of the compensator
 /// (docs/model-inputs.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -225,10 +221,10 @@ impl<T: Real> FrictionCompensator<T> {
 
     /// [`compensate`](Self::compensate), and what the models must be driven
     /// by (docs/model-inputs.md): the held `−d̂` while a load-holding rule
-    /// holds, otherwise the output minus the Coulomb offset `V_f^K·sign(V_c)`
-    /// the plant's friction takes (the third row's `V_c − V_f^K·sign(V_r)` is
-    /// exactly `V_r`; in the minimum-kick row it is `V_f^min − V_f^K`, what
-    /// reaches the plant, not `V_r`).
+    /// holds; otherwise the offset `V_c − V_r` the compensator added, so
+    /// that the models see `sat(V_c) − (V_c − V_r)`: the command, minus what
+    /// saturation removed (in the minimum-kick row too, where feeding them
+    /// `V_c − V_f^K·sign(V_c)` instead was measured worse).
     #[inline]
     pub fn compensate_for_models(
         &mut self,
@@ -277,24 +273,15 @@ impl<T: Real> FrictionCompensator<T> {
             // magnitude, with the sign of V_r (`V_r + V_f^K·sign(V_r)` is
             // exactly `sign(V_r)·(|V_r| + V_f^K)`).
             let kicked = command_v.abs_val() + c.coulomb_v;
-            let min_kick = kicked <= c.min_v;
-            let magnitude = if min_kick { c.min_v } else { kicked };
+            let magnitude = if kicked <= c.min_v { c.min_v } else { kicked };
             let v = if command_v < T::ZERO {
                 -magnitude
             } else {
                 magnitude
             };
-            if min_kick && MIN_KICK_MODELS_SEE_PLANT {
-                // What reaches the plant: V_c − V_f^K·sign(V_c).
-                let k = if command_v < T::ZERO {
-                    -c.coulomb_v
-                } else {
-                    c.coulomb_v
-                };
-                (v, ModelDrive::Offset(k))
-            } else {
-                (v, ModelDrive::Offset(v - command_v))
-            }
+            // The models get `V_r` in both rows (docs/model-inputs.md: in the
+            // minimum-kick row `V_c − V_f^K·sign(V_c)` was measured worse).
+            (v, ModelDrive::Offset(v - command_v))
         };
         self.last_v = v;
         (v, m)
