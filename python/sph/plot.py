@@ -299,7 +299,7 @@ def envelope(result: Optional["sph.SweepResult"] = None, n: int = 2000, seed: in
     ax1, ax2 = fig.subplots(1, 2, sharey=True)
     for s in r.schemes:
         ok = envelope_in_band(r, s)
-        label = f"{LABELS.get(s, s)}: {100 * ok.mean():.1f} %"
+        label = f"{LABELS.get(s, s)}: {100 * ok.mean():.2f} % in band"
         c = COLOURS.get(s)
         ax1.plot(0.5 * (slope_edges[1:] + slope_edges[:-1]), 100 * _binned(slope, ok, slope_edges), "o-", color=c, label=label)
         ax2.plot(0.5 * (heading_edges[1:] + heading_edges[:-1]), 100 * _binned(heading, ok, heading_edges), "s-", color=c, label=label)
@@ -310,11 +310,13 @@ def envelope(result: Optional["sph.SweepResult"] = None, n: int = 2000, seed: in
         a.set_ylim(-2, 102)
         a.grid(True, alpha=0.3)
         a.legend(fontsize=8, loc="lower left")
-    fig.suptitle(
+    import textwrap
+
+    title = (
         f"Operating envelope: {r.n} runs (seed {r.seed}), slope 0–20°, payload 0–3.28 kg, ±10 % motors, "
-        "±5 ms delays, 0.3–2 m at any heading; in band: measured ±2 pulses, true ±3",
-        fontsize=9,
+        "±5 ms delays, 0.3–2 m at any heading; in band: measured error ±2 pulses, true ±3"
     )
+    fig.suptitle(textwrap.fill(title, 110), fontsize=9)
     return fig
 
 

@@ -321,7 +321,7 @@ mod tests {
         // 27 of 4·81 motor samples at the limit.
         assert!((m.saturated_fraction - 27.0 / 324.0).abs() < 1e-15);
         assert_eq!(m.slope_estimate_deg, Some(0.0));
-        assert_eq!(m.friction, "hold-load");
+        assert_eq!(m.friction, "hold-load-pulse"); // sp-h's default rule
         assert!((m.duration_s - 2.0).abs() < 1e-12);
         assert_eq!(m.hold_breakaways, 0);
         // Stretched to 14 s (the paper's move ends at 10.5 s = sample 60):
