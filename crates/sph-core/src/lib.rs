@@ -79,7 +79,7 @@ mod trajectory;
 mod tuning;
 mod zoh;
 
-pub use actuator::{Actuation, Actuator, ActuatorInput};
+pub use actuator::{Actuation, Actuator, ActuatorInput, Held};
 pub use any::{AnyScheme, SchemeName, SCHEME_NAMES};
 pub use biquad::{Biquad, BiquadCoeffs};
 pub use compensator::{HCoeffs, HDesign, HDiscretisation, HFilter};
@@ -93,7 +93,10 @@ pub use dsmc_is::{
 pub use encoder::{wrap_diff_u16, wrap_diff_u32, CountTracker, Encoder, PAPER_COUNTS_PER_TURN};
 pub use error::{Error, Reason, Result};
 pub use frame::FrameCoeffs;
-pub use friction::{FrictionCoeffs, FrictionCompensator, FrictionParams, InBand};
+pub use friction::{
+    FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, ModelDrive, PULSE_MAX_MIN_V,
+    PULSE_PERIOD_SAMPLES, PULSE_REST_SAMPLES, PULSE_STEP_V,
+};
 pub use iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs, Poly, IIR_MAX_ORDER};
 pub use input::{FaultKind, FaultStatus, Sample, Tracker};
 pub use kinematics::Mecanum;

@@ -45,13 +45,17 @@ fn no_arguments_compares_the_paper_and_writes_paper_mcap() {
     ] {
         assert!(text.contains(want), "{want} missing in\n{text}");
     }
-    // The headline: sp-pid (zero), sp-h (hold-load), sp-h (hold-last).
+    // The headline: sp-pid (zero), sp-h (hold-load-pulse, hold-load,
+    // hold-last).
     let rows: Vec<&str> = text
         .lines()
         .filter(|l| (l.starts_with("sp-pid ") || l.starts_with("sp-h ")) && l.contains('│'))
         .collect();
-    assert_eq!(rows.len(), 3, "{text}");
-    for (row, rule) in rows.iter().zip(["zero", "hold-load", "hold-last"]) {
+    assert_eq!(rows.len(), 4, "{text}");
+    for (row, rule) in rows
+        .iter()
+        .zip(["zero", "hold-load-pulse", "hold-load", "hold-last"])
+    {
         assert_eq!(row.split_whitespace().nth(1), Some(rule), "{row}");
     }
     // One logged run per scheme.
@@ -78,9 +82,10 @@ fn json_output_has_the_contract_keys() {
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let runs = v["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 3);
+    assert_eq!(runs.len(), 4);
     for (r, (scheme, rule)) in runs.iter().zip([
         ("sp-pid", "zero"),
+        ("sp-h", "hold-load-pulse"),
         ("sp-h", "hold-load"),
         ("sp-h", "hold-last"),
     ]) {

@@ -8,9 +8,11 @@
 //! | `paper` | `paper fig5|fig6|fig7` |
 //! | `identify` | `identify LOG.mcap` |
 //! | `sweep` | `sweep` |
+//! | `envelope` | `envelope` |
 //! | `export` | `export CONFIG.toml --rust|--c` |
 
 mod args;
+mod envelope;
 mod export;
 mod identify;
 mod paper;
@@ -85,6 +87,7 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
             Ok(())
         }
         Some(Command::Sweep(a)) => sweep::sweep(o, a),
+        Some(Command::Envelope(a)) => envelope::envelope(o, a),
         Some(Command::Identify(a)) => identify::identify(o, a),
         Some(Command::Paper(a)) => {
             o.push_str(&paper::paper(&a)?);
@@ -193,10 +196,12 @@ type CompareRow = (&'static str, Option<InBandChoice>);
 
 /// The headline of `compare` without `--schemes` (on a scenario whose
 /// `friction.in_band` is left at `auto`): the earlier scheme as the paper
-/// ran it (zero in the band), SP-H with sph's default rule and SP-H with
-/// eq. 38 as printed. A list, so a new rule is one more row.
-pub(crate) const HEADLINE_ROWS: [CompareRow; 3] = [
+/// ran it (zero in the band), SP-H with sph's default rule
+/// (hold-load-pulse), with the same rule without its pulses (hold-load) and
+/// with eq. 38 as printed (hold-last). A list, so a new rule is one more row.
+pub(crate) const HEADLINE_ROWS: [CompareRow; 4] = [
     ("sp-pid", Some(InBandChoice::Zero)),
+    ("sp-h", Some(InBandChoice::HoldLoadPulse)),
     ("sp-h", Some(InBandChoice::HoldLoad)),
     ("sp-h", Some(InBandChoice::HoldLast)),
 ];
