@@ -155,26 +155,33 @@ impl<T: Real> Actuator<T> for Drive<T> {
     fn actuate(&mut self, input: ActuatorInput<T>) -> Actuation<T> {
         let vr = input.command_v;
         let sat = self.saturation;
+        // Each case computes its own linear voltage (no flag carried over).
+        let linear = |vc: T, vs: T| vs - (vc - vr);
         match &mut self.friction {
-            Some(f) => {
-                let (vc, m) =
-                    f.compensate_for_models(vr, input.error_rad, input.disturbance_estimate_v);
-                let vs = sat.apply(vc);
-                let linear_v = match m {
-                    ModelDrive::Held(h) => sat.apply(h),
-                    ModelDrive::Offset(o) => vs - o,
-                };
-                Actuation {
-                    applied_v: vs,
-                    linear_v,
-                    compensated_v: vc,
+            Some(f) if f.pulses() => pulse_rule(f, sat, input),
+            Some(f) => match f.eq38_holding(vr, input.error_rad, input.disturbance_estimate_v) {
+                (vc, true) => {
+                    let vs = sat.apply(vc);
+                    Actuation {
+                        applied_v: vs,
+                        linear_v: vs,
+                        compensated_v: vc,
+                    }
                 }
-            }
+                (vc, false) => {
+                    let vs = sat.apply(vc);
+                    Actuation {
+                        applied_v: vs,
+                        linear_v: linear(vc, vs),
+                        compensated_v: vc,
+                    }
+                }
+            },
             None => {
                 let vs = sat.apply(vr);
                 Actuation {
                     applied_v: vs,
-                    linear_v: vs,
+                    linear_v: linear(vr, vs),
                     compensated_v: vr,
                 }
             }
@@ -184,6 +191,33 @@ impl<T: Real> Actuator<T> for Drive<T> {
         if let Some(f) = &mut self.friction {
             f.reset();
         }
+    }
+}
+
+/// [`Drive`] under [`InBand::HoldLoadPulse`](crate::InBand::HoldLoadPulse)
+/// (its own arm: the other rules' path is eq. 38 as before; what its code
+/// costs the firmware's step is in docs/firmware.md).
+#[inline(always)]
+fn pulse_rule<T: Real>(
+    f: &mut FrictionCompensator<T>,
+    sat: Saturation<T>,
+    input: ActuatorInput<T>,
+) -> Actuation<T> {
+    let (vc, m) = f.compensate_for_models(
+        input.command_v,
+        input.error_rad,
+        input.disturbance_estimate_v,
+    );
+    let vs = sat.apply(vc);
+    let linear_v = match m {
+        ModelDrive::Applied => vs,
+        ModelDrive::Held(h) => sat.apply(h),
+        ModelDrive::Offset(o) => vs - o,
+    };
+    Actuation {
+        applied_v: vs,
+        linear_v,
+        compensated_v: vc,
     }
 }
 

@@ -77,9 +77,13 @@ pub const PULSE_MAX_MIN_V: f64 = 10.0;
 /// What drives the predictor's models for one output of the compensator
 /// (docs/model-inputs.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum ModelDrive<T> {
-    /// The output holds the load: the models see the held voltage `−d̂`
-    /// (saturated), not the command nor any pulse on top of it.
+    /// The output holds the load and nothing is added to it: the models see
+    /// what reaches the plant, `sat(V_c)` (= `sat(−d̂)`).
+    Applied,
+    /// The output holds the load with a pulse on top: the models see the
+    /// held voltage `−d̂` (saturated), not the pulse.
     Held(T),
     /// The compensator added this offset to the command on its way to the
     /// plant (V): the models see `sat(V_c)` minus it.
@@ -202,7 +206,7 @@ impl<T: Real> FrictionCompensator<T> {
     /// scheme's disturbance estimate `disturbance_v` (V).
     #[inline]
     pub fn compensate(&mut self, command_v: T, error_rad: T, disturbance_v: T) -> T {
-        self.compensate_holding(command_v, error_rad, disturbance_v)
+        self.compensate_for_models(command_v, error_rad, disturbance_v)
             .0
     }
 
@@ -216,7 +220,46 @@ impl<T: Real> FrictionCompensator<T> {
         disturbance_v: T,
     ) -> (T, bool) {
         let (v, m) = self.compensate_for_models(command_v, error_rad, disturbance_v);
-        (v, matches!(m, ModelDrive::Held(_)))
+        (v, !matches!(m, ModelDrive::Offset(_)))
+    }
+
+    /// Eq. 38's three rows under a rule other than the pulse rule (whose
+    /// band holds the load as [`InBand::HoldLoad`]): the output, and whether
+    /// it holds the load. Inlined into [`Drive`](crate::Drive)'s step.
+    #[inline(always)]
+    pub(crate) fn eq38_holding(
+        &mut self,
+        command_v: T,
+        error_rad: T,
+        disturbance_v: T,
+    ) -> (T, bool) {
+        let c = &self.c;
+        let (v, holding) = if self.in_band(error_rad) {
+            match c.in_band {
+                InBand::Zero => (T::ZERO, false),
+                InBand::HoldLast => (self.last_v, false),
+                InBand::HoldLoad | InBand::HoldLoadPulse => (-disturbance_v, true),
+            }
+        } else if command_v == T::ZERO {
+            // sign(0) = 0.
+            (T::ZERO, false)
+        } else {
+            // `V_f^min·sign(V_r)` or `V_r + V_f^K·sign(V_r)`: the larger
+            // magnitude, with the sign of V_r (`V_r + V_f^K·sign(V_r)` is
+            // exactly `sign(V_r)·(|V_r| + V_f^K)`). The models get `V_r` in
+            // both rows (docs/model-inputs.md: in the minimum-kick row
+            // `V_c − V_f^K·sign(V_c)` was measured worse).
+            let kicked = command_v.abs_val() + c.coulomb_v;
+            let magnitude = if kicked <= c.min_v { c.min_v } else { kicked };
+            let v = if command_v < T::ZERO {
+                -magnitude
+            } else {
+                magnitude
+            };
+            (v, false)
+        };
+        self.last_v = v;
+        (v, holding)
     }
 
     /// [`compensate`](Self::compensate), and what the models must be driven
@@ -232,56 +275,66 @@ impl<T: Real> FrictionCompensator<T> {
         error_rad: T,
         disturbance_v: T,
     ) -> (T, ModelDrive<T>) {
-        let pulse_rule = self.c.in_band == InBand::HoldLoadPulse;
-        if pulse_rule {
-            if error_rad == self.last_error {
-                self.rest_samples = self.rest_samples.saturating_add(1);
-                if self.rest_samples >= PULSE_REST_SAMPLES + PULSE_PERIOD_SAMPLES {
-                    self.rest_samples = PULSE_REST_SAMPLES;
-                }
-            } else {
-                self.rest_samples = 0;
-                self.pulse_v = self.c.min_v;
-            }
-            self.last_error = error_rad;
+        if self.pulses() {
+            return self.compensate_pulse_rule(command_v, error_rad, disturbance_v);
         }
-        let c = &self.c;
-        let (v, m) = if self.in_band(error_rad) {
-            match c.in_band {
-                InBand::Zero => (T::ZERO, ModelDrive::Offset(-command_v)),
-                InBand::HoldLast => (self.last_v, ModelDrive::Offset(self.last_v - command_v)),
-                InBand::HoldLoad | InBand::HoldLoadPulse => {
-                    (-disturbance_v, ModelDrive::Held(-disturbance_v))
-                }
+        self.compensate_eq38(command_v, error_rad, disturbance_v)
+    }
+
+    /// Whether the rule is [`InBand::HoldLoadPulse`] (it keeps a rest count
+    /// and pulses: [`Drive`](crate::Drive) takes it out of line).
+    #[inline(always)]
+    pub fn pulses(&self) -> bool {
+        self.c.in_band == InBand::HoldLoadPulse
+    }
+
+    /// Eq. 38's three rows with the in-band rule, as
+    /// [`compensate_holding`](Self::compensate_holding), with the models'
+    /// drive.
+    #[inline(always)]
+    fn compensate_eq38(
+        &mut self,
+        command_v: T,
+        error_rad: T,
+        disturbance_v: T,
+    ) -> (T, ModelDrive<T>) {
+        match self.eq38_holding(command_v, error_rad, disturbance_v) {
+            (v, true) => (v, ModelDrive::Applied),
+            (v, false) => (v, ModelDrive::Offset(v - command_v)),
+        }
+    }
+
+    /// [`InBand::HoldLoadPulse`]: the rest count, then the held load and
+    /// its pulses outside the band once at rest, else eq. 38.
+    #[inline(always)]
+    fn compensate_pulse_rule(
+        &mut self,
+        command_v: T,
+        error_rad: T,
+        disturbance_v: T,
+    ) -> (T, ModelDrive<T>) {
+        if error_rad == self.last_error {
+            self.rest_samples = self.rest_samples.saturating_add(1);
+            if self.rest_samples >= PULSE_REST_SAMPLES + PULSE_PERIOD_SAMPLES {
+                self.rest_samples = PULSE_REST_SAMPLES;
             }
-        } else if pulse_rule && self.rest_samples >= PULSE_REST_SAMPLES {
-            let held = -disturbance_v;
-            if self.rest_samples == PULSE_REST_SAMPLES {
-                let p = self.pulse_v;
-                let next = p + T::of(PULSE_STEP_V);
-                let cap = T::of(PULSE_MAX_MIN_V) * c.min_v;
-                self.pulse_v = if next > cap { cap } else { next };
-                (held + p * error_rad.signum0(), ModelDrive::Held(held))
-            } else {
-                (held, ModelDrive::Held(held))
-            }
-        } else if command_v == T::ZERO {
-            // sign(0) = 0.
-            (T::ZERO, ModelDrive::Offset(T::ZERO))
         } else {
-            // `V_f^min·sign(V_r)` or `V_r + V_f^K·sign(V_r)`: the larger
-            // magnitude, with the sign of V_r (`V_r + V_f^K·sign(V_r)` is
-            // exactly `sign(V_r)·(|V_r| + V_f^K)`).
-            let kicked = command_v.abs_val() + c.coulomb_v;
-            let magnitude = if kicked <= c.min_v { c.min_v } else { kicked };
-            let v = if command_v < T::ZERO {
-                -magnitude
-            } else {
-                magnitude
-            };
-            // The models get `V_r` in both rows (docs/model-inputs.md: in the
-            // minimum-kick row `V_c − V_f^K·sign(V_c)` was measured worse).
-            (v, ModelDrive::Offset(v - command_v))
+            self.rest_samples = 0;
+            self.pulse_v = self.c.min_v;
+        }
+        self.last_error = error_rad;
+        if self.in_band(error_rad) || self.rest_samples < PULSE_REST_SAMPLES {
+            return self.compensate_eq38(command_v, error_rad, disturbance_v);
+        }
+        let held = -disturbance_v;
+        let (v, m) = if self.rest_samples == PULSE_REST_SAMPLES {
+            let p = self.pulse_v;
+            let next = p + T::of(PULSE_STEP_V);
+            let cap = T::of(PULSE_MAX_MIN_V) * self.c.min_v;
+            self.pulse_v = if next > cap { cap } else { next };
+            (held + p * error_rad.signum0(), ModelDrive::Held(held))
+        } else {
+            (held, ModelDrive::Applied)
         };
         self.last_v = v;
         (v, m)
