@@ -17,7 +17,7 @@
 
 use crate::actuator::{Actuation, Actuator, ActuatorInput};
 use crate::error::{positive, rt, Error, Reason, Result};
-use crate::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams, ModelDrive};
+use crate::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, ModelDrive};
 use crate::real::Real;
 
 /// Symmetric saturation `±limit_v`.
@@ -97,11 +97,21 @@ impl<T: Real> DriveCoeffs<T> {
 }
 
 /// Friction compensator (optional) followed by saturation.
+///
+/// `PULSE_RULE` (default `true`) says whether the drive carries the code of
+/// [`InBand::HoldLoadPulse`]. [`Eq38Drive`] (`false`) runs eq. 38's rules
+/// only and refuses the pulse rule: its step has none of the pulse rule's
+/// code, which a Cortex-M4F pays for on every sample even when the rule is
+/// not in use (docs/firmware.md) — the drive for firmware.
 #[derive(Debug, Clone, Copy)]
-pub struct Drive<T> {
+pub struct Drive<T, const PULSE_RULE: bool = true> {
     friction: Option<FrictionCompensator<T>>,
     saturation: Saturation<T>,
 }
+
+/// A [`Drive`] without the code of [`InBand::HoldLoadPulse`] (eq. 38's rules
+/// `Zero`, `HoldLast`, `HoldLoad` only): the firmware's.
+pub type Eq38Drive<T> = Drive<T, false>;
 
 impl<T: Real> Drive<T> {
     /// A drive with compensator `friction` (None: none) and limit `limit_v`;
@@ -113,6 +123,28 @@ impl<T: Real> Drive<T> {
     /// From run-time coefficients (checked as [`Drive::new`] checks its
     /// parameters), with no `f64`: for a drive built on the target.
     pub fn from_coeffs(c: &DriveCoeffs<T>) -> Result<Self> {
+        Self::build(c)
+    }
+}
+
+impl<T: Real> Eq38Drive<T> {
+    /// As [`Drive::from_coeffs`], for eq. 38's rules only.
+    ///
+    /// # Errors
+    /// As [`Drive::from_coeffs`]; and `in_band` ([`Reason::OutOfRange`]) for
+    /// [`InBand::HoldLoadPulse`], which needs a [`Drive`].
+    pub fn eq38_from_coeffs(c: &DriveCoeffs<T>) -> Result<Self> {
+        if let Some(f) = c.friction {
+            if f.in_band == InBand::HoldLoadPulse {
+                return Err(Error::new("in_band", Reason::OutOfRange, f64::NAN));
+            }
+        }
+        Self::build(c)
+    }
+}
+
+impl<T: Real, const PULSE_RULE: bool> Drive<T, PULSE_RULE> {
+    fn build(c: &DriveCoeffs<T>) -> Result<Self> {
         let saturation = Saturation::from_limit(c.limit_v)?;
         let friction = match c.friction {
             Some(f) => {
@@ -150,7 +182,7 @@ impl<T: Real> Drive<T> {
     }
 }
 
-impl<T: Real> Actuator<T> for Drive<T> {
+impl<T: Real, const PULSE_RULE: bool> Actuator<T> for Drive<T, PULSE_RULE> {
     #[inline]
     fn actuate(&mut self, input: ActuatorInput<T>) -> Actuation<T> {
         let vr = input.command_v;
@@ -158,7 +190,7 @@ impl<T: Real> Actuator<T> for Drive<T> {
         // Each case computes its own linear voltage (no flag carried over).
         let linear = |vc: T, vs: T| vs - (vc - vr);
         match &mut self.friction {
-            Some(f) if f.pulses() => pulse_rule(f, sat, input),
+            Some(f) if PULSE_RULE && f.pulses() => pulse_rule(f, sat, input),
             Some(f) => match f.eq38_holding(vr, input.error_rad, input.disturbance_estimate_v) {
                 (vc, true) => {
                     let vs = sat.apply(vc);
@@ -225,6 +257,29 @@ fn pulse_rule<T: Real>(
 mod tests {
     use super::*;
     use crate::InBand;
+
+    #[test]
+    fn eq38_drive_is_the_drive_without_the_pulse_rule() {
+        for rule in [InBand::Zero, InBand::HoldLast, InBand::HoldLoad] {
+            let c = DriveCoeffs::<f32>::design(Some(FrictionParams::paper(rule)), 8.7).unwrap();
+            let mut full = Drive::from_coeffs(&c).unwrap();
+            let mut lean = Eq38Drive::eq38_from_coeffs(&c).unwrap();
+            for k in 0..400 {
+                let x = k as f32;
+                let input = ActuatorInput {
+                    command_v: 9.5 * (0.05 * x).sin(),
+                    error_rad: 6.0 * (0.031 * x).cos(),
+                    disturbance_estimate_v: -1.3 + 0.2 * (0.2 * x).sin(),
+                };
+                assert_eq!(full.actuate(input), lean.actuate(input), "{rule:?} {k}");
+            }
+        }
+        let c = DriveCoeffs::<f32>::design(Some(FrictionParams::paper(InBand::HoldLoadPulse)), 8.7)
+            .unwrap();
+        let e = Eq38Drive::eq38_from_coeffs(&c).unwrap_err();
+        assert_eq!((e.param, e.reason), ("in_band", Reason::OutOfRange));
+        assert!(Drive::from_coeffs(&c).is_ok());
+    }
 
     #[test]
     fn drive_reports_the_linear_equivalent() {

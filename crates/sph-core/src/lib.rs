@@ -86,7 +86,7 @@ pub use compensator::{HCoeffs, HDesign, HDiscretisation, HFilter};
 pub use config::{SmithConfig, PAPER_LAMBDA_S, PAPER_SATURATION_V, PAPER_TS_S};
 pub use controller::{Pd, PdCoeffs, PdGains};
 pub use delay::DelayLine;
-pub use drive::{Drive, DriveCoeffs, Saturation};
+pub use drive::{Drive, DriveCoeffs, Eq38Drive, Saturation};
 pub use dsmc_is::{
     DsmcIs, DsmcIsCoeffs, DsmcIsConfig, DSMC_MAX_SWITCHING_GAIN_V, DSMC_REACHING_POLE_PER_S,
 };

@@ -6,7 +6,7 @@
 //! drives it back, holds, and so on.
 
 use sph_core::{
-    BodyMove, BodyMoveCoeffs, Drive, Error, FaultStatus, Mecanum, Reason, Scheme, SpH,
+    BodyMove, BodyMoveCoeffs, Eq38Drive, Error, FaultStatus, Mecanum, Reason, Scheme, SpH,
     TrapezoidCoeffs,
 };
 use sph_hal::{ChannelError, ChannelStep, CountSource, MotorChannel, MotorOutput};
@@ -51,7 +51,7 @@ pub const WHEELS: [&str; 4] = ["FL", "FR", "BL", "BR"];
 struct Motor<O, S: CountSource> {
     channel: MotorChannel<O, S>,
     ctl: Controller,
-    drive: Drive<f32>,
+    drive: Eq38Drive<f32>,
 }
 
 impl<O: MotorOutput, S: CountSource> Motor<O, S> {
@@ -99,10 +99,10 @@ pub struct Robot<O, S: CountSource> {
 /// SP-H and the drive of eq. 38 ([`sph_core::InBand::HoldLoad`], ±8.7 V)
 /// from the exported record, as the QEMU firmware builds them: no `f64`,
 /// no division, no libm.
-fn controller() -> sph_core::Result<(Controller, Drive<f32>)> {
+fn controller() -> sph_core::Result<(Controller, Eq38Drive<f32>)> {
     Ok((
         Controller::from_coeffs(&CONTROLLER_SPH)?,
-        Drive::from_coeffs(&CONTROLLER_DRIVE)?,
+        Eq38Drive::eq38_from_coeffs(&CONTROLLER_DRIVE)?,
     ))
 }
 

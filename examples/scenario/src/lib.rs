@@ -40,8 +40,8 @@ pub mod four_motor;
 
 use core::fmt::{self, Write};
 use sph_core::{
-    Actuation, Actuator, ActuatorInput, DelaySplit, Drive, Encoder, Interval, MotorPhysics, Real,
-    Result, Sample, Scheme, SpH, Trapezoid,
+    Actuation, Actuator, ActuatorInput, DelaySplit, Encoder, Eq38Drive, Interval, MotorPhysics,
+    Real, Result, Sample, Scheme, SpH, Trapezoid,
 };
 
 /// Delay-line capacity of the controller, samples (`⌈0.0539/0.025⌉ = 3 ≤ 4`).
@@ -110,10 +110,10 @@ const _: () = assert!(CONTROLLER_DELAY_SAMPLES <= DELAY_LINE);
 ///
 /// Out of line so a minimal firmware can measure the construction code.
 #[inline(never)]
-pub fn build_controller() -> Result<(Controller, Drive<f32>)> {
+pub fn build_controller() -> Result<(Controller, Eq38Drive<f32>)> {
     Ok((
         Controller::from_coeffs(&CONTROLLER_SPH)?,
-        Drive::from_coeffs(&CONTROLLER_DRIVE)?,
+        Eq38Drive::eq38_from_coeffs(&CONTROLLER_DRIVE)?,
     ))
 }
 
@@ -142,7 +142,7 @@ pub struct CountInput {
 #[inline(never)]
 pub fn controller_step(
     ctl: &mut Controller,
-    drive: &mut Drive<f32>,
+    drive: &mut Eq38Drive<f32>,
     input: &CountInput,
 ) -> Actuation<f32> {
     ctl.step_counts(
@@ -159,7 +159,7 @@ pub fn controller_step(
 #[inline(never)]
 pub fn control_law_step(
     ctl: &mut Controller,
-    drive: &mut Drive<f32>,
+    drive: &mut Eq38Drive<f32>,
     sample: &Sample<f32>,
 ) -> Actuation<f32> {
     ctl.step_sample(sample, &mut LawDrive(drive))
@@ -169,7 +169,7 @@ pub fn control_law_step(
 /// instance of SP-H's step, as a firmware with only that entry point would
 /// (with one shared instance the compiler keeps it out of line for both).
 /// Same arithmetic: every call is forwarded.
-struct LawDrive<'a>(&'a mut Drive<f32>);
+struct LawDrive<'a>(&'a mut Eq38Drive<f32>);
 
 impl Actuator<f32> for LawDrive<'_> {
     #[inline]
@@ -463,7 +463,7 @@ impl Summary {
 pub struct Scenario {
     path: Path,
     ctl: Controller,
-    drive: Drive<f32>,
+    drive: Eq38Drive<f32>,
     plant: PlantSim,
     trajectory: Trapezoid,
     ts_s: f64,
