@@ -110,6 +110,6 @@ pub use sp_f::{SpF, SpFCoeffs, SpFConfig};
 pub use sp_impact::{SpImpact, SpImpactCoeffs, SpImpactConfig, IMPACT_ORDER};
 pub use sp_pid::{SpPid, SpPidCoeffs, SpPidConfig};
 pub use sph::{SpH, SpHCoeffs};
-pub use trajectory::{BodyMove, BodyMoveCoeffs, Trapezoid, TrapezoidCoeffs};
+pub use trajectory::{BodyMove, BodyMoveCoeffs, Shuttle, Trapezoid, TrapezoidCoeffs};
 pub use tuning::{disturbance_scale, h_gain, pd_from_poles, pid_pole_placement, PidGains, Poles};
 pub use zoh::{DelaySplit, DiscreteModel, Interval};

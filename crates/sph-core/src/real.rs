@@ -40,6 +40,9 @@ pub trait Real:
     fn to_f64(self) -> f64;
     /// Converts from `i32` (one instruction on an FPU; exact below 2²⁴ for `f32`).
     fn of_i32(x: i32) -> Self;
+    /// Converts to `i32` toward zero, saturating (NaN gives 0): Rust's `as`,
+    /// one instruction on an FPU.
+    fn trunc_i32(self) -> i32;
     /// True unless NaN or ±∞.
     fn is_finite_val(self) -> bool;
     /// True if NaN.
@@ -101,6 +104,10 @@ impl Real for f64 {
         x as f64
     }
     #[inline]
+    fn trunc_i32(self) -> i32 {
+        self as i32
+    }
+    #[inline]
     fn is_finite_val(self) -> bool {
         self.is_finite()
     }
@@ -132,6 +139,10 @@ impl Real for f32 {
     #[inline]
     fn of_i32(x: i32) -> Self {
         x as f32
+    }
+    #[inline]
+    fn trunc_i32(self) -> i32 {
+        self as i32
     }
     #[inline]
     fn is_finite_val(self) -> bool {

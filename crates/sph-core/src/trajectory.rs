@@ -337,6 +337,114 @@ impl<T: Real + Div<Output = T>> BodyMove<T> {
     }
 }
 
+/// Two body moves driven in turn — the first, then the second, then the
+/// first again, … — as four motor references in encoder counts, one sample
+/// at a time: what a firmware's timer task feeds
+/// [`Scheme::step_counts`](crate::Scheme::step_counts).
+///
+/// Each leg is evaluated in `T` relative to its own start (a leg of 1 m is
+/// about 2000 rad at the motor, where `f32` resolves 2·10⁻⁴ rad, far below a
+/// count), and its end is added to the start of the next leg in whole
+/// counts plus a fraction, so the reference does not lose precision however
+/// long it runs. No `f64`, no libm, no division.
+#[derive(Debug, Clone, Copy)]
+pub struct Shuttle<T: Real = f64> {
+    legs: [BodyMove<T>; 2],
+    kinematics: Mecanum<T>,
+    counts_per_rad: T,
+    ts_s: T,
+    /// Index of the current leg in `legs` (0 or 1).
+    leg: usize,
+    /// Samples since the start of the current leg.
+    tick: u32,
+    /// Motor angles at the start of the current leg: whole counts…
+    base_counts: [i64; 4],
+    /// …plus a fraction of a count in `[0, 1)`.
+    base_frac: [T; 4],
+}
+
+impl<T: Real + Div<Output = T>> Shuttle<T> {
+    /// Legs `legs` (driven in turn from `legs[0]`) through `kinematics`, for
+    /// an encoder of `counts_per_rad` counts per motor radian, sampled every
+    /// `ts_s` seconds, starting at 0 counts.
+    pub fn new(legs: [BodyMove<T>; 2], kinematics: Mecanum<T>, counts_per_rad: T, ts_s: T) -> Self {
+        Shuttle {
+            legs,
+            kinematics,
+            counts_per_rad,
+            ts_s,
+            leg: 0,
+            tick: 0,
+            base_counts: [0; 4],
+            base_frac: [T::ZERO; 4],
+        }
+    }
+
+    /// The two legs.
+    pub fn legs(&self) -> &[BodyMove<T>; 2] {
+        &self.legs
+    }
+
+    /// The next sample's references (FL, FR, BL, BR): whole counts and the
+    /// fraction of a count in `[0, 1)`. A leg ends after its hold; the next
+    /// sample starts the other leg from where it ended.
+    #[inline]
+    pub fn next_counts(&mut self) -> [(i64, T); 4] {
+        let mut t_s = T::of_i32(self.tick as i32) * self.ts_s;
+        // `& 1`: the index is provably in bounds (no panic path), and the
+        // legs are not copied.
+        let leg = &self.legs[self.leg & 1];
+        if t_s > leg.total_s() {
+            let end = leg.motor_angles_rad(&self.kinematics, leg.total_s());
+            let cpr = self.counts_per_rad;
+            for ((c, f), e) in self
+                .base_counts
+                .iter_mut()
+                .zip(&mut self.base_frac)
+                .zip(end)
+            {
+                (*c, *f) = add_counts(*c, *f, e, cpr);
+            }
+            self.leg ^= 1;
+            self.tick = 0;
+            t_s = T::ZERO;
+        }
+        self.tick += 1;
+        let a = self.legs[self.leg & 1].motor_angles_rad(&self.kinematics, t_s);
+        let (c, f, cpr) = (self.base_counts, self.base_frac, self.counts_per_rad);
+        [
+            add_counts(c[0], f[0], a[0], cpr),
+            add_counts(c[1], f[1], a[1], cpr),
+            add_counts(c[2], f[2], a[2], cpr),
+            add_counts(c[3], f[3], a[3], cpr),
+        ]
+    }
+}
+
+/// `⌊x⌋` for `|x| < 2³¹` in `T` arithmetic.
+#[inline]
+fn floor_i32<T: Real>(x: T) -> i32 {
+    let t = x.trunc_i32();
+    if T::of_i32(t) > x {
+        t - 1
+    } else {
+        t
+    }
+}
+
+/// `base + angle` in counts: `(whole, fraction in [0, 1))`.
+#[inline]
+fn add_counts<T: Real>(
+    base_counts: i64,
+    base_frac: T,
+    angle_rad: T,
+    counts_per_rad: T,
+) -> (i64, T) {
+    let q = base_frac + angle_rad * counts_per_rad;
+    let whole = floor_i32(q);
+    (base_counts + whole as i64, q - T::of_i32(whole))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -448,5 +556,40 @@ mod tests {
             assert!((t.position(t.total_s()) - d).abs() < 1e-15);
         }
         assert!(Trapezoid::new(1.0, 0.0, 1.0, 0.0).is_err());
+    }
+
+    #[test]
+    fn shuttle_follows_its_legs_in_counts() {
+        // Against the f64 legs evaluated from 0 and accumulated in f64.
+        let k = Mecanum::paper();
+        let legs = [
+            BodyMove::straight(0.3, 0.0, 0.1, 0.2, 0.5).unwrap(),
+            BodyMove::straight(-0.3, 0.0, 0.1, 0.2, 0.5).unwrap(),
+        ];
+        let cpr = 2.0 / core::f64::consts::PI;
+        let mut s = Shuttle::new(legs, k, cpr, 0.025);
+        let (mut base, mut tick, mut leg) = ([0.0f64; 4], 0u32, 0usize);
+        for n in 0..400 {
+            let mut t = tick as f64 * 0.025;
+            if t > legs[leg].total_s() {
+                let end = legs[leg].motor_angles_rad(&k, legs[leg].total_s());
+                for (b, e) in base.iter_mut().zip(end) {
+                    *b += e;
+                }
+                leg ^= 1;
+                (tick, t) = (0, 0.0);
+            }
+            tick += 1;
+            let a = legs[leg].motor_angles_rad(&k, t);
+            for ((c, f), (b, a)) in s.next_counts().into_iter().zip(base.into_iter().zip(a)) {
+                assert!((0.0..1.0).contains(&f), "{n}: {f}");
+                let want = (b + a) * cpr;
+                assert!(
+                    (c as f64 + f - want).abs() < 1e-9,
+                    "{n}: {c} + {f} vs {want}"
+                );
+            }
+        }
+        assert_eq!(s.legs()[1].total_s(), legs[1].total_s());
     }
 }

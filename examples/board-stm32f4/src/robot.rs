@@ -6,7 +6,7 @@
 //! drives it back, holds, and so on.
 
 use sph_core::{
-    BodyMove, BodyMoveCoeffs, Eq38Drive, Error, FaultStatus, Mecanum, Reason, Scheme, SpH,
+    BodyMove, BodyMoveCoeffs, Eq38Drive, Error, FaultStatus, Mecanum, Reason, Scheme, Shuttle, SpH,
     TrapezoidCoeffs,
 };
 use sph_hal::{ChannelError, ChannelStep, CountSource, MotorChannel, MotorOutput};
@@ -82,17 +82,8 @@ pub type MotorResult<O, S> =
 /// Four motors on one 25 ms clock.
 pub struct Robot<O, S: CountSource> {
     motors: [Motor<O, S>; 4],
-    kinematics: Mecanum<f32>,
-    /// The forward and the return leg.
-    legs: [BodyMove<f32>; 2],
-    /// Index of the current leg in `legs` (0 or 1).
-    leg: usize,
-    /// Motor angles at the start of the current leg: whole counts…
-    base_counts: [i64; 4],
-    /// …plus a fraction of a count in `[0, 1]`.
-    base_frac: [f32; 4],
-    /// Samples since the start of the current leg.
-    leg_tick: u32,
+    /// The forward and the return leg, in counts.
+    shuttle: Shuttle<f32>,
     references: [Reference; 4],
 }
 
@@ -104,27 +95,6 @@ fn controller() -> sph_core::Result<(Controller, Eq38Drive<f32>)> {
         Controller::from_coeffs(&CONTROLLER_SPH)?,
         Eq38Drive::eq38_from_coeffs(&CONTROLLER_DRIVE)?,
     ))
-}
-
-/// `⌊x⌋` for `|x| < 2³¹` in `f32` arithmetic (no libm).
-#[inline]
-fn floor_i32(x: f32) -> i32 {
-    let t = x as i32;
-    if (t as f32) > x {
-        t - 1
-    } else {
-        t
-    }
-}
-
-/// `base + angle`, in counts: `(whole, fraction in [0, 1])`. The angle
-/// is relative to the leg's start (|angle| ≤ ~2000 rad, ~1300 counts), so
-/// `f32` keeps it to ~1e-4 count; the whole counts accumulate exactly.
-#[inline]
-fn add_counts(base_counts: i64, base_frac: f32, angle_rad: f32) -> (i64, f32) {
-    let q = base_frac + angle_rad * COUNTS_PER_RAD;
-    let whole = floor_i32(q);
-    (base_counts + whole as i64, q - whole as f32)
 }
 
 impl<O: MotorOutput, S: CountSource> Robot<O, S> {
@@ -159,15 +129,15 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
         };
         Ok(Robot {
             motors: [motor(c0)?, motor(c1)?, motor(c2)?, motor(c3)?],
-            kinematics: KINEMATICS,
-            legs: [
-                BodyMove::from_coeffs(&LEGS[0])?,
-                BodyMove::from_coeffs(&LEGS[1])?,
-            ],
-            leg: 0,
-            base_counts: [0; 4],
-            base_frac: [0.0; 4],
-            leg_tick: 0,
+            shuttle: Shuttle::new(
+                [
+                    BodyMove::from_coeffs(&LEGS[0])?,
+                    BodyMove::from_coeffs(&LEGS[1])?,
+                ],
+                KINEMATICS,
+                COUNTS_PER_RAD,
+                TS_S,
+            ),
             references: [Reference {
                 counts: 0,
                 frac: 0.0,
@@ -179,34 +149,7 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
     /// in `f32` (no `f64`, no libm): the leg's motor angles relative to its
     /// start, added to the start in counts.
     fn advance_reference(&mut self) {
-        let mut t_s = self.leg_tick as f32 * TS_S;
-        // `& 1`: the index is provably in bounds (no panic path), and the
-        // legs are not copied.
-        let leg = &self.legs[self.leg & 1];
-        if t_s > leg.total_s() {
-            let end = leg.motor_angles_rad(&self.kinematics, leg.total_s());
-            for ((c, f), e) in self
-                .base_counts
-                .iter_mut()
-                .zip(&mut self.base_frac)
-                .zip(end)
-            {
-                (*c, *f) = add_counts(*c, *f, e);
-            }
-            self.leg ^= 1;
-            self.leg_tick = 0;
-            t_s = 0.0;
-        }
-        self.leg_tick += 1;
-        let angles = self.legs[self.leg & 1].motor_angles_rad(&self.kinematics, t_s);
-        for (((r, a), c), f) in self
-            .references
-            .iter_mut()
-            .zip(angles)
-            .zip(self.base_counts)
-            .zip(self.base_frac)
-        {
-            let (counts, frac) = add_counts(c, f, a);
+        for (r, (counts, frac)) in self.references.iter_mut().zip(self.shuttle.next_counts()) {
             *r = Reference { counts, frac };
         }
     }

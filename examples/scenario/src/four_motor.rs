@@ -12,7 +12,7 @@
 //! line; the reference and the four steps, not the plants).
 
 use core::fmt::{self, Write};
-use sph_core::{BodyMove, Eq38Drive, Mecanum, Result, Scheme};
+use sph_core::{BodyMove, Eq38Drive, Mecanum, Result, Scheme, Shuttle};
 
 use crate::{
     build_controller, Controller, Fnv64, PlantSim, ScenarioConfig, CONTROLLER_TS_S, RAD_PER_COUNT,
@@ -32,33 +32,8 @@ pub const LEGS_RUN: u32 = 2;
 pub struct FourMotor {
     ctl: [Controller; 4],
     drive: [Eq38Drive<f32>; 4],
-    kinematics: Mecanum<f32>,
-    /// The forward and the return leg.
-    legs: [BodyMove<f32>; 2],
-    /// Index of the current leg in `legs` (0 or 1).
-    leg: usize,
-    base_counts: [i64; 4],
-    base_frac: [f32; 4],
-    leg_tick: u32,
-}
-
-/// `⌊x⌋` for `|x| < 2³¹` in `f32` arithmetic.
-#[inline]
-fn floor_i32(x: f32) -> i32 {
-    let t = x as i32;
-    if (t as f32) > x {
-        t - 1
-    } else {
-        t
-    }
-}
-
-/// `base + angle` in counts: `(whole, fraction in [0, 1])`.
-#[inline]
-fn add_counts(base_counts: i64, base_frac: f32, angle_rad: f32) -> (i64, f32) {
-    let q = base_frac + angle_rad * COUNTS_PER_RAD;
-    let whole = floor_i32(q);
-    (base_counts + whole as i64, q - whole as f32)
+    /// The forward and the return leg, in counts.
+    reference: Shuttle<f32>,
 }
 
 impl FourMotor {
@@ -74,18 +49,18 @@ impl FourMotor {
         Ok(FourMotor {
             ctl: [c; 4],
             drive: [d; 4],
-            kinematics: Mecanum::paper().cast(),
-            legs: [leg(1.0)?, leg(-1.0)?],
-            leg: 0,
-            base_counts: [0; 4],
-            base_frac: [0.0; 4],
-            leg_tick: 0,
+            reference: Shuttle::new(
+                [leg(1.0)?, leg(-1.0)?],
+                Mecanum::paper().cast(),
+                COUNTS_PER_RAD,
+                TS_S,
+            ),
         })
     }
 
     /// Samples of one leg (its motion and hold), the last one included.
     pub fn leg_samples(&self) -> u32 {
-        (self.legs[0].total_s() / TS_S + 0.5) as u32 + 1
+        (self.reference.legs()[0].total_s() / TS_S + 0.5) as u32 + 1
     }
 
     /// The controllers.
@@ -96,33 +71,7 @@ impl FourMotor {
     /// The next references (FL, FR, BL, BR): whole counts and fraction.
     #[inline]
     fn advance_reference(&mut self) -> [(i64, f32); 4] {
-        let mut t_s = self.leg_tick as f32 * TS_S;
-        // `& 1`: the index is provably in bounds (no panic path), and the
-        // legs are not copied.
-        let leg = &self.legs[self.leg & 1];
-        if t_s > leg.total_s() {
-            let end = leg.motor_angles_rad(&self.kinematics, leg.total_s());
-            for ((c, f), e) in self
-                .base_counts
-                .iter_mut()
-                .zip(&mut self.base_frac)
-                .zip(end)
-            {
-                (*c, *f) = add_counts(*c, *f, e);
-            }
-            self.leg ^= 1;
-            self.leg_tick = 0;
-            t_s = 0.0;
-        }
-        self.leg_tick += 1;
-        let a = self.legs[self.leg & 1].motor_angles_rad(&self.kinematics, t_s);
-        let (c, f) = (self.base_counts, self.base_frac);
-        [
-            add_counts(c[0], f[0], a[0]),
-            add_counts(c[1], f[1], a[1]),
-            add_counts(c[2], f[2], a[2]),
-            add_counts(c[3], f[3], a[3]),
-        ]
+        self.reference.next_counts()
     }
 }
 
