@@ -11,6 +11,7 @@ step disturbance at t = 2 s (docs/comparison-schemes.md#steady-state-offsets):
 from __future__ import annotations
 
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -138,6 +139,26 @@ def test_friction_compensator_in_the_loop_keeps_the_linear_equivalent() -> None:
         ref.apply(ul)
         y, yr = plant.advance(), ref.advance()
         assert ctl.linear_v == pytest.approx(ul, abs=1e-12)
+
+
+def test_kick_model_input_picks_what_the_models_see_in_the_kick_row() -> None:
+    # Every command below min_v − coulomb_v is a minimum kick (band 0): the
+    # plant gets min_v; the models get V_r ("command") or min_v − V_f^K
+    # ("plant"), docs/model-inputs.md.
+    p = sph.Plant.paper()
+    kw = dict(min_v=5.0, coulomb_v=0.3, band_rad=0.0)
+    cmd = sph.SPH(p, friction=sph.FrictionCompensator(**kw))
+    plant = sph.SPH(p, friction=sph.FrictionCompensator(**kw, kick_model_input="plant"))
+    vr = sph.SPH(p).step(1.0, 0.0)
+    assert 0.0 < vr < 4.7
+    assert cmd.step(1.0, 0.0) == plant.step(1.0, 0.0) == 5.0
+    assert cmd.linear_v == pytest.approx(vr, abs=1e-12)
+    assert plant.linear_v == pytest.approx(4.7, abs=1e-12)
+    fc = sph.FrictionCompensator(kick_model_input="plant")
+    assert fc.kick_model_input == "plant" and sph.FrictionCompensator().kick_model_input == "command"
+    assert pickle.loads(pickle.dumps(fc)).kick_model_input == "plant"
+    with pytest.raises(ValueError, match="kick_model_input"):
+        sph.FrictionCompensator(kick_model_input="applied")
 
 
 @settings(max_examples=12, deadline=None)

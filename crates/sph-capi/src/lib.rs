@@ -25,8 +25,8 @@ pub mod ffi;
 use core::mem::{align_of, size_of};
 use sph_core::{
     Actuation, Drive, DriveCoeffs, Error, FaultKind, FaultStatus, FrameCoeffs, FrictionCoeffs,
-    FrictionParams, HCoeffs, HDiscretisation, InBand, ModelCoeffs, PdCoeffs, PdGains, Plant,
-    Reason, Sample, Scheme, Signals, SmithConfig, SpH, SpHCoeffs,
+    FrictionParams, HCoeffs, HDiscretisation, InBand, KickModelInput, ModelCoeffs, PdCoeffs,
+    PdGains, Plant, Reason, Sample, Scheme, Signals, SmithConfig, SpH, SpHCoeffs,
 };
 
 /// Delay-line capacity of the C API's controller, samples.
@@ -283,6 +283,7 @@ impl Config {
             coulomb_v: self.friction_coulomb_v,
             band_rad: self.friction_band_rad,
             in_band: rule,
+            kick_model_input: KickModelInput::Command,
         });
         Ok((smith, friction))
     }
@@ -355,6 +356,7 @@ impl CoeffsC {
             coulomb_v: 0.0,
             band_rad: 0.0,
             in_band: InBand::HoldLoad,
+            kick_model_input: KickModelInput::Command,
         });
         CoeffsC {
             phi12: m.phi12,
@@ -422,6 +424,7 @@ impl CoeffsC {
                 coulomb_v: self.friction_coulomb_v,
                 band_rad: self.friction_band_rad,
                 in_band: rule,
+                kick_model_input: KickModelInput::Command,
             }),
             limit_v: self.drive_limit_v,
         };

@@ -17,7 +17,9 @@
 
 use crate::actuator::{Actuation, Actuator, ActuatorInput};
 use crate::error::{positive, rt, Error, Reason, Result};
-use crate::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, ModelDrive};
+use crate::friction::{
+    FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput, ModelDrive,
+};
 use crate::real::Real;
 
 /// Symmetric saturation `±limit_v`.
@@ -99,8 +101,9 @@ impl<T: Real> DriveCoeffs<T> {
 /// Friction compensator (optional) followed by saturation.
 ///
 /// `PULSE_RULE` (default `true`) says whether the drive carries the code of
-/// [`InBand::HoldLoadPulse`]. [`Eq38Drive`] (`false`) runs eq. 38's rules
-/// only and refuses the pulse rule: its step has none of the pulse rule's
+/// [`InBand::HoldLoadPulse`] and [`KickModelInput::Plant`] (the models
+/// following [`ModelDrive`]). [`Eq38Drive`] (`false`) runs eq. 38's rules
+/// only, the models fed as in its rows, and refuses both: its step has none of the pulse rule's
 /// code, which a Cortex-M4F pays for on every sample even when the rule is
 /// not in use (docs/firmware.md) — the drive for firmware.
 #[derive(Debug, Clone, Copy)]
@@ -132,11 +135,15 @@ impl<T: Real> Eq38Drive<T> {
     ///
     /// # Errors
     /// As [`Drive::from_coeffs`]; and `in_band` ([`Reason::OutOfRange`]) for
-    /// [`InBand::HoldLoadPulse`], which needs a [`Drive`].
+    /// [`InBand::HoldLoadPulse`], `kick_model_input` for
+    /// [`KickModelInput::Plant`]: each needs a [`Drive`].
     pub fn eq38_from_coeffs(c: &DriveCoeffs<T>) -> Result<Self> {
         if let Some(f) = c.friction {
             if f.in_band == InBand::HoldLoadPulse {
                 return Err(Error::new("in_band", Reason::OutOfRange, f64::NAN));
+            }
+            if f.kick_model_input == KickModelInput::Plant {
+                return Err(Error::new("kick_model_input", Reason::OutOfRange, f64::NAN));
             }
         }
         Self::build(c)
@@ -190,7 +197,7 @@ impl<T: Real, const PULSE_RULE: bool> Actuator<T> for Drive<T, PULSE_RULE> {
         // Each case computes its own linear voltage (no flag carried over).
         let linear = |vc: T, vs: T| vs - (vc - vr);
         match &mut self.friction {
-            Some(f) if PULSE_RULE && f.pulses() => pulse_rule(f, sat, input),
+            Some(f) if PULSE_RULE && f.needs_model_drive() => model_drive(f, sat, input),
             Some(f) => match f.eq38_holding(vr, input.error_rad, input.disturbance_estimate_v) {
                 (vc, true) => {
                     let vs = sat.apply(vc);
@@ -227,10 +234,11 @@ impl<T: Real, const PULSE_RULE: bool> Actuator<T> for Drive<T, PULSE_RULE> {
 }
 
 /// [`Drive`] under [`InBand::HoldLoadPulse`](crate::InBand::HoldLoadPulse)
-/// (its own arm: the other rules' path is eq. 38 as before; what its code
-/// costs the firmware's step is in docs/firmware.md).
+/// or [`KickModelInput::Plant`](crate::KickModelInput::Plant): the models
+/// follow [`ModelDrive`] (its own arm: the other rules' path is eq. 38 as
+/// before; what its code costs the firmware's step is in docs/firmware.md).
 #[inline(always)]
-fn pulse_rule<T: Real>(
+fn model_drive<T: Real>(
     f: &mut FrictionCompensator<T>,
     sat: Saturation<T>,
     input: ActuatorInput<T>,
@@ -328,6 +336,38 @@ mod tests {
             (InBand::HoldLoad, 0.4, 1.0, -1.0, 1.0, 1.0),
             (InBand::HoldLoadPulse, 0.4, 0.5 * pi, -1.0, 1.0, 1.0),
         ];
+        // KickModelInput::Plant: in the minimum-kick row the models get
+        // V_c − V_f^K·sign(V_c) = ±0.6102 V; every other row as before.
+        let plant = |rule| FrictionParams {
+            kick_model_input: KickModelInput::Plant,
+            ..FrictionParams::paper(rule)
+        };
+        let plant_cases: [(InBand, f64, f64, f64, f64, f64); 5] = [
+            (InBand::HoldLoad, 0.3, 10.0, -1.0, 0.9, 0.6102),
+            (InBand::HoldLoadPulse, -0.3, -10.0, -1.0, -0.9, -0.6102),
+            (InBand::Zero, 2.0, 10.0, 0.0, 2.2898, 2.0),
+            (InBand::HoldLast, 0.4, 1.0, -1.0, 0.0, 0.4),
+            (InBand::HoldLoad, 0.4, 1.0, -1.0, 1.0, 1.0),
+        ];
+        for (rule, vr, e, d, applied, models) in plant_cases {
+            let mut dr = Drive::<f64>::new(Some(plant(rule)), 8.7).unwrap();
+            let a = dr.actuate(ActuatorInput {
+                command_v: vr,
+                error_rad: e,
+                disturbance_estimate_v: d,
+            });
+            assert!(
+                (a.applied_v - applied).abs() < 1e-12 && (a.linear_v - models).abs() < 1e-12,
+                "plant {rule:?} {vr}: {a:?}"
+            );
+        }
+        // The firmware's drive has no ModelDrive path: it refuses the variant.
+        let c = DriveCoeffs::<f32>::design(Some(plant(InBand::HoldLoad)), 8.7).unwrap();
+        let e = Eq38Drive::eq38_from_coeffs(&c).unwrap_err();
+        assert_eq!(
+            (e.param, e.reason),
+            ("kick_model_input", Reason::OutOfRange)
+        );
         for (rule, vr, e, d, applied, models) in cases {
             let mut dr = Drive::<f64>::new(Some(FrictionParams::paper(rule)), 8.7).unwrap();
             let a = dr.actuate(ActuatorInput {

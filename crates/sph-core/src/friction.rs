@@ -61,6 +61,22 @@ registry! {
     }
 }
 
+registry! {
+    /// What drives the models in eq. 38's minimum-kick row (outside the
+    /// band, `|V_r| + V_f^K ≤ V_f^min`, where the motor gets
+    /// `V_f^min·sign(V_r)`); docs/model-inputs.md.
+    #[derive(Default)]
+    pub enum KickModelInput as "kick_model_input" {
+        /// The command `V_r` (sph's default: measured better, the kick is
+        /// mostly taken by stiction).
+        #[default]
+        Command => "command",
+        /// What reaches the plant's linear part once it moves:
+        /// `V_c − V_f^K·sign(V_c)` (`±(V_f^min − V_f^K)`).
+        Plant => "plant",
+    }
+}
+
 /// Samples of unchanged error after which [`InBand::HoldLoadPulse`] treats
 /// a motor outside the band as held by stiction.
 pub const PULSE_REST_SAMPLES: u16 = 2;
@@ -101,6 +117,8 @@ pub struct FrictionParams {
     pub band_rad: f64,
     /// In-band rule.
     pub in_band: InBand,
+    /// What the models get in the minimum-kick row.
+    pub kick_model_input: KickModelInput,
 }
 
 impl FrictionParams {
@@ -111,6 +129,7 @@ impl FrictionParams {
             coulomb_v: 0.2898,
             band_rad: core::f64::consts::PI,
             in_band,
+            kick_model_input: KickModelInput::Command,
         }
     }
 }
@@ -126,6 +145,8 @@ pub struct FrictionCoeffs<T> {
     pub band_rad: T,
     /// In-band rule.
     pub in_band: InBand,
+    /// What the models get in the minimum-kick row.
+    pub kick_model_input: KickModelInput,
 }
 
 impl<T: Real> FrictionCoeffs<T> {
@@ -137,6 +158,7 @@ impl<T: Real> FrictionCoeffs<T> {
             coulomb_v: T::of(non_negative("coulomb_v", params.coulomb_v)?),
             band_rad: T::of(non_negative("band_rad", params.band_rad)?),
             in_band: params.in_band,
+            kick_model_input: params.kick_model_input,
         })
     }
 
@@ -193,6 +215,7 @@ impl<T: Real> FrictionCompensator<T> {
             coulomb_v: self.c.coulomb_v.to_f64(),
             band_rad: self.c.band_rad.to_f64(),
             in_band: self.c.in_band,
+            kick_model_input: self.c.kick_model_input,
         }
     }
 
@@ -247,8 +270,10 @@ impl<T: Real> FrictionCompensator<T> {
             // `V_f^min·sign(V_r)` or `V_r + V_f^K·sign(V_r)`: the larger
             // magnitude, with the sign of V_r (`V_r + V_f^K·sign(V_r)` is
             // exactly `sign(V_r)·(|V_r| + V_f^K)`). The models get `V_r` in
-            // both rows (docs/model-inputs.md: in the minimum-kick row
-            // `V_c − V_f^K·sign(V_c)` was measured worse).
+            // both rows here; in the minimum-kick row
+            // [`KickModelInput::Plant`] gives them `V_c − V_f^K·sign(V_c)`
+            // instead (`compensate_eq38`; docs/model-inputs.md: measured
+            // worse).
             let kicked = command_v.abs_val() + c.coulomb_v;
             let magnitude = if kicked <= c.min_v { c.min_v } else { kicked };
             let v = if command_v < T::ZERO {
@@ -266,8 +291,9 @@ impl<T: Real> FrictionCompensator<T> {
     /// by (docs/model-inputs.md): the held `−d̂` while a load-holding rule
     /// holds; otherwise the offset `V_c − V_r` the compensator added, so
     /// that the models see `sat(V_c) − (V_c − V_r)`: the command, minus what
-    /// saturation removed (in the minimum-kick row too, where feeding them
-    /// `V_c − V_f^K·sign(V_c)` instead was measured worse).
+    /// saturation removed (in the minimum-kick row too, unless
+    /// [`KickModelInput::Plant`] asks for `V_c − V_f^K·sign(V_c)`, which was
+    /// measured worse).
     #[inline]
     pub fn compensate_for_models(
         &mut self,
@@ -300,8 +326,31 @@ impl<T: Real> FrictionCompensator<T> {
     ) -> (T, ModelDrive<T>) {
         match self.eq38_holding(command_v, error_rad, disturbance_v) {
             (v, true) => (v, ModelDrive::Applied),
+            (v, false) if self.kick_feeds_plant_input(command_v, error_rad) => {
+                // The models see `V_c − V_f^K·sign(V_c)`.
+                (v, ModelDrive::Offset(self.c.coulomb_v * v.signum0()))
+            }
             (v, false) => (v, ModelDrive::Offset(v - command_v)),
         }
+    }
+
+    /// Whether the models follow [`ModelDrive`] rather than eq. 38's plain
+    /// rows: under [`InBand::HoldLoadPulse`] or
+    /// [`KickModelInput::Plant`] (the host's general path in
+    /// [`Drive`](crate::Drive)).
+    #[inline(always)]
+    pub fn needs_model_drive(&self) -> bool {
+        self.pulses() || self.c.kick_model_input == KickModelInput::Plant
+    }
+
+    /// Under [`KickModelInput::Plant`], whether `command_v` at `error_rad`
+    /// falls in the minimum-kick row.
+    #[inline(always)]
+    fn kick_feeds_plant_input(&self, command_v: T, error_rad: T) -> bool {
+        self.c.kick_model_input == KickModelInput::Plant
+            && !self.in_band(error_rad)
+            && command_v != T::ZERO
+            && command_v.abs_val() + self.c.coulomb_v <= self.c.min_v
     }
 
     /// [`InBand::HoldLoadPulse`]: the rest count, then the held load and
@@ -387,5 +436,8 @@ mod tests {
             assert_eq!(r.as_str().parse::<InBand>(), Ok(r));
         }
         assert!("hold".parse::<InBand>().is_err());
+        assert_eq!(KickModelInput::NAMES, ["command", "plant"]);
+        assert_eq!(KickModelInput::default(), KickModelInput::Command);
+        assert_eq!("plant".parse(), Ok(KickModelInput::Plant));
     }
 }

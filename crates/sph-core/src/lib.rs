@@ -24,7 +24,7 @@
 //! | `any.rs` | [`SchemeName`] and [`AnyScheme`]: a scheme by name |
 //! | `input.rs` | the input stage: [`Tracker`], [`Sample`], [`FaultKind`], [`FaultStatus`] |
 //! | `actuator.rs` | [`Actuator`], [`ActuatorInput`], [`Actuation`] |
-//! | `friction.rs` | eq. 38: [`FrictionCompensator`], [`FrictionParams`], [`InBand`] |
+//! | `friction.rs` | eq. 38: [`FrictionCompensator`], [`FrictionParams`], [`InBand`], [`KickModelInput`] |
 //! | `drive.rs` | [`Saturation`] and [`Drive`] (compensator + saturation) |
 //! | `signals.rs` | [`Signals`] and [`SignalName`] |
 //! | `registry.rs` | the one macro behind every name set (`as_str`, `FromStr`, `ALL`) |
@@ -94,8 +94,8 @@ pub use encoder::{wrap_diff_u16, wrap_diff_u32, CountTracker, Encoder, PAPER_COU
 pub use error::{Error, Reason, Result};
 pub use frame::FrameCoeffs;
 pub use friction::{
-    FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, ModelDrive, PULSE_MAX_MIN_V,
-    PULSE_PERIOD_SAMPLES, PULSE_REST_SAMPLES, PULSE_STEP_V,
+    FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput, ModelDrive,
+    PULSE_MAX_MIN_V, PULSE_PERIOD_SAMPLES, PULSE_REST_SAMPLES, PULSE_STEP_V,
 };
 pub use iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs, Poly, IIR_MAX_ORDER};
 pub use input::{FaultKind, FaultStatus, Sample, Tracker};

@@ -3,7 +3,7 @@
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
-use sph_core::{FrictionParams, InBand};
+use sph_core::{FrictionParams, InBand, KickModelInput};
 
 use crate::error::{check_finite, param_err, IntoPy};
 use crate::util::{finite_vec, same_len};
@@ -30,6 +30,21 @@ pub(crate) fn in_band_from(name: &str) -> PyResult<InBand> {
     }
 }
 
+/// Parses the minimum-kick row's model input ("command" or "plant").
+fn kick_model_input_from(name: &str) -> PyResult<KickModelInput> {
+    name.parse().map_err(|_| {
+        param_err(
+            "kick_model_input",
+            "is not a known model input",
+            f64::NAN,
+            format!(
+                "kick_model_input = {name:?} is not one of {}",
+                KickModelInput::NAMES.map(|n| format!("{n:?}")).join(", ")
+            ),
+        )
+    })
+}
+
 /// The Python name of an in-band rule.
 pub(crate) fn in_band_name(r: InBand) -> &'static str {
     r.as_str()
@@ -51,6 +66,9 @@ pub(crate) fn in_band_name(r: InBand) -> &'static str {
 ///     coulomb_v: Coulomb equivalent V_f^K, V, >= 0 (paper: 0.2898).
 ///     band_rad: error band e_min, motor-shaft rad, >= 0 (paper: 2 pulses = π).
 ///     in_band: "zero", "hold-last", "hold-load" or "hold-load-pulse".
+///     kick_model_input: what a controller's models get in the minimum-kick
+///         row: "command" (V_r, sph's default) or "plant" (V_c − V_f^K·sign(V_c),
+///         what reaches the plant's linear part; docs/model-inputs.md).
 #[pyclass(module = "sph._sph")]
 #[derive(Debug, Clone, Copy)]
 pub struct FrictionCompensator {
@@ -67,18 +85,20 @@ impl FrictionCompensator {
 #[pymethods]
 impl FrictionCompensator {
     #[new]
-    #[pyo3(signature = (min_v = 0.9, coulomb_v = 0.2898, band_rad = std::f64::consts::PI, in_band = "hold-load"), text_signature = "(min_v=0.9, coulomb_v=0.2898, band_rad=3.141592653589793, in_band='hold-load')")]
+    #[pyo3(signature = (min_v = 0.9, coulomb_v = 0.2898, band_rad = std::f64::consts::PI, in_band = "hold-load", kick_model_input = "command"), text_signature = "(min_v=0.9, coulomb_v=0.2898, band_rad=3.141592653589793, in_band='hold-load', kick_model_input='command')")]
     fn new(
         #[pyo3(from_py_with = crate::util::float)] min_v: f64,
         #[pyo3(from_py_with = crate::util::float)] coulomb_v: f64,
         #[pyo3(from_py_with = crate::util::float)] band_rad: f64,
         in_band: &str,
+        kick_model_input: &str,
     ) -> PyResult<Self> {
         let params = FrictionParams {
             min_v,
             coulomb_v,
             band_rad,
             in_band: in_band_from(in_band)?,
+            kick_model_input: kick_model_input_from(kick_model_input)?,
         };
         Ok(FrictionCompensator {
             inner: sph_core::FrictionCompensator::new(params).py()?,
@@ -175,21 +195,35 @@ impl FrictionCompensator {
         in_band_name(self.params().in_band)
     }
 
+    /// What a controller's models get in the minimum-kick row.
+    #[getter]
+    fn kick_model_input(&self) -> &'static str {
+        self.params().kick_model_input.as_str()
+    }
+
     fn __repr__(&self) -> String {
         let p = self.params();
         format!(
-            "FrictionCompensator(min_v={:?}, coulomb_v={:?}, band_rad={:?}, in_band='{}')",
+            "FrictionCompensator(min_v={:?}, coulomb_v={:?}, band_rad={:?}, in_band='{}', kick_model_input='{}')",
             p.min_v,
             p.coulomb_v,
             p.band_rad,
-            in_band_name(p.in_band)
+            in_band_name(p.in_band),
+            p.kick_model_input
         )
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let p = slf.borrow().params();
-        let args = (p.min_v, p.coulomb_v, p.band_rad, in_band_name(p.in_band)).into_pyobject(py)?;
+        let args = (
+            p.min_v,
+            p.coulomb_v,
+            p.band_rad,
+            in_band_name(p.in_band),
+            p.kick_model_input.as_str(),
+        )
+            .into_pyobject(py)?;
         PyTuple::new(py, [slf.get_type().into_any(), args.into_any()])
     }
 }

@@ -72,8 +72,8 @@ impl ExportDesign {
         ];
         v.push(match self.friction {
             Some(f) => format!(
-                "drive: eq. 38 V_f^min = {} V, V_f^K = {} V, e_min = {} rad, in band: {}; saturation ±{} V",
-                f.min_v, f.coulomb_v, f.band_rad, f.in_band, self.drive_limit_v
+                "drive: eq. 38 V_f^min = {} V, V_f^K = {} V, e_min = {} rad, in band: {}, kick models: {}; saturation ±{} V",
+                f.min_v, f.coulomb_v, f.band_rad, f.in_band, f.kick_model_input, self.drive_limit_v
             ),
             None => format!("drive: no friction compensator; saturation ±{} V", self.drive_limit_v),
         });
@@ -208,6 +208,11 @@ pub fn rust_const(design: &ExportDesign, prefix: &str) -> Result<String> {
             let _ = writeln!(w, "        coulomb_v: {},", rust_f32(f.coulomb_v));
             let _ = writeln!(w, "        band_rad: {},", rust_f32(f.band_rad));
             let _ = writeln!(w, "        in_band: sph_core::InBand::{:?},", f.in_band);
+            let _ = writeln!(
+                w,
+                "        kick_model_input: sph_core::KickModelInput::{:?},",
+                f.kick_model_input
+            );
             let _ = writeln!(w, "    }}),");
         }
         None => {
@@ -222,7 +227,9 @@ pub fn rust_const(design: &ExportDesign, prefix: &str) -> Result<String> {
 /// C source defining `static const sph_sph_coeffs_t {name}` (see
 /// `sph.h`), with the design in comments. `name` must be a C identifier.
 /// Refused (`delay_s`, exceeds capacity) if the model's delay needs more
-/// than the C API's 4-sample line.
+/// than the C API's 4-sample line, and (`kick_model_input`, out of range)
+/// for [`KickModelInput::Plant`](sph_core::KickModelInput::Plant), which
+/// the C API's drive does not run.
 pub fn c_initialiser(design: &ExportDesign, name: &str) -> Result<String> {
     let (k, d, samples) = design.coeffs()?;
     if samples > C_DELAY_LINE {
@@ -234,6 +241,12 @@ pub fn c_initialiser(design: &ExportDesign, name: &str) -> Result<String> {
     }
     let m = &k.frame.model;
     let f = d.friction;
+    // The C API's drive models the minimum-kick row with `V_r` only.
+    if let Some(f) = f {
+        if f.kick_model_input != sph_core::KickModelInput::Command {
+            return Err(Error::new("kick_model_input", Reason::OutOfRange, f64::NAN));
+        }
+    }
     let rule = f.map_or(sph_core::InBand::HoldLoad, |f| f.in_band);
     let rule_index = sph_core::InBand::ALL
         .iter()

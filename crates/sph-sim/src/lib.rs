@@ -68,8 +68,8 @@ pub use log::{read_log, Channel, Log, LoggedRun};
 pub use metrics::{Metrics, PaperFigure, PAPER_FIGURES};
 pub use names::{OPEN_LOOP, WHEEL_NAMES};
 pub use scenario::{
-    ExcitationSpec, InBandChoice, IntegratorChoice, ModelPreset, ModelSource, ModelSpec, Scenario,
-    BUILTIN_NAMES,
+    ExcitationSpec, InBandChoice, IntegratorChoice, KickModelChoice, ModelPreset, ModelSource,
+    ModelSpec, Scenario, BUILTIN_NAMES,
 };
 pub use series::{ChassisSeries, MotorSeries, Series};
 pub use sim::{simulate, RunResult};

@@ -22,6 +22,7 @@ fn scan(s: &Scenario) -> Option<(f64, f64)> {
         coulomb_v: s.friction.coulomb_v,
         band_rad: band,
         in_band: InBand::Zero,
+        kick_model_input: sph_core::KickModelInput::Command,
     })
     .unwrap();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);

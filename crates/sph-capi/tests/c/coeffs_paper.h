@@ -7,7 +7,7 @@
  * - C(s): Kp = 0.06111628926268298 V/rad, Kd = 0 V·s/rad, Tf = 0 s
  * - H(s) = k·s/(1 + λs): k = 0.01553578827421965 V·s/rad, λ = 0.05 s, tustin
  * - SP-H output limit ±8.7 V
- * - drive: eq. 38 V_f^min = 0.9 V, V_f^K = 0.2898 V, e_min = 3.141592653589793 rad, in band: hold-load; saturation ±8.7 V
+ * - drive: eq. 38 V_f^min = 0.9 V, V_f^K = 0.2898 V, e_min = 3.141592653589793 rad, in band: hold-load, kick models: command; saturation ±8.7 V
  */
 #include "sph.h"
 

@@ -129,6 +129,7 @@ impl Scenario {
             coulomb_v: f.coulomb_v,
             band_rad: f.band_pulses * enc.rad_per_count(),
             in_band: f.in_band.resolve(scheme),
+            kick_model_input: f.kick_model_input.to_core(),
         }))
     }
 

@@ -4,7 +4,7 @@
 //! `derived`).
 
 use serde::{Deserialize, Serialize};
-use sph_core::{InBand, MotorPhysics};
+use sph_core::{InBand, KickModelInput, MotorPhysics};
 
 use crate::names::name_set;
 
@@ -178,6 +178,33 @@ name_set!(InBandChoice, "friction.in_band", {
     Zero => "zero",
 });
 
+/// What drives the predictor's models in eq. 38's minimum-kick row
+/// (`sph_core::KickModelInput`, docs/model-inputs.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum KickModelChoice {
+    /// The command `V_r` (sph's default, measured better).
+    #[default]
+    Command,
+    /// What reaches the plant's linear part, `V_c − V_f^K·sign(V_c)`.
+    Plant,
+}
+
+impl KickModelChoice {
+    /// sph-core's value.
+    pub fn to_core(self) -> KickModelInput {
+        match self {
+            KickModelChoice::Command => KickModelInput::Command,
+            KickModelChoice::Plant => KickModelInput::Plant,
+        }
+    }
+}
+
+name_set!(KickModelChoice, "friction.kick_model_input", {
+    Command => "command",
+    Plant => "plant",
+});
+
 /// The friction compensator of eq. 38 in front of each motor.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -192,6 +219,8 @@ pub struct FrictionSpec {
     pub coulomb_v: f64,
     /// Error band `e_min`, encoder pulses (2).
     pub band_pulses: f64,
+    /// What the models get in the minimum-kick row (`command`).
+    pub kick_model_input: KickModelChoice,
 }
 
 /// Where each motor's predictor model (A0, B0, L0) comes from.
@@ -500,6 +529,7 @@ impl Default for FrictionSpec {
             min_v: 0.9,
             coulomb_v: 0.2898,
             band_pulses: 2.0,
+            kick_model_input: KickModelChoice::Command,
         }
     }
 }

@@ -6,7 +6,9 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use super::{InBandChoice, IntegratorChoice, ModelPreset, ModelSource, Scenario, StallWheel};
+use super::{
+    InBandChoice, IntegratorChoice, KickModelChoice, ModelPreset, ModelSource, Scenario, StallWheel,
+};
 use crate::error::{Error, Result};
 
 /// String-valued keys with a fixed set of values.
@@ -14,6 +16,7 @@ const ENUM_KEYS: &[(&str, &[&str])] = &[
     (ModelPreset::KEY, ModelPreset::NAMES),
     (ModelSource::KEY, ModelSource::NAMES),
     (InBandChoice::KEY, InBandChoice::NAMES),
+    (KickModelChoice::KEY, KickModelChoice::NAMES),
     (IntegratorChoice::KEY, IntegratorChoice::NAMES),
     (StallWheel::KEY, StallWheel::NAMES),
 ];
