@@ -201,6 +201,8 @@ pub struct EnvelopeRun {
     pub rmse_mm: f64,
     /// Inside the band.
     pub in_band: bool,
+    /// Why the run failed (no metrics), or `None`.
+    pub failure: Option<String>,
 }
 
 /// One (heading, scheme) cell.
@@ -257,6 +259,11 @@ fn cell(t: &SweepTable, heading_deg: f64, scheme: &str, pulse_mm: f64) -> Envelo
             sse_mm: get(&sse, k),
             rmse_mm: get(&rmse, k),
             in_band: in_band(get(&enc, k), get(&sse, k), pulse_mm),
+            failure: t
+                .failures
+                .iter()
+                .find(|f| f.scheme == scheme && f.run == t.first_run + k)
+                .map(|f| f.reason.clone()),
         })
         .collect();
     let inside = runs.iter().filter(|r| r.in_band).count();

@@ -180,3 +180,18 @@ fn random_draws() {
         compare(&s);
     }
 }
+
+#[test]
+fn a_stuck_wheel_whose_load_reaches_its_stiction_at_an_event_breaks_away() {
+    // Envelope draw 267 at the 45° heading (`sph-sim envelope --runs 1000`):
+    // at t = 5.06 s a stuck wheel's load reaches its stiction exactly at an
+    // event; removing its residual speed there let the load fall back
+    // under the limit by rounding, the wheel stayed stuck, the same event
+    // fired again at the same instant, and the exponential integrator
+    // stopped with "too many stick/slip events" while RK4 ran through.
+    let spec = sph_sim::envelope::EnvelopeSpec::new(Scenario::paper(), 1000);
+    let mut s = spec.scenario(45.0, 267).unwrap();
+    s.name = "envelope 45° run 267".into();
+    s.controller.scheme = "sp-h".into();
+    compare(&s);
+}

@@ -14,6 +14,14 @@ use super::{AT_REST_RAD_S, NULL_TWIST};
 /// motor or the chassis' weight can exert.
 pub(super) const BLOCKED_NM: f64 = 1e9;
 
+/// Share of its stiction a stuck wheel loses while the event that found it
+/// past its limit is resolved. The event is located where the load crosses
+/// the limit; removing the wheel's residual speed there (`project`) moves
+/// the load by rounding, and without a margin it can fall back just under
+/// the limit: the wheel stays stuck, the next step finds it past the limit
+/// again at the same instant, and the integration stalls.
+const BREAK_MARGIN: f64 = 1e-7;
+
 /// What a wheel's friction is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WheelMode {
@@ -54,6 +62,9 @@ impl Robot {
     pub(super) fn stiction_bound(&self, i: usize) -> f64 {
         if self.blocked[i] {
             return BLOCKED_NM;
+        }
+        if self.breaking[i] {
+            return self.model.motors[i].stiction_nm * (1.0 - BREAK_MARGIN);
         }
         self.model.motors[i].stiction_nm * (1.0 + 1e-9) + 1e-15
     }

@@ -143,8 +143,10 @@ impl Robot {
         let mut at_rest = [false; 4];
         for i in 0..4 {
             at_rest[i] = flagged[i] && self.modes[i] != WheelMode::Stuck;
+            self.breaking[i] = flagged[i] && self.modes[i] == WheelMode::Stuck;
         }
         self.resolve(at_rest);
+        self.breaking = [false; 4];
         self.events += 1;
         *budget = budget.saturating_sub(1);
         if *budget == 0 {

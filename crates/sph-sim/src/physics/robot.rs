@@ -34,6 +34,10 @@ pub struct Robot {
     pub(super) fallbacks: u64,
     /// Wheels blocked by an obstacle: stuck, held whatever the torque.
     pub(super) blocked: [bool; 4],
+    /// Stuck wheels found past their limit at the event being resolved
+    /// (`take_event`): while it is resolved they keep only
+    /// `1 − BREAK_MARGIN` of their stiction.
+    pub(super) breaking: [bool; 4],
 }
 
 impl Robot {
@@ -62,6 +66,7 @@ impl Robot {
             events: 0,
             fallbacks: 0,
             blocked: [false; 4],
+            breaking: [false; 4],
         };
         robot.resolve([true; 4]);
         Ok(robot)

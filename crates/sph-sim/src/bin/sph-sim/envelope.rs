@@ -30,16 +30,17 @@ struct Cell<'a> {
     friction: &'a str,
     failed: usize,
     outside_runs: &'a [usize],
-    worst_runs: Vec<Worst>,
+    worst_runs: Vec<Worst<'a>>,
 }
 
 #[derive(Serialize)]
-struct Worst {
+struct Worst<'a> {
     run: usize,
     encoder_sse_mm: f64,
     sse_mm: f64,
     rmse_mm: f64,
     in_band: bool,
+    failure: Option<&'a str>,
     replay: String,
 }
 
@@ -163,15 +164,21 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
     );
     for c in &e.cells {
         if let Some(w) = c.worst_runs.first() {
+            let what = match &w.failure {
+                Some(reason) => format!("failed: {reason}"),
+                None => format!(
+                    "{:.2} / {:.2} mm{}",
+                    w.encoder_sse_mm,
+                    w.sse_mm,
+                    if w.in_band { "" } else { ", outside" }
+                ),
+            };
             let _ = writeln!(
                 o,
-                "  {}° {} run {} ({:.2} / {:.2} mm{}): {}",
+                "  {}° {} run {} ({what}): {}",
                 c.ascent_heading_deg,
                 c.scheme,
                 w.run,
-                w.encoder_sse_mm,
-                w.sse_mm,
-                if w.in_band { "" } else { ", outside" },
                 replay_line(&a, &spec, c.ascent_heading_deg, w.run, &c.scheme)?
             );
         }
@@ -190,6 +197,7 @@ fn json(o: &mut String, a: &EnvelopeArgs, spec: &EnvelopeSpec, e: &Envelope) -> 
                 sse_mm: w.sse_mm,
                 rmse_mm: w.rmse_mm,
                 in_band: w.in_band,
+                failure: w.failure.as_deref(),
                 replay: replay_line(a, spec, c.ascent_heading_deg, w.run, &c.scheme)?,
             });
         }
