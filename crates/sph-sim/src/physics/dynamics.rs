@@ -10,6 +10,7 @@ use super::friction::WheelMode;
 use super::linalg::{inf_norm, mat_mul, mat_vec, solve, M3, V3};
 use super::model::RobotModel;
 use super::robot::Robot;
+use sph_core::GRAVITY_M_S2;
 
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(super) struct State {
@@ -86,6 +87,8 @@ pub(super) struct Dynamics {
     pub(super) rest_pinv: [[f64; 3]; 4],
     /// False if `KᵀK` is singular.
     pub(super) rest_ok: bool,
+    /// Gravity along the slope, `M·g·sin α`, N.
+    pub(super) slope_n: f64,
 }
 
 /// Solves the `n×n` system `a` for each unit vector of the first three
@@ -189,6 +192,8 @@ impl Dynamics {
             sets,
             rest_pinv,
             rest_ok,
+            // As `RobotModel::gravity_body` has it.
+            slope_n: model.mass_kg * GRAVITY_M_S2 * model.slope_rad.sin(),
         })
     }
 
@@ -223,11 +228,23 @@ pub(super) struct Gravity {
 }
 
 impl Gravity {
-    pub(super) fn at(model: &RobotModel, yaw_rad: f64) -> Self {
+    /// At yaw `yaw_rad` for the slope force `slope_n` ([`Dynamics::slope_n`]):
+    /// the same numbers as [`RobotModel::gravity_body`].
+    pub(super) fn at(model: &RobotModel, slope_n: f64, yaw_rad: f64) -> Self {
+        let sin_cos = yaw_rad.sin_cos();
+        let beta = model.ascent_heading_rad;
+        // With the ascent straight ahead (β = +0) and ψ ≠ 0, β − ψ is −ψ
+        // exactly, and sine and cosine are odd and even to the bit: ψ's
+        // own serve (one `sin_cos` instead of two).
+        let (sa, ca) = if beta.to_bits() == 0 && yaw_rad != 0.0 {
+            (-sin_cos.0, sin_cos.1)
+        } else {
+            (beta - yaw_rad).sin_cos()
+        };
         Gravity {
             yaw_rad,
-            body_n: model.gravity_body(yaw_rad),
-            sin_cos: yaw_rad.sin_cos(),
+            body_n: [-slope_n * ca, -slope_n * sa, 0.0],
+            sin_cos,
         }
     }
 }
@@ -242,14 +259,14 @@ impl Robot {
         if yaw_rad == self.gravity.yaw_rad {
             self.gravity
         } else {
-            Gravity::at(&self.model, yaw_rad)
+            Gravity::at(&self.model, self.dynamics.slope_n, yaw_rad)
         }
     }
 
     /// Brings the cached gravity to the current yaw.
     pub(super) fn refresh_gravity(&mut self) {
         if self.x.pose[2] != self.gravity.yaw_rad {
-            self.gravity = Gravity::at(&self.model, self.x.pose[2]);
+            self.gravity = Gravity::at(&self.model, self.dynamics.slope_n, self.x.pose[2]);
         }
     }
 
@@ -328,6 +345,47 @@ impl Robot {
             pose: [u * c - w * s, u * s + w * c, r],
             vel: acc,
             theta,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use sph_core::Mecanum;
+
+    use super::super::model::{MotorModel, RobotModel};
+    use super::{Dynamics, Gravity};
+
+    #[test]
+    fn gravity_is_the_models_to_the_bit() {
+        let motor = MotorModel {
+            torque_constant_nm_per_v: 1.74e-3,
+            rotor_inertia_kg_m2: 1e-6,
+            viscous_nm_s_per_rad: 1e-5,
+            stiction_nm: 1.5e-3,
+            coulomb_nm: 5e-4,
+            saturation_v: 8.7,
+            delay_s: 0.05,
+        };
+        let kin = Mecanum::new(0.1, 0.1, 0.038, 75.0).unwrap();
+        for (slope, beta) in [(0.26, 0.0), (0.26, -0.0), (0.0, 0.0), (0.1, 0.4), (0.2, -2.0)] {
+            let model = RobotModel::new(7.08, 0.05, kin, [motor; 4], slope, beta).unwrap();
+            let d = Dynamics::new(&model).unwrap();
+            // Yaws of every size and sign, and the zeros.
+            let mut yaws = vec![0.0, -0.0, 1e-300, -1e-12, 3.0, -3.0, 100.0];
+            let mut y = 1e-9f64;
+            while y < 50.0 {
+                yaws.push(y);
+                yaws.push(-y * 1.37);
+                y *= 1.013;
+            }
+            for yaw in yaws {
+                let g = Gravity::at(&model, d.slope_n, yaw);
+                let want = model.gravity_body(yaw);
+                let bits = |v: [f64; 3]| v.map(f64::to_bits);
+                assert_eq!(bits(g.body_n), bits(want), "slope {slope}, β {beta}, ψ {yaw}");
+                assert_eq!(g.sin_cos, yaw.sin_cos());
+            }
         }
     }
 }

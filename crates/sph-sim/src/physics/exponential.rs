@@ -42,33 +42,95 @@ const SLOTS: usize = 16;
 /// `t`): a time error below 1e-10 of the step.
 const SAME_STEP: f64 = 1e-10;
 
-/// [`Phi`] per stuck set and step length, a few of each, replaced in turn.
-#[derive(Debug, Clone)]
+/// [`Phi`] per stuck set and step length, a few of each, replaced in turn;
+/// and the two computed afresh for the last step of event location.
+///
+/// The matrices live in one pool, filled as steps are met (a run meets a
+/// few dozen: building a robot does not write all 256 slots), reserved
+/// whole up front so that it never reallocates while the robot runs.
+#[derive(Debug)]
 pub(super) struct PhiCache {
-    slots: [[(f64, Phi); SLOTS]; 16],
+    /// The step lengths of the slots (NaN: empty), s.
+    steps: [[f64; SLOTS]; 16],
+    /// Each slot's place in `pool`.
+    at: [[u16; SLOTS]; 16],
+    /// The slot each stuck set replaces next.
     next: [usize; 16],
+    /// `pool[0]`, `pool[1]`: computed afresh, over a step and over its
+    /// half; then the slots' matrices in the order they were first filled.
+    pool: Vec<Phi>,
 }
 
+/// Where a step's matrices are in [`PhiCache`]'s pool.
+#[derive(Debug, Clone, Copy)]
+struct PhiAt(usize);
+
 impl PhiCache {
+    const POOL: usize = 2 + 16 * SLOTS;
+
     pub(super) fn new() -> Self {
+        let mut pool = Vec::with_capacity(Self::POOL);
+        pool.extend([Phi::default(); 2]);
         PhiCache {
-            slots: [[(f64::NAN, Phi::default()); SLOTS]; 16],
+            steps: [[f64::NAN; SLOTS]; 16],
+            at: [[0; SLOTS]; 16],
             next: [0; 16],
+            pool,
         }
     }
 
-    /// The matrices of `a` (the stuck set `mask`'s) over `h`.
-    fn get(&mut self, mask: usize, a: &M3, h: f64) -> Phi {
-        for (hc, p) in &self.slots[mask] {
-            if (hc - h).abs() <= SAME_STEP * h {
-                return *p;
-            }
+    /// The matrices of `a` (the stuck set `mask`'s) over `h`: the first
+    /// slot whose step is within [`SAME_STEP`], else computed into the
+    /// next slot.
+    fn get(&mut self, mask: usize, a: &M3, h: f64) -> PhiAt {
+        let tol = SAME_STEP * h;
+        // Every slot compared (no early exit: the loop is branch-free), the
+        // first that matches taken.
+        let mut hits = 0u32;
+        for (j, hc) in self.steps[mask].iter().enumerate() {
+            hits |= u32::from((hc - h).abs() <= tol) << j;
         }
-        let p = phi(a, h);
+        if hits != 0 {
+            return PhiAt(usize::from(self.at[mask][hits.trailing_zeros() as usize]));
+        }
         let j = self.next[mask];
-        self.slots[mask][j] = (h, p);
+        let p = phi(a, h);
+        if self.steps[mask][j].is_nan() {
+            // A slot never filled: its place is the pool's next (within the
+            // reserved capacity: no reallocation).
+            self.at[mask][j] = self.pool.len() as u16;
+            self.pool.push(p);
+        } else {
+            self.pool[usize::from(self.at[mask][j])] = p;
+        }
+        self.steps[mask][j] = h;
         self.next[mask] = (j + 1) % SLOTS;
-        p
+        PhiAt(usize::from(self.at[mask][j]))
+    }
+
+    /// The matrices of `a` over `h`, computed into `pool[i]` (`i` < 2).
+    fn compute(&mut self, i: usize, a: &M3, h: f64) -> PhiAt {
+        self.pool[i] = phi(a, h);
+        PhiAt(i)
+    }
+
+    fn at(&self, p: PhiAt) -> &Phi {
+        &self.pool[p.0]
+    }
+}
+
+impl Clone for PhiCache {
+    /// A copy with the whole pool reserved again (`Vec::clone` would
+    /// reserve only what is filled).
+    fn clone(&self) -> Self {
+        let mut pool = Vec::with_capacity(Self::POOL);
+        pool.extend_from_slice(&self.pool);
+        PhiCache {
+            steps: self.steps,
+            at: self.at,
+            next: self.next,
+            pool,
+        }
     }
 }
 
@@ -82,16 +144,16 @@ struct Step {
     /// The step length, s.
     h: f64,
     /// The matrices over `h`.
-    full: Phi,
+    full: PhiAt,
     /// Over `h/2` (the Lawson stages); `None` on the exact path.
-    half: Option<Phi>,
+    half: Option<PhiAt>,
 }
 
 impl Robot {
     /// True if the yaw rate is zero and stays zero in the current modes
     /// and inputs: then the motion is linear and each step exact.
-    fn yaw_stays_still(&self, b: &V3) -> bool {
-        let a = &self.dynamics.sets[stuck_mask(&self.modes)].a;
+    fn yaw_stays_still(&self, mask: usize, b: &V3) -> bool {
+        let a = &self.dynamics.sets[mask].a;
         self.x.vel[2] == 0.0 && a[2][0] == 0.0 && a[2][1] == 0.0 && b[2] == 0.0
     }
 
@@ -146,10 +208,12 @@ impl Robot {
             }
             (v, d)
         };
-        let (v, d) = flow(&st.full);
+        let full = self.cache.at(st.full);
+        let (v, d) = flow(full);
         let mut corr = [0.0; 2];
         let mut r_max = v0[2].abs().max(v[2].abs());
-        if let Some(half) = &st.half {
+        if let Some(half) = st.half {
+            let half = self.cache.at(half);
             // Lawson RK4: the exact flow carries each stage's N.
             let h = st.h;
             let (vh, dh) = flow(half);
@@ -178,7 +242,7 @@ impl Robot {
             for i in 0..3 {
                 n23[i] = n2[i] + n3[i];
             }
-            let (v, d_) = add(&v, &d, &st.full, &n1, h / 6.0);
+            let (v, d_) = add(&v, &d, full, &n1, h / 6.0);
             let (v, d_) = add(&v, &d_, half, &n23, h / 3.0);
             let mut vn = v;
             for i in 0..3 {
@@ -218,21 +282,21 @@ impl Robot {
         x
     }
 
-    /// The step of length `h` from now, its matrices from the cache or
+    /// The step of length `h` from now in the stuck set `mask` under the
+    /// forcing `b` (the current one), its matrices from the cache or
     /// (`fresh`, for event location) computed.
-    fn step_of(&mut self, h: f64, linear: bool, fresh: bool) -> Step {
-        let mask = stuck_mask(&self.modes);
-        let b = self.forcing(mask);
-        let a = self.dynamics.sets[mask].a;
-        let mut get = |h: f64| {
+    fn step_of(&mut self, mask: usize, b: V3, h: f64, linear: bool, fresh: bool) -> Step {
+        let a = &self.dynamics.sets[mask].a;
+        let cache = &mut self.cache;
+        let mut get = |i: usize, h: f64| {
             if fresh {
-                phi(&a, h)
+                cache.compute(i, a, h)
             } else {
-                self.cache.get(mask, &a, h)
+                cache.get(mask, a, h)
             }
         };
-        let full = get(h);
-        let half = (!linear).then(|| get(0.5 * h));
+        let full = get(0, h);
+        let half = (!linear).then(|| get(1, 0.5 * h));
         Step {
             mask,
             b,
@@ -255,14 +319,17 @@ impl Robot {
                 self.t_s = self.t_s.max(t_b);
                 return Ok(());
             }
-            let set = self.dynamics.sets[mask];
-            let b = self.forcing(mask);
-            let linear = self.yaw_stays_still(&b);
+            let rate_per_s = self.dynamics.sets[mask].rate_per_s;
+            // The forcing at the yaw it was computed for (it changes with
+            // the yaw only).
+            let mut b = self.forcing(mask);
+            let mut b_yaw = self.gravity.yaw_rad.to_bits();
+            let linear = self.yaw_stays_still(mask, &b);
             // Steps: ‖A·h‖ ≤ 1 for the series; while turning, the yaw moves
             // at most YAW_PER_STEP_RAD a step (from the rate now; checked
             // after each step).
-            let mut h_max = if set.rate_per_s > 0.0 {
-                1.0 / set.rate_per_s
+            let mut h_max = if rate_per_s > 0.0 {
+                1.0 / rate_per_s
             } else {
                 f64::INFINITY
             };
@@ -281,7 +348,11 @@ impl Robot {
                 if h <= 0.0 {
                     continue;
                 }
-                let st = self.step_of(h, linear, false);
+                if self.gravity.yaw_rad.to_bits() != b_yaw {
+                    b = self.forcing(mask);
+                    b_yaw = self.gravity.yaw_rad.to_bits();
+                }
+                let st = self.step_of(mask, b, h, linear, false);
                 let (x1, r_max) = self.exp_step(&st);
                 if !linear && r_max * h > 2.0 * YAW_PER_STEP_RAD && n < 1 << 20 {
                     // The yaw rate grew within the step: finer steps.
@@ -295,7 +366,7 @@ impl Robot {
                     self.check_finite()?;
                     continue;
                 }
-                let (xe, tau) = self.locate_event(h, linear);
+                let (xe, tau) = self.locate_event(mask, b, h, linear);
                 let flagged = self.events_at(&xe);
                 let t_e = if tau >= h { t_j } else { self.t_s + tau };
                 self.take_event(xe, t_e, flagged, budget)?;
@@ -312,10 +383,11 @@ impl Robot {
     /// The first instant in `(0, h]` of the step from now at which a wheel
     /// has an event (to [`EVENT_RESOLUTION_S`]), and the state there; a
     /// secant (Illinois) search on the event margin, bisecting whenever the
-    /// bracket does not halve.
-    fn locate_event(&mut self, h: f64, linear: bool) -> (State, f64) {
+    /// bracket does not halve. `mask` and `b` are the current stuck set and
+    /// forcing.
+    fn locate_event(&mut self, mask: usize, b: V3, h: f64, linear: bool) -> (State, f64) {
         let at = |robot: &mut Robot, tau: f64| {
-            let st = robot.step_of(tau, linear, true);
+            let st = robot.step_of(mask, b, tau, linear, true);
             let x = robot.exp_step(&st).0;
             (robot.event_margin(&x), x)
         };

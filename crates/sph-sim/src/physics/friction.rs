@@ -244,8 +244,12 @@ impl Robot {
             }
             let (f, ok) = if ns == 4 {
                 let q = self.free_force(&self.x, &modes);
-                let (_, ok) = self.rest_friction(&q);
-                (self.even_rest_friction(&q), ok)
+                if self.rest_friction(&q).1 {
+                    // Rest holds: all four stay stuck, and `violation` of
+                    // these modes is −1 (the same test).
+                    return Some(modes);
+                }
+                (self.even_rest_friction(&q), false)
             } else {
                 let (acc, f) = self.accel(&self.x, &modes);
                 if !acc.iter().all(|a| a.is_finite()) {

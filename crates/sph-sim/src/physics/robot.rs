@@ -30,6 +30,8 @@ pub struct Robot {
     pub(super) t_s: f64,
     pub(super) volts: [f64; 4],
     pub(super) pending: [VecDeque<(f64, f64)>; 4],
+    /// The earliest switch instant in `pending` (∞ if none), s.
+    pub(super) next_switch_s: f64,
     pub(super) events: u64,
     pub(super) fallbacks: u64,
     /// Wheels blocked by an obstacle: stuck, held whatever the torque.
@@ -47,7 +49,7 @@ impl Robot {
         }
         let dynamics =
             Dynamics::new(&model).ok_or_else(|| Error::key("robot", "singular mass matrix"))?;
-        let gravity = Gravity::at(&model, 0.0);
+        let gravity = Gravity::at(&model, dynamics.slope_n, 0.0);
         let mut robot = Robot {
             model,
             dynamics,
@@ -59,6 +61,7 @@ impl Robot {
             t_s: 0.0,
             volts: [0.0; 4],
             pending: std::array::from_fn(|_| VecDeque::with_capacity(16)),
+            next_switch_s: f64::INFINITY,
             events: 0,
             fallbacks: 0,
             blocked: [false; 4],
@@ -135,8 +138,9 @@ impl Robot {
         for (i, v) in volts_v.iter().enumerate() {
             let v = if v.is_finite() { *v } else { 0.0 };
             let sat = self.model.motors[i].saturation_v;
-            self.pending[i]
-                .push_back((self.t_s + self.model.motors[i].delay_s, v.clamp(-sat, sat)));
+            let t = self.t_s + self.model.motors[i].delay_s;
+            self.pending[i].push_back((t, v.clamp(-sat, sat)));
+            self.next_switch_s = self.next_switch_s.min(t);
         }
         self.apply_due();
     }
@@ -175,16 +179,15 @@ impl Robot {
             if self.t_s >= t_end_s {
                 return Ok(());
             }
-            let next = self
-                .pending
-                .iter()
-                .filter_map(|q| q.front().map(|p| p.0))
-                .fold(t_end_s, f64::min);
+            let next = self.next_switch_s.min(t_end_s);
             self.integrate_until(next, &mut budget)?;
         }
     }
 
     fn apply_due(&mut self) {
+        if self.next_switch_s > self.t_s {
+            return;
+        }
         let mut changed = false;
         for i in 0..4 {
             while let Some(&(t, v)) = self.pending[i].front() {
@@ -196,6 +199,11 @@ impl Robot {
                 self.volts[i] = v;
             }
         }
+        self.next_switch_s = self
+            .pending
+            .iter()
+            .filter_map(|q| q.front().map(|p| p.0))
+            .fold(f64::INFINITY, f64::min);
         if changed {
             self.resolve([false; 4]);
         }
