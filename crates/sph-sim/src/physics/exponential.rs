@@ -84,14 +84,10 @@ impl PhiCache {
     /// next slot.
     fn get(&mut self, mask: usize, a: &M3, h: f64) -> PhiAt {
         let tol = SAME_STEP * h;
-        // Every slot compared (no early exit: the loop is branch-free), the
-        // first that matches taken.
-        let mut hits = 0u32;
-        for (j, hc) in self.steps[mask].iter().enumerate() {
-            hits |= u32::from((hc - h).abs() <= tol) << j;
-        }
-        if hits != 0 {
-            return PhiAt(usize::from(self.at[mask][hits.trailing_zeros() as usize]));
+        for (hc, at) in self.steps[mask].iter().zip(&self.at[mask]) {
+            if (hc - h).abs() <= tol {
+                return PhiAt(usize::from(*at));
+            }
         }
         let j = self.next[mask];
         let p = phi(a, h);

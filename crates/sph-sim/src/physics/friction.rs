@@ -138,7 +138,8 @@ impl Robot {
         let w = self.wheel_speeds(&self.x.vel);
         let mut z = [false; 4];
         for i in 0..4 {
-            z[i] = at_rest[i] || self.modes[i] == WheelMode::Stuck || w[i].abs() <= AT_REST_RAD_S;
+            // `|`, not `||`: no branches.
+            z[i] = at_rest[i] | (self.modes[i] == WheelMode::Stuck) | (w[i].abs() <= AT_REST_RAD_S);
         }
         if !z.iter().any(|&b| b) {
             return;

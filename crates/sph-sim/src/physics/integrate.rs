@@ -86,6 +86,18 @@ impl Robot {
     /// exactly where [`events_at`](Robot::events_at) flags a wheel.
     pub(super) fn event_margin(&self, x: &State) -> f64 {
         let w = self.wheel_speeds(&x.vel);
+        if self.modes.iter().all(|m| *m != WheelMode::Stuck) {
+            // Every wheel slipping (the common case): their speeds only.
+            let mut g = f64::INFINITY;
+            for (m, wi) in self.modes.iter().zip(w) {
+                let gi = m.sign() * wi;
+                if gi.is_nan() {
+                    return -1.0;
+                }
+                g = g.min(gi);
+            }
+            return g;
+        }
         let stuck = self
             .modes
             .iter()

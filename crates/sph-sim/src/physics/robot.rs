@@ -4,8 +4,6 @@
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use std::collections::VecDeque;
-
 use super::dynamics::{Dynamics, Gravity, State};
 use super::exponential::PhiCache;
 use super::friction::WheelMode;
@@ -29,7 +27,8 @@ pub struct Robot {
     pub(super) modes: [WheelMode; 4],
     pub(super) t_s: f64,
     pub(super) volts: [f64; 4],
-    pub(super) pending: [VecDeque<(f64, f64)>; 4],
+    /// Per motor, the commands on their way: (switch instant s, volts V).
+    pub(super) pending: [Pending; 4],
     /// The earliest switch instant in `pending` (∞ if none), s.
     pub(super) next_switch_s: f64,
     pub(super) events: u64,
@@ -60,7 +59,7 @@ impl Robot {
             modes: [WheelMode::Stuck; 4],
             t_s: 0.0,
             volts: [0.0; 4],
-            pending: std::array::from_fn(|_| VecDeque::with_capacity(16)),
+            pending: std::array::from_fn(|_| Pending::new()),
             next_switch_s: f64::INFINITY,
             events: 0,
             fallbacks: 0,
@@ -139,7 +138,7 @@ impl Robot {
             let v = if v.is_finite() { *v } else { 0.0 };
             let sat = self.model.motors[i].saturation_v;
             let t = self.t_s + self.model.motors[i].delay_s;
-            self.pending[i].push_back((t, v.clamp(-sat, sat)));
+            self.pending[i].push((t, v.clamp(-sat, sat)));
             self.next_switch_s = self.next_switch_s.min(t);
         }
         self.apply_due();
@@ -189,23 +188,99 @@ impl Robot {
             return;
         }
         let mut changed = false;
-        for i in 0..4 {
-            while let Some(&(t, v)) = self.pending[i].front() {
+        let mut next = f64::INFINITY;
+        for (q, volts) in self.pending.iter_mut().zip(&mut self.volts) {
+            while let Some((t, v)) = q.front() {
                 if t > self.t_s {
+                    next = next.min(t);
                     break;
                 }
-                self.pending[i].pop_front();
-                changed |= self.volts[i] != v;
-                self.volts[i] = v;
+                q.pop();
+                changed |= *volts != v;
+                *volts = v;
             }
         }
-        self.next_switch_s = self
-            .pending
-            .iter()
-            .filter_map(|q| q.front().map(|p| p.0))
-            .fold(f64::INFINITY, f64::min);
+        self.next_switch_s = next;
         if changed {
             self.resolve([false; 4]);
         }
+    }
+}
+
+/// A queue of delayed commands: a ring buffer whose length is a power of
+/// two, doubled when full (so it reaches its size within the first delay,
+/// and stays there).
+#[derive(Debug, Clone)]
+pub(super) struct Pending {
+    buf: Vec<(f64, f64)>,
+    head: usize,
+    len: usize,
+}
+
+impl Pending {
+    fn new() -> Self {
+        Pending {
+            buf: vec![(0.0, 0.0); 16],
+            head: 0,
+            len: 0,
+        }
+    }
+
+    fn front(&self) -> Option<(f64, f64)> {
+        (self.len > 0).then(|| self.buf[self.head])
+    }
+
+    /// Drops the front (if any).
+    fn pop(&mut self) {
+        if self.len > 0 {
+            self.head = (self.head + 1) & (self.buf.len() - 1);
+            self.len -= 1;
+        }
+    }
+
+    fn push(&mut self, x: (f64, f64)) {
+        let cap = self.buf.len();
+        if self.len == cap {
+            let mut buf = Vec::with_capacity(2 * cap);
+            buf.extend_from_slice(&self.buf[self.head..]);
+            buf.extend_from_slice(&self.buf[..self.head]);
+            buf.resize(2 * cap, (0.0, 0.0));
+            self.buf = buf;
+            self.head = 0;
+        }
+        let m = self.buf.len() - 1;
+        self.buf[(self.head + self.len) & m] = x;
+        self.len += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Pending;
+
+    #[test]
+    fn pending_commands_come_out_in_order_across_growth() {
+        let mut q = Pending::new();
+        let mut want = std::collections::VecDeque::new();
+        let mut k = 0.0;
+        // Interleaved pushes and pops, the queue growing past 16 and 32.
+        for round in 0..200 {
+            for _ in 0..(round % 7) {
+                q.push((k, -k));
+                want.push_back((k, -k));
+                k += 1.0;
+            }
+            for _ in 0..(round % 5) {
+                assert_eq!(q.front(), want.front().copied());
+                q.pop();
+                want.pop_front();
+            }
+        }
+        while let Some(x) = want.pop_front() {
+            assert_eq!(q.front(), Some(x));
+            q.pop();
+        }
+        assert_eq!(q.front(), None);
+        assert!(q.buf.len() >= 32 && q.buf.len().is_power_of_two());
     }
 }
