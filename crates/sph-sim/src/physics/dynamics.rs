@@ -10,6 +10,7 @@ use super::friction::WheelMode;
 use super::linalg::{inf_norm, mat_mul, mat_vec, solve, M3, V3};
 use super::model::RobotModel;
 use super::robot::Robot;
+use super::trig;
 use sph_core::GRAVITY_M_S2;
 
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -229,9 +230,10 @@ pub(super) struct Gravity {
 
 impl Gravity {
     /// At yaw `yaw_rad` for the slope force `slope_n` ([`Dynamics::slope_n`]):
-    /// the same numbers as [`RobotModel::gravity_body`].
+    /// [`RobotModel::gravity_body`] (the sines and cosines of small angles
+    /// by `trig::sin_cos`).
     pub(super) fn at(model: &RobotModel, slope_n: f64, yaw_rad: f64) -> Self {
-        let sin_cos = yaw_rad.sin_cos();
+        let sin_cos = trig::sin_cos(yaw_rad);
         let beta = model.ascent_heading_rad;
         // With the ascent straight ahead (β = +0) and ψ ≠ 0, β − ψ is −ψ
         // exactly, and sine and cosine are odd and even to the bit: ψ's
@@ -239,7 +241,7 @@ impl Gravity {
         let (sa, ca) = if beta.to_bits() == 0 && yaw_rad != 0.0 {
             (-sin_cos.0, sin_cos.1)
         } else {
-            (beta - yaw_rad).sin_cos()
+            trig::sin_cos(beta - yaw_rad)
         };
         Gravity {
             yaw_rad,
@@ -357,7 +359,7 @@ mod tests {
     use super::{Dynamics, Gravity};
 
     #[test]
-    fn gravity_is_the_models_to_the_bit() {
+    fn gravity_is_the_models_to_the_last_bit() {
         let motor = MotorModel {
             torque_constant_nm_per_v: 1.74e-3,
             rotor_inertia_kg_m2: 1e-6,
@@ -368,7 +370,13 @@ mod tests {
             delay_s: 0.05,
         };
         let kin = Mecanum::new(0.1, 0.1, 0.038, 75.0).unwrap();
-        for (slope, beta) in [(0.26, 0.0), (0.26, -0.0), (0.0, 0.0), (0.1, 0.4), (0.2, -2.0)] {
+        for (slope, beta) in [
+            (0.26, 0.0),
+            (0.26, -0.0),
+            (0.0, 0.0),
+            (0.1, 0.4),
+            (0.2, -2.0),
+        ] {
             let model = RobotModel::new(7.08, 0.05, kin, [motor; 4], slope, beta).unwrap();
             let d = Dynamics::new(&model).unwrap();
             // Yaws of every size and sign, and the zeros.
@@ -382,9 +390,24 @@ mod tests {
             for yaw in yaws {
                 let g = Gravity::at(&model, d.slope_n, yaw);
                 let want = model.gravity_body(yaw);
-                let bits = |v: [f64; 3]| v.map(f64::to_bits);
-                assert_eq!(bits(g.body_n), bits(want), "slope {slope}, β {beta}, ψ {yaw}");
-                assert_eq!(g.sin_cos, yaw.sin_cos());
+                // Equal, or one unit in the last place apart (a small angle's
+                // sine by its polynomial, `trig`), and the zeros' signs kept.
+                let ulp = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
+                for j in 0..3 {
+                    assert!(
+                        ulp(g.body_n[j], want[j]) <= 1,
+                        "slope {slope}, β {beta}, ψ {yaw}"
+                    );
+                }
+                let (s, c) = yaw.sin_cos();
+                assert!(
+                    ulp(g.sin_cos.0, s) <= 1 && ulp(g.sin_cos.1, c) <= 1,
+                    "ψ {yaw}"
+                );
+                if yaw.abs() > 1.0 / 512.0 {
+                    assert_eq!(g.body_n.map(f64::to_bits), want.map(f64::to_bits));
+                    assert_eq!(g.sin_cos, (s, c));
+                }
             }
         }
     }

@@ -28,6 +28,7 @@
 use super::dynamics::{stuck_mask, State};
 use super::linalg::{mat_vec, phi, Phi, M3, V3};
 use super::robot::Robot;
+use super::trig;
 use super::EVENT_RESOLUTION_S;
 use crate::error::Result;
 
@@ -168,7 +169,7 @@ impl Robot {
     /// The turning terms at a stage: `N(v, ψ₀ + δ)` and the world-frame
     /// correction `(R(δ) − I)·(u, w)` (in the frame of ψ₀).
     fn turning_terms(&self, g: &M3, v: &V3, delta: f64) -> (V3, [f64; 2]) {
-        let (sh, ch) = (0.5 * delta).sin_cos();
+        let (sh, ch) = trig::sin_cos(0.5 * delta);
         let (s, cm1) = (2.0 * sh * ch, -2.0 * sh * sh);
         let f0 = self.gravity.body_n;
         let m = self.model.mass_kg;

@@ -13,6 +13,7 @@
 //! | `exponential.rs` | the default integrator: exact exponential steps, Lawson RK4 while turning |
 //! | `robot.rs` | the simulated robot ([`Robot`]): delayed commands, `advance_to` |
 //! | `linalg.rs` | small dense linear algebra: the solve, 3×3 products, the step matrices `e^{Ah}`, `φ₁`, `φ₂` |
+//! | `trig.rs` | sine and cosine of small angles |
 //!
 //! # Model
 //!
@@ -96,6 +97,7 @@ mod integrate;
 mod linalg;
 mod model;
 mod robot;
+mod trig;
 
 pub use friction::WheelMode;
 pub use integrate::Integrator;
