@@ -51,8 +51,22 @@ const DIM_MISSED: u64 = 1;
 const DIM_GLITCH: u64 = 2;
 const DIM_GLITCH_SIGN: u64 = 6;
 
-/// Runs `scenario.controller.scheme` on `scenario` (validated first).
-pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
+/// Which signals a run records.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Record {
+    /// Every signal of [`Series`].
+    All,
+    /// Only those [`metrics::compute`] reads (time; each motor's reference,
+    /// measured angle, applied voltage, `d̂`, stuck flag; the chassis pose
+    /// and reference pose); the others are NaN, so that a metric reading
+    /// one of them would show it (and the test
+    /// `a_metrics_only_run_gives_the_same_metrics` fail).
+    Metrics,
+}
+
+/// Runs `scenario.controller.scheme` on `scenario` (validated first),
+/// recording `record`.
+pub(crate) fn simulate_closed_loop(scenario: Scenario, record: Record) -> Result<RunResult> {
     scenario.validate()?;
     let s = &scenario;
     let scheme = s.controller.scheme.as_str();
@@ -158,6 +172,16 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
             }
             applied[i] = act.applied_v;
             let sig = ctl.signals();
+            let stuck = modes[i] == WheelMode::Stuck;
+            if record == Record::Metrics {
+                let m = &mut series.motors[i];
+                m.reference_rad.push(refs[i]);
+                m.measured_rad.push(enc.counts_to_rad(counts));
+                m.applied_v.push(act.applied_v);
+                m.disturbance_estimate_v.push(sig.disturbance_estimate_v);
+                m.stuck.push(if stuck { 1.0 } else { 0.0 });
+                continue;
+            }
             series.motors[i].push(&MotorSample {
                 reference_rad: refs[i],
                 counts,
@@ -173,16 +197,38 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
                 angle_rad: theta[i],
                 speed_rad_s: speed[i],
                 terminal_v: terminal[i],
-                stuck: modes[i] == WheelMode::Stuck,
+                stuck,
             });
         }
         if !missed {
             robot.command(applied);
         }
-        series
-            .chassis
-            .push(robot.pose(), robot.body_velocity(), ref_pose.at(t));
+        if record == Record::Metrics {
+            let (c, pose, reference) = (&mut series.chassis, robot.pose(), ref_pose.at(t));
+            c.x_m.push(pose[0]);
+            c.y_m.push(pose[1]);
+            c.yaw_rad.push(pose[2]);
+            c.ref_x_m.push(reference[0]);
+            c.ref_y_m.push(reference[1]);
+            c.ref_yaw_rad.push(reference[2]);
+        } else {
+            series
+                .chassis
+                .push(robot.pose(), robot.body_velocity(), ref_pose.at(t));
+        }
         series.time_s.push(t);
+    }
+    if record == Record::Metrics {
+        // The signals not recorded: NaN, one per sample.
+        let n = series.len();
+        for m in &mut series.motors {
+            for f in m.fields_mut() {
+                f.resize(n, f64::NAN);
+            }
+        }
+        for f in series.chassis.fields_mut() {
+            f.resize(n, f64::NAN);
+        }
     }
     let metrics = metrics::compute(s, scheme, &series)?;
     Ok(RunResult {

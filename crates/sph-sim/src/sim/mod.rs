@@ -13,7 +13,7 @@ mod closed_loop;
 mod open_loop;
 mod reference;
 
-use closed_loop::simulate_closed_loop;
+use closed_loop::{simulate_closed_loop, Record};
 pub use open_loop::simulate_open_loop;
 
 use crate::error::{Error, Result};
@@ -59,5 +59,55 @@ pub fn simulate(scenario: &Scenario, scheme: Option<&str>) -> Result<RunResult> 
     if let Some(name) = scheme {
         s.controller.scheme = name.to_string();
     }
-    simulate_closed_loop(s)
+    simulate_closed_loop(s, Record::All)
+}
+
+/// The metrics of [`simulate`]'s run, without recording the signals the
+/// metrics do not read (what a sweep keeps of a run).
+pub(crate) fn simulate_metrics(scenario: &Scenario, scheme: Option<&str>) -> Result<Metrics> {
+    if scenario.excitation.enabled {
+        return simulate(scenario, scheme).map(|r| r.metrics);
+    }
+    let mut s = scenario.clone();
+    if let Some(name) = scheme {
+        s.controller.scheme = name.to_string();
+    }
+    simulate_closed_loop(s, Record::Metrics).map(|r| r.metrics)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{simulate, simulate_metrics};
+    use crate::scenario::Scenario;
+
+    #[test]
+    fn a_metrics_only_run_gives_the_same_metrics() {
+        let mut cases: Vec<(Scenario, &str)> = sph_core::SCHEME_NAMES
+            .iter()
+            .map(|n| (Scenario::paper(), *n))
+            .collect();
+        for name in crate::BUILTIN_NAMES {
+            cases.push((Scenario::builtin(name).unwrap(), "sp-h"));
+        }
+        // Every fault at once: jitter, missed samples, glitches, a stall.
+        let faulty = Scenario::paper()
+            .with_assignments(&[
+                "faults.sample_jitter_s = 0.002",
+                "faults.missed_sample_rate = 0.05",
+                "faults.encoder_glitch_rate = 0.02",
+                "faults.stall_wheel = \"fl\"",
+                "faults.stall_from_s = 2.0",
+                "faults.stall_to_s = 2.5",
+            ])
+            .unwrap();
+        cases.push((faulty, "sp-h"));
+        for (s, scheme) in cases {
+            let scheme = (!s.excitation.enabled).then_some(scheme);
+            let full = simulate(&s, scheme).unwrap().metrics;
+            let only = simulate_metrics(&s, scheme).unwrap();
+            let bits = |m: &crate::Metrics| m.numeric().map(f64::to_bits);
+            assert_eq!(bits(&only), bits(&full), "{} {scheme:?}", s.name);
+            assert_eq!(only, full, "{} {scheme:?}", s.name);
+        }
+    }
 }

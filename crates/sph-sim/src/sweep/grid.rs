@@ -5,7 +5,7 @@ use super::runner::parallel_map;
 use crate::error::Result;
 use crate::metrics::Metrics;
 use crate::scenario::Scenario;
-use crate::sim::simulate;
+use crate::sim::simulate_metrics;
 
 /// Runs every scheme of `schemes` on `base` with `key` set to each of
 /// `values` (TOML values, a bare word being a string), on `threads`
@@ -31,7 +31,7 @@ pub fn grid(
     }
     let m = schemes.len();
     parallel_map(scenarios.len() * m, threads, progress, |j| {
-        simulate(&scenarios[j / m], Some(&schemes[j % m])).map(|r| r.metrics)
+        simulate_metrics(&scenarios[j / m], Some(&schemes[j % m]))
     })
     .into_iter()
     .enumerate()

@@ -9,7 +9,7 @@ use super::spec::{Prepared, SweepSpec, SCALE_KEYS};
 use super::table::{Column, Failure, SchemeColumns, SweepTable};
 use crate::error::{Error, Result};
 use crate::metrics::{friction_rule, Metrics};
-use crate::sim::simulate;
+use crate::sim::simulate_metrics;
 
 /// Every core of this machine (1 if unknown).
 pub fn available_threads() -> usize {
@@ -133,8 +133,8 @@ impl SweepSpec {
                     .schemes
                     .iter()
                     .map(|name| {
-                        simulate(&s, Some(name))
-                            .map(|r| r.metrics.numeric())
+                        simulate_metrics(&s, Some(name))
+                            .map(|m| m.numeric())
                             .map_err(|e| e.to_string())
                     })
                     .collect();
