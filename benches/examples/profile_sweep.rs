@@ -6,8 +6,11 @@
 //! ```text
 //! cargo build --release -p sph-benches --example profile_sweep
 //! target/release/examples/profile_sweep 1000 2
-//! valgrind --tool=callgrind target/release/examples/profile_sweep 20 1
+//! valgrind --tool=callgrind target/release/examples/profile_sweep 25 1
+//! valgrind --tool=callgrind target/release/examples/profile_sweep 5 1
 //! ```
+//!
+//! Instructions per run: (I₂₅ − I₅)/20 (the setup cancels).
 use std::time::Instant;
 
 use sph_sim::sweep::{Range, SweepSpec};

@@ -168,6 +168,7 @@ impl Robot {
 
     /// The turning terms at a stage: `N(v, ψ₀ + δ)` and the world-frame
     /// correction `(R(δ) − I)·(u, w)` (in the frame of ψ₀).
+    #[inline(always)]
     fn turning_terms(&self, g: &M3, v: &V3, delta: f64) -> (V3, [f64; 2]) {
         let (sh, ch) = trig::sin_cos(0.5 * delta);
         let (s, cm1) = (2.0 * sh * ch, -2.0 * sh * sh);

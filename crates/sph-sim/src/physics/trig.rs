@@ -15,6 +15,7 @@
 const SMALL_RAD: f64 = 1.0 / 512.0;
 
 /// `(sin x, cos x)`.
+#[inline]
 pub(super) fn sin_cos(x: f64) -> (f64, f64) {
     if x.abs() > SMALL_RAD {
         return x.sin_cos();
