@@ -42,6 +42,48 @@ const ZSTD_LEVEL: u32 = 1;
 /// A chunk is closed once its uncompressed records reach this size, bytes.
 const CHUNK_SIZE: u64 = 1 << 20;
 
+/// Items (a run's samples) encoded per batch by [`McapFile::write_items`]:
+/// 16 samples of a run are 128 messages, ≈ 45 KB of JSON.
+const ITEMS_PER_BATCH: usize = 16;
+
+/// Encoded batches waiting for the writer at most.
+const BATCHES_IN_FLIGHT: usize = 4;
+
+/// Messages encoded ahead of the writer ([`McapFile::write_items`]): their
+/// bytes back to back and, per message, where it ends and its header.
+#[derive(Default)]
+pub(crate) struct Batch {
+    bytes: Vec<u8>,
+    msgs: Vec<Entry>,
+}
+
+/// One message of a [`Batch`].
+struct Entry {
+    channel: u16,
+    sequence: u32,
+    log_time: u64,
+    /// End of its bytes in [`Batch::bytes`].
+    end: usize,
+}
+
+impl Batch {
+    fn clear(&mut self) {
+        self.bytes.clear();
+        self.msgs.clear();
+    }
+
+    /// Appends `msg` (its own JSON text) on `channel` at simulated time `t_s`.
+    pub(crate) fn push<T: WriteJson>(&mut self, channel: u16, sequence: u32, t_s: f64, msg: &T) {
+        msg.write_json(&mut self.bytes);
+        self.msgs.push(Entry {
+            channel,
+            sequence,
+            log_time: ns(t_s),
+            end: self.bytes.len(),
+        });
+    }
+}
+
 /// An MCAP file being written (see [`write_atomically`]).
 pub(crate) struct McapFile {
     w: Writer<BufWriter<File>>,
@@ -106,19 +148,6 @@ impl McapFile {
         self.write_buf(channel, sequence, t_s)
     }
 
-    /// Writes `msg` (its own JSON text) on `channel` at simulated time `t_s`.
-    pub(crate) fn json_fast<T: WriteJson>(
-        &mut self,
-        channel: u16,
-        sequence: u32,
-        t_s: f64,
-        msg: &T,
-    ) -> Result<()> {
-        self.buf.clear();
-        msg.write_json(&mut self.buf);
-        self.write_buf(channel, sequence, t_s)
-    }
-
     /// Writes the encoded message in the buffer on `channel` at simulated
     /// time `t_s`.
     fn write_buf(&mut self, channel: u16, sequence: u32, t_s: f64) -> Result<()> {
@@ -134,6 +163,89 @@ impl McapFile {
                 &self.buf,
             )
             .map_err(|e| mcap_error(&self.path, e))
+    }
+
+    /// Writes the messages of a [`Batch`], in order.
+    fn write_batch(&mut self, b: &Batch) -> Result<()> {
+        let mut start = 0;
+        for m in &b.msgs {
+            self.w
+                .write_to_known_channel(
+                    &MessageHeader {
+                        channel_id: m.channel,
+                        sequence: m.sequence,
+                        log_time: m.log_time,
+                        publish_time: m.log_time,
+                    },
+                    &b.bytes[start..m.end],
+                )
+                .map_err(|e| mcap_error(&self.path, e))?;
+            start = m.end;
+        }
+        Ok(())
+    }
+
+    /// Writes the messages of `n` items (a run's samples) in order:
+    /// `encode(k, batch)` appends item `k`'s messages to `batch`.
+    ///
+    /// With more than one core, a second thread encodes the messages
+    /// (JSON text, [`ITEMS_PER_BATCH`] items a batch) while this thread
+    /// hands them to the `mcap` writer, which compresses and writes them:
+    /// the two halves of a log's cost overlap instead of adding up
+    /// (`BENCHMARKS.md`). The file is the same byte for byte as when one
+    /// thread does both. If the writer fails, the encoder stops at its next
+    /// batch and the error is returned.
+    pub(crate) fn write_items(
+        &mut self,
+        n: usize,
+        encode: impl Fn(usize, &mut Batch) + Sync,
+    ) -> Result<()> {
+        let two_cores = std::thread::available_parallelism().is_ok_and(|p| p.get() > 1);
+        if !two_cores || n <= ITEMS_PER_BATCH {
+            return self.write_items_here(n, &encode);
+        }
+        std::thread::scope(|scope| {
+            let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(BATCHES_IN_FLIGHT);
+            // Written batches go back to the encoder for reuse.
+            let (back_tx, back_rx) = std::sync::mpsc::channel::<Batch>();
+            let encode = &encode;
+            let spawned = std::thread::Builder::new()
+                .name("sph-log-encode".to_string())
+                .spawn_scoped(scope, move || {
+                    for k0 in (0..n).step_by(ITEMS_PER_BATCH) {
+                        let mut b = back_rx.try_recv().unwrap_or_default();
+                        b.clear();
+                        for k in k0..(k0 + ITEMS_PER_BATCH).min(n) {
+                            encode(k, &mut b);
+                        }
+                        if tx.send(b).is_err() {
+                            return; // the writer failed
+                        }
+                    }
+                });
+            if spawned.is_err() {
+                // No thread to be had: both halves here.
+                return self.write_items_here(n, encode);
+            }
+            for b in rx {
+                self.write_batch(&b)?;
+                let _ = back_tx.send(b);
+            }
+            Ok(())
+        })
+    }
+
+    /// [`Self::write_items`] in this thread alone.
+    fn write_items_here(&mut self, n: usize, encode: &impl Fn(usize, &mut Batch)) -> Result<()> {
+        let mut b = Batch::default();
+        for k1 in (0..n).step_by(ITEMS_PER_BATCH) {
+            b.clear();
+            for k in k1..(k1 + ITEMS_PER_BATCH).min(n) {
+                encode(k, &mut b);
+            }
+            self.write_batch(&b)?;
+        }
+        Ok(())
     }
 
     /// Writes a metadata record (the crate's writer closes the chunk being
@@ -341,6 +453,71 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
+    /// A test message: `{"k":k,"x":x}`.
+    struct K(u32, f64);
+
+    impl WriteJson for K {
+        fn write_json(&self, out: &mut Vec<u8>) {
+            super::super::json::Obj::new(out)
+                .int("k", i64::from(self.0))
+                .num("x", self.1)
+                .end();
+        }
+    }
+
+    /// `n` items of two messages each through [`McapFile::write_items`]
+    /// (`threaded`) or [`McapFile::write_items_here`].
+    fn write_k(path: &Path, n: usize, threaded: bool) -> Result<()> {
+        write_atomically(path, |f| {
+            let s = f.schema("t", b"{}")?;
+            let (a, b) = (f.channel(s, "/a")?, f.channel(s, "/b")?);
+            let encode = |k: usize, batch: &mut Batch| {
+                let t = 0.025 * k as f64;
+                batch.push(a, k as u32, t, &K(k as u32, 1.0 / (k as f64 + 3.0)));
+                batch.push(b, k as u32, t, &K(k as u32, -t));
+            };
+            if threaded {
+                f.write_items(n, encode)
+            } else {
+                f.write_items_here(n, &encode)
+            }
+        })
+    }
+
+    /// The encoding thread changes no byte of the file: the same file as
+    /// one thread writes, every message in order with its own text.
+    #[test]
+    fn the_second_thread_writes_the_same_file() {
+        let dir = scratch_dir("pipelined");
+        let n = 20 * ITEMS_PER_BATCH + 5; // several batches in flight, a partial last one
+        let (p1, p2) = (dir.join("one.mcap"), dir.join("two.mcap"));
+        write_k(&p1, n, false).unwrap();
+        write_k(&p2, n, true).unwrap();
+        let (b1, b2) = (std::fs::read(&p1).unwrap(), std::fs::read(&p2).unwrap());
+        assert!(b1 == b2, "the files differ");
+        let msgs: Vec<(u64, Vec<u8>)> = mcap::MessageStream::new(&b2)
+            .unwrap()
+            .map(|m| {
+                let m = m.unwrap();
+                (m.log_time, m.data.to_vec())
+            })
+            .collect();
+        assert_eq!(msgs.len(), 2 * n);
+        for (j, (t, data)) in msgs.iter().enumerate() {
+            let k = j / 2;
+            assert_eq!(*t, ns(0.025 * k as f64));
+            let x = if j % 2 == 0 {
+                1.0 / (k as f64 + 3.0)
+            } else {
+                -0.025 * k as f64
+            };
+            let want = serde_json::json!({"k": k, "x": x});
+            let got: serde_json::Value = serde_json::from_slice(data).unwrap();
+            assert_eq!(got, want);
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
     /// A full disk: the temporary name is a link to `/dev/full`, so every
     /// write fails with ENOSPC once the buffer is flushed. The error is
     /// the typed I/O error naming the target; neither the target nor the
@@ -369,21 +546,33 @@ mod tests {
                 Ok(())
             })
             .unwrap_err();
-            match &e {
-                Error::Io { path: p, source } => {
-                    assert_eq!(p, &path);
-                    assert_eq!(source.raw_os_error(), Some(28), "{source}"); // ENOSPC
-                }
-                other => panic!("not an I/O error: {other:?}"),
-            }
-            assert!(e.to_string().contains("z.mcap"), "{e}");
-            assert!(std::fs::symlink_metadata(&tmp).is_err(), "temporary left");
-            match old {
-                None => assert!(!path.exists()),
-                Some(old) => assert_eq!(std::fs::read(&path).unwrap(), old),
-            }
+            check(&path, &tmp, old, e);
+            // The same through the encoding thread: the writer's error
+            // stops the encoder and comes back as the same typed error.
+            let tmp = temp_path(&path).unwrap();
+            std::os::unix::fs::symlink("/dev/full", &tmp).unwrap();
+            let e = write_k(&path, 50_000, true).unwrap_err();
+            check(&path, &tmp, old, e);
             let _ = std::fs::remove_file(&path);
         }
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// The checks of a write to a full disk (see the test above).
+    #[cfg(unix)]
+    fn check(path: &Path, tmp: &Path, old: Option<&[u8]>, e: Error) {
+        match &e {
+            Error::Io { path: p, source } => {
+                assert_eq!(p, path);
+                assert_eq!(source.raw_os_error(), Some(28), "{source}"); // ENOSPC
+            }
+            other => panic!("not an I/O error: {other:?}"),
+        }
+        assert!(e.to_string().contains("z.mcap"), "{e}");
+        assert!(std::fs::symlink_metadata(tmp).is_err(), "temporary left");
+        match old {
+            None => assert!(!path.exists()),
+            Some(old) => assert_eq!(std::fs::read(path).unwrap(), old),
+        }
     }
 }

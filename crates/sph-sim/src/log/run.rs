@@ -275,7 +275,7 @@ fn write_run(f: &mut McapFile, ids: &Schemas, run: &RunResult) -> Result<()> {
     let c = &s.chassis;
     let err = s.position_error_mm();
     let fields: Vec<_> = s.motors.iter().map(|m| m.fields()).collect();
-    for k in 0..s.len() {
+    f.write_items(s.len(), |k, b| {
         let t = s.time_s[k];
         let seq = k as u32;
         for (ch, m) in motor_ch.iter().zip(&fields) {
@@ -283,21 +283,21 @@ fn write_run(f: &mut McapFile, ids: &Schemas, run: &RunResult) -> Result<()> {
                 t_s: t,
                 values: std::array::from_fn(|j| m[j][k]),
             };
-            f.json_fast(*ch, seq, t, &msg)?;
+            b.push(*ch, seq, t, &msg);
         }
-        f.json_fast(
+        b.push(
             pose_ch,
             seq,
             t,
             &pose_msg(t, c.x_m[k], c.y_m[k], c.yaw_rad[k]),
-        )?;
-        f.json_fast(
+        );
+        b.push(
             ref_ch,
             seq,
             t,
             &pose_msg(t, c.ref_x_m[k], c.ref_y_m[k], c.ref_yaw_rad[k]),
-        )?;
-        f.json_fast(
+        );
+        b.push(
             vel_ch,
             seq,
             t,
@@ -307,8 +307,8 @@ fn write_run(f: &mut McapFile, ids: &Schemas, run: &RunResult) -> Result<()> {
                 vy_m_s: c.vy_m_s[k],
                 yaw_rate_rad_s: c.yaw_rate_rad_s[k],
             },
-        )?;
-        f.json_fast(
+        );
+        b.push(
             st_ch,
             seq,
             t,
@@ -322,7 +322,6 @@ fn write_run(f: &mut McapFile, ids: &Schemas, run: &RunResult) -> Result<()> {
                 ref_yaw_rad: c.ref_yaw_rad[k],
                 error_mm: err[k],
             },
-        )?;
-    }
-    Ok(())
+        );
+    })
 }
