@@ -77,11 +77,11 @@ pub use sim::{simulate, RunResult};
 /// Runs `scheme` (default: the scenario's `controller.scheme`) on
 /// `scenario`; with `log`, writes the run to that MCAP file.
 pub fn run(scenario: &Scenario, scheme: Option<&str>, log: Option<&Path>) -> Result<RunResult> {
-    let r = simulate(scenario, scheme)?;
-    if let Some(path) = log {
-        log::write_log(path, &[&r])?;
+    match log {
+        // The log written while the run goes on.
+        Some(path) => log::run_logged(scenario, scheme, path),
+        None => simulate(scenario, scheme),
     }
-    Ok(r)
 }
 
 /// Runs each of `schemes` on `scenario`, in order; with `log`, writes all

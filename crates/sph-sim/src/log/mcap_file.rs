@@ -26,7 +26,7 @@
 
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
 
 use mcap::records::{MessageHeader, Metadata};
@@ -38,6 +38,10 @@ use crate::error::{Error, Result};
 
 /// zstd level of the chunks (see the module docs).
 const ZSTD_LEVEL: u32 = 1;
+
+/// The in-memory file's first capacity, bytes (a `paper` run's log is
+/// 181 KB).
+const FILE_CAPACITY: usize = 1 << 18;
 
 /// A chunk is closed once its uncompressed records reach this size, bytes.
 const CHUNK_SIZE: u64 = 1 << 20;
@@ -84,9 +88,53 @@ impl Batch {
     }
 }
 
+/// The producing side of [`McapFile::pipeline`]: messages go into the
+/// current batch, which goes to the writer every [`ITEMS_PER_BATCH`] items.
+pub(crate) struct BatchSender {
+    tx: std::sync::mpsc::SyncSender<Batch>,
+    /// Batches the writer is done with.
+    back: std::sync::mpsc::Receiver<Batch>,
+    batch: Batch,
+    items: usize,
+    stopped: bool,
+}
+
+impl BatchSender {
+    /// The batch being filled.
+    pub(crate) fn batch(&mut self) -> &mut Batch {
+        &mut self.batch
+    }
+
+    /// Ends an item (a sample's messages); every [`ITEMS_PER_BATCH`] items
+    /// the batch goes to the writer.
+    pub(crate) fn end_item(&mut self) {
+        self.items += 1;
+        if self.items >= ITEMS_PER_BATCH {
+            self.send();
+        }
+    }
+
+    /// True once the writer has stopped (it failed): what is sent now is
+    /// dropped.
+    pub(crate) fn stopped(&self) -> bool {
+        self.stopped
+    }
+
+    fn send(&mut self) {
+        self.items = 0;
+        if self.stopped || self.batch.msgs.is_empty() {
+            return;
+        }
+        let mut next = self.back.try_recv().unwrap_or_default();
+        next.clear();
+        let full = std::mem::replace(&mut self.batch, next);
+        self.stopped = self.tx.send(full).is_err();
+    }
+}
+
 /// An MCAP file being written (see [`write_atomically`]).
 pub(crate) struct McapFile {
-    w: Writer<BufWriter<File>>,
+    w: Writer<Cursor<Vec<u8>>>,
     /// The target's path (errors name it).
     path: PathBuf,
     none: BTreeMap<String, String>,
@@ -186,15 +234,9 @@ impl McapFile {
     }
 
     /// Writes the messages of `n` items (a run's samples) in order:
-    /// `encode(k, batch)` appends item `k`'s messages to `batch`.
-    ///
-    /// With more than one core, a second thread encodes the messages
-    /// (JSON text, [`ITEMS_PER_BATCH`] items a batch) while this thread
-    /// hands them to the `mcap` writer, which compresses and writes them:
-    /// the two halves of a log's cost overlap instead of adding up
-    /// (`BENCHMARKS.md`). The file is the same byte for byte as when one
-    /// thread does both. If the writer fails, the encoder stops at its next
-    /// batch and the error is returned.
+    /// `encode(k, batch)` appends item `k`'s messages to `batch`. With more
+    /// than one core, a second thread encodes them ([`Self::pipeline`]).
+    /// The file is the same byte for byte as when one thread does both.
     pub(crate) fn write_items(
         &mut self,
         n: usize,
@@ -204,34 +246,60 @@ impl McapFile {
         if !two_cores || n <= ITEMS_PER_BATCH {
             return self.write_items_here(n, &encode);
         }
+        let encode = &encode;
+        self.pipeline(|out| {
+            for k in 0..n {
+                if out.stopped() {
+                    break;
+                }
+                encode(k, out.batch());
+                out.end_item();
+            }
+        })
+    }
+
+    /// Runs `produce` on a second thread while this one writes the batches
+    /// it sends (a run's messages, [`ITEMS_PER_BATCH`] samples a batch):
+    /// encoding (and the simulation itself, for
+    /// [`run_logged`](super::run::run_logged)) overlaps compressing and
+    /// writing instead of adding to it (`BENCHMARKS.md`). Returns what
+    /// `produce` returned once every batch is written. If the writer fails,
+    /// it stops taking batches (`produce` sees [`BatchSender::stopped`]) and
+    /// its error is returned once `produce` is done.
+    pub(crate) fn pipeline<R: Send>(
+        &mut self,
+        produce: impl FnOnce(&mut BatchSender) -> R + Send,
+    ) -> Result<R> {
         std::thread::scope(|scope| {
             let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(BATCHES_IN_FLIGHT);
-            // Written batches go back to the encoder for reuse.
+            // Written batches go back to the producer for reuse.
             let (back_tx, back_rx) = std::sync::mpsc::channel::<Batch>();
-            let encode = &encode;
-            let spawned = std::thread::Builder::new()
+            let producer = std::thread::Builder::new()
                 .name("sph-log-encode".to_string())
                 .spawn_scoped(scope, move || {
-                    for k0 in (0..n).step_by(ITEMS_PER_BATCH) {
-                        let mut b = back_rx.try_recv().unwrap_or_default();
-                        b.clear();
-                        for k in k0..(k0 + ITEMS_PER_BATCH).min(n) {
-                            encode(k, &mut b);
-                        }
-                        if tx.send(b).is_err() {
-                            return; // the writer failed
-                        }
-                    }
-                });
-            if spawned.is_err() {
-                // No thread to be had: both halves here.
-                return self.write_items_here(n, encode);
-            }
-            for b in rx {
-                self.write_batch(&b)?;
-                let _ = back_tx.send(b);
-            }
-            Ok(())
+                    let mut out = BatchSender {
+                        tx,
+                        back: back_rx,
+                        batch: Batch::default(),
+                        items: 0,
+                        stopped: false,
+                    };
+                    let r = produce(&mut out);
+                    out.send();
+                    r
+                })
+                .map_err(|e| Error::io(&self.path, e))?;
+            let written = (move || {
+                for b in rx {
+                    self.write_batch(&b)?;
+                    let _ = back_tx.send(b);
+                }
+                Ok(())
+            })();
+            let r = producer
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            written.map(|()| r)
         })
     }
 
@@ -316,7 +384,7 @@ fn write_to(tmp: &Path, path: &Path, body: impl FnOnce(&mut McapFile) -> Result<
         .chunk_size(Some(CHUNK_SIZE))
         .profile("")
         .library(format!("sph-sim {}", env!("CARGO_PKG_VERSION")))
-        .create(BufWriter::with_capacity(1 << 16, file))
+        .create(Cursor::new(Vec::with_capacity(FILE_CAPACITY)))
         .map_err(|source| mcap_error(path, source))?;
     let mut f = McapFile {
         w,
@@ -326,10 +394,10 @@ fn write_to(tmp: &Path, path: &Path, body: impl FnOnce(&mut McapFile) -> Result<
     };
     body(&mut f)?;
     f.w.finish().map_err(|e| f.mcap_err(e))?;
-    let file =
-        f.w.into_inner()
-            .into_inner()
-            .map_err(|e| Error::io(path, e.into_error()))?;
+    // The whole file, built in memory, in one write.
+    let bytes = f.w.into_inner().into_inner();
+    let mut file = file;
+    file.write_all(&bytes).map_err(|e| Error::io(path, e))?;
     // The data (and the size, which fdatasync includes) before the rename.
     file.sync_data().map_err(|e| Error::io(path, e))?;
     Ok(())
@@ -515,6 +583,62 @@ mod tests {
             let got: serde_json::Value = serde_json::from_slice(data).unwrap();
             assert_eq!(got, want);
         }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A producer that fails after some batches (a simulation that fails
+    /// mid-run): its error comes back, and no file is left.
+    #[test]
+    fn a_producer_failing_midway_leaves_nothing() {
+        let dir = scratch_dir("midway");
+        let path = dir.join("m.mcap");
+        let e = write_atomically(&path, |f| {
+            let s = f.schema("t", b"{}")?;
+            let c = f.channel(s, "/t")?;
+            f.pipeline(|out| {
+                for k in 0..10 * ITEMS_PER_BATCH {
+                    out.batch().push(c, k as u32, k as f64, &K(k as u32, 0.5));
+                    out.end_item();
+                }
+                Err(Error::key("k", "failed midway"))
+            })?
+        })
+        .unwrap_err();
+        assert_eq!(e.to_string(), "k: failed midway");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// The writer failing midway (a message on a channel it does not
+    /// know): the producer sees it stop, and its error comes back.
+    #[test]
+    fn a_writer_failing_midway_stops_the_producer() {
+        let dir = scratch_dir("writer-fails");
+        let path = dir.join("w.mcap");
+        let saw_stop = std::sync::atomic::AtomicBool::new(false);
+        let e = write_atomically(&path, |f| {
+            let s = f.schema("t", b"{}")?;
+            let c = f.channel(s, "/t")?;
+            f.pipeline(|out| {
+                for k in 0..1000 * ITEMS_PER_BATCH {
+                    if out.stopped() {
+                        saw_stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                        return;
+                    }
+                    let channel = if k == 3 * ITEMS_PER_BATCH { 999 } else { c };
+                    out.batch()
+                        .push(channel, k as u32, k as f64, &K(k as u32, 0.5));
+                    out.end_item();
+                }
+            })
+        })
+        .unwrap_err();
+        assert!(matches!(e, Error::Mcap { .. }), "{e:?}");
+        assert!(
+            saw_stop.into_inner(),
+            "the producer did not see the writer stop"
+        );
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -44,4 +44,5 @@ mod schemas;
 
 pub use linear::write_linear_log;
 pub use read::{read_log, Channel, Log, LoggedRun};
+pub(crate) use run::run_logged;
 pub use run::{run_topics, write_log, RUN_METADATA};

@@ -9,12 +9,13 @@ use serde::Serialize;
 
 use super::json::{Obj, WriteJson};
 
-use super::mcap_file::{ns, write_atomically, McapFile};
+use super::mcap_file::{ns, write_atomically, Batch, McapFile};
 use super::schemas;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::names::WHEEL_NAMES;
-use crate::series::MOTOR_FIELDS;
-use crate::sim::RunResult;
+use crate::scenario::{Scenario, Terrain};
+use crate::series::{Series, MOTOR_FIELDS};
+use crate::sim::{simulate, simulate_observed, RunResult};
 
 /// Name of the per-run metadata record.
 pub const RUN_METADATA: &str = "sph-sim.run";
@@ -196,8 +197,46 @@ struct ChassisState {
 struct Schemas {
     motor: u16,
     pose: u16,
+    transform: u16,
     velocity: u16,
     state: u16,
+}
+
+fn add_schemas(f: &mut McapFile) -> Result<Schemas> {
+    Ok(Schemas {
+        motor: f.schema("sph.MotorSample", &schemas::motor_schema())?,
+        pose: f.schema("foxglove.PoseInFrame", &schemas::pose_schema())?,
+        transform: f.schema("foxglove.FrameTransform", &schemas::transform_schema())?,
+        velocity: f.schema("sph.ChassisVelocity", &schemas::velocity_schema())?,
+        state: f.schema("sph.ChassisState", &schemas::state_schema())?,
+    })
+}
+
+/// `/tf`: the tilted plane of `terrain`, once, at t = 0.
+fn write_tf(f: &mut McapFile, ids: &Schemas, terrain: &Terrain) -> Result<()> {
+    let ch = f.channel(ids.transform, "/tf")?;
+    let (a, b) = (
+        terrain.slope_deg.to_radians(),
+        terrain.ascent_heading_deg.to_radians(),
+    );
+    let (sa, ca) = (0.5 * a).sin_cos();
+    let msg = FrameTransform {
+        timestamp: stamp(0.0),
+        parent_frame_id: "world",
+        child_frame_id: "slope",
+        translation: Vector3 {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+        },
+        rotation: Quaternion {
+            x: b.sin() * sa,
+            y: -b.cos() * sa,
+            z: 0.0,
+            w: ca,
+        },
+    };
+    f.json(ch, 0, 0.0, &msg)
 }
 
 /// Writes `runs` to one MCAP file at `path` (atomically: temporary name,
@@ -207,121 +246,265 @@ pub fn write_log(path: &Path, runs: &[&RunResult]) -> Result<()> {
         r.series.check()?;
     }
     write_atomically(path, |f| {
-        let motor = f.schema("sph.MotorSample", &schemas::motor_schema())?;
-        let pose = f.schema("foxglove.PoseInFrame", &schemas::pose_schema())?;
-        let tf = f.schema("foxglove.FrameTransform", &schemas::transform_schema())?;
-        let ids = Schemas {
-            motor,
-            pose,
-            velocity: f.schema("sph.ChassisVelocity", &schemas::velocity_schema())?,
-            state: f.schema("sph.ChassisState", &schemas::state_schema())?,
-        };
-        // The tilted plane, once, at t = 0 (the first run's terrain).
+        let ids = add_schemas(f)?;
+        // The tilted plane: the first run's terrain.
         if let Some(first) = runs.first() {
-            let ch = f.channel(tf, "/tf")?;
-            let t = &first.scenario.terrain;
-            let (a, b) = (t.slope_deg.to_radians(), t.ascent_heading_deg.to_radians());
-            let (sa, ca) = (0.5 * a).sin_cos();
-            let msg = FrameTransform {
-                timestamp: stamp(0.0),
-                parent_frame_id: "world",
-                child_frame_id: "slope",
-                translation: Vector3 {
-                    x: 0.0,
-                    y: 0.0,
-                    z: 0.0,
-                },
-                rotation: Quaternion {
-                    x: b.sin() * sa,
-                    y: -b.cos() * sa,
-                    z: 0.0,
-                    w: ca,
-                },
-            };
-            f.json(ch, 0, 0.0, &msg)?;
+            write_tf(f, &ids, &first.scenario.terrain)?;
         }
         for run in runs {
-            write_run(f, &ids, run)?;
+            write_metadata(f, run)?;
+            let ch = add_channels(f, &ids, &run.metrics.scheme)?;
+            let s = &run.series;
+            f.write_items(s.len(), |k, b| encode_sample(b, &ch, s, k))?;
         }
         Ok(())
     })
 }
 
-fn write_run(f: &mut McapFile, ids: &Schemas, run: &RunResult) -> Result<()> {
+/// Runs `scheme` (default: the scenario's) on `scenario` and writes its log
+/// to `path` while it runs: the simulation and the messages' encoding on a
+/// second thread, compressing and writing on this one
+/// ([`McapFile::pipeline`]). The same log as [`write_log`] of the result,
+/// but for the metadata record, which follows the messages here (readers
+/// find it by its index). Open-loop runs are simulated, then written.
+/// On any error — the simulation's, or the file's as [`Error::Io`](crate::Error::Io) naming
+/// `path` — no file is left.
+pub(crate) fn run_logged(
+    scenario: &Scenario,
+    scheme: Option<&str>,
+    path: &Path,
+) -> Result<RunResult> {
+    if scenario.excitation.enabled {
+        let r = simulate(scenario, scheme)?;
+        write_log(path, &[&r])?;
+        return Ok(r);
+    }
+    let name = scheme.unwrap_or(&scenario.controller.scheme);
+    let mut done = None;
+    write_atomically(path, |f| {
+        let ids = add_schemas(f)?;
+        write_tf(f, &ids, &scenario.terrain)?;
+        let ch = add_channels(f, &ids, name)?;
+        let run = f.pipeline(|out| {
+            let mut k = 0;
+            simulate_observed(scenario, scheme, &mut |s: &Series| {
+                if !out.stopped() {
+                    encode_sample(out.batch(), &ch, s, k);
+                    out.end_item();
+                }
+                k += 1;
+            })
+        })??;
+        run.series.check()?;
+        if run.metrics.scheme != name {
+            return Err(Error::Log {
+                path: path.to_path_buf(),
+                reason: format!(
+                    "the run's scheme `{}` is not the log's `{name}`",
+                    run.metrics.scheme
+                ),
+            });
+        }
+        write_metadata(f, &run)?;
+        done = Some(run);
+        Ok(())
+    })?;
+    done.ok_or_else(|| Error::Log {
+        path: path.to_path_buf(),
+        reason: "no run".to_string(),
+    })
+}
+
+/// The run's `sph-sim.run` metadata record.
+fn write_metadata(f: &mut McapFile, run: &RunResult) -> Result<()> {
     let scheme = &run.metrics.scheme;
-    let prefix = format!("/{scheme}");
     let mut meta = BTreeMap::new();
     meta.insert("scheme".to_string(), scheme.clone());
     meta.insert("scenario".to_string(), run.scenario.name.clone());
-    meta.insert("prefix".to_string(), prefix.clone());
+    meta.insert("prefix".to_string(), format!("/{scheme}"));
     meta.insert("scenario_toml".to_string(), run.scenario.to_toml()?);
     meta.insert("metrics_json".to_string(), f.to_json(&run.metrics)?);
     meta.insert(
         "sph_sim_version".to_string(),
         env!("CARGO_PKG_VERSION").to_string(),
     );
-    f.metadata(RUN_METADATA, meta)?;
+    f.metadata(RUN_METADATA, meta)
+}
 
-    let mut motor_ch = [0u16; 4];
+/// The channel ids of one run's topics.
+struct RunChannels {
+    motor: [u16; 4],
+    pose: u16,
+    reference: u16,
+    velocity: u16,
+    state: u16,
+}
+
+/// Adds the channels of the run of `scheme` (under `/<scheme>/`).
+fn add_channels(f: &mut McapFile, ids: &Schemas, scheme: &str) -> Result<RunChannels> {
+    let prefix = format!("/{scheme}");
+    let mut motor = [0u16; 4];
     for (i, wname) in WHEEL_NAMES.iter().enumerate() {
-        motor_ch[i] = f.channel(ids.motor, &format!("{prefix}/motor/{wname}"))?;
+        motor[i] = f.channel(ids.motor, &format!("{prefix}/motor/{wname}"))?;
     }
-    let pose_ch = f.channel(ids.pose, &format!("{prefix}/chassis/pose"))?;
-    let ref_ch = f.channel(ids.pose, &format!("{prefix}/chassis/reference_pose"))?;
-    let vel_ch = f.channel(ids.velocity, &format!("{prefix}/chassis/velocity"))?;
-    let st_ch = f.channel(ids.state, &format!("{prefix}/chassis/state"))?;
-
-    let s = &run.series;
-    let c = &s.chassis;
-    let err = s.position_error_mm();
-    let fields: Vec<_> = s.motors.iter().map(|m| m.fields()).collect();
-    f.write_items(s.len(), |k, b| {
-        let t = s.time_s[k];
-        let seq = k as u32;
-        for (ch, m) in motor_ch.iter().zip(&fields) {
-            let msg = MotorMsg {
-                t_s: t,
-                values: std::array::from_fn(|j| m[j][k]),
-            };
-            b.push(*ch, seq, t, &msg);
-        }
-        b.push(
-            pose_ch,
-            seq,
-            t,
-            &pose_msg(t, c.x_m[k], c.y_m[k], c.yaw_rad[k]),
-        );
-        b.push(
-            ref_ch,
-            seq,
-            t,
-            &pose_msg(t, c.ref_x_m[k], c.ref_y_m[k], c.ref_yaw_rad[k]),
-        );
-        b.push(
-            vel_ch,
-            seq,
-            t,
-            &ChassisVelocity {
-                t_s: t,
-                vx_m_s: c.vx_m_s[k],
-                vy_m_s: c.vy_m_s[k],
-                yaw_rate_rad_s: c.yaw_rate_rad_s[k],
-            },
-        );
-        b.push(
-            st_ch,
-            seq,
-            t,
-            &ChassisState {
-                t_s: t,
-                x_m: c.x_m[k],
-                y_m: c.y_m[k],
-                yaw_rad: c.yaw_rad[k],
-                ref_x_m: c.ref_x_m[k],
-                ref_y_m: c.ref_y_m[k],
-                ref_yaw_rad: c.ref_yaw_rad[k],
-                error_mm: err[k],
-            },
-        );
+    Ok(RunChannels {
+        motor,
+        pose: f.channel(ids.pose, &format!("{prefix}/chassis/pose"))?,
+        reference: f.channel(ids.pose, &format!("{prefix}/chassis/reference_pose"))?,
+        velocity: f.channel(ids.velocity, &format!("{prefix}/chassis/velocity"))?,
+        state: f.channel(ids.state, &format!("{prefix}/chassis/state"))?,
     })
+}
+
+/// Appends sample `k`'s eight messages to `b`.
+fn encode_sample(b: &mut Batch, ch: &RunChannels, s: &Series, k: usize) {
+    let c = &s.chassis;
+    let t = s.time_s[k];
+    let seq = k as u32;
+    for (&channel, m) in ch.motor.iter().zip(&s.motors) {
+        let m = m.fields();
+        let msg = MotorMsg {
+            t_s: t,
+            values: std::array::from_fn(|j| m[j][k]),
+        };
+        b.push(channel, seq, t, &msg);
+    }
+    b.push(
+        ch.pose,
+        seq,
+        t,
+        &pose_msg(t, c.x_m[k], c.y_m[k], c.yaw_rad[k]),
+    );
+    b.push(
+        ch.reference,
+        seq,
+        t,
+        &pose_msg(t, c.ref_x_m[k], c.ref_y_m[k], c.ref_yaw_rad[k]),
+    );
+    b.push(
+        ch.velocity,
+        seq,
+        t,
+        &ChassisVelocity {
+            t_s: t,
+            vx_m_s: c.vx_m_s[k],
+            vy_m_s: c.vy_m_s[k],
+            yaw_rate_rad_s: c.yaw_rate_rad_s[k],
+        },
+    );
+    // As `Series::position_error_mm` computes it, digit for digit.
+    let error_mm = 1e3 * (c.ref_x_m[k] - c.x_m[k]).hypot(c.ref_y_m[k] - c.y_m[k]);
+    b.push(
+        ch.state,
+        seq,
+        t,
+        &ChassisState {
+            t_s: t,
+            x_m: c.x_m[k],
+            y_m: c.y_m[k],
+            yaw_rad: c.yaw_rad[k],
+            ref_x_m: c.ref_x_m[k],
+            ref_y_m: c.ref_y_m[k],
+            ref_yaw_rad: c.ref_yaw_rad[k],
+            error_mm,
+        },
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::log::mcap_file::temp_path;
+
+    fn scratch_dir(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("sph-sim-run-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn short() -> Scenario {
+        Scenario::paper()
+            .with_assignments(&["trajectory.distance_m=0.15", "trajectory.hold_s=1.0"])
+            .unwrap()
+    }
+
+    /// Every message (topic, sequence, log time, bytes) in file order.
+    fn messages(bytes: &[u8]) -> Vec<(String, u32, u64, Vec<u8>)> {
+        mcap::MessageStream::new(bytes)
+            .unwrap()
+            .map(|m| {
+                let m = m.unwrap();
+                (
+                    m.channel.topic.clone(),
+                    m.sequence,
+                    m.log_time,
+                    m.data.to_vec(),
+                )
+            })
+            .collect()
+    }
+
+    fn metadata(bytes: &[u8]) -> Vec<(String, BTreeMap<String, String>)> {
+        let summary = mcap::Summary::read(bytes).unwrap().unwrap();
+        summary
+            .metadata_indexes
+            .iter()
+            .map(|i| {
+                let m = mcap::read::metadata(bytes, i).unwrap();
+                (m.name, m.metadata)
+            })
+            .collect()
+    }
+
+    /// The log written while the run goes on holds, message for message
+    /// and byte for byte, what `write_log` writes of the finished run, and
+    /// the same metadata; the run itself is the one `simulate` gives.
+    #[test]
+    fn a_log_written_while_running_is_the_finished_runs_log() {
+        let dir = scratch_dir("streamed");
+        let (p1, p2) = (dir.join("live.mcap"), dir.join("after.mcap"));
+        let s = short();
+        let r = run_logged(&s, Some("sp-h"), &p1).unwrap();
+        assert_eq!(r, simulate(&s, Some("sp-h")).unwrap());
+        write_log(&p2, &[&r]).unwrap();
+        let (b1, b2) = (std::fs::read(&p1).unwrap(), std::fs::read(&p2).unwrap());
+        let m1 = messages(&b1);
+        assert_eq!(m1.len(), 1 + 8 * r.series.len());
+        assert!(m1 == messages(&b2), "the messages differ");
+        let md = metadata(&b1);
+        assert_eq!(md.len(), 1);
+        assert_eq!(md[0].0, RUN_METADATA);
+        assert_eq!(md, metadata(&b2));
+        // The default scheme (the scenario's own) names the topics too.
+        let r = run_logged(&s, None, &p1).unwrap();
+        assert_eq!(r.metrics.scheme, s.controller.scheme);
+        let topic = format!("/{}/chassis/state", s.controller.scheme);
+        let m1 = messages(&std::fs::read(&p1).unwrap());
+        assert_eq!(m1.iter().filter(|m| m.0 == topic).count(), r.series.len());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A full disk while the run goes on: the typed I/O error naming the
+    /// target, no file and no temporary file left.
+    #[cfg(unix)]
+    #[test]
+    fn a_full_disk_while_running_is_an_io_error_and_leaves_nothing() {
+        if !Path::new("/dev/full").exists() {
+            return;
+        }
+        let dir = scratch_dir("full");
+        let path = dir.join("run.mcap");
+        let tmp = temp_path(&path).unwrap();
+        std::os::unix::fs::symlink("/dev/full", &tmp).unwrap();
+        match run_logged(&short(), Some("sp-h"), &path).unwrap_err() {
+            Error::Io { path: p, source } => {
+                assert_eq!(p, path);
+                assert_eq!(source.raw_os_error(), Some(28), "{source}"); // ENOSPC
+            }
+            other => panic!("not an I/O error: {other:?}"),
+        }
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -51,8 +51,12 @@ const DIM_MISSED: u64 = 1;
 const DIM_GLITCH: u64 = 2;
 const DIM_GLITCH_SIGN: u64 = 6;
 
-/// Runs `scenario.controller.scheme` on `scenario` (validated first).
-pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
+/// Runs `scenario.controller.scheme` on `scenario` (validated first);
+/// `on_sample` sees the series after each sample is appended.
+pub(crate) fn simulate_closed_loop(
+    scenario: Scenario,
+    on_sample: &mut dyn FnMut(&Series),
+) -> Result<RunResult> {
     scenario.validate()?;
     let s = &scenario;
     let scheme = s.controller.scheme.as_str();
@@ -183,6 +187,7 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario) -> Result<RunResult> {
             .chassis
             .push(robot.pose(), robot.body_velocity(), ref_pose.at(t));
         series.time_s.push(t);
+        on_sample(&series);
     }
     let metrics = metrics::compute(s, scheme, &series)?;
     Ok(RunResult {

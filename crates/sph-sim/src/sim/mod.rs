@@ -43,6 +43,17 @@ pub struct RunResult {
 /// With `excitation.enabled` it runs the open-loop step tests instead (see
 /// [`simulate_open_loop`]; `scheme` must then be `None` or [`OPEN_LOOP`]).
 pub fn simulate(scenario: &Scenario, scheme: Option<&str>) -> Result<RunResult> {
+    simulate_observed(scenario, scheme, &mut |_| {})
+}
+
+/// [`simulate`], calling `on_sample` with the series after each controller
+/// sample of a closed-loop run is appended (never for the open-loop step
+/// tests): how a run's log is written while the run goes on.
+pub(crate) fn simulate_observed(
+    scenario: &Scenario,
+    scheme: Option<&str>,
+    on_sample: &mut dyn FnMut(&Series),
+) -> Result<RunResult> {
     if scenario.excitation.enabled {
         return match scheme {
             None | Some(OPEN_LOOP) => simulate_open_loop(scenario),
@@ -59,5 +70,5 @@ pub fn simulate(scenario: &Scenario, scheme: Option<&str>) -> Result<RunResult> 
     if let Some(name) = scheme {
         s.controller.scheme = name.to_string();
     }
-    simulate_closed_loop(s)
+    simulate_closed_loop(s, on_sample)
 }
