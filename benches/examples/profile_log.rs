@@ -1,11 +1,16 @@
 //! A profiling target for the MCAP log alone: one `paper` run (SP-H), then
-//! `n` writes of its log to `path` (default: the system's temporary
-//! directory); prints wall and thread-CPU time per write.
+//! `n` writes of its log (`write_log`: the JSON text on a second thread,
+//! the `mcap` writer on this one) to `path` (default: the system's
+//! temporary directory); prints the median and best wall time per write.
+//! A run with its log written as it goes (`sph_sim::run` with a path, all
+//! in) is `profile_paper n path`.
 //!
 //! ```text
 //! cargo build --release -p sph-benches --example profile_log
 //! target/release/examples/profile_log 50 /dev/shm/x.mcap
-//! valgrind --tool=callgrind target/release/examples/profile_log 5 /dev/shm/x.mcap
+//! # per thread; (I3 - I1)/2 of each thread is one log write's share:
+//! valgrind --tool=callgrind --separate-threads=yes target/release/examples/profile_log 1 /dev/shm/x.mcap
+//! valgrind --tool=callgrind --separate-threads=yes target/release/examples/profile_log 3 /dev/shm/x.mcap
 //! ```
 use std::time::Instant;
 

@@ -1,5 +1,5 @@
 //! The JSON text of the per-sample messages, written straight into the
-//! MCAP writer's reused message buffer: keys are this crate's own
+//! reused batch buffers the MCAP writer takes them from: keys are this crate's own
 //! identifiers (written as they are, no escaping pass), numbers through serde_json's own
 //! formatter (the same digits as `serde_json::to_writer`: shortest
 //! round-trip, non-finite as `null`). A message type implements

@@ -7,9 +7,9 @@
 //! **Encoding.** Each message is a typed value — the per-sample messages
 //! write their own JSON text ([`WriteJson`]), the rare ones go through
 //! `serde::Serialize`, never a `serde_json::Value` tree — serialised into
-//! one buffer reused for every message: no allocation per message. JSON
-//! rather than protobuf: the files stay what they were (every reader — the
-//! Python `mcap` package with plain `json.loads`, the Foxglove layout,
+//! reused buffers: no allocation per message. JSON rather than protobuf:
+//! the files stay what they were (every reader — the Python `mcap` package
+//! with plain `json.loads`, the Foxglove layout,
 //! [`read_log`](super::read_log) — keeps working without compiled schemas),
 //! and with the typed writer the encoding is no longer the larger part of a
 //! logged run (`BENCHMARKS.md`).
@@ -18,11 +18,21 @@
 //! message indexes, metadata, chunk and metadata indexes, statistics, the
 //! summary and its offsets, the CRCs — are written by the `mcap` crate's
 //! [`Writer`]; this module only hands it the message bytes. Chunks of
-//! 1 MiB uncompressed, zstd level 1 in the calling thread: the sample
-//! series compress about as well as at zstd's default level 3
-//! (`BENCHMARKS.md` gives the sizes) at a fraction of the time, and no
-//! compression threads compete with a sweep's or a test run's other
-//! threads for the cores.
+//! 1 MiB uncompressed, zstd level 1 in the writing thread (no zstd worker
+//! threads): the sample series compress about as well as at zstd's default
+//! level 3 (`BENCHMARKS.md` gives the sizes) at a fraction of the time.
+//!
+//! **Two threads.** The crate's writer hands every field of every record to
+//! the compressor as a separate write, so compressing is the larger half
+//! of a log (≈ 30 M instructions for a `paper` run, against ≈ 13 M for
+//! the JSON text). [`McapFile::pipeline`] runs the encoding — and, for a
+//! run logged as it goes ([`run_logged`](super::run::run_logged)), the
+//! simulation too — on a second thread, in batches of [`ITEMS_PER_BATCH`]
+//! samples, while the writer compresses the previous batches: a logged
+//! run takes the longer of the two halves, not their sum. The writer
+//! builds the file in memory and writes it in one `write_all` before the
+//! `fdatasync`: an I/O error (a full disk) surfaces there, as
+//! [`Error::Io`] naming the target.
 
 use std::collections::BTreeMap;
 use std::fs::File;

@@ -23,6 +23,12 @@
 //! directory and renamed only after the MCAP footer is written and synced:
 //! a run that fails leaves no file that looks complete.
 //!
+//! **Speed.** [`crate::run`] with a log writes it while the run goes on:
+//! the simulation and the messages' JSON text on a second thread, the
+//! `mcap` writer's compression on the caller's (`mcap_file`); the
+//! metadata record then follows the messages (readers find it by its
+//! index). [`write_log`] of finished runs encodes on a second thread too.
+//!
 //! The linear figures' curves (`sph-sim paper fig5 --out`) go through the
 //! same writer: [`write_linear_log`].
 //!
