@@ -65,8 +65,13 @@ pub(crate) enum Record {
 }
 
 /// Runs `scenario.controller.scheme` on `scenario` (validated first),
-/// recording `record`.
-pub(crate) fn simulate_closed_loop(scenario: Scenario, record: Record) -> Result<RunResult> {
+/// recording `record`; `on_sample` sees the series after each sample is
+/// appended.
+pub(crate) fn simulate_closed_loop(
+    scenario: Scenario,
+    record: Record,
+    on_sample: &mut dyn FnMut(&Series),
+) -> Result<RunResult> {
     scenario.validate()?;
     let s = &scenario;
     let scheme = s.controller.scheme.as_str();
@@ -217,6 +222,7 @@ pub(crate) fn simulate_closed_loop(scenario: Scenario, record: Record) -> Result
                 .push(robot.pose(), robot.body_velocity(), ref_pose.at(t));
         }
         series.time_s.push(t);
+        on_sample(&series);
     }
     if record == Record::Metrics {
         // The signals not recorded: NaN, one per sample.
