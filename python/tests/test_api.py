@@ -252,7 +252,7 @@ def test_a_refused_call_is_undone_after_many_accepted_ones(cls) -> None:
     c = cls(P, friction=sph.FrictionCompensator(), **kw)
     c.max_increment_rad = 0.0
     rng = np.random.default_rng(3)
-    for calls in (1, 127, 128, 129, 300):
+    for calls in (1, 127, 128, 129, 300, 1023, 1024, 1025):
         for _ in range(calls):
             c.step(float(rng.normal(0, 30)), float(rng.normal(0, 30)))
         c.step_counts(int(rng.integers(-50, 50)), int(rng.integers(-50, 50)), 0.5)

@@ -2,6 +2,7 @@
 
 use numpy::{AllowTypeChange, PyArrayLike1};
 use pyo3::prelude::*;
+use pyo3::types::PyFloat;
 
 use crate::error::param_err;
 
@@ -82,7 +83,14 @@ fn overflow_to_value(py: Python<'_>, e: PyErr, what: &str) -> PyErr {
 
 /// `from_py_with` for `f64` arguments: an int too large for a float raises
 /// `ParameterError` (a `ValueError`) instead of `OverflowError`.
+#[inline]
 pub(crate) fn float(obj: &Bound<'_, PyAny>) -> PyResult<f64> {
+    // An exact `float` (the common case: a pointer compare) cannot fail:
+    // its value without the general path's error checks. Everything else
+    // (ints, numpy scalars, objects with `__float__`) as before.
+    if let Ok(f) = obj.cast_exact::<PyFloat>() {
+        return Ok(f.value());
+    }
     obj.extract::<f64>()
         .map_err(|e| overflow_to_value(obj.py(), e, "a finite float is needed"))
 }

@@ -11,8 +11,10 @@
 //! call only.
 
 /// Accepted calls between two checkpoints: a checkpoint costs one copy of
-/// the state (~8 KB), an undo at most this many replayed steps.
-pub(crate) const CHECKPOINT_EVERY: usize = 128;
+/// the state (~9 KB: ~9 bytes a call, amortised), an undo at most this many
+/// replayed steps (~50 µs, on the refused call only), the journal
+/// `CHECKPOINT_EVERY` inputs (≤ 40 KB).
+pub(crate) const CHECKPOINT_EVERY: usize = 1024;
 
 /// What a stepped state does.
 pub(crate) trait Replay: Clone {
