@@ -55,8 +55,8 @@ fn overflow_err(what: &str) -> PyErr {
 /// Also true if a reported signal is not finite: the model error is a
 /// diagnostic accumulator the core's finiteness check does not cover, and it
 /// can reach ±inf for angles near the f64 limit.
-#[inline]
-fn overflowed(scheme: &Inner) -> bool {
+#[inline(always)]
+fn overflowed<S: Scheme<f64>>(scheme: &S) -> bool {
     let f = scheme.fault_status();
     let s = scheme.signals();
     // `x·0` is 0 exactly when x is finite (NaN otherwise), and a sum of
@@ -74,6 +74,22 @@ fn overflowed(scheme: &Inner) -> bool {
     (f.active && f.last == Some(FaultKind::NonFiniteState)) || probe != 0.0
 }
 
+/// `$e` with `$s` bound to the concrete sph-core scheme inside `$inner`
+/// (`&mut Inner`): one dispatch per call or batch instead of one per inner
+/// call (step, fault status, signals) and per sample.
+macro_rules! with_scheme {
+    ($inner:expr, $s:ident => $e:expr) => {
+        match $inner {
+            sph_core::AnyScheme::Sp($s) => $e,
+            sph_core::AnyScheme::SpH($s) => $e,
+            sph_core::AnyScheme::SpPid($s) => $e,
+            sph_core::AnyScheme::SpF($s) => $e,
+            sph_core::AnyScheme::SpImpact($s) => $e,
+            sph_core::AnyScheme::DsmcIs($s) => $e,
+        }
+    };
+}
+
 /// One call's inputs.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Input {
@@ -84,13 +100,47 @@ pub(crate) enum Input {
     Counts(i64, f64, i64, f64),
 }
 
-/// One sample of `scheme` through `actuator`: the applied voltage, V.
-#[inline]
-fn apply_to<A: Actuator<f64>>(scheme: &mut Inner, actuator: &mut A, input: Input) -> f64 {
-    match input {
+/// One sample of `scheme` through `actuator`: the applied voltage, V, or
+/// `Err(())` if the state must not be kept.
+#[inline(always)]
+fn apply_to<S: Scheme<f64>, A: Actuator<f64>>(
+    scheme: &mut S,
+    actuator: &mut A,
+    input: Input,
+) -> Result<f64, ()> {
+    let v = match input {
         Input::Angles(r, y) => scheme.step_with(r, y, actuator).applied_v,
         Input::Counts(rc, rf, yc, rpc) => scheme.step_counts(rc, rf, yc, rpc, actuator).applied_v,
+    };
+    if overflowed(scheme) || !v.is_finite() {
+        Err(())
+    } else {
+        Ok(v)
     }
+}
+
+/// What a batch's `each` sees after every sample: the signals, whether the
+/// sample was refused, the inputs (rad) and the applied voltage (V).
+pub(crate) trait Each: FnMut(&Signals<f64>, bool, f64, f64, f64) {}
+impl<F: FnMut(&Signals<f64>, bool, f64, f64, f64)> Each for F {}
+
+/// `apply_to` on every sample of `r`, `y` (rad), `each` after each; the
+/// index of the first refused one.
+#[inline(always)]
+fn angles<S: Scheme<f64>, A: Actuator<f64>>(
+    scheme: &mut S,
+    actuator: &mut A,
+    r: &[f64],
+    y: &[f64],
+    each: &mut impl Each,
+) -> Result<(), usize> {
+    for (i, (&r, &y)) in r.iter().zip(y).enumerate() {
+        match apply_to(scheme, actuator, Input::Angles(r, y)) {
+            Ok(v) => each(scheme.signals(), scheme.fault_status().active, r, y, v),
+            Err(()) => return Err(i),
+        }
+    }
+    Ok(())
 }
 
 /// What a controller steps: the scheme and its actuator.
@@ -108,14 +158,31 @@ impl Replay for State {
 
     #[inline(always)]
     fn apply(&mut self, input: Input) -> Result<f64, ()> {
-        let v = match &mut self.drive {
-            Some(d) => apply_to(&mut self.scheme, d, input),
-            None => apply_to(&mut self.scheme, &mut self.limit, input),
-        };
-        if overflowed(&self.scheme) || !v.is_finite() {
-            Err(())
-        } else {
-            Ok(v)
+        let State {
+            scheme,
+            drive,
+            limit,
+        } = self;
+        match drive {
+            Some(d) => with_scheme!(scheme, s => apply_to(s, d, input)),
+            None => with_scheme!(scheme, s => apply_to(s, limit, input)),
+        }
+    }
+}
+
+impl State {
+    /// Every sample of `r`, `y` (rad) in turn, `each` after each (see
+    /// [`Each`]); the index of the first refused one. The scheme and the
+    /// actuator are dispatched once for the whole batch.
+    fn angles(&mut self, r: &[f64], y: &[f64], each: &mut impl Each) -> Result<(), usize> {
+        let State {
+            scheme,
+            drive,
+            limit,
+        } = self;
+        match drive {
+            Some(d) => with_scheme!(scheme, s => angles(s, d, r, y, each)),
+            None => with_scheme!(scheme, s => angles(s, limit, r, y, each)),
         }
     }
 }
@@ -203,27 +270,21 @@ impl Controller {
     }
 
     /// `step_many`/`run`: every sample in place, all or nothing; `each`
-    /// sees the state and the output after every sample.
+    /// sees the signals, whether the sample was refused, the inputs and the
+    /// output after every sample.
     fn batch(
         &mut self,
         py: Python<'_>,
         what: &str,
         reference_rad: Vec<f64>,
         measured_rad: Vec<f64>,
-        mut each: impl FnMut(&State, f64, f64, f64) + Send,
+        mut each: impl Each + Send,
     ) -> PyResult<()> {
         let r = finite_vec("reference_rad", reference_rad)?;
         let y = finite_vec("measured_rad", measured_rad)?;
         same_len(("reference_rad", r.len()), ("measured_rad", y.len()))?;
         let state = &mut self.state;
-        let done = py.detach(move || {
-            let inputs = r.iter().zip(&y).map(|(&r, &y)| Input::Angles(r, y));
-            state.batch(inputs, |s, input, v| {
-                if let Input::Angles(r, y) = input {
-                    each(s, r, y, v);
-                }
-            })
-        });
+        let done = py.detach(move || state.batch(|s| s.angles(&r, &y, &mut each)));
         done.map_err(|i| overflow_err(&format!("{what}, sample {i}")))
     }
 }
@@ -300,7 +361,7 @@ impl Controller {
             "step_many",
             reference_rad,
             measured_rad,
-            |_, _, _, v| out.push(v),
+            |_: &Signals<f64>, _, _, _, v| out.push(v),
         )?;
         Ok(out.into_pyarray(py))
     }
@@ -314,9 +375,9 @@ impl Controller {
         #[pyo3(from_py_with = crate::util::array)] measured_rad: Vec<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let mut sigs: Vec<Signals<f64>> = Vec::with_capacity(reference_rad.len());
-        self.batch(py, "run", reference_rad, measured_rad, |st, r, y, v| {
-            let mut s = *st.scheme.signals();
-            if st.scheme.fault_status().active {
+        let each = |sig: &Signals<f64>, refused: bool, r: f64, y: f64, v: f64| {
+            let mut s = *sig;
+            if refused {
                 // A refused sample: the core outputs 0 V and keeps the
                 // previous signals; report the inputs and the safe output.
                 s.reference_rad = r;
@@ -326,7 +387,8 @@ impl Controller {
                 s.linear_v = 0.0;
             }
             sigs.push(s);
-        })?;
+        };
+        self.batch(py, "run", reference_rad, measured_rad, each)?;
         let d = PyDict::new(py);
         for (k, get) in SIGNALS {
             let v: Vec<f64> = sigs.iter().map(get).collect();

@@ -81,25 +81,23 @@ impl<S: Replay> Journaled<S> {
         f(&mut self.live)
     }
 
-    /// A batch of calls, all or nothing: `each` sees the state, the input
-    /// and the output after every call; on the first refused input, its
-    /// index, with the state as before the batch.
+    /// A batch of calls, all or nothing: `f` steps the state through them
+    /// and returns the index of the first refused one, after which the
+    /// state is as before the batch.
     pub(crate) fn batch(
         &mut self,
-        inputs: impl Iterator<Item = S::Input>,
-        mut each: impl FnMut(&S, S::Input, f64),
+        f: impl FnOnce(&mut S) -> Result<(), usize>,
     ) -> Result<(), usize> {
-        for (i, input) in inputs.enumerate() {
-            match self.live.apply(input) {
-                Ok(v) => each(&self.live, input, v),
-                Err(()) => {
-                    self.undo();
-                    return Err(i);
-                }
+        match f(&mut self.live) {
+            Ok(()) => {
+                self.commit();
+                Ok(())
+            }
+            Err(i) => {
+                self.undo();
+                Err(i)
             }
         }
-        self.commit();
-        Ok(())
     }
 
     /// The current state becomes the checkpoint.
@@ -141,12 +139,22 @@ mod tests {
         }
     }
 
+    /// Applies `inputs` in turn, the outputs into `seen`; the index of the
+    /// first refused one.
+    fn apply_all(s: &mut Sum, inputs: &[f64], seen: &mut Vec<f64>) -> Result<(), usize> {
+        for (i, &x) in inputs.iter().enumerate() {
+            seen.push(s.apply(x).map_err(|()| i)?);
+        }
+        Ok(())
+    }
+
     #[test]
     fn a_refused_call_leaves_the_state_as_before() {
         let mut j = Journaled::new(Sum(vec![]));
         // Past several checkpoints, then one refused call.
         for _ in 0..(3 * CHECKPOINT_EVERY + 5) {
-            j.step(0.25).unwrap();
+            // 1/64: exact sums, below the limit after 3 checkpoints.
+            j.step(1.0 / 64.0).unwrap();
         }
         let before = j.get().clone();
         assert_eq!(j.step(1e3), Err(()));
@@ -160,11 +168,11 @@ mod tests {
         j.step(1.0).unwrap();
         let before = j.get().clone();
         let mut seen = vec![];
-        let r = j.batch([1.0, 2.0, 1e3, 4.0].into_iter(), |_, _, v| seen.push(v));
+        let r = j.batch(|s| apply_all(s, &[1.0, 2.0, 1e3, 4.0], &mut seen));
         assert_eq!(r, Err(2));
         assert_eq!(seen, [2.0, 4.0]);
         assert_eq!(j.get(), &before);
-        assert_eq!(j.batch([1.0].into_iter(), |_, _, _| {}), Ok(()));
+        assert_eq!(j.batch(|s| apply_all(s, &[1.0], &mut vec![])), Ok(()));
         assert_eq!(j.get().0, [1.0, 1.0]);
         // A modification is kept, and an undo after it returns to it.
         j.modify(|s| s.0.clear());
