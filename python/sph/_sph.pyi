@@ -3,7 +3,7 @@
 Angles are motor-shaft radians, voltages volts, times seconds.
 """
 
-from typing import Any, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 from typing_extensions import Self, disjoint_base, final
 
@@ -41,6 +41,7 @@ __all__ = [
     "phi",
     "delta",
     "inertia_mismatch",
+    "tuned_designs",
 ]
 
 __version__: str
@@ -548,3 +549,10 @@ def simulate_linear(
 def phi(controller: Controller, omega: _ArrayLike) -> _F64Array: ...
 def delta(plant: Plant, model: Plant, omega: _ArrayLike) -> _C128Array: ...
 def inertia_mismatch(model: Plant, factor: float) -> Plant: ...
+def tuned_designs(
+    tuning: str = "matched",
+    inertia_factor: float = 4.0,
+    plant: Optional[Plant] = None,
+    ts: float = 0.025,
+    schemes: Optional[Sequence[str]] = None,
+) -> List[Dict[str, Any]]: ...

@@ -78,17 +78,37 @@ _CLASSES = {
 }
 
 
-def controller(name: str, plant: Optional[sph.Plant] = None, ts: float = 0.025, linear: bool = False) -> sph.Controller:
+def controller(
+    name: str,
+    plant: Optional[sph.Plant] = None,
+    ts: float = 0.025,
+    linear: bool = False,
+    params: Optional[Dict[str, float]] = None,
+) -> sph.Controller:
     """The scheme ``name`` ("sp", "sp-h", ...) with the paper's tuning for
     ``plant`` (default: Table 1); ``linear``: no saturation in reach (the
-    Section 6 comparison neglects it)."""
+    Section 6 comparison neglects it); ``params``: more constructor
+    keywords, e.g. a free parameter from ``sph.tuned_designs``."""
     cls: Any = getattr(sph, _CLASSES[name])
     p = sph.Plant.paper() if plant is None else plant
-    kw: Dict[str, float] = {}
+    kw: Dict[str, float] = dict(params or {})
     if linear:
-        kw = {"command_limit_v": 1e9} if name == "sp-pid" else {"output_limit_v": 1e9}
+        kw["command_limit_v" if name == "sp-pid" else "output_limit_v"] = 1e9
     c: sph.Controller = cls(p, ts, **kw)
     return c
+
+
+def tuned_params(
+    tuning: str = "matched", inertia_factor: float = 4.0, schemes: Sequence[str] = ()
+) -> Dict[str, Dict[str, float]]:
+    """Per scheme, the constructor keyword and value of its free parameter
+    under ``tuning`` ("matched" or "lambda", ``sph.tuned_designs``); SP-H,
+    SP and SP-PID keep their defaults (SP-H is what the others are matched to)."""
+    out: Dict[str, Dict[str, float]] = {s: {} for s in schemes}
+    for d in sph.tuned_designs(tuning, inertia_factor, schemes=list(schemes) or None):
+        if d["scheme"] != "sp-h" and d["free_parameter"] is not None:
+            out[d["scheme"]] = {d["free_parameter"]: d["free_value"]}
+    return out
 
 
 def linear_runs(
@@ -96,13 +116,18 @@ def linear_runs(
     amplitude: Optional[float] = None,
     schemes: Sequence[str] = LINEAR_SCHEMES,
     t_end_s: float = 20.0,
+    tuning: str = "matched",
+    inertia_factor: float = 4.0,
 ) -> List[sph.LinearResult]:
-    """The runs of Fig. 5 ("step", 2 V) or Fig. 6 ("ramp", 1 V/s)."""
+    """The runs of Fig. 5 ("step", 2 V) or Fig. 6 ("ramp", 1 V/s), the
+    comparison schemes tuned as ``sph-sim paper fig5 --tuning`` does
+    (``tuning``, ``inertia_factor``; docs/comparison.md)."""
     if amplitude is None:
         amplitude = 2.0 if disturbance == "step" else 1.0
+    params = tuned_params(tuning, inertia_factor, schemes)
     return [
         sph.simulate_linear(
-            controller(s, linear=True),
+            controller(s, linear=True, params=params[s]),
             t_end_s=t_end_s,
             disturbance=disturbance,
             amplitude=amplitude,
@@ -136,23 +161,36 @@ def _linear_figure(
     return fig
 
 
-def fig5(results: Optional[Sequence[sph.LinearResult]] = None) -> "Figure":
+def _tuning_note(tuning: str) -> str:
+    if tuning == "matched":
+        return "comparison schemes matched to SP-H's robustness at J = 4·J0"
+    return "every filter time constant 50 ms"
+
+
+def fig5(results: Optional[Sequence[sph.LinearResult]] = None, tuning: str = "matched") -> "Figure":
     """Fig. 5: set-point tracking (π rad) and rejection of a 2 V step input
-    disturbance at 2 s, nominal plant, exact continuous-time loop."""
+    disturbance at 2 s, nominal plant, exact continuous-time loop; the
+    comparison schemes under ``tuning`` ("matched" or "lambda", the tuning
+    ``results`` were made with if given)."""
     if results is None:
-        results = linear_runs("step")
+        results = linear_runs("step", tuning=tuning)
     return _linear_figure(
         results,
-        "Fig. 5 — π rad reference, 2 V step input disturbance at t = 2 s (nominal plant)",
+        "Fig. 5 — π rad reference, 2 V step input disturbance at t = 2 s\n"
+        f"(nominal plant; {_tuning_note(tuning)})",
         t_max_s=8.0,
     )
 
 
-def fig6(results: Optional[Sequence[sph.LinearResult]] = None) -> "Figure":
+def fig6(results: Optional[Sequence[sph.LinearResult]] = None, tuning: str = "matched") -> "Figure":
     """Fig. 6: as Fig. 5 with a unit-slope (1 V/s) ramp disturbance from 2 s."""
     if results is None:
-        results = linear_runs("ramp")
-    return _linear_figure(results, "Fig. 6 — π rad reference, 1 V/s ramp input disturbance from t = 2 s (nominal plant)")
+        results = linear_runs("ramp", tuning=tuning)
+    return _linear_figure(
+        results,
+        "Fig. 6 — π rad reference, 1 V/s ramp input disturbance from t = 2 s\n"
+        f"(nominal plant; {_tuning_note(tuning)})",
+    )
 
 
 def fig7(

@@ -208,3 +208,33 @@ def test_simulate_linear_bad_arguments_never_panic(t_end, ref, amp, td, kind, wi
         assert str(e)
     else:
         assert np.all(np.isfinite(r.output_rad))
+
+
+def test_tuned_designs_match_sph_margin_as_the_cli_does() -> None:
+    # "matched": each comparison scheme's free parameter gives it SP-H's
+    # min Φ/|Δ| at J = 4·J0 within 0.5 %; the controller built with that
+    # keyword has that margin, evaluated here on a grid of our own.
+    designs = {d["scheme"]: d for d in sph.tuned_designs("matched", 4.0)}
+    assert set(designs) == {"sp", "sp-pid", "sp-h", "sp-f", "sp-impact", "dsmc-is"}
+    target = designs["sp-h"]["min_margin"]
+    assert designs["sp"]["free_parameter"] is None and designs["sp"]["free_value"] is None
+    w = np.logspace(-2, 3, 4000)
+    d = np.abs(sph.delta(sph.inertia_mismatch(P, 4.0), P, w))
+    sph_margin = np.min(sph.phi(sph.SPH(P), w) / d)
+    assert sph_margin == pytest.approx(target, rel=2e-3)
+    for name, cls, key in (("sp-impact", sph.SPIMPACT, "t0_s"), ("sp-f", sph.SPF, "filter_s")):
+        dz = designs[name]
+        assert dz["free_parameter"] == key
+        assert dz["min_margin"] == pytest.approx(target, rel=5e-3)
+        ctl = cls(P, **{key: dz["free_value"]})
+        assert np.min(sph.phi(ctl, w) / d) == pytest.approx(target, rel=6e-3)
+    assert designs["dsmc-is"]["free_parameter"] == "compensator_kd"
+    assert designs["dsmc-is"]["min_margin"] == pytest.approx(target, rel=5e-3)
+    # "lambda": every filter 50 ms; SP-IMPACT then fails eq. 23 at 4·J0.
+    lam = {d["scheme"]: d for d in sph.tuned_designs("lambda", schemes=["sp-impact", "sp-h"])}
+    assert lam["sp-impact"]["free_value"] == pytest.approx(0.05)
+    assert lam["sp-impact"]["min_margin"] < 1.0 < lam["sp-h"]["min_margin"]
+    with pytest.raises(sph.ParameterError, match="tuning"):
+        sph.tuned_designs("fast")
+    with pytest.raises(sph.ParameterError, match="schemes"):
+        sph.tuned_designs(schemes=["pid"])

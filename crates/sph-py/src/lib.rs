@@ -70,5 +70,6 @@ pub fn sph_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(linear::phi, m)?)?;
     m.add_function(wrap_pyfunction!(linear::delta, m)?)?;
     m.add_function(wrap_pyfunction!(linear::inertia_mismatch, m)?)?;
+    m.add_function(wrap_pyfunction!(linear::tuned_designs, m)?)?;
     Ok(())
 }

@@ -205,3 +205,83 @@ pub fn inertia_mismatch(
         robustness::inertia_mismatch(&model.inner, factor).py()?,
     ))
 }
+
+/// The comparison schemes' designs under `tuning`, as `sph-sim paper
+/// fig5|fig6 --tuning` sets them (docs/comparison.md): "matched" (each
+/// comparison scheme's free parameter set so that its min Φ/|Δ| against
+/// the plant with inertia `inertia_factor`·J0 equals SP-H's within 0.5 %)
+/// or "lambda" (every filter time constant λ = 50 ms). Designed from
+/// `plant` (default: Table 1) at sample time `ts` (s) with the paper's
+/// rules and the 8.7 V limit.
+///
+/// Returns one dict per scheme of `schemes` (default: the six of Fig. 5/6):
+/// `scheme`, `free_parameter` (the constructor keyword that takes the
+/// value: "t0_s" for SPIMPACT, "filter_s" for SPF, "compensator_kd" for
+/// DSMCIS; "lambda_s" for SP-H, whose keyword is `lam`; None for SP and
+/// SP-PID), `free_value`, `min_margin` (min Φ/|Δ|), `omega_at_min_rad_s`
+/// and `sampled_spectral_radius` (< 1: the sampled loop is stable on the
+/// mismatched plant).
+#[pyfunction]
+#[pyo3(signature = (tuning = "matched", inertia_factor = 4.0, plant = None, ts = 0.025, schemes = None))]
+pub fn tuned_designs<'py>(
+    py: Python<'py>,
+    tuning: &str,
+    #[pyo3(from_py_with = crate::util::float)] inertia_factor: f64,
+    plant: Option<PyRef<'py, Plant>>,
+    #[pyo3(from_py_with = crate::util::float)] ts: f64,
+    schemes: Option<Vec<String>>,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let tuning = match tuning {
+        "matched" => robustness::Tuning::Matched,
+        "lambda" => robustness::Tuning::Lambda,
+        other => {
+            return Err(param_err(
+                "tuning",
+                "is not a known tuning",
+                f64::NAN,
+                format!("tuning = {other:?} is not one of \"matched\", \"lambda\""),
+            ))
+        }
+    };
+    let model = plant.map_or_else(sph_core::Plant::paper, |p| p.inner);
+    let mut cfg = sph_core::SmithConfig::exact(model, ts).py()?;
+    cfg.output_limit_v = sph_core::PAPER_SATURATION_V;
+    let names: Vec<String> = schemes.unwrap_or_else(|| {
+        sph_sim::linear::PAPER_SCHEMES
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    });
+    for n in &names {
+        if !sph_sim::linear::PAPER_SCHEMES.contains(&n.as_str()) {
+            return Err(param_err(
+                "schemes",
+                "is not a scheme of the comparison",
+                f64::NAN,
+                format!(
+                    "schemes: {n:?} is not one of {}",
+                    sph_sim::linear::PAPER_SCHEMES.join(", ")
+                ),
+            ));
+        }
+    }
+    let designs = py
+        .detach(move || {
+            let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+            robustness::tuned_designs(&refs, &cfg, tuning, inertia_factor)
+        })
+        .py()?;
+    designs
+        .into_iter()
+        .map(|d| {
+            let out = PyDict::new(py);
+            out.set_item("scheme", d.scheme)?;
+            out.set_item("free_parameter", d.free_parameter)?;
+            out.set_item("free_value", d.free_value)?;
+            out.set_item("min_margin", d.min_margin)?;
+            out.set_item("omega_at_min_rad_s", d.omega_at_min_rad_s)?;
+            out.set_item("sampled_spectral_radius", d.sampled_spectral_radius)?;
+            Ok(out)
+        })
+        .collect()
+}
