@@ -306,11 +306,23 @@ impl Series {
     /// Checks that every signal has one value per sample.
     pub fn check(&self) -> crate::Result<()> {
         let n = self.len();
-        for (name, v) in self.columns() {
+        // Names are formatted for a failing signal only (a sweep checks
+        // every run).
+        let bad = |name: String, len: usize| {
+            Err(crate::Error::Series {
+                reason: format!("`{name}` has {len} values for {n} samples"),
+            })
+        };
+        for (w, m) in WHEEL_NAMES.iter().zip(&self.motors) {
+            for (name, v) in MOTOR_FIELDS.iter().zip(m.fields()) {
+                if v.len() != n {
+                    return bad(format!("motor.{w}.{name}"), v.len());
+                }
+            }
+        }
+        for (name, v) in CHASSIS_FIELDS.iter().zip(self.chassis.fields()) {
             if v.len() != n {
-                return Err(crate::Error::Series {
-                    reason: format!("`{name}` has {} values for {n} samples", v.len()),
-                });
+                return bad(format!("chassis.{name}"), v.len());
             }
         }
         Ok(())
@@ -328,5 +340,46 @@ impl Series {
         (0..n)
             .map(|k| 1e3 * (c.ref_x_m[k] - c.x_m[k]).hypot(c.ref_y_m[k] - c.y_m[k]))
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A series of `n` samples, every signal full.
+    fn full(n: usize) -> Series {
+        let mut s = Series {
+            time_s: vec![0.0; n],
+            ..Series::default()
+        };
+        for m in &mut s.motors {
+            for f in m.fields_mut() {
+                f.resize(n, 0.0);
+            }
+        }
+        for f in s.chassis.fields_mut() {
+            f.resize(n, 0.0);
+        }
+        s
+    }
+
+    #[test]
+    fn check_names_the_signal_with_the_wrong_length() {
+        assert!(full(3).check().is_ok());
+        let mut s = full(3);
+        s.motors[1].fields_mut()[2].pop();
+        let e = s.check().unwrap_err().to_string();
+        assert!(
+            e.contains("`motor.fr.measured_rad` has 2 values for 3 samples"),
+            "{e}"
+        );
+        let mut s = full(3);
+        s.chassis.fields_mut()[1].push(1.0);
+        let e = s.check().unwrap_err().to_string();
+        assert!(
+            e.contains("`chassis.y_m` has 4 values for 3 samples"),
+            "{e}"
+        );
     }
 }
