@@ -5,44 +5,22 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use sph_core::{FrictionParams, InBand, KickModelInput};
 
-use crate::error::{check_finite, param_err, IntoPy};
-use crate::util::{finite_vec, same_len};
-
-/// In-band rule names, as Python spells them.
-pub(crate) const IN_BAND_NAMES: [&str; 4] = InBand::NAMES;
+use crate::error::{check_finite, IntoPy};
+use crate::util::{finite_vec, parse_name, same_len};
 
 /// Parses an in-band rule name.
 pub(crate) fn in_band_from(name: &str) -> PyResult<InBand> {
-    match name {
-        "zero" => Ok(InBand::Zero),
-        "hold-last" => Ok(InBand::HoldLast),
-        "hold-load" => Ok(InBand::HoldLoad),
-        "hold-load-pulse" => Ok(InBand::HoldLoadPulse),
-        _ => Err(param_err(
-            "in_band",
-            "is not a known rule",
-            f64::NAN,
-            format!(
-                "in_band = {name:?} is not one of {}",
-                IN_BAND_NAMES.map(|n| format!("{n:?}")).join(", ")
-            ),
-        )),
-    }
+    parse_name("in_band", "is not a known rule", &InBand::NAMES, name)
 }
 
 /// Parses the minimum-kick row's model input ("command" or "plant").
 fn kick_model_input_from(name: &str) -> PyResult<KickModelInput> {
-    name.parse().map_err(|_| {
-        param_err(
-            "kick_model_input",
-            "is not a known model input",
-            f64::NAN,
-            format!(
-                "kick_model_input = {name:?} is not one of {}",
-                KickModelInput::NAMES.map(|n| format!("{n:?}")).join(", ")
-            ),
-        )
-    })
+    parse_name(
+        "kick_model_input",
+        "is not a known model input",
+        &KickModelInput::NAMES,
+        name,
+    )
 }
 
 /// The Python name of an in-band rule.

@@ -230,7 +230,7 @@ pub fn tuned_designs<'py>(
     plant: Option<PyRef<'py, Plant>>,
     #[pyo3(from_py_with = crate::util::float)] ts: f64,
     schemes: Option<Vec<String>>,
-) -> PyResult<Vec<Bound<'py, PyDict>>> {
+) -> PyResult<Bound<'py, PyAny>> {
     let tuning = match tuning {
         "matched" => robustness::Tuning::Matched,
         "lambda" => robustness::Tuning::Lambda,
@@ -271,17 +271,5 @@ pub fn tuned_designs<'py>(
             robustness::tuned_designs(&refs, &cfg, tuning, inertia_factor)
         })
         .py()?;
-    designs
-        .into_iter()
-        .map(|d| {
-            let out = PyDict::new(py);
-            out.set_item("scheme", d.scheme)?;
-            out.set_item("free_parameter", d.free_parameter)?;
-            out.set_item("free_value", d.free_value)?;
-            out.set_item("min_margin", d.min_margin)?;
-            out.set_item("omega_at_min_rad_s", d.omega_at_min_rad_s)?;
-            out.set_item("sampled_spectral_radius", d.sampled_spectral_radius)?;
-            Ok(out)
-        })
-        .collect()
+    crate::sim::to_py(py, &designs)
 }

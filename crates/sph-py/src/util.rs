@@ -6,6 +6,26 @@ use pyo3::types::PyFloat;
 
 use crate::error::param_err;
 
+/// `name` as a value of one of sph-core's name sets (`FromStr`, spellings
+/// `names`), or a `ParameterError` on `param` with reason `reason` that
+/// lists the spellings.
+pub(crate) fn parse_name<T: core::str::FromStr>(
+    param: &str,
+    reason: &str,
+    names: &[&str],
+    name: &str,
+) -> PyResult<T> {
+    name.parse().map_err(|_| {
+        let known: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
+        param_err(
+            param,
+            reason,
+            f64::NAN,
+            format!("{param} = {name:?} is not one of {}", known.join(", ")),
+        )
+    })
+}
+
 /// A 1-D float array argument (anything `numpy.asarray(x, float)` accepts).
 pub(crate) type Array1Arg<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
 

@@ -10,26 +10,16 @@ use crate::error::{param_err, IntoPy};
 use crate::friction::FrictionCompensator;
 use crate::plant::Plant;
 use crate::tuning::parse_poles;
-
-/// Names of the H(s) discretisations, as Python spells them.
-const H_METHODS: [&str; 3] = ["tustin", "backward-euler", "matched-pole"];
+use crate::util::parse_name;
 
 /// Parses an H(s) discretisation name.
 pub(crate) fn h_method_from(name: &str) -> PyResult<HDiscretisation> {
-    match name {
-        "tustin" => Ok(HDiscretisation::Tustin),
-        "backward-euler" => Ok(HDiscretisation::BackwardEuler),
-        "matched-pole" => Ok(HDiscretisation::MatchedPole),
-        _ => Err(param_err(
-            "h_method",
-            "is not a known method",
-            f64::NAN,
-            format!(
-                "h_method = {name:?} is not one of {}",
-                H_METHODS.map(|n| format!("{n:?}")).join(", ")
-            ),
-        )),
-    }
+    parse_name(
+        "h_method",
+        "is not a known method",
+        &HDiscretisation::NAMES,
+        name,
+    )
 }
 
 /// The Python name of an H(s) discretisation.
