@@ -2,9 +2,9 @@
 (docs/envelope.md), drawn by :func:`sph.plot.envelope` from a live sweep:
 slope 0–20° at any heading of its ascent, payload 0–3.28 kg, ±10 %
 motor-to-motor spread, ±5 ms delay spread, trajectories of 0.3–2 m at any
-travel heading; the fraction of runs ending inside the band (measured error
-within ±2 pulses, true error within 3) against the slope and against the
-heading, for sp-pid and sp-h.
+travel heading; the fraction of runs ending inside the band (every wheel's
+measured error within ±2 pulses, the true error within 3) against the slope
+and against the heading, for sp-pid and sp-h.
 
     pip install 'sph[plot]'            # and 'sph[dask]' for --workers
     python python/examples/envelope.py [--runs 4000] [--seed 0] [--workers 0] [--out docs/figures/envelope.png]
@@ -45,7 +45,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     print(f"{a.runs} runs x {len(r.schemes)} schemes: {wall:.1f} s, {len(r.failures)} failed")
     for s in r.schemes:
         ok: Any = sph.plot.envelope_in_band(r, s)
-        print(f"{s:7} in band: {100 * ok.mean():6.2f} % of runs ({int((~ok).sum())} outside)")
+        chassis: Any = sph.plot.envelope_in_band(r, s, chassis=True)
+        print(
+            f"{s:7} in band: {100 * ok.mean():6.2f} % of runs ({int((~ok).sum())} outside); "
+            f"chassis criterion {100 * chassis.mean():6.2f} %"
+        )
     fig = sph.plot.envelope(r)
     fig.savefig(a.out, dpi=110)
     print(a.out)

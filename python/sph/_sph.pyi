@@ -37,6 +37,8 @@ __all__ = [
     "identify",
     "SweepSpec",
     "sweep_spec",
+    "envelope_in_band",
+    "envelope_draws",
     "simulate_linear",
     "phi",
     "delta",
@@ -534,6 +536,9 @@ def sweep_spec(
     vary: Optional[dict[str, Tuple[float, float]]] = None,
     sampling: str = "uniform",
 ) -> SweepSpec: ...
+
+def envelope_in_band(metrics: Any, pulse_mm: float, chassis: bool = False) -> npt.NDArray[np.bool_]: ...
+def envelope_draws() -> dict[str, Any]: ...
 
 def simulate_linear(
     controller: Controller,

@@ -278,12 +278,17 @@ def fig9(
     return fig
 
 
-#: The envelope's ranges (issue 16): slope, payload, motor and delay spread,
-#: and the keys drawn besides (the heading of the slope, the trajectory).
+#: The envelope's draws as ``sph-sim envelope`` makes them
+#: (:func:`sph.envelope_draws`, from Rust): slope, payload, motor and delay
+#: spread, and the trajectory's length and heading.
+ENVELOPE_DRAWS: Dict[str, Any] = sph.envelope_draws()
+
+#: The keys drawn besides slope and payload: the heading of the slope's
+#: ascent (continuous here, where the CLI runs 8 fixed headings) and the
+#: envelope's trajectory keys.
 ENVELOPE_VARY: Dict[str, Any] = {
     "terrain.ascent_heading_deg": (0.0, 360.0),
-    "trajectory.distance_m": (0.3, 2.0),
-    "trajectory.heading_deg": (0.0, 360.0),
+    **ENVELOPE_DRAWS["vary"],
 }
 
 
@@ -292,30 +297,30 @@ def envelope_sweep(
 ) -> "sph.SweepResult":
     """The envelope as one sweep of ``n`` draws: slope 0–20°, payload
     0–3.28 kg, ±10 % motor spread, ±5 ms delay spread, the slope's heading
-    0–360°, trajectories of 0.3–2 m at any heading. ``kw`` goes to
-    :func:`sph.sweep` (``threads``, ``executor``, ...)."""
+    0–360°, trajectories of 0.3–2 m at any heading (:data:`ENVELOPE_DRAWS`).
+    ``kw`` goes to :func:`sph.sweep` (``threads``, ``executor``, ...)."""
+    d = ENVELOPE_DRAWS
     return sph.sweep(
         "paper",
         n,
         seed=seed,
         schemes=list(schemes),
-        slope_deg=(0.0, 20.0),
-        payload_kg=(0.0, 3.28),
-        motor_spread=0.1,
-        delay_spread_s=0.005,
+        slope_deg=d["slope_deg"],
+        payload_kg=d["payload_kg"],
+        motor_spread=d["motor_spread"],
+        delay_spread_s=d["delay_spread_s"],
         vary=ENVELOPE_VARY,
         **kw,
     )
 
 
-def envelope_in_band(r: "sph.SweepResult", scheme: str) -> npt.NDArray[np.bool_]:
-    """Per run: inside the band as the envelope counts it (the measured
-    error at the end within ±2 encoder pulses and the true one within 3).
-    A failed run is not."""
-    pulse = float(r.scenario.pulse_mm)
-    m = r.metrics[scheme]
-    with np.errstate(invalid="ignore"):
-        return np.asarray((m["encoder_sse_mm"] <= 2.0 * pulse) & (m["sse_mm"] <= 3.0 * pulse), dtype=bool)
+def envelope_in_band(r: "sph.SweepResult", scheme: str, chassis: bool = False) -> npt.NDArray[np.bool_]:
+    """Per run: inside the band as ``sph-sim envelope`` counts it
+    (:func:`sph.envelope_in_band`, the Rust criterion): every wheel's final
+    measured error within ±2 encoder pulses and the true error within 3;
+    ``chassis=True``: the chassis criterion (odometry error ±2 pulses, true
+    error 3). A failed run is not."""
+    return np.asarray(sph.envelope_in_band(r.metrics[scheme], float(r.scenario.pulse_mm), chassis), dtype=bool)
 
 
 def _binned(x: npt.NDArray[np.float64], ok: npt.NDArray[np.bool_], edges: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
@@ -352,7 +357,7 @@ def envelope(result: Optional["sph.SweepResult"] = None, n: int = 2000, seed: in
 
     title = (
         f"Operating envelope: {r.n} runs (seed {r.seed}), slope 0–20°, payload 0–3.28 kg, ±10 % motors, "
-        "±5 ms delays, 0.3–2 m at any heading; in band: measured error ±2 pulses, true ±3"
+        "±5 ms delays, 0.3–2 m at any heading; in band: every wheel's measured error ±2 pulses, true error ±3"
     )
     fig.suptitle(textwrap.fill(title, 110), fontsize=9)
     return fig

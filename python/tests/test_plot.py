@@ -92,12 +92,14 @@ def test_envelope_plots_a_live_sweep_and_counts_the_band_as_the_cli() -> None:
     r = plot.envelope_sweep(6, seed=2, threads=2)
     assert r.schemes == ["sp-pid", "sp-h"]
     ok = plot.envelope_in_band(r, "sp-h")
+    ok_chassis = plot.envelope_in_band(r, "sp-h", chassis=True)
     pulse = float(r.scenario.pulse_mm)
     m = r.metrics["sp-h"]
     p = r.parameters
     for i in range(r.n):
         # Each run again, from its drawn keys, through sph.simulate: the
-        # band as the envelope counts it (measured ±2 pulses, true ±3).
+        # band as the envelope counts it (every wheel's measured error ±2
+        # pulses, true ±3), and the chassis criterion (odometry ±2, true ±3).
         one = sph.simulate(
             sph.Scenario(
                 "paper",
@@ -122,14 +124,43 @@ def test_envelope_plots_a_live_sweep_and_counts_the_band_as_the_cli() -> None:
             ),
             "sp-h",
         )
-        inside = one.metrics["encoder_sse_mm"] <= 2 * pulse and one.metrics["sse_mm"] <= 3 * pulse
+        inside = one.metrics["wheel_encoder_sse_pulses"] <= 2 and one.metrics["sse_mm"] <= 3 * pulse
         assert bool(ok[i]) == inside, i
+        inside = one.metrics["encoder_sse_mm"] <= 2 * pulse and one.metrics["sse_mm"] <= 3 * pulse
+        assert bool(ok_chassis[i]) == inside, i
+        assert bool(sph.envelope_in_band(one.metrics, pulse)) == bool(ok[i])
         assert one.metrics["sse_mm"] == m["sse_mm"][i]
     assert 0.3 <= r.parameters["trajectory.distance_m"].min() <= r.parameters["trajectory.distance_m"].max() <= 2.0
     fig = plot.envelope(r)
     a1, a2 = fig.axes[:2]
     assert len(a1.lines) == 2 and len(a2.lines) == 2
     assert "SP-H" in a1.get_legend().get_texts()[1].get_text()
+
+
+def test_envelope_in_band_is_the_rust_criterion_and_refuses_bad_input() -> None:
+    # 0.5 mm a pulse: the wheels' band is 2 pulses, the odometry's 1 mm,
+    # the true error's 1.5 mm. A failed run (NaN) is outside.
+    m = {
+        "wheel_encoder_sse_pulses": np.array([2.0, 2.9, 1.45, np.nan, 0.0]),
+        "encoder_sse_mm": np.array([1.0, 0.9, 1.1, 0.0, 0.0]),
+        "sse_mm": np.array([1.5, 1.0, 1.0, 0.0, 1.6]),
+    }
+    assert sph.envelope_in_band(m, 0.5).tolist() == [True, False, True, False, False]
+    assert sph.envelope_in_band(m, 0.5, chassis=True).tolist() == [True, True, False, True, False]
+    one = {k: float(v[1]) for k, v in m.items()}
+    assert sph.envelope_in_band(one, 0.5).shape == () and not sph.envelope_in_band(one, 0.5)
+    with pytest.raises(sph.ParameterError) as e:
+        sph.envelope_in_band({"sse_mm": 1.0}, 0.5)
+    assert e.value.param == "wheel_encoder_sse_pulses"
+    with pytest.raises(sph.ParameterError) as e:
+        sph.envelope_in_band(m, 0.0)
+    assert e.value.param == "pulse_mm"
+    with pytest.raises(sph.ParameterError):
+        sph.envelope_in_band({**m, "sse_mm": np.zeros(2)}, 0.5)
+    d = sph.envelope_draws()
+    assert d["slope_deg"] == (0.0, 20.0) and d["payload_kg"] == (0.0, 3.28)
+    assert d["headings_deg"] == [45.0 * k for k in range(8)]
+    assert d["vary"] == {"trajectory.distance_m": (0.3, 2.0), "trajectory.heading_deg": (0.0, 360.0)}
 
 
 def test_faults_pass_through_scenario_overrides() -> None:

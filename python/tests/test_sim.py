@@ -30,6 +30,8 @@ METRIC_KEYS = {
     "along_track_sse_mm",
     "encoder_sse_mm",
     "yaw_sse_deg",
+    "wheel_encoder_sse_pulses",
+    "wheel_in_band_fraction",
     "hold_breakaways",
     "duration_s",
 }

@@ -66,6 +66,8 @@ pub fn sph_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_class::<sim::PySweepSpec>()?;
     m.add_function(wrap_pyfunction!(sim::sweep_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::envelope_in_band, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::envelope_draws, m)?)?;
     m.add_function(wrap_pyfunction!(linear::simulate_linear, m)?)?;
     m.add_function(wrap_pyfunction!(linear::phi, m)?)?;
     m.add_function(wrap_pyfunction!(linear::delta, m)?)?;

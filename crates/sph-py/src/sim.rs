@@ -643,3 +643,103 @@ pub fn sweep_spec(
     spec.validate().sim()?;
     Ok(PySweepSpec { inner: spec })
 }
+
+/// One metric of `metrics` (a mapping of names to values or arrays) as a
+/// float array; a missing key raises `ParameterError` naming it.
+fn metric_array<'py>(
+    metrics: &Bound<'py, PyAny>,
+    key: &str,
+) -> PyResult<numpy::ndarray::ArrayD<f64>> {
+    let v = metrics.get_item(key).map_err(|_| {
+        param_err(
+            key,
+            "is missing",
+            f64::NAN,
+            format!(
+                "metrics[{key:?}] is missing: pass one scheme's metrics (sph-sim run --json keys)"
+            ),
+        )
+    })?;
+    Ok(crate::util::array_dyn(&v)?.as_array().to_owned())
+}
+
+/// Per run, inside the operating envelope's band (`sph_sim::envelope`,
+/// docs/envelope.md): every wheel's final measured error within ±2 pulses
+/// (`wheel_encoder_sse_pulses`) and the true error within 3 pulses
+/// (`sse_mm`); with `chassis=True` the chassis criterion instead (the
+/// odometry error `encoder_sse_mm` within ±2 pulses, the true error within
+/// 3). `metrics`: one scheme's metrics, values or arrays
+/// (`SimResult.metrics`, `SweepResult.metrics[scheme]`); `pulse_mm`: one
+/// encoder pulse of travel, mm (`Scenario.pulse_mm`). NaN (a failed run) is
+/// outside. Booleans of the metrics' shape (0-d for one run).
+#[pyfunction]
+#[pyo3(signature = (metrics, pulse_mm, chassis = false))]
+pub fn envelope_in_band<'py>(
+    py: Python<'py>,
+    metrics: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = crate::util::float)] pulse_mm: f64,
+    chassis: bool,
+) -> PyResult<Bound<'py, numpy::PyArrayDyn<bool>>> {
+    use sph_sim::envelope::{chassis_in_band, wheels_in_band};
+    if !(pulse_mm.is_finite() && pulse_mm > 0.0) {
+        return Err(param_err(
+            "pulse_mm",
+            "must be finite and positive",
+            pulse_mm,
+            format!("pulse_mm = {pulse_mm}: must be finite and positive (mm of travel a pulse)"),
+        ));
+    }
+    let first = if chassis {
+        "encoder_sse_mm"
+    } else {
+        "wheel_encoder_sse_pulses"
+    };
+    let (a, sse) = (
+        metric_array(metrics, first)?,
+        metric_array(metrics, "sse_mm")?,
+    );
+    if a.shape() != sse.shape() {
+        return Err(param_err(
+            "metrics",
+            "have different shapes",
+            f64::NAN,
+            format!(
+                "metrics[{first:?}] has shape {:?}, metrics[\"sse_mm\"] {:?}",
+                a.shape(),
+                sse.shape()
+            ),
+        ));
+    }
+    let test = if chassis {
+        chassis_in_band
+    } else {
+        wheels_in_band
+    };
+    let mut out = numpy::ndarray::ArrayD::from_elem(a.raw_dim(), false);
+    for ((o, x), s) in out.iter_mut().zip(a.iter()).zip(sse.iter()) {
+        *o = test(*x, *s, pulse_mm);
+    }
+    Ok(out.into_pyarray(py))
+}
+
+/// The operating envelope's draws (`sph_sim::envelope::EnvelopeSpec`, the
+/// CLI's `sph-sim envelope`): `slope_deg`, `payload_kg` (lo, hi),
+/// `motor_spread`, `delay_spread_s`, and `vary` ({key: (lo, hi)}: the
+/// trajectory's length and heading), plus `headings_deg` (the CLI's
+/// directions of ascent).
+#[pyfunction]
+pub fn envelope_draws(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let spec = sph_sim::envelope::EnvelopeSpec::new(SimScenario::paper(), 0);
+    let vary = PyDict::new(py);
+    for v in spec.sweep(0.0).sim()?.vary {
+        vary.set_item(v.key, (v.range.lo, v.range.hi))?;
+    }
+    let d = PyDict::new(py);
+    d.set_item("slope_deg", (spec.slope_deg.lo, spec.slope_deg.hi))?;
+    d.set_item("payload_kg", (spec.payload_kg.lo, spec.payload_kg.hi))?;
+    d.set_item("motor_spread", spec.motor_spread)?;
+    d.set_item("delay_spread_s", spec.delay_spread_s)?;
+    d.set_item("vary", vary)?;
+    d.set_item("headings_deg", spec.headings_deg)?;
+    Ok(d)
+}

@@ -5,9 +5,15 @@
 //! runs ending inside the band, the worst final errors, the median RMSE and
 //! the worst runs with the keys that replay each.
 //!
-//! "In band" (issue 16's definition): the measured (encoder odometry) error
-//! at the end within ±[`BAND_ENCODER_PULSES`] pulses and the true error
-//! within [`BAND_TRUE_PULSES`] pulses.
+//! "In band" ([`in_band`], [`wheels_in_band`]): at the last sample every wheel's measured error
+//! (its reference minus its encoder reading, what its own friction
+//! compensator sees: [`Metrics::wheel_encoder_sse_pulses`]) within
+//! ±[`BAND_WHEEL_PULSES`] pulses, and the true chassis error within
+//! [`BAND_TRUE_PULSES`] pulses of travel. The chassis criterion
+//! ([`in_band_chassis`], [`chassis_in_band`]) judges the chassis instead: its odometry error
+//! (from the four encoders) within ±[`BAND_ENCODER_PULSES`] pulses and the
+//! true error within [`BAND_TRUE_PULSES`]; it passes a run with one wheel
+//! outside its band when the other three pull the odometry back in.
 //!
 //! Every heading draws the same runs (same seed, same run indices): the
 //! cells of one scheme differ only by the direction of the slope.
@@ -30,12 +36,17 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::metrics::Metrics;
 use crate::scenario::{keys, Scenario};
 use crate::sweep::{quantile, Range, SweepSpec, SweepTable, Vary};
 
-/// Measured error band at the end, encoder pulses of travel.
+/// Each wheel's measured error band at the end, encoder pulses (the
+/// friction compensator's default band, `friction.band_pulses`).
+pub const BAND_WHEEL_PULSES: f64 = 2.0;
+/// The chassis criterion's odometry error band at the end, encoder pulses
+/// of travel.
 pub const BAND_ENCODER_PULSES: f64 = 2.0;
-/// True error band at the end, pulses of travel.
+/// True chassis error band at the end, pulses of travel (both criteria).
 pub const BAND_TRUE_PULSES: f64 = 3.0;
 /// Worst runs kept per cell (the runs outside the band first).
 pub const WORST_RUNS: usize = 5;
@@ -195,12 +206,17 @@ pub struct EnvelopeRun {
     pub run: usize,
     /// Measured (encoder odometry) final error, mm (NaN if the run failed).
     pub encoder_sse_mm: f64,
+    /// Largest final measured error of the four wheels, pulses (NaN if the
+    /// run failed).
+    pub wheel_encoder_sse_pulses: f64,
     /// True final error, mm.
     pub sse_mm: f64,
     /// RMSE, mm.
     pub rmse_mm: f64,
-    /// Inside the band.
+    /// Inside the band ([`in_band`]: every wheel, and the true error).
     pub in_band: bool,
+    /// Inside the chassis criterion's band ([`in_band_chassis`]).
+    pub in_band_chassis: bool,
     /// Why the run failed (no metrics), or `None`.
     pub failure: Option<String>,
 }
@@ -216,10 +232,14 @@ pub struct EnvelopeCell {
     pub friction: String,
     /// Runs.
     pub runs: usize,
-    /// Runs inside the band / runs (a failed run is outside).
+    /// Runs inside the band ([`in_band`]) / runs (a failed run is outside).
     pub in_band_fraction: f64,
-    /// Largest measured final error, mm.
+    /// Runs inside the chassis criterion's band ([`in_band_chassis`]) / runs.
+    pub in_band_chassis: f64,
+    /// Largest measured final error (chassis odometry), mm.
     pub worst_encoder_sse_mm: f64,
+    /// Largest final measured error of any wheel, pulses.
+    pub worst_wheel_encoder_sse_pulses: f64,
     /// Largest true final error, mm.
     pub worst_sse_mm: f64,
     /// Median RMSE over the runs, mm.
@@ -227,7 +247,7 @@ pub struct EnvelopeCell {
     /// Runs that failed (no metrics).
     pub failed: usize,
     /// Up to [`WORST_RUNS`] runs: every one outside the band first (largest
-    /// measured error first), then the worst inside.
+    /// wheel error first), then the worst inside.
     pub worst_runs: Vec<EnvelopeRun>,
     /// Every run outside the band (indices).
     pub outside_runs: Vec<usize>,
@@ -242,23 +262,54 @@ pub struct Envelope {
     pub cells: Vec<EnvelopeCell>,
 }
 
-/// True if a run's final errors (mm) are inside the band (`pulse_mm` a pulse).
-pub fn in_band(encoder_sse_mm: f64, sse_mm: f64, pulse_mm: f64) -> bool {
+/// True if a run ended inside the envelope's band: every wheel's final
+/// measured error within ±[`BAND_WHEEL_PULSES`] pulses
+/// (`wheel_encoder_sse_pulses`, pulses) and the true chassis error within
+/// [`BAND_TRUE_PULSES`] pulses (`sse_mm`, mm; `pulse_mm` a pulse of travel).
+/// NaN (a failed run) is outside.
+pub fn wheels_in_band(wheel_encoder_sse_pulses: f64, sse_mm: f64, pulse_mm: f64) -> bool {
+    wheel_encoder_sse_pulses <= BAND_WHEEL_PULSES && sse_mm <= BAND_TRUE_PULSES * pulse_mm
+}
+
+/// True if a run ended inside the chassis criterion's band: the chassis
+/// odometry error within ±[`BAND_ENCODER_PULSES`] pulses (`encoder_sse_mm`,
+/// mm) and the true error within [`BAND_TRUE_PULSES`] (`sse_mm`, mm),
+/// `pulse_mm` a pulse of travel. NaN (a failed run) is outside.
+pub fn chassis_in_band(encoder_sse_mm: f64, sse_mm: f64, pulse_mm: f64) -> bool {
     encoder_sse_mm <= BAND_ENCODER_PULSES * pulse_mm && sse_mm <= BAND_TRUE_PULSES * pulse_mm
+}
+
+/// The envelope's criterion on a run's metrics ([`wheels_in_band`]: every
+/// wheel within its band, and the true error), `pulse_mm` a pulse of travel
+/// ([`Scenario::pulse_mm`]).
+pub fn in_band(m: &Metrics, pulse_mm: f64) -> bool {
+    wheels_in_band(m.wheel_encoder_sse_pulses, m.sse_mm, pulse_mm)
+}
+
+/// The chassis criterion on a run's metrics ([`chassis_in_band`]).
+pub fn in_band_chassis(m: &Metrics, pulse_mm: f64) -> bool {
+    chassis_in_band(m.encoder_sse_mm, m.sse_mm, pulse_mm)
 }
 
 fn cell(t: &SweepTable, heading_deg: f64, scheme: &str, pulse_mm: f64) -> EnvelopeCell {
     let col = |name: &str| t.metric(scheme, name).unwrap_or_default().to_vec();
-    let (enc, sse, rmse) = (col("encoder_sse_mm"), col("sse_mm"), col("rmse_mm"));
+    let (enc, wheel, sse, rmse) = (
+        col("encoder_sse_mm"),
+        col("wheel_encoder_sse_pulses"),
+        col("sse_mm"),
+        col("rmse_mm"),
+    );
     let n = t.runs;
     let get = |v: &[f64], k: usize| v.get(k).copied().unwrap_or(f64::NAN);
     let mut runs: Vec<EnvelopeRun> = (0..n)
         .map(|k| EnvelopeRun {
             run: t.first_run + k,
             encoder_sse_mm: get(&enc, k),
+            wheel_encoder_sse_pulses: get(&wheel, k),
             sse_mm: get(&sse, k),
             rmse_mm: get(&rmse, k),
-            in_band: in_band(get(&enc, k), get(&sse, k), pulse_mm),
+            in_band: wheels_in_band(get(&wheel, k), get(&sse, k), pulse_mm),
+            in_band_chassis: chassis_in_band(get(&enc, k), get(&sse, k), pulse_mm),
             failure: t
                 .failures
                 .iter()
@@ -267,6 +318,14 @@ fn cell(t: &SweepTable, heading_deg: f64, scheme: &str, pulse_mm: f64) -> Envelo
         })
         .collect();
     let inside = runs.iter().filter(|r| r.in_band).count();
+    let inside_chassis = runs.iter().filter(|r| r.in_band_chassis).count();
+    let fraction = |k: usize| {
+        if n == 0 {
+            f64::NAN
+        } else {
+            k as f64 / n as f64
+        }
+    };
     let max = |v: &[f64]| {
         v.iter()
             .copied()
@@ -275,11 +334,12 @@ fn cell(t: &SweepTable, heading_deg: f64, scheme: &str, pulse_mm: f64) -> Envelo
     };
     let mut r: Vec<f64> = rmse.iter().copied().filter(|x| !x.is_nan()).collect();
     r.sort_by(f64::total_cmp);
-    // Outside first, then by measured error (a failed run, NaN, first).
+    // Outside first, then by the largest wheel error, then the true error
+    // (a failed run, NaN, first).
     runs.sort_by(|a, b| {
         a.in_band.cmp(&b.in_band).then(
-            b.encoder_sse_mm
-                .total_cmp(&a.encoder_sse_mm)
+            b.wheel_encoder_sse_pulses
+                .total_cmp(&a.wheel_encoder_sse_pulses)
                 .then(b.sse_mm.total_cmp(&a.sse_mm)),
         )
     });
@@ -292,12 +352,10 @@ fn cell(t: &SweepTable, heading_deg: f64, scheme: &str, pulse_mm: f64) -> Envelo
             .scheme(scheme)
             .map_or_else(String::new, |m| m.friction.clone()),
         runs: n,
-        in_band_fraction: if n == 0 {
-            f64::NAN
-        } else {
-            inside as f64 / n as f64
-        },
+        in_band_fraction: fraction(inside),
+        in_band_chassis: fraction(inside_chassis),
         worst_encoder_sse_mm: max(&enc),
+        worst_wheel_encoder_sse_pulses: max(&wheel),
         worst_sse_mm: max(&sse),
         median_rmse_mm: quantile(&r, 0.5),
         failed: t.failures.iter().filter(|f| f.scheme == scheme).count(),
@@ -311,11 +369,21 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_band_is_two_measured_and_three_true_pulses() {
-        assert!(in_band(2.0, 3.0, 1.0));
-        assert!(!in_band(2.01, 0.0, 1.0));
-        assert!(!in_band(0.0, 3.01, 1.0));
-        assert!(!in_band(f64::NAN, 0.0, 1.0));
+    fn the_band_is_two_pulses_a_wheel_and_three_true_pulses() {
+        // Per wheel: pulses of the wheel; true error: mm, 0.5 mm a pulse.
+        assert!(wheels_in_band(2.0, 1.5, 0.5));
+        assert!(!wheels_in_band(2.01, 0.0, 0.5));
+        assert!(!wheels_in_band(0.0, 1.51, 0.5));
+        assert!(!wheels_in_band(f64::NAN, 0.0, 0.5));
+        assert!(!wheels_in_band(0.0, f64::NAN, 0.5));
+    }
+
+    #[test]
+    fn the_chassis_band_is_two_measured_and_three_true_pulses() {
+        assert!(chassis_in_band(2.0, 3.0, 1.0));
+        assert!(!chassis_in_band(2.01, 0.0, 1.0));
+        assert!(!chassis_in_band(0.0, 3.01, 1.0));
+        assert!(!chassis_in_band(f64::NAN, 0.0, 1.0));
     }
 
     #[test]

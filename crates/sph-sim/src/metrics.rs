@@ -4,6 +4,16 @@
 //! Positions are the **true** chassis position (what a tape measure
 //! gives), against the reference pose, in the world (plane) frame:
 //! `e_k = |p*(t_k) − p(t_k)|`.
+//!
+//! The wheel metrics judge each wheel as its own friction compensator does:
+//! a wheel's **measured error** is its reference minus its encoder reading,
+//! `θ*_i(t_k) − θ̃_i(t_k)` (motor-shaft rad), in pulses of the scenario's
+//! encoder (`motor.counts_per_turn` counts a motor turn); its **band** is
+//! the compensator's, `friction.band_pulses` pulses (`band_rad` in
+//! sph-core: `|e| ≤ band_rad` is in the band). The **final hold** is every
+//! sample from the end of the motion (translation and rotation,
+//! `BodyMove::motion_s`) to the end of the run — the `trajectory.hold_s`
+//! seconds the reference stands still — and at least the last sample.
 
 use serde::{Deserialize, Serialize};
 use sph_core::Mecanum;
@@ -78,6 +88,14 @@ pub struct Metrics {
     pub encoder_sse_mm: f64,
     /// Final yaw error, degrees.
     pub yaw_sse_deg: f64,
+    /// Largest |final measured error| of the four wheels, encoder pulses
+    /// (each wheel's reference minus its encoder reading at the last sample,
+    /// in pulses of `motor.counts_per_turn`).
+    pub wheel_encoder_sse_pulses: f64,
+    /// Share of the final hold's samples (from the end of the motion to the
+    /// end of the run) at which every wheel's measured error was within its
+    /// band, `friction.band_pulses` pulses (0–1).
+    pub wheel_in_band_fraction: f64,
     /// Break-aways during the hold: how often a wheel went from stuck to
     /// slipping between samples after the motion ended, summed over the
     /// four wheels (0 for a clean stop; hunting shows here).
@@ -89,7 +107,7 @@ pub struct Metrics {
 impl Metrics {
     /// Names of the numeric metrics, in the order of [`Metrics::numeric`]
     /// (the keys of `sph-sim run --json` that hold numbers).
-    pub const NUMERIC: [&'static str; 11] = [
+    pub const NUMERIC: [&'static str; 13] = [
         "sse_mm",
         "rmse_mm",
         "max_error_mm",
@@ -99,13 +117,15 @@ impl Metrics {
         "along_track_sse_mm",
         "encoder_sse_mm",
         "yaw_sse_deg",
+        "wheel_encoder_sse_pulses",
+        "wheel_in_band_fraction",
         "hold_breakaways",
         "duration_s",
     ];
 
     /// The numeric metrics in [`Metrics::NUMERIC`] order (a missing slope
     /// estimate is NaN, the break-away count a float).
-    pub fn numeric(&self) -> [f64; 11] {
+    pub fn numeric(&self) -> [f64; Metrics::NUMERIC.len()] {
         [
             self.sse_mm,
             self.rmse_mm,
@@ -116,6 +136,8 @@ impl Metrics {
             self.along_track_sse_mm,
             self.encoder_sse_mm,
             self.yaw_sse_deg,
+            self.wheel_encoder_sse_pulses,
+            self.wheel_in_band_fraction,
             self.hold_breakaways as f64,
             self.duration_s,
         ]
@@ -124,7 +146,12 @@ impl Metrics {
     /// The metrics of a run of `scheme` on the scenario `scenario` with the
     /// in-band rule `friction`, from their [`Metrics::numeric`] values
     /// (the inverse of `numeric`).
-    pub fn from_numeric(scheme: &str, scenario: &str, friction: &str, v: [f64; 11]) -> Metrics {
+    pub fn from_numeric(
+        scheme: &str,
+        scenario: &str,
+        friction: &str,
+        v: [f64; Metrics::NUMERIC.len()],
+    ) -> Metrics {
         Metrics {
             scheme: scheme.to_string(),
             scenario: scenario.to_string(),
@@ -138,8 +165,10 @@ impl Metrics {
             along_track_sse_mm: v[6],
             encoder_sse_mm: v[7],
             yaw_sse_deg: v[8],
-            hold_breakaways: v[9] as u64,
-            duration_s: v[10],
+            wheel_encoder_sse_pulses: v[9],
+            wheel_in_band_fraction: v[10],
+            hold_breakaways: v[11] as u64,
+            duration_s: v[12],
         }
     }
 }
@@ -171,6 +200,8 @@ pub fn compute(scenario: &Scenario, scheme: &str, series: &Series) -> Result<Met
         slope_estimate_deg: None,
         along_track_sse_mm: 0.0,
         encoder_sse_mm: 0.0,
+        wheel_encoder_sse_pulses: 0.0,
+        wheel_in_band_fraction: 0.0,
         yaw_sse_deg: 0.0,
         hold_breakaways: 0,
         duration_s: 0.0,
@@ -230,6 +261,24 @@ pub fn compute(scenario: &Scenario, scheme: &str, series: &Series) -> Result<Met
                 .count() as u64
         })
         .sum();
+
+    let rad_per_count = scenario.encoder()?.rad_per_count();
+    let band_rad = scenario.friction.band_pulses * rad_per_count;
+    let wheel_error = |k: usize| {
+        series
+            .motors
+            .iter()
+            .map(|s| (s.reference_rad[k] - s.measured_rad[k]).abs())
+            .fold(0.0, f64::max)
+    };
+    m.wheel_encoder_sse_pulses = wheel_error(n - 1) / rad_per_count;
+    let hold_from = (0..n)
+        .find(|&k| series.time_s[k] >= motion_end)
+        .unwrap_or(n - 1);
+    let inside = (hold_from..n)
+        .filter(|&k| wheel_error(k) <= band_rad)
+        .count();
+    m.wheel_in_band_fraction = inside as f64 / (n - hold_from) as f64;
 
     let mo = &scenario.motor;
     if let Ok(kin) = Mecanum::new(
@@ -324,6 +373,9 @@ mod tests {
         assert_eq!(m.friction, "hold-load-pulse"); // sp-h's default rule
         assert!((m.duration_s - 2.0).abs() < 1e-12);
         assert_eq!(m.hold_breakaways, 0);
+        // Every wheel on its reference: no error, in band throughout.
+        assert_eq!(m.wheel_encoder_sse_pulses, 0.0);
+        assert_eq!(m.wheel_in_band_fraction, 1.0);
         // Stretched to 14 s (the paper's move ends at 10.5 s = sample 60):
         // one wheel stuck at samples 0–2 (before the hold), 77–78 and 80,
         // so exactly one break-away in the hold (78 → 79).
@@ -341,6 +393,103 @@ mod tests {
                 .friction,
             "zero"
         );
+    }
+
+    /// Sets wheel `i`'s reference and encoder reading at sample `k` so that
+    /// its measured error is `e_pulses` pulses of `counts_per_turn` counts
+    /// (the reading a whole number of counts, as a truncating decoder gives).
+    fn set_error(s: &mut Series, i: usize, k: usize, e_pulses: f64, counts_per_turn: f64) {
+        let rad_per_count = std::f64::consts::TAU / counts_per_turn;
+        let m = &mut s.motors[i];
+        m.counts[k] = 40.0;
+        m.measured_rad[k] = 40.0 * rad_per_count;
+        m.reference_rad[k] = (40.0 + e_pulses) * rad_per_count;
+    }
+
+    /// The synthetic run stretched to 14 s (sample `k` at `0.175·k` s): the
+    /// paper's move ends at 10.5 s, so its hold is samples 60–80 (21).
+    fn stretched() -> Series {
+        let mut s = synthetic(0.0, 0, [0.0; 4]);
+        s.time_s.iter_mut().for_each(|t| *t *= 7.0);
+        s
+    }
+
+    #[test]
+    fn wheel_errors_are_each_wheels_reference_minus_its_encoder_in_pulses() {
+        let sc = Scenario::paper();
+        let mut s = stretched();
+        // Final errors 1.45, −2.9, 1.45, −0.5 pulses: the largest |e| is FR's.
+        for (i, e) in [1.45, -2.9, 1.45, -0.5].into_iter().enumerate() {
+            set_error(&mut s, i, 80, e, 4.0);
+        }
+        // In the hold, FL out of its 2-pulse band at samples 65–67, BR at
+        // 67–68 and FR at the last sample: 21 − 6 of 21 with every wheel in.
+        // Before the hold (sample 30) an error does not count.
+        for k in [65, 66, 67] {
+            set_error(&mut s, 0, k, 2.5, 4.0);
+        }
+        for k in [67, 68] {
+            set_error(&mut s, 3, k, -3.0, 4.0);
+        }
+        set_error(&mut s, 2, 30, 9.0, 4.0);
+        // Exactly at the band (2 pulses, a reading of 0 counts so that the
+        // difference is exact) is inside, as the compensator's `|e| ≤ band_rad`.
+        s.motors[1].reference_rad[70] = -std::f64::consts::PI;
+        let m = compute(&sc, "sp-h", &s).unwrap();
+        assert!((m.wheel_encoder_sse_pulses - 2.9).abs() < 1e-12, "{m:?}");
+        assert!(
+            (m.wheel_in_band_fraction - 16.0 / 21.0).abs() < 1e-15,
+            "{m:?}"
+        );
+
+        // The same angles read by a 16-count encoder are 4 times as many
+        // pulses: the error is counted in the scenario's pulses.
+        let mut sc16 = Scenario::paper();
+        sc16.motor.counts_per_turn = 16;
+        let mut s = stretched();
+        set_error(&mut s, 2, 80, 0.75, 4.0);
+        let m = compute(&sc16, "sp-h", &s).unwrap();
+        assert!((m.wheel_encoder_sse_pulses - 3.0).abs() < 1e-12, "{m:?}");
+        // ... and the band, 2 of those pulses, is a quarter as wide: the
+        // last sample is outside (3 > 2), the other 20 inside.
+        assert!(
+            (m.wheel_in_band_fraction - 20.0 / 21.0).abs() < 1e-15,
+            "{m:?}"
+        );
+        // A wider compensator band takes it in.
+        sc16.friction.band_pulses = 3.0;
+        let m = compute(&sc16, "sp-h", &s).unwrap();
+        assert_eq!(m.wheel_in_band_fraction, 1.0);
+    }
+
+    #[test]
+    fn one_wheel_out_passes_the_chassis_criterion_but_not_the_wheels() {
+        // FR ends 2.9 pulses out, the others 1.45: the odometry averages it
+        // back in. Mecanum forward kinematics (FL, FR, BL, BR):
+        // x = (e1 + e2 + e3 + e4)/4, y = (−e1 + e2 + e3 − e4)/4 pulses of
+        // travel, so |(x, y)| = |(7.25, 1.45)|/4 = 1.848 pulses ≤ 2.
+        let sc = Scenario::paper();
+        let pulse_mm = sc.pulse_mm().unwrap();
+        let mut s = synthetic(0.5 * pulse_mm * 1e-3, 0, [0.0; 4]);
+        for (i, e) in [1.45, 2.9, 1.45, 1.45].into_iter().enumerate() {
+            set_error(&mut s, i, 80, e, 4.0);
+        }
+        let m = compute(&sc, "sp-h", &s).unwrap();
+        let odometry_pulses = 7.25f64.hypot(1.45) / 4.0;
+        assert!(
+            (m.encoder_sse_mm - odometry_pulses * pulse_mm).abs() < 1e-9,
+            "{} vs {}",
+            m.encoder_sse_mm,
+            odometry_pulses * pulse_mm
+        );
+        assert!((m.wheel_encoder_sse_pulses - 2.9).abs() < 1e-12);
+        assert!(crate::envelope::in_band_chassis(&m, pulse_mm), "{m:?}");
+        assert!(!crate::envelope::in_band(&m, pulse_mm), "{m:?}");
+        // With FR at 1.45 too, both pass.
+        set_error(&mut s, 1, 80, 1.45, 4.0);
+        let m = compute(&sc, "sp-h", &s).unwrap();
+        assert!(crate::envelope::in_band(&m, pulse_mm), "{m:?}");
+        assert!(crate::envelope::in_band_chassis(&m, pulse_mm), "{m:?}");
     }
 
     #[test]

@@ -6,6 +6,10 @@
 //! voltage ramps until the chassis tears loose and overshoots, and the
 //! stick-slip cycle is still running at the end of the hold. The
 //! `hold-load-pulse` rule ends them inside the band.
+//!
+//! The band is judged per wheel (every wheel's measured error within its
+//! 2-pulse band at the end, the true error within 3 pulses); the chassis
+//! criterion (odometry within 2 pulses) is reported beside it.
 
 use std::process::Command;
 
@@ -15,9 +19,15 @@ use sph_sim::{simulate, Metrics, Scenario};
 /// One encoder pulse of travel, mm: (π/2 rad)·R/n.
 const PULSE_MM: f64 = std::f64::consts::FRAC_PI_2 * 38.0 / 75.0;
 
-/// Issue 16's "in band": measured (encoder) error at the end within ±2
-/// pulses, true error within 3.
+/// The envelope's "in band": every wheel's measured error at the end within
+/// ±2 pulses, the true error within 3 pulses of travel.
 fn in_band(m: &Metrics) -> bool {
+    m.wheel_encoder_sse_pulses <= 2.0 && m.sse_mm <= 3.0 * PULSE_MM
+}
+
+/// The chassis criterion: the measured (encoder odometry) error at the end
+/// within ±2 pulses, the true error within 3.
+fn in_band_chassis(m: &Metrics) -> bool {
     m.encoder_sse_mm <= 2.0 * PULSE_MM && m.sse_mm <= 3.0 * PULSE_MM
 }
 
@@ -60,10 +70,16 @@ const PAPER_DOWNHILL: &[&str] = &[
 fn runs_that_hunted_with_hold_load_end_in_band_with_hold_load_pulse() {
     for keys in [UPHILL_SIDEWAYS, PAPER_DOWNHILL] {
         let old = replay(keys, "hold-load");
+        assert!(
+            !in_band_chassis(&old),
+            "{} no longer fails: {old:?}",
+            keys[0]
+        );
         assert!(!in_band(&old), "{} no longer fails: {old:?}", keys[0]);
         assert!(old.hold_breakaways >= 4, "{old:?}");
         let new = replay(keys, "hold-load-pulse");
         assert_eq!(new.friction, "hold-load-pulse");
+        assert!(in_band_chassis(&new), "{}: {new:?}", keys[0]);
         assert!(in_band(&new), "{}: {new:?}", keys[0]);
         // Tracking is the same rule outside the stops: RMSE within 1 %.
         assert!(
@@ -108,8 +124,23 @@ fn envelope_cells_agree_with_their_runs_replayed() {
             .collect();
         let inside = runs.iter().filter(|m| in_band(m)).count();
         assert_eq!(c.in_band_fraction, inside as f64 / 3.0);
+        let inside = runs.iter().filter(|m| in_band_chassis(m)).count();
+        assert_eq!(c.in_band_chassis, inside as f64 / 3.0);
         let worst = runs.iter().map(|m| m.encoder_sse_mm).fold(0.0, f64::max);
         assert_eq!(c.worst_encoder_sse_mm, worst);
+        let worst = runs
+            .iter()
+            .map(|m| m.wheel_encoder_sse_pulses)
+            .fold(0.0, f64::max);
+        assert_eq!(c.worst_wheel_encoder_sse_pulses, worst);
+        for w in &c.worst_runs {
+            let m = &runs[w.run];
+            assert_eq!(
+                (w.in_band, w.in_band_chassis),
+                (in_band(m), in_band_chassis(m))
+            );
+            assert_eq!(w.wheel_encoder_sse_pulses, m.wheel_encoder_sse_pulses);
+        }
         let worst = runs.iter().map(|m| m.sse_mm).fold(0.0, f64::max);
         assert_eq!(c.worst_sse_mm, worst);
         let mut r: Vec<f64> = runs.iter().map(|m| m.rmse_mm).collect();
@@ -152,9 +183,31 @@ fn envelope_cli_json_has_the_issue_keys() {
             "worst_encoder_sse_mm",
             "worst_sse_mm",
             "median_rmse_mm",
+            "in_band_chassis",
+            "worst_wheel_encoder_sse_pulses",
+            "friction",
+            "failed",
+            "outside_runs",
+            "worst_runs",
         ] {
             assert!(c.get(key).is_some(), "{key} missing in {c}");
         }
+        for key in [
+            "run",
+            "encoder_sse_mm",
+            "wheel_encoder_sse_pulses",
+            "sse_mm",
+            "rmse_mm",
+            "in_band",
+            "in_band_chassis",
+            "failure",
+            "replay",
+        ] {
+            let w = &c["worst_runs"][0];
+            assert!(w.get(key).is_some(), "{key} missing in {w}");
+        }
+        assert!(c["in_band_fraction"].as_f64().unwrap() <= 1.0);
+        assert!(c["in_band_chassis"].as_f64().unwrap() <= 1.0);
         assert_eq!(c["ascent_heading_deg"], 45.0 * (j / 2) as f64);
         assert_eq!(c["scheme"], ["sp-pid", "sp-h"][j % 2]);
         assert_eq!(c["runs"], 1);
@@ -183,4 +236,53 @@ fn the_paper_run_is_unchanged_by_the_pulse_rule() {
         (new.sse_mm, new.rmse_mm, new.hold_breakaways),
         (old.sse_mm, old.rmse_mm, old.hold_breakaways)
     );
+}
+
+/// The wheel metrics of real runs, from their series with the encoder's
+/// constants written out: each wheel's error is `θ*/(2π/N) − counts` pulses
+/// of the N-count encoder; the hold starts where the 0.2013 m move ends,
+/// `d/v + v/a` = 2.013 + 0.5 s (between two samples, so that no rounding
+/// decides the first one).
+#[test]
+fn wheel_metrics_are_each_wheels_error_in_pulses_of_the_scenario_encoder() {
+    for counts in [4u32, 16, 1024] {
+        let s = Scenario::paper()
+            .with_assignments(&[
+                "trajectory.distance_m=0.2013".to_string(),
+                "trajectory.hold_s=1".to_string(),
+                format!("motor.counts_per_turn={counts}"),
+            ])
+            .unwrap();
+        let r = simulate(&s, Some("sp-h")).unwrap();
+        let (m, se) = (&r.metrics, &r.series);
+        let rad_per_count = std::f64::consts::TAU / f64::from(counts);
+        let n = se.len();
+        let err = |k: usize| -> f64 {
+            se.motors
+                .iter()
+                .map(|mo| (mo.reference_rad[k] / rad_per_count - mo.counts[k]).abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(
+            (m.wheel_encoder_sse_pulses - err(n - 1)).abs() < 1e-9,
+            "{counts}: {} vs {}",
+            m.wheel_encoder_sse_pulses,
+            err(n - 1)
+        );
+        let hold: Vec<usize> = (0..n).filter(|&k| se.time_s[k] > 2.513).collect();
+        // The 1 s hold, 25-ms samples from 2.525 s to the end.
+        assert!((40..=41).contains(&hold.len()), "{}", hold.len());
+        let inside = hold.iter().filter(|&&k| err(k) <= 2.0 + 1e-9).count();
+        assert_eq!(
+            m.wheel_in_band_fraction,
+            inside as f64 / hold.len() as f64,
+            "{counts} counts"
+        );
+        // Not a vacuous 0 = 0 at the paper's encoder and at 16 counts (at
+        // 1,024 counts the 2-count band is 0.012 rad, which 1 s of hold
+        // does not reach).
+        if counts <= 16 {
+            assert!(m.wheel_in_band_fraction > 0.0, "{counts}: {m:?}");
+        }
+    }
 }

@@ -69,7 +69,7 @@ where
 struct Outcome {
     classic: Option<[f64; 26]>,
     values: Vec<f64>,
-    schemes: Vec<std::result::Result<[f64; 11], String>>,
+    schemes: Vec<std::result::Result<[f64; Metrics::NUMERIC.len()], String>>,
 }
 
 impl SweepSpec {

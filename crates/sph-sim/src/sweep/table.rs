@@ -96,7 +96,7 @@ impl SweepTable {
         if self.failure(run, scheme).is_some() {
             return None;
         }
-        let mut v = [0.0; 11];
+        let mut v = [0.0; Metrics::NUMERIC.len()];
         for (x, c) in v.iter_mut().zip(&s.columns) {
             *x = c[k];
         }

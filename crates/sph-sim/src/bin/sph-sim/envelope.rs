@@ -5,7 +5,9 @@
 use std::fmt::Write as _;
 
 use serde::Serialize;
-use sph_sim::envelope::{Envelope, EnvelopeSpec, BAND_ENCODER_PULSES, BAND_TRUE_PULSES};
+use sph_sim::envelope::{
+    Envelope, EnvelopeSpec, BAND_ENCODER_PULSES, BAND_TRUE_PULSES, BAND_WHEEL_PULSES,
+};
 use sph_sim::sweep::available_threads;
 use sph_sim::Result;
 
@@ -27,6 +29,8 @@ struct Cell<'a> {
     worst_encoder_sse_mm: f64,
     worst_sse_mm: f64,
     median_rmse_mm: f64,
+    in_band_chassis: f64,
+    worst_wheel_encoder_sse_pulses: f64,
     friction: &'a str,
     failed: usize,
     outside_runs: &'a [usize],
@@ -40,6 +44,8 @@ struct Worst<'a> {
     sse_mm: f64,
     rmse_mm: f64,
     in_band: bool,
+    wheel_encoder_sse_pulses: f64,
+    in_band_chassis: bool,
     failure: Option<&'a str>,
     replay: String,
 }
@@ -130,12 +136,14 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
     );
     let _ = writeln!(
         o,
-        "{:>8} {:8} {:16} {:>6} {:>9} {:>12} {:>10} {:>10}",
+        "{:>8} {:8} {:16} {:>6} {:>9} {:>9} {:>10} {:>12} {:>10} {:>10}",
         "heading",
         "scheme",
         "in-band rule",
         "runs",
         "in band",
+        "chassis",
+        "worst pul",
         "worst enc mm",
         "worst mm",
         "RMSE med"
@@ -143,12 +151,14 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
     for c in &e.cells {
         let _ = writeln!(
             o,
-            "{:>7}° {:8} {:16} {:>6} {:>8.2}% {:>12.2} {:>10.2} {:>10.2}",
+            "{:>7}° {:8} {:16} {:>6} {:>8.2}% {:>8.2}% {:>10.2} {:>12.2} {:>10.2} {:>10.2}",
             c.ascent_heading_deg,
             c.scheme,
             c.friction,
             c.runs,
             100.0 * c.in_band_fraction,
+            100.0 * c.in_band_chassis,
+            c.worst_wheel_encoder_sse_pulses,
             c.worst_encoder_sse_mm,
             c.worst_sse_mm,
             c.median_rmse_mm
@@ -156,18 +166,21 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
     }
     let _ = writeln!(
         o,
-        "in band: measured error at the end within ±{BAND_ENCODER_PULSES} pulses ({:.2} mm), \
-         true error within {BAND_TRUE_PULSES} ({:.2} mm). Worst run of each cell (every run \
-         outside the band with --json):",
+        "in band: every wheel's measured error (reference − encoder) at the end within \
+         ±{BAND_WHEEL_PULSES} pulses, and the true error within {BAND_TRUE_PULSES} pulses \
+         ({:.2} mm); chassis: the chassis odometry error within ±{BAND_ENCODER_PULSES} pulses \
+         ({:.2} mm) and the true error within {BAND_TRUE_PULSES}. worst pul: largest final \
+         wheel error, pulses. Worst run of each cell (every run outside the band with --json):",
+        BAND_TRUE_PULSES * e.pulse_mm,
         BAND_ENCODER_PULSES * e.pulse_mm,
-        BAND_TRUE_PULSES * e.pulse_mm
     );
     for c in &e.cells {
         if let Some(w) = c.worst_runs.first() {
             let what = match &w.failure {
                 Some(reason) => format!("failed: {reason}"),
                 None => format!(
-                    "{:.2} / {:.2} mm{}",
+                    "wheel {:.2} pulses, {:.2} / {:.2} mm{}",
+                    w.wheel_encoder_sse_pulses,
                     w.encoder_sse_mm,
                     w.sse_mm,
                     if w.in_band { "" } else { ", outside" }
@@ -197,6 +210,8 @@ fn json(o: &mut String, a: &EnvelopeArgs, spec: &EnvelopeSpec, e: &Envelope) -> 
                 sse_mm: w.sse_mm,
                 rmse_mm: w.rmse_mm,
                 in_band: w.in_band,
+                wheel_encoder_sse_pulses: w.wheel_encoder_sse_pulses,
+                in_band_chassis: w.in_band_chassis,
                 failure: w.failure.as_deref(),
                 replay: replay_line(a, spec, c.ascent_heading_deg, w.run, &c.scheme)?,
             });
@@ -209,6 +224,8 @@ fn json(o: &mut String, a: &EnvelopeArgs, spec: &EnvelopeSpec, e: &Envelope) -> 
             worst_encoder_sse_mm: c.worst_encoder_sse_mm,
             worst_sse_mm: c.worst_sse_mm,
             median_rmse_mm: c.median_rmse_mm,
+            in_band_chassis: c.in_band_chassis,
+            worst_wheel_encoder_sse_pulses: c.worst_wheel_encoder_sse_pulses,
             friction: &c.friction,
             failed: c.failed,
             outside_runs: &c.outside_runs,
