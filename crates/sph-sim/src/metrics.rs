@@ -10,7 +10,10 @@
 //! `θ*_i(t_k) − θ̃_i(t_k)` (motor-shaft rad), in pulses of the scenario's
 //! encoder (`motor.counts_per_turn` counts a motor turn); its **band** is
 //! the compensator's, `friction.band_pulses` pulses (`band_rad` in
-//! sph-core: `|e| ≤ band_rad` is in the band). The **final hold** is every
+//! sph-core: `|e| ≤ band_rad` is in the band). Its **final** measured error
+//! is the median of its last [`FINAL_SAMPLES`] (the last one for a wheel at
+//! rest; a reading off for one sample, a glitch, does not decide it). The
+//! **final hold** is every
 //! sample from the end of the motion (translation and rotation,
 //! `BodyMove::motion_s`) to the end of the run — the `trajectory.hold_s`
 //! seconds the reference stands still — and at least the last sample.
@@ -27,6 +30,10 @@ use crate::series::Series;
 /// Length of the window at the end of the hold for `hold_band_mm` and the
 /// slope estimate, s.
 pub const HOLD_WINDOW_S: f64 = 1.0;
+
+/// Samples at the end of the run whose median is a wheel's final measured
+/// error ([`Metrics::wheel_encoder_sse_pulses`]).
+pub const FINAL_SAMPLES: usize = 3;
 
 /// The paper's reported figures (Section 7.3), mm.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -89,8 +96,10 @@ pub struct Metrics {
     /// Final yaw error, degrees.
     pub yaw_sse_deg: f64,
     /// Largest |final measured error| of the four wheels, encoder pulses
-    /// (each wheel's reference minus its encoder reading at the last sample,
-    /// in pulses of `motor.counts_per_turn`).
+    /// (each wheel's reference minus its encoder reading, in pulses of
+    /// `motor.counts_per_turn`; final: the median over the last
+    /// [`FINAL_SAMPLES`] samples, so that a one-sample encoder glitch does
+    /// not decide it).
     pub wheel_encoder_sse_pulses: f64,
     /// Share of the final hold's samples (from the end of the motion to the
     /// end of the run) at which every wheel's measured error was within its
@@ -271,7 +280,22 @@ pub fn compute(scenario: &Scenario, scheme: &str, series: &Series) -> Result<Met
             .map(|s| (s.reference_rad[k] - s.measured_rad[k]).abs())
             .fold(0.0, f64::max)
     };
-    m.wheel_encoder_sse_pulses = wheel_error(n - 1) / rad_per_count;
+    // Each wheel's final error: the median of its last three (a reading
+    // off for one sample, an encoder glitch, does not decide where the
+    // wheel ended; a wheel at rest gives its last error exactly).
+    let last = n.saturating_sub(FINAL_SAMPLES);
+    m.wheel_encoder_sse_pulses = series
+        .motors
+        .iter()
+        .map(|s| {
+            let mut e: Vec<f64> = (last..n)
+                .map(|k| s.reference_rad[k] - s.measured_rad[k])
+                .collect();
+            e.sort_by(f64::total_cmp);
+            e[e.len() / 2].abs()
+        })
+        .fold(0.0, f64::max)
+        / rad_per_count;
     let hold_from = (0..n)
         .find(|&k| series.time_s[k] >= motion_end)
         .unwrap_or(n - 1);
@@ -414,16 +438,24 @@ mod tests {
         s
     }
 
+    /// Sets the last three samples (78–80: what decides the final error)
+    /// of wheel `i` to an error of `e_pulses`.
+    fn set_final_error(s: &mut Series, i: usize, e_pulses: f64, counts_per_turn: f64) {
+        for k in 78..=80 {
+            set_error(s, i, k, e_pulses, counts_per_turn);
+        }
+    }
+
     #[test]
     fn wheel_errors_are_each_wheels_reference_minus_its_encoder_in_pulses() {
         let sc = Scenario::paper();
         let mut s = stretched();
         // Final errors 1.45, −2.9, 1.45, −0.5 pulses: the largest |e| is FR's.
         for (i, e) in [1.45, -2.9, 1.45, -0.5].into_iter().enumerate() {
-            set_error(&mut s, i, 80, e, 4.0);
+            set_final_error(&mut s, i, e, 4.0);
         }
         // In the hold, FL out of its 2-pulse band at samples 65–67, BR at
-        // 67–68 and FR at the last sample: 21 − 6 of 21 with every wheel in.
+        // 67–68 and FR at the last three: 21 − 7 of 21 with every wheel in.
         // Before the hold (sample 30) an error does not count.
         for k in [65, 66, 67] {
             set_error(&mut s, 0, k, 2.5, 4.0);
@@ -438,7 +470,7 @@ mod tests {
         let m = compute(&sc, "sp-h", &s).unwrap();
         assert!((m.wheel_encoder_sse_pulses - 2.9).abs() < 1e-12, "{m:?}");
         assert!(
-            (m.wheel_in_band_fraction - 16.0 / 21.0).abs() < 1e-15,
+            (m.wheel_in_band_fraction - 14.0 / 21.0).abs() < 1e-15,
             "{m:?}"
         );
 
@@ -447,19 +479,44 @@ mod tests {
         let mut sc16 = Scenario::paper();
         sc16.motor.counts_per_turn = 16;
         let mut s = stretched();
-        set_error(&mut s, 2, 80, 0.75, 4.0);
+        set_final_error(&mut s, 2, 0.75, 4.0);
         let m = compute(&sc16, "sp-h", &s).unwrap();
         assert!((m.wheel_encoder_sse_pulses - 3.0).abs() < 1e-12, "{m:?}");
         // ... and the band, 2 of those pulses, is a quarter as wide: the
-        // last sample is outside (3 > 2), the other 20 inside.
+        // last three samples are outside (3 > 2), the other 18 inside.
         assert!(
-            (m.wheel_in_band_fraction - 20.0 / 21.0).abs() < 1e-15,
+            (m.wheel_in_band_fraction - 18.0 / 21.0).abs() < 1e-15,
             "{m:?}"
         );
-        // A wider compensator band takes it in.
+        // A wider compensator band takes them in.
         sc16.friction.band_pulses = 3.0;
         let m = compute(&sc16, "sp-h", &s).unwrap();
         assert_eq!(m.wheel_in_band_fraction, 1.0);
+    }
+
+    #[test]
+    fn a_glitch_on_the_last_reading_does_not_decide_the_final_error() {
+        let sc = Scenario::paper();
+        let mut s = stretched();
+        // BL rests 1.45 pulses short; its last reading is one count off
+        // (2.45), FR's second-to-last (−2.3 against its −1.3).
+        set_final_error(&mut s, 2, 1.45, 4.0);
+        set_error(&mut s, 2, 80, 2.45, 4.0);
+        set_final_error(&mut s, 1, -1.3, 4.0);
+        set_error(&mut s, 1, 79, -2.3, 4.0);
+        let m = compute(&sc, "sp-h", &s).unwrap();
+        assert!((m.wheel_encoder_sse_pulses - 1.45).abs() < 1e-12, "{m:?}");
+        // The compensator saw both samples outside its band: 19 of 21.
+        assert!(
+            (m.wheel_in_band_fraction - 19.0 / 21.0).abs() < 1e-15,
+            "{m:?}"
+        );
+        // A wheel that ends moving: the median is its middle reading.
+        for (k, e) in [(78, 2.2), (79, 1.9), (80, 1.6)] {
+            set_error(&mut s, 3, k, e, 4.0);
+        }
+        let m = compute(&sc, "sp-h", &s).unwrap();
+        assert!((m.wheel_encoder_sse_pulses - 1.9).abs() < 1e-12, "{m:?}");
     }
 
     #[test]
@@ -472,7 +529,7 @@ mod tests {
         let pulse_mm = sc.pulse_mm().unwrap();
         let mut s = synthetic(0.5 * pulse_mm * 1e-3, 0, [0.0; 4]);
         for (i, e) in [1.45, 2.9, 1.45, 1.45].into_iter().enumerate() {
-            set_error(&mut s, i, 80, e, 4.0);
+            set_final_error(&mut s, i, e, 4.0);
         }
         let m = compute(&sc, "sp-h", &s).unwrap();
         let odometry_pulses = 7.25f64.hypot(1.45) / 4.0;
@@ -486,7 +543,7 @@ mod tests {
         assert!(crate::envelope::in_band_chassis(&m, pulse_mm), "{m:?}");
         assert!(!crate::envelope::in_band(&m, pulse_mm), "{m:?}");
         // With FR at 1.45 too, both pass.
-        set_error(&mut s, 1, 80, 1.45, 4.0);
+        set_final_error(&mut s, 1, 1.45, 4.0);
         let m = compute(&sc, "sp-h", &s).unwrap();
         assert!(crate::envelope::in_band(&m, pulse_mm), "{m:?}");
         assert!(crate::envelope::in_band_chassis(&m, pulse_mm), "{m:?}");

@@ -240,7 +240,8 @@ fn the_paper_run_is_unchanged_by_the_pulse_rule() {
 
 /// The wheel metrics of real runs, from their series with the encoder's
 /// constants written out: each wheel's error is `θ*/(2π/N) − counts` pulses
-/// of the N-count encoder; the hold starts where the 0.2013 m move ends,
+/// of the N-count encoder, its final error the median of the last three;
+/// the hold starts where the 0.2013 m move ends,
 /// `d/v + v/a` = 2.013 + 0.5 s (between two samples, so that no rounding
 /// decides the first one).
 #[test]
@@ -263,11 +264,22 @@ fn wheel_metrics_are_each_wheels_error_in_pulses_of_the_scenario_encoder() {
                 .map(|mo| (mo.reference_rad[k] / rad_per_count - mo.counts[k]).abs())
                 .fold(0.0, f64::max)
         };
+        // Final: each wheel's median error over the last three samples.
+        let last = se
+            .motors
+            .iter()
+            .map(|mo| {
+                let mut e: Vec<f64> = (n - 3..n)
+                    .map(|k| mo.reference_rad[k] / rad_per_count - mo.counts[k])
+                    .collect();
+                e.sort_by(f64::total_cmp);
+                e[1].abs()
+            })
+            .fold(0.0, f64::max);
         assert!(
-            (m.wheel_encoder_sse_pulses - err(n - 1)).abs() < 1e-9,
-            "{counts}: {} vs {}",
-            m.wheel_encoder_sse_pulses,
-            err(n - 1)
+            (m.wheel_encoder_sse_pulses - last).abs() < 1e-9,
+            "{counts}: {} vs {last}",
+            m.wheel_encoder_sse_pulses
         );
         let hold: Vec<usize> = (0..n).filter(|&k| se.time_s[k] > 2.513).collect();
         // The 1 s hold, 25-ms samples from 2.525 s to the end.

@@ -407,11 +407,12 @@ fn random_form(o: &mut String, a: &SweepArgs, runs: usize) -> Result<()> {
     );
     let _ = writeln!(
         o,
-        "{:8} {:>6} {:>6} {:>10} {:>9} {:>9} {:>10} {:>10} {:>9} {:>6}",
+        "{:8} {:>6} {:>6} {:>10} {:>10} {:>9} {:>9} {:>10} {:>10} {:>9} {:>6}",
         "scheme",
         "runs",
         "failed",
         "in ±2 pul",
+        "wheels ±2",
         "SSE med",
         "SSE p95",
         "RMSE med",
@@ -421,13 +422,19 @@ fn random_form(o: &mut String, a: &SweepArgs, runs: usize) -> Result<()> {
     );
     let summary = t.summary(band_mm);
     for s in &summary {
+        // Runs whose every wheel ends within ±2 of its encoder's pulses.
+        let wheels = t
+            .metric(&s.scheme, "wheel_encoder_sse_pulses")
+            .unwrap_or_default();
+        let wheels = wheels.iter().filter(|e| **e <= 2.0).count() as f64 / s.runs.max(1) as f64;
         let _ = writeln!(
             o,
-            "{:8} {:>6} {:>6} {:>9.1}% {:>9.2} {:>9.2} {:>10.2} {:>10.2} {:>9.2} {:>6}",
+            "{:8} {:>6} {:>6} {:>9.1}% {:>9.1}% {:>9.2} {:>9.2} {:>10.2} {:>10.2} {:>9.2} {:>6}",
             s.scheme,
             s.runs,
             s.failed,
             100.0 * s.in_band_fraction,
+            100.0 * wheels,
             s.sse_median_mm,
             s.sse_p95_mm,
             s.rmse_median_mm,
@@ -438,7 +445,9 @@ fn random_form(o: &mut String, a: &SweepArgs, runs: usize) -> Result<()> {
     }
     let _ = writeln!(
         o,
-        "SSE, RMSE in mm; in ±2 pul: runs ending within ±2 encoder pulses ({band_mm:.2} mm); worst: largest SSE. Replay the worst run:"
+        "SSE, RMSE in mm; in ±2 pul: runs ending within ±2 encoder pulses ({band_mm:.2} mm); \
+         wheels ±2: runs whose every wheel's measured error ends within ±2 pulses; worst: largest \
+         SSE. Replay the worst run:"
     );
     for s in &summary {
         if let Some(run) = s.worst_run {
