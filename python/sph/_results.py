@@ -97,8 +97,9 @@ class SweepResult:
 
     def in_band(self, scheme: str, pulses: float = 2.0) -> npt.NDArray[np.bool_]:
         """Per run: did ``scheme`` end within ±``pulses`` encoder pulses of
-        the target (``sse_mm`` against the scenario's pulse of travel)?
-        A failed run is not in the band."""
+        the target (``sse_mm``, the true error, against the scenario's pulse
+        of travel)? A failed run is not in the band. The envelope's
+        criterion (every wheel within its band) is :func:`sph.envelope_in_band`."""
         sse = self.metrics[scheme]["sse_mm"]
         with np.errstate(invalid="ignore"):
             return np.asarray(sse <= pulses * float(self.scenario.pulse_mm), dtype=bool)

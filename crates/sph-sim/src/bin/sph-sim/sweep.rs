@@ -75,7 +75,7 @@ fn grid_form(o: &mut String, a: &SweepArgs, key: &str) -> Result<()> {
     let _ = writeln!(o, "{} — sweep of {}", base.name, key);
     let _ = writeln!(
         o,
-        "{:>10}  {:8} {:10} {:>8} {:>8} {:>8} {:>10} {:>9} {:>7} {:>9}",
+        "{:>10}  {:8} {:10} {:>8} {:>8} {:>8} {:>10} {:>9} {:>7} {:>9} {:>10}",
         "value",
         "scheme",
         "in-band",
@@ -85,12 +85,13 @@ fn grid_form(o: &mut String, a: &SweepArgs, key: &str) -> Result<()> {
         "band mm",
         "restarts",
         "sat %",
-        "slope °"
+        "slope °",
+        "wheel pul"
     );
     for (v, m) in &rows {
         let _ = writeln!(
             o,
-            "{:>10}  {:8} {:10} {:>8.2} {:>8.2} {:>8.2} {:>10.2} {:>9} {:>7.1} {:>9}",
+            "{:>10}  {:8} {:10} {:>8.2} {:>8.2} {:>8.2} {:>10.2} {:>9} {:>7.1} {:>9} {:>10.2}",
             v,
             m.scheme,
             m.friction,
@@ -102,6 +103,7 @@ fn grid_form(o: &mut String, a: &SweepArgs, key: &str) -> Result<()> {
             100.0 * m.saturated_fraction,
             m.slope_estimate_deg
                 .map_or("-".to_string(), |x| format!("{x:.1}")),
+            m.wheel_encoder_sse_pulses,
         );
     }
     Ok(())
