@@ -139,10 +139,25 @@ impl Robot {
     /// Commands `volts_v` (V, FL, FR, BL, BR) now: each reaches its motor
     /// after that motor's delay, saturated.
     pub fn command(&mut self, volts_v: [f64; 4]) {
+        self.command_after(volts_v, 0.0);
+    }
+
+    /// Commands `volts_v` (V, FL, FR, BL, BR) computed now, reaching the
+    /// amplifiers `latency_s` later (a compute latency, s; not finite or
+    /// negative: 0): each reaches its motor after that and the motor's
+    /// delay, saturated; the previous voltage holds until then. Commands
+    /// must reach each motor in the order given: keep `latency_s` the same
+    /// from one command to the next.
+    pub fn command_after(&mut self, volts_v: [f64; 4], latency_s: f64) {
+        let latency_s = if latency_s.is_finite() && latency_s > 0.0 {
+            latency_s
+        } else {
+            0.0
+        };
         for (i, v) in volts_v.iter().enumerate() {
             let v = if v.is_finite() { *v } else { 0.0 };
             let sat = self.model.motors[i].saturation_v;
-            let t = self.t_s + self.model.motors[i].delay_s;
+            let t = self.t_s + latency_s + self.model.motors[i].delay_s;
             self.pending[i].push((t, v.clamp(-sat, sat)));
             self.next_switch_s = self.next_switch_s.min(t);
         }

@@ -359,6 +359,35 @@ name_set!(StallWheel, "faults.stall_wheel", {
     Br => "br",
 });
 
+/// What a missed control tick (`faults.missed_sample_rate`) does: how an
+/// overrun of the control task meets the controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OverrunMode {
+    /// The task does not run at the tick; the controller is stepped once
+    /// through `sph_core::Held` on its last reading (its models advance one
+    /// sample under the voltage the motor kept).
+    #[default]
+    Told,
+    /// The task runs late: it samples and actuates once the overrun ends,
+    /// a uniform time in `[0, Ts − sample_jitter_s)` after the tick (drawn
+    /// from the run's stream); the controller steps as usual, unaware.
+    Late,
+    /// The tick is lost: no sample, no actuation, the voltage holds. The
+    /// next tick that runs counts the ticks lost since the last (as the
+    /// board example's timer task does) and, before its own step, steps the
+    /// controller once per lost tick through `Held` on the reading it has
+    /// just taken, with that tick's reference: the reference and the models
+    /// keep the clock.
+    Lost,
+}
+
+name_set!(OverrunMode, "faults.overrun_mode", {
+    Told => "told",
+    Late => "late",
+    Lost => "lost",
+});
+
 /// Real-world faults (docs/envelope.md), all off by default. The random
 /// ones are drawn from the run's own stream: a function of the whole
 /// scenario (its TOML text), so the same scenario always meets the same
@@ -372,9 +401,31 @@ pub struct FaultSpec {
     /// voltage stays applied and the controller's next step knows one
     /// sample passed (`[0, 1)`).
     pub missed_sample_rate: f64,
+    /// Mean length of a run of missed samples, samples (`≥ 1`). Misses
+    /// follow a two-state (Gilbert) chain with stationary miss rate `p =
+    /// missed_sample_rate` and mean run length `B`: after a miss the next
+    /// sample is missed with probability `1 − 1/B`, after a sample that ran
+    /// with probability `p/(B·(1 − p))`. Any `B ≤ 1/(1 − p)` (the default
+    /// 1 among them) gives independent misses, whose mean run is `1/(1 − p)`.
+    pub missed_sample_burst: f64,
+    /// How a missed sample meets the controller: `told`, `late` or `lost`
+    /// ([`OverrunMode`]).
+    pub overrun_mode: OverrunMode,
+    /// Time from sampling to the new voltage reaching the amplifier, s
+    /// (`[0, Ts)`); the previous voltage holds until then, and the motor's
+    /// own delay follows.
+    pub compute_latency_s: f64,
     /// Probability that an encoder reading is off by ±1 count for one
     /// sample, per wheel and sample (`[0, 1]`).
     pub encoder_glitch_rate: f64,
+    /// Probability that the decoder misses an edge the count passes, per
+    /// edge (`[0, 1]`): the count drifts for good, against the motion, and
+    /// the controller cannot see it; the true position is unaffected.
+    pub encoder_drop_rate: f64,
+    /// Probability that the decoder counts an edge twice, per edge
+    /// (`[0, 1 − encoder_drop_rate]`): the count drifts for good, with the
+    /// motion.
+    pub encoder_extra_rate: f64,
     /// The wheel blocked (an obstacle) from `stall_from_s` to `stall_to_s`.
     pub stall_wheel: StallWheel,
     /// Start of the stall, s.
@@ -387,11 +438,14 @@ pub struct FaultSpec {
 }
 
 impl FaultSpec {
-    /// True if any random fault (jitter, missed samples, glitches) is on.
+    /// True if any random fault (jitter, missed samples, glitches, lost or
+    /// extra edges) is on.
     pub fn any_random(&self) -> bool {
         self.sample_jitter_s > 0.0
             || self.missed_sample_rate > 0.0
             || self.encoder_glitch_rate > 0.0
+            || self.encoder_drop_rate > 0.0
+            || self.encoder_extra_rate > 0.0
     }
 }
 
@@ -400,7 +454,12 @@ impl Default for FaultSpec {
         FaultSpec {
             sample_jitter_s: 0.0,
             missed_sample_rate: 0.0,
+            missed_sample_burst: 1.0,
+            overrun_mode: OverrunMode::Told,
+            compute_latency_s: 0.0,
             encoder_glitch_rate: 0.0,
+            encoder_drop_rate: 0.0,
+            encoder_extra_rate: 0.0,
             stall_wheel: StallWheel::None,
             stall_from_s: 0.0,
             stall_to_s: 0.0,

@@ -7,7 +7,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::{
-    InBandChoice, IntegratorChoice, KickModelChoice, ModelPreset, ModelSource, Scenario, StallWheel,
+    InBandChoice, IntegratorChoice, KickModelChoice, ModelPreset, ModelSource, OverrunMode, Scenario,
+    StallWheel,
 };
 use crate::error::{Error, Result};
 
@@ -19,6 +20,7 @@ const ENUM_KEYS: &[(&str, &[&str])] = &[
     (KickModelChoice::KEY, KickModelChoice::NAMES),
     (IntegratorChoice::KEY, IntegratorChoice::NAMES),
     (StallWheel::KEY, StallWheel::NAMES),
+    (OverrunMode::KEY, OverrunMode::NAMES),
 ];
 
 impl Scenario {

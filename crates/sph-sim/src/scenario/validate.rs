@@ -122,12 +122,52 @@ impl Scenario {
                 format!("must be in [0, 1) (got {})", fa.missed_sample_rate),
             ));
         }
+        if !(fa.missed_sample_burst.is_finite()
+            && (1.0..=MAX_SAMPLES).contains(&fa.missed_sample_burst))
+        {
+            return Err(Error::key(
+                "faults.missed_sample_burst",
+                format!(
+                    "must be in [1, {MAX_SAMPLES}] samples (got {})",
+                    fa.missed_sample_burst
+                ),
+            ));
+        }
+        if !(fa.compute_latency_s.is_finite()
+            && fa.compute_latency_s >= 0.0
+            && fa.compute_latency_s < ts)
+        {
+            return Err(Error::key(
+                "faults.compute_latency_s",
+                format!(
+                    "must be in [0, controller.ts_s) = [0, {ts}) (got {})",
+                    fa.compute_latency_s
+                ),
+            ));
+        }
         range(
             "faults.encoder_glitch_rate",
             fa.encoder_glitch_rate,
             0.0,
             1.0,
         )?;
+        range("faults.encoder_drop_rate", fa.encoder_drop_rate, 0.0, 1.0)?;
+        range(
+            "faults.encoder_extra_rate",
+            fa.encoder_extra_rate,
+            0.0,
+            1.0 - fa.encoder_drop_rate,
+        )
+        .map_err(|_| {
+            Error::key(
+                "faults.encoder_extra_rate",
+                format!(
+                    "must be in [0, 1 - faults.encoder_drop_rate] = [0, {}] (got {})",
+                    1.0 - fa.encoder_drop_rate,
+                    fa.encoder_extra_rate
+                ),
+            )
+        })?;
         non_negative("faults.stall_from_s", fa.stall_from_s)?;
         non_negative("faults.stall_to_s", fa.stall_to_s)?;
         if fa.stall_to_s < fa.stall_from_s {

@@ -7,23 +7,33 @@
 //!
 //! With `[faults]` (docs/envelope.md): the control instant of sample `k` is
 //! `k·Ts` plus a uniform jitter (the controller still takes its reference at
-//! `k·Ts`: its clock is the sample counter); a missed sample leaves the last
-//! voltages applied and steps each controller through [`Held`] on its last
-//! reading (so its models advance one sample under the voltage the motor
-//! really kept); a glitch adds ±1 to one reading; the stalled wheel is
-//! blocked in its window (`Robot::set_blocked`); the extra delay is added
-//! to every motor's true delay, not to the model's. The random faults are
-//! drawn from a stream keyed by the scenario itself ([`fault_seed`]).
+//! `k·Ts`: its clock is the sample counter). Missed ticks come from a
+//! two-state chain ([`MissChain`]: a rate and a mean burst length) and meet
+//! the controller as `faults.overrun_mode` says: `told`, the last voltages
+//! stay applied and each controller is stepped through [`Held`] on its last
+//! reading (its models advance one sample under the voltage the motor really
+//! kept); `late`, the task samples and actuates when the overrun ends, later
+//! in the same period; `lost`, nothing happens at the tick, and the next
+//! tick that runs first steps each controller through `Held` once per lost
+//! tick (that tick's reference, the reading just taken), as the board
+//! example's timer task does. A new voltage reaches the amplifier
+//! `compute_latency_s` after its sample (the motor's delay follows). The
+//! decoder loses or doubles edges for good ([`EdgeFaults`]); a glitch adds
+//! ±1 to one reading; the stalled wheel is blocked in its window
+//! (`Robot::set_blocked`); the extra delay is added to every motor's true
+//! delay, not to the model's. The random faults are drawn from a stream
+//! keyed by the scenario itself ([`fault_seed`]).
 
 use sph_core::{Actuation, FaultKind, Held, Scheme};
 
+use super::faults::{EdgeFaults, MissChain};
 use super::reference::ReferencePose;
 use super::RunResult;
 use crate::error::{Error, Result};
 use crate::metrics;
 use crate::names::WHEEL_NAMES;
 use crate::physics::{Robot, WheelMode};
-use crate::scenario::Scenario;
+use crate::scenario::{OverrunMode, Scenario};
 use crate::series::{MotorSample, Series};
 use crate::sweep::stream::unit;
 
@@ -45,11 +55,13 @@ fn fault_seed(s: &Scenario) -> Result<u64> {
 }
 
 /// Dimensions of the fault stream (per sample `k`): jitter, missed sample,
-/// then per wheel a glitch and its sign.
+/// then per wheel a glitch and its sign, then a late task's lateness (the
+/// decoder's edges have their own, [`EdgeFaults`]).
 const DIM_JITTER: u64 = 0;
 const DIM_MISSED: u64 = 1;
 const DIM_GLITCH: u64 = 2;
 const DIM_GLITCH_SIGN: u64 = 6;
+const DIM_LATE: u64 = 10;
 
 /// Which signals a run records.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -98,6 +110,11 @@ pub(crate) fn simulate_closed_loop(
         .index()
         .filter(|_| faults.stall_to_s > faults.stall_from_s);
     let (mut stall_on, mut stall_done) = (false, false);
+    let mut misses = MissChain::new(faults.missed_sample_rate, faults.missed_sample_burst);
+    let mut edges = EdgeFaults::new(seed, faults.encoder_drop_rate, faults.encoder_extra_rate);
+    let mode = faults.overrun_mode;
+    // `lost`: the first of the ticks lost since the last that ran.
+    let mut lost_from: Option<usize> = None;
     let mut last_act = [Actuation::<f64>::default(); 4];
     let mut last_counts = [0i64; 4];
     let one = s.motor_scheme(scheme)?;
@@ -111,7 +128,16 @@ pub(crate) fn simulate_closed_loop(
 
     for k in 0..=n {
         let t = k as f64 * ts;
-        let t_now = if faults.sample_jitter_s > 0.0 {
+        let missed = faults.missed_sample_rate > 0.0 && misses.next(draw(k, DIM_MISSED));
+        // The task ran at this tick (on time or late); `told` and `lost`
+        // misses did not run it.
+        let ran = !missed || mode == OverrunMode::Late;
+        let t_now = if missed && mode == OverrunMode::Late {
+            // The overrun ends within the period, before the next tick's
+            // earliest (jittered) instant.
+            let late = draw(k, DIM_LATE) * (ts - faults.sample_jitter_s);
+            (t + late).max(robot.time_s())
+        } else if faults.sample_jitter_s > 0.0 {
             let j = (2.0 * draw(k, DIM_JITTER) - 1.0) * faults.sample_jitter_s;
             (t + j).max(robot.time_s())
         } else {
@@ -130,16 +156,15 @@ pub(crate) fn simulate_closed_loop(
             }
         }
         robot.advance_to(t_now)?;
-        let missed =
-            faults.missed_sample_rate > 0.0 && draw(k, DIM_MISSED) < faults.missed_sample_rate;
         let theta = robot.motor_angles_rad();
         let speed = robot.motor_speeds_rad_s();
         let terminal = robot.terminal_voltages_v();
         let modes = robot.wheel_modes();
         let refs = mv.motor_angles_rad(&kin, t);
         let mut applied = [0.0; 4];
+        let catch_up = if ran { lost_from.take() } else { None };
         for i in 0..4 {
-            let mut counts = enc.rad_to_counts(theta[i]);
+            let mut counts = edges.read(k, i, enc.rad_to_counts(theta[i]));
             let dim = i as u64;
             if faults.encoder_glitch_rate > 0.0
                 && draw(k, DIM_GLITCH + dim) < faults.encoder_glitch_rate
@@ -152,9 +177,12 @@ pub(crate) fn simulate_closed_loop(
             }
             let (ref_counts, ref_frac) = reference_counts(refs[i], rad_per_count);
             let ctl = &mut schemes[i];
-            let act = if missed {
-                // The task did not run: the motor keeps its voltage, and the
-                // controller steps once under it on its last reading.
+            let act = if !ran && mode == OverrunMode::Lost {
+                // Lost: nothing runs; the motor keeps its voltage.
+                last_act[i]
+            } else if !ran {
+                // Told: the task did not run: the motor keeps its voltage,
+                // and the controller steps once under it on its last reading.
                 let mut held = Held(last_act[i]);
                 ctl.step_counts(
                     ref_counts,
@@ -164,6 +192,16 @@ pub(crate) fn simulate_closed_loop(
                     &mut held,
                 )
             } else {
+                if let Some(from) = catch_up {
+                    // The ticks lost since the last that ran, each under the
+                    // voltage the motor kept, on the reading just taken.
+                    for j in from..k {
+                        let r = mv.motor_angles_rad(&kin, j as f64 * ts);
+                        let (rc, rf) = reference_counts(r[i], rad_per_count);
+                        let mut held = Held(last_act[i]);
+                        ctl.step_counts(rc, rf, counts, rad_per_count, &mut held);
+                    }
+                }
                 last_counts[i] = counts;
                 ctl.step_counts(ref_counts, ref_frac, counts, rad_per_count, &mut drives[i])
             };
@@ -205,8 +243,10 @@ pub(crate) fn simulate_closed_loop(
                 stuck,
             });
         }
-        if !missed {
-            robot.command(applied);
+        if ran {
+            robot.command_after(applied, faults.compute_latency_s);
+        } else if mode == OverrunMode::Lost && lost_from.is_none() {
+            lost_from = Some(k);
         }
         if record == Record::Metrics {
             let (c, pose, reference) = (&mut series.chassis, robot.pose(), ref_pose.at(t));
@@ -239,6 +279,8 @@ pub(crate) fn simulate_closed_loop(
     let metrics = metrics::compute(s, scheme, &series)?;
     Ok(RunResult {
         stick_slip_events: robot.event_count(),
+        encoder_edges_lost: edges.dropped,
+        encoder_edges_added: edges.added,
         mode_fallbacks: robot.fallback_count(),
         metrics,
         series,

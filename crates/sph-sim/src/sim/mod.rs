@@ -6,10 +6,12 @@
 //! | file | idea |
 //! |---|---|
 //! | `closed_loop` | the sampled loop: plant to `t_k`, encoders, controllers, commands |
+//! | `faults` | the random faults' processes: bursts of missed ticks, lost and extra encoder edges |
 //! | `open_loop` | the excitation protocol, no controller |
 //! | `reference` | the world-frame reference pose |
 
 mod closed_loop;
+mod faults;
 mod open_loop;
 mod reference;
 
@@ -34,6 +36,12 @@ pub struct RunResult {
     pub series: Series,
     /// Stick/slip events the plant went through.
     pub stick_slip_events: u64,
+    /// Encoder edges the decoder lost (`faults.encoder_drop_rate`), per
+    /// wheel (FL, FR, BL, BR).
+    pub encoder_edges_lost: [u64; 4],
+    /// Encoder edges the decoder counted twice (`faults.encoder_extra_rate`),
+    /// per wheel.
+    pub encoder_edges_added: [u64; 4],
     /// Friction-mode resolutions that found no self-consistent assignment
     /// (the least inconsistent was used); 0 in every scenario tried.
     pub mode_fallbacks: u64,

@@ -58,6 +58,8 @@ pub fn simulate_open_loop(scenario: &Scenario) -> Result<RunResult> {
     }
     let metrics = metrics::compute(s, OPEN_LOOP, &series)?;
     Ok(RunResult {
+        encoder_edges_lost: [0; 4],
+        encoder_edges_added: [0; 4],
         stick_slip_events: robot.event_count(),
         mode_fallbacks: robot.fallback_count(),
         scenario: s.clone(),
