@@ -261,3 +261,262 @@ fn bad_fault_values_name_the_key_on_one_line_and_exit_2() {
         .unwrap_err();
     assert!(e.to_string().starts_with("faults.stall_to_s"), "{e}");
 }
+
+/// The voltage repeats of motor FL during the motion (a sample that did
+/// not actuate repeats the last voltage; every other changes it).
+fn held_repeats(r: &RunResult) -> (usize, usize) {
+    let n = motion_samples(r);
+    let m0 = &r.series.motors[0];
+    let repeats = (1..n)
+        .filter(|&k| m0.applied_v[k] == m0.applied_v[k - 1])
+        .count();
+    (repeats, n - 1)
+}
+
+/// The largest |model error| of motor FL during the motion, rad.
+fn worst_model_error(r: &RunResult) -> f64 {
+    let n = motion_samples(r);
+    r.series.motors[0].model_error_rad[..n]
+        .iter()
+        .fold(0.0f64, |a, b| a.max(b.abs()))
+}
+
+#[test]
+fn the_new_faults_are_off_by_default_and_told_is_the_default_overrun() {
+    let f = Scenario::paper().faults;
+    assert_eq!(f.overrun_mode, sph_sim::scenario::OverrunMode::Told);
+    assert_eq!(
+        (
+            f.missed_sample_burst,
+            f.compute_latency_s,
+            f.encoder_drop_rate,
+            f.encoder_extra_rate
+        ),
+        (1.0, 0.0, 0.0, 0.0)
+    );
+    let told = paper_with(&["faults.missed_sample_rate = 0.1"]);
+    let named = paper_with(&[
+        "faults.missed_sample_rate = 0.1",
+        "faults.overrun_mode = \"told\"",
+    ]);
+    assert_eq!(told.metrics, named.metrics);
+    // A burst of 1 is the independent misses: the same draws.
+    let one = paper_with(&[
+        "faults.missed_sample_rate = 0.1",
+        "faults.missed_sample_burst = 1",
+    ]);
+    assert_eq!(told.series, one.series);
+}
+
+#[test]
+fn missed_samples_come_in_bursts_of_the_mean_length_asked() {
+    // Motor FL's voltage repeats exactly at a missed (told) sample during
+    // the motion: the runs of repeats are the bursts.
+    let (mut runs, mut missed, mut samples) = (0usize, 0usize, 0usize);
+    for d in [0.3, 0.5, 0.7, 0.9, 1.1, 1.3] {
+        let r = paper_with(&[
+            &format!("trajectory.distance_m = {d}"),
+            "faults.missed_sample_rate = 0.1",
+            "faults.missed_sample_burst = 4",
+        ]);
+        let n = motion_samples(&r);
+        let a = &r.series.motors[0].applied_v;
+        let mut prev = false;
+        for k in 1..n {
+            let m = a[k] == a[k - 1];
+            missed += usize::from(m);
+            runs += usize::from(m && !prev);
+            prev = m;
+        }
+        samples += n - 1;
+    }
+    let mean_run = missed as f64 / runs as f64;
+    // Geometric runs of mean 4 (standard deviation √12); the rate within
+    // its chain's spread (ρ = stay − enter ≈ 0.72).
+    let se = (12.0 / runs as f64).sqrt();
+    assert!(
+        (mean_run - 4.0).abs() < 4.0 * se,
+        "mean run {mean_run} of {runs}"
+    );
+    let rate = missed as f64 / samples as f64;
+    let se_rate = (0.1 * 0.9 * (1.72 / 0.28) / samples as f64).sqrt();
+    assert!((rate - 0.1).abs() < 4.0 * se_rate, "rate {rate}");
+}
+
+#[test]
+fn a_late_task_samples_and_actuates_later_and_the_controller_never_holds() {
+    let told = paper_with(&["faults.missed_sample_rate = 0.1"]);
+    let late = paper_with(&[
+        "faults.missed_sample_rate = 0.1",
+        "faults.overrun_mode = \"late\"",
+    ]);
+    let again = paper_with(&[
+        "faults.missed_sample_rate = 0.1",
+        "faults.overrun_mode = \"late\"",
+    ]);
+    assert_eq!(
+        late.series, again.series,
+        "the fault stream is the run's own"
+    );
+    // The task ran every tick: no voltage is held over a sample.
+    let (repeats, n) = held_repeats(&late);
+    assert!(repeats <= 2, "{repeats} of {n}");
+    assert!(binomial_ok(held_repeats(&told).0, n, 0.1));
+    // Later readings and switches: another run than `told`'s.
+    assert_ne!(late.metrics.rmse_mm, told.metrics.rmse_mm);
+    assert!(in_band(&late.metrics), "{:?}", late.metrics);
+}
+
+#[test]
+fn a_lost_tick_keeps_the_reference_and_the_models_on_the_clock() {
+    let clean = paper_with(&[]);
+    let lost = paper_with(&[
+        "faults.missed_sample_rate = 0.1",
+        "faults.overrun_mode = \"lost\"",
+    ]);
+    // Nothing ran at a lost tick: the voltage repeats at the rate asked.
+    let (repeats, n) = held_repeats(&lost);
+    assert!(binomial_ok(repeats, n, 0.1), "{repeats} of {n}");
+    // The catch-up stepped the models through every lost tick: the model
+    // error stays within a pulse of the fault-free run's (a model a sample
+    // behind per lost tick would be off by the motion of ~100 samples).
+    let q = std::f64::consts::FRAC_PI_2;
+    assert!(
+        worst_model_error(&lost) <= worst_model_error(&clean) + q,
+        "{} vs {}",
+        worst_model_error(&lost),
+        worst_model_error(&clean)
+    );
+    // And the reference kept the clock: the wheels end where the trajectory
+    // ends (a reference advanced only per run tick would end ~10 % short,
+    // ~100 mm).
+    assert!(in_band(&lost.metrics), "{:?}", lost.metrics);
+    let end = lost.series.len() - 1;
+    for m in &lost.series.motors {
+        let e = (m.reference_rad[end] - m.measured_rad[end]) / q;
+        assert!(e.abs() <= 2.0, "{e} pulses");
+    }
+}
+
+#[test]
+fn a_compute_latency_is_the_same_plant_as_that_much_more_delay() {
+    // The voltage reaches the amplifier c after the sample and the motor L
+    // after that: the same plant as a motor delay L + c the model does not
+    // know of (an exact identity of the input switches).
+    for c in [0.005, 0.012] {
+        let latency = paper_with(&[&format!("faults.compute_latency_s = {c}")]);
+        let delay = paper_with(&[&format!("faults.extra_delay_s = {c}")]);
+        assert_eq!(latency.series, delay.series, "{c} s");
+        assert!(in_band(&latency.metrics), "{c} s: {:?}", latency.metrics);
+    }
+    let clean = paper_with(&[]);
+    let r = paper_with(&["faults.compute_latency_s = 0.005"]);
+    // The switch moved within the sample: the terminal voltage at a sample
+    // is the one commanded a sample earlier for longer.
+    assert_ne!(
+        clean.series.motors[0].terminal_v,
+        r.series.motors[0].terminal_v
+    );
+}
+
+#[test]
+fn lost_and_extra_edges_drift_the_count_by_exactly_their_number() {
+    let rpc = std::f64::consts::FRAC_PI_2;
+    for keys in [
+        [
+            "faults.encoder_drop_rate = 0.02",
+            "faults.encoder_extra_rate = 0",
+        ],
+        [
+            "faults.encoder_drop_rate = 0",
+            "faults.encoder_extra_rate = 0.02",
+        ],
+        [
+            "faults.encoder_drop_rate = 0.01",
+            "faults.encoder_extra_rate = 0.01",
+        ],
+    ] {
+        let r = paper_with(&keys);
+        let mut events = 0;
+        for (i, m) in r.series.motors.iter().enumerate() {
+            let (lost, added) = (r.encoder_edges_lost[i], r.encoder_edges_added[i]);
+            events += lost + added;
+            let n = m.counts.len();
+            // The drift: the count less the true count. A lost edge leaves
+            // it one behind the motion of its sample, an extra one ahead;
+            // it changes only at events, by at most the edges passed.
+            let true_counts = |k: usize| (m.angle_rad[k] / rpc).floor();
+            let drift = |k: usize| m.counts[k] - true_counts(k);
+            assert_eq!(drift(0), 0.0);
+            let (mut changes, mut edges) = (0.0, 0.0);
+            for k in 1..n {
+                let passed = (true_counts(k) - true_counts(k - 1)).abs();
+                let d = drift(k) - drift(k - 1);
+                assert!(d.abs() <= passed, "{keys:?} wheel {i} k={k}");
+                changes += d.abs();
+                edges += passed;
+            }
+            if lost == 0 || added == 0 {
+                // One kind of event: each moves the drift by one.
+                assert_eq!(changes, (lost + added) as f64, "{keys:?} wheel {i}");
+            } else {
+                assert!(changes <= (lost + added) as f64, "{keys:?} wheel {i}");
+            }
+            let rate = (lost + added) as f64 / edges;
+            assert!(
+                binomial_ok((lost + added) as usize, edges as usize, 0.02),
+                "{keys:?}: {rate}"
+            );
+        }
+        assert!(events > 0, "{keys:?}");
+    }
+    // Drift only: the true position is as the count says, less the drift.
+    let r = paper_with(&["faults.encoder_drop_rate = 1"]);
+    for m in &r.series.motors {
+        assert!(m.counts.iter().all(|c| *c == 0.0), "every edge lost");
+    }
+}
+
+#[test]
+fn bad_values_of_the_new_keys_name_the_key() {
+    for (set, key) in [
+        ("faults.overrun_mode=\"fast\"", "faults.overrun_mode"),
+        ("faults.overrun_mode=1", "faults.overrun_mode"),
+        (
+            "faults.missed_sample_burst=0.5",
+            "faults.missed_sample_burst",
+        ),
+        (
+            "faults.missed_sample_burst=nan",
+            "faults.missed_sample_burst",
+        ),
+        ("faults.compute_latency_s=0.025", "faults.compute_latency_s"),
+        (
+            "faults.compute_latency_s=-0.001",
+            "faults.compute_latency_s",
+        ),
+        ("faults.encoder_drop_rate=1.5", "faults.encoder_drop_rate"),
+        (
+            "faults.encoder_extra_rate=-0.1",
+            "faults.encoder_extra_rate",
+        ),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_sph-sim"))
+            .args(["run", "paper", "--set", set])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{set}: {err}");
+        assert_eq!(err.lines().count(), 1, "{set}: {err}");
+        assert!(err.contains(key), "{set}: {err}");
+    }
+    // Lost and doubled are exclusive fates of one edge: their rates sum to
+    // at most 1, and the excess is the extra rate's.
+    let e = Scenario::paper()
+        .with_assignments(&[
+            "faults.encoder_drop_rate = 0.6",
+            "faults.encoder_extra_rate = 0.5",
+        ])
+        .unwrap_err();
+    assert_eq!(e.key_name(), Some("faults.encoder_extra_rate"), "{e}");
+}

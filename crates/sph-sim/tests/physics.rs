@@ -247,3 +247,44 @@ fn the_scenario_chooses_the_integrator() {
     let e = Robot::new(s.robot_model().unwrap(), Integrator::Rk4 { h_max_s: 0.0 }).unwrap_err();
     assert!(e.key_name().is_some(), "{e}");
 }
+
+#[test]
+fn a_compute_latency_delays_each_switch_by_exactly_that_time() {
+    // 3 V computed at 0, 5 V at 25 ms, each reaching the amplifier 7 ms
+    // after its sample and the motor 53.9 ms after that: the flat-ground
+    // motion is eq. 7 driven by the two steps, each shifted by L + c
+    // (the equation is linear while every wheel slips forward).
+    let m = model(0.0, 0.0);
+    let mot = m.motors[0];
+    let (km, n, r) = (mot.torque_constant_nm_per_v, 75.0, 0.038);
+    let j = mot.rotor_inertia_kg_m2 + 3.8 * r * r / (4.0 * n * n);
+    let (l, c) = (mot.delay_s, 0.007);
+    let tau1 = km * 3.0 - mot.coulomb_nm;
+    let tau2 = km * 2.0;
+    for integ in both(0.025 / 50.0) {
+        let mut robot = Robot::new(m.clone(), integ).unwrap();
+        robot.command_after([3.0; 4], c);
+        robot.advance_to(0.025).unwrap();
+        robot.command_after([5.0; 4], c);
+        // Just before and at the first switch.
+        robot.advance_to(l + c - 1e-9).unwrap();
+        assert_eq!(robot.terminal_voltages_v(), [0.0; 4]);
+        robot.advance_to(l + c).unwrap();
+        assert_eq!(robot.terminal_voltages_v(), [3.0; 4]);
+        robot.advance_to(0.025 + l + c - 1e-9).unwrap();
+        assert_eq!(robot.terminal_voltages_v(), [3.0; 4]);
+        for &t in &[0.025 + l + c, 0.1, 0.2, 0.5, 1.0] {
+            robot.advance_to(t).unwrap();
+            let nu = mot.viscous_nm_s_per_rad;
+            let want = eq7_angle(j, nu, tau1, (t - l - c).max(0.0))
+                + eq7_angle(j, nu, tau2, (t - 0.025 - l - c).max(0.0));
+            assert_eq!(robot.terminal_voltages_v(), [5.0; 4]);
+            for (i, th) in robot.motor_angles_rad().iter().enumerate() {
+                assert!(
+                    (th - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                    "t={t} motor {i}: {th} vs eq.7 {want}"
+                );
+            }
+        }
+    }
+}

@@ -44,8 +44,8 @@ pub use builtin::BUILTIN_NAMES;
 pub use derived::{MotorScheme, DELAY_LINE};
 pub use spec::{
     ControllerSpec, ExcitationSpec, FaultSpec, FrictionSpec, InBandChoice, IntegratorChoice,
-    KickModelChoice, ModelPreset, ModelSource, ModelSpec, MotorSpec, OverrunMode, RobotSpec, Scenario,
-    SimSpec, Spread, StallWheel, Terrain, TrajectorySpec,
+    KickModelChoice, ModelPreset, ModelSource, ModelSpec, MotorSpec, OverrunMode, RobotSpec,
+    Scenario, SimSpec, Spread, StallWheel, Terrain, TrajectorySpec,
 };
 pub use validate::MAX_SAMPLES;
 

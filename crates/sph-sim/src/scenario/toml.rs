@@ -7,8 +7,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::{
-    InBandChoice, IntegratorChoice, KickModelChoice, ModelPreset, ModelSource, OverrunMode, Scenario,
-    StallWheel,
+    InBandChoice, IntegratorChoice, KickModelChoice, ModelPreset, ModelSource, OverrunMode,
+    Scenario, StallWheel,
 };
 use crate::error::{Error, Result};
 

@@ -207,7 +207,11 @@ mod tests {
         let mut c = 0i64;
         let mut passed = 0u64;
         for k in 0..4000usize {
-            let step = if k < 2000 { (k % 5) as i64 } else { -((k % 3) as i64) };
+            let step = if k < 2000 {
+                (k % 5) as i64
+            } else {
+                -((k % 3) as i64)
+            };
             let step = if k == 1000 { 5000 } else { step };
             c += step;
             passed += step.unsigned_abs();
@@ -220,8 +224,14 @@ mod tests {
         }
         let (d, a) = (f.dropped[2] as f64, f.added[2] as f64);
         let n = passed as f64;
-        assert!((d / n - 0.1).abs() < 5.0 * (0.1 * 0.9 / n).sqrt() + 1e-3, "{d} of {n}");
-        assert!((a / n - 0.05).abs() < 5.0 * (0.05 * 0.95 / n).sqrt() + 1e-3, "{a} of {n}");
+        assert!(
+            (d / n - 0.1).abs() < 5.0 * (0.1 * 0.9 / n).sqrt() + 1e-3,
+            "{d} of {n}"
+        );
+        assert!(
+            (a / n - 0.05).abs() < 5.0 * (0.05 * 0.95 / n).sqrt() + 1e-3,
+            "{a} of {n}"
+        );
         // One way only: the drift is exactly added − dropped.
         let mut g = EdgeFaults::new(3, 0.2, 0.1);
         let mut c = 0;
