@@ -138,3 +138,26 @@ def test_faults_pass_through_scenario_overrides() -> None:
     assert d["encoder_glitch_rate"] == 0.05 and d["stall_wheel"] == "fl"
     with pytest.raises(sph.ParameterError, match="faults.missed_sample_rate"):
         sph.Scenario("paper", {"faults.missed_sample_rate": 1.0})
+
+
+def test_overrun_latency_and_edge_faults_pass_through_scenario_overrides() -> None:
+    keys = {
+        "faults.missed_sample_rate": 0.02,
+        "faults.missed_sample_burst": 3.0,
+        "faults.overrun_mode": "lost",
+        "faults.compute_latency_s": 0.005,
+        "faults.encoder_drop_rate": 0.001,
+        "faults.encoder_extra_rate": 0.002,
+    }
+    d = sph.Scenario("paper", keys).to_dict()["faults"]
+    for k, v in keys.items():
+        assert d[k.split(".")[1]] == v, k
+    for key, bad in [
+        ("faults.overrun_mode", "fast"),
+        ("faults.missed_sample_burst", 0.5),
+        ("faults.compute_latency_s", 0.025),
+        ("faults.encoder_drop_rate", 2.0),
+        ("faults.encoder_extra_rate", -1.0),
+    ]:
+        with pytest.raises(sph.ParameterError, match=key):
+            sph.Scenario("paper", {key: bad})

@@ -11,7 +11,14 @@
 //! - Encoders: TIM1, TIM2, TIM3, TIM5 in encoder mode (×4), read each period through
 //!   sph-hal's [`QuadratureCount`] (wraps extended to `i64` counts).
 //! - Log: defmt over RTT (probe-rs), once a second: the worst task time in
-//!   cycles and each motor's reference, count and voltage.
+//!   cycles, the ticks lost to overruns, and each motor's reference, count
+//!   and voltage.
+//! - Overruns: TIM9's update is one pending flag, so the ticks that fall
+//!   while the task is held up merge into one late run. The task measures
+//!   the time since its last run on the cycle counter and tells the robot
+//!   how many ticks were lost ([`robot::Robot::tick`]): the reference and
+//!   the controllers' models advance through them (`sph-sim`'s
+//!   `faults.overrun_mode = "lost"`).
 //!
 //! Pins, flashing and why RTIC: see README.md.
 #![no_std]
@@ -39,6 +46,8 @@ pub const TICK_CLOCK_HZ: u32 = 10_000;
 pub const HSE_HZ: u32 = 25_000_000;
 /// Core clock, Hz.
 pub const SYSCLK_HZ: u32 = 100_000_000;
+/// Core cycles per control tick.
+pub const CYCLES_PER_TICK: u32 = SYSCLK_HZ / TICK_HZ;
 
 #[rtic::app(device = stm32f4xx_hal::pac, peripherals = true)]
 mod app {
@@ -197,7 +206,8 @@ mod app {
 
     /// The control period: all four motors, then once a second the log.
     #[task(binds = TIM1_BRK_TIM9, priority = 1,
-           local = [robot, timer, led, tick: u32 = 0, worst_cycles: u32 = 0])]
+           local = [robot, timer, led, tick: u32 = 0, worst_cycles: u32 = 0,
+                    last_start: Option<u32> = None, lost_ticks: u32 = 0])]
     fn control(ctx: control::Context) {
         let local = ctx.local;
         local.timer.clear_flags(Flag::Update);
@@ -207,17 +217,27 @@ mod app {
             return;
         };
         let start = DWT::cycle_count();
-        let results = robot.tick();
+        // Ticks since the last run, to the nearest (the interrupt's latency
+        // varies by far less than a period); the cycle counter wraps after
+        // 42 s, so an overrun longer than that is seen modulo it.
+        let lost = local.last_start.map_or(0, |last| {
+            let ticks = (start.wrapping_sub(last) + CYCLES_PER_TICK / 2) / CYCLES_PER_TICK;
+            ticks.saturating_sub(1)
+        });
+        *local.last_start = Some(start);
+        *local.lost_ticks = local.lost_ticks.saturating_add(lost);
+        let results = robot.tick(lost);
         let cycles = DWT::cycle_count().wrapping_sub(start);
         *local.worst_cycles = (*local.worst_cycles).max(cycles);
         *local.tick += 1;
         if (*local.tick).is_multiple_of(TICK_HZ) {
             local.led.toggle();
             defmt::info!(
-                "t={}s worst={} cycles ({} us)",
+                "t={}s worst={} cycles ({} us), {} ticks lost",
                 *local.tick / TICK_HZ,
                 *local.worst_cycles,
-                *local.worst_cycles / (SYSCLK_HZ / 1_000_000)
+                *local.worst_cycles / (SYSCLK_HZ / 1_000_000),
+                *local.lost_ticks
             );
             let faults = robot.faults();
             for (((name, r), result), fault) in WHEELS

@@ -4,10 +4,19 @@
 //! references, one SP-H + eq. 38 drive per motor, each closed through an
 //! sph-hal [`MotorChannel`]. The robot drives the move forward, holds,
 //! drives it back, holds, and so on.
+//!
+//! Overruns: a period whose task ran late enough that ticks were lost
+//! (the timer's interrupt is one pending flag: the ticks that fall while
+//! the task is held up merge into one) is told how many ([`Robot::tick`]'s
+//! `lost`). The reference advances through each lost tick, and each
+//! controller is stepped once per lost tick through [`Held`] (the voltage
+//! the motor kept) on the reading just taken, before the period's own
+//! step: the reference and the models keep the clock, as `sph-sim`'s
+//! `faults.overrun_mode = "lost"` simulates.
 
 use sph_core::{
-    BodyMove, BodyMoveCoeffs, Eq38Drive, Error, FaultStatus, Mecanum, Reason, Scheme, Shuttle, SpH,
-    TrapezoidCoeffs,
+    Actuation, BodyMove, BodyMoveCoeffs, Eq38Drive, Error, FaultStatus, Held, Mecanum, Reason,
+    Scheme, Shuttle, SpH, TrapezoidCoeffs,
 };
 use sph_hal::{ChannelError, ChannelStep, CountSource, MotorChannel, MotorOutput};
 
@@ -44,6 +53,11 @@ const _: () = assert!(CONTROLLER_DELAY_SAMPLES <= DELAY_LINE);
 /// record on the target).
 pub type Controller = SpH<f32, DELAY_LINE, ()>;
 
+/// Most lost ticks one period steps the controllers through (8: 200 ms);
+/// the reference advances through every lost tick, the models through the
+/// last `MAX_CATCH_UP` of them (an overrun that long is a fault of its own).
+pub const MAX_CATCH_UP: usize = 8;
+
 /// Wheel names in the kinematics' order, for the log.
 pub const WHEELS: [&str; 4] = ["FL", "FR", "BL", "BR"];
 
@@ -54,14 +68,30 @@ struct Motor<O, S: CountSource> {
     drive: Eq38Drive<f32>,
 }
 
+/// The last actuation of each motor's controller (what its bridge keeps
+/// through a lost tick).
+type LastActuation = [Actuation<f32>; 4];
+
 impl<O: MotorOutput, S: CountSource> Motor<O, S> {
-    /// One period of this motor towards `r`.
+    /// One period of this motor towards `r`, after the lost ticks'
+    /// references `lost` (oldest first), each stepped through [`Held`]
+    /// under `last` on the reading just taken; `last` becomes this
+    /// period's actuation.
     #[inline]
-    fn step(&mut self, r: &Reference, rad_per_count: f32) -> MotorResult<O, S> {
+    fn step(
+        &mut self,
+        lost: &[Reference],
+        r: &Reference,
+        rad_per_count: f32,
+        last: &mut Actuation<f32>,
+    ) -> MotorResult<O, S> {
         let (ctl, drive) = (&mut self.ctl, &mut self.drive);
         self.channel.step(|measured| {
-            ctl.step_counts(r.counts, r.frac, measured, rad_per_count, drive)
-                .applied_v
+            for l in lost {
+                ctl.step_counts(l.counts, l.frac, measured, rad_per_count, &mut Held(*last));
+            }
+            *last = ctl.step_counts(r.counts, r.frac, measured, rad_per_count, drive);
+            last.applied_v
         })
     }
 }
@@ -85,6 +115,8 @@ pub struct Robot<O, S: CountSource> {
     /// The forward and the return leg, in counts.
     shuttle: Shuttle<f32>,
     references: [Reference; 4],
+    /// Each motor's last actuation.
+    last: LastActuation,
 }
 
 /// SP-H and the drive of eq. 38 ([`sph_core::InBand::HoldLoad`], ±8.7 V)
@@ -142,6 +174,7 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
                 counts: 0,
                 frac: 0.0,
             }; 4],
+            last: [Actuation::default(); 4],
         })
     }
 
@@ -154,20 +187,42 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
         }
     }
 
-    /// One 25 ms period for all four motors: the next reference, then per
-    /// motor: read its counter, SP-H's count-based step (input guard, law,
-    /// eq. 38, saturation), write its bridge. A motor whose channel fails
-    /// is at its zero output (see [`MotorChannel::step`]); the others run.
-    pub fn tick(&mut self) -> [MotorResult<O, S>; 4] {
+    /// One 25 ms period for all four motors, `lost` ticks after the last
+    /// period that ran (0 unless the task overran): the reference through
+    /// the lost ticks and to this one, then per motor: read its counter,
+    /// step its controller through [`Held`] once per lost tick (at most
+    /// [`MAX_CATCH_UP`]) on that reading, then SP-H's count-based step
+    /// (input guard, law, eq. 38, saturation), write its bridge. A motor
+    /// whose channel fails is at its zero output (see
+    /// [`MotorChannel::step`]); the others run.
+    pub fn tick(&mut self, lost: u32) -> [MotorResult<O, S>; 4] {
+        let zero = Reference {
+            counts: 0,
+            frac: 0.0,
+        };
+        let mut caught = [[zero; MAX_CATCH_UP]; 4];
+        let first_kept = lost.saturating_sub(MAX_CATCH_UP as u32);
+        let mut n = 0;
+        for j in 0..lost {
+            self.advance_reference();
+            if j >= first_kept {
+                for (c, r) in caught.iter_mut().zip(&self.references) {
+                    c[n] = *r;
+                }
+                n += 1;
+            }
+        }
         self.advance_reference();
         let rpc = RAD_PER_COUNT;
         let [r0, r1, r2, r3] = self.references;
+        let [c0, c1, c2, c3] = &caught;
         let [m0, m1, m2, m3] = &mut self.motors;
+        let [l0, l1, l2, l3] = &mut self.last;
         [
-            m0.step(&r0, rpc),
-            m1.step(&r1, rpc),
-            m2.step(&r2, rpc),
-            m3.step(&r3, rpc),
+            m0.step(&c0[..n], &r0, rpc, l0),
+            m1.step(&c1[..n], &r1, rpc, l1),
+            m2.step(&c2[..n], &r2, rpc, l2),
+            m3.step(&c3[..n], &r3, rpc, l3),
         ]
     }
 
