@@ -120,6 +120,21 @@ mod tests {
             ])
             .unwrap();
         cases.push((faulty, "sp-h"));
+        // Overruns in bursts, each way, with a compute latency and lost and
+        // extra edges.
+        for mode in ["told", "late", "lost"] {
+            let s = Scenario::paper()
+                .with_assignments(&[
+                    "faults.missed_sample_rate = 0.05",
+                    "faults.missed_sample_burst = 3",
+                    &format!("faults.overrun_mode = \"{mode}\""),
+                    "faults.compute_latency_s = 0.005",
+                    "faults.encoder_drop_rate = 0.01",
+                    "faults.encoder_extra_rate = 0.01",
+                ])
+                .unwrap();
+            cases.push((s, "sp-h"));
+        }
         for (s, scheme) in cases {
             let scheme = (!s.excitation.enabled).then_some(scheme);
             let full = simulate(&s, scheme).unwrap().metrics;
