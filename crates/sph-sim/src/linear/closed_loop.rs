@@ -171,8 +171,22 @@ fn floor_i64(x: f64) -> i64 {
 
 /// Runs an already-built scheme (for designs [`AnyScheme::by_name`] does not
 /// cover).
-pub fn simulate_scheme<S: Scheme<f64>>(mut scheme: S, cfg: &LinearConfig) -> Result<LinearRun> {
+pub fn simulate_scheme<S: Scheme<f64>>(scheme: S, cfg: &LinearConfig) -> Result<LinearRun> {
+    simulate_scheme_noisy(scheme, cfg, &[])
+}
+
+/// As [`simulate_scheme`], with `measurement_noise_rad[k]` added to the
+/// angle the controller reads at sample k (0 after the slice ends); the
+/// metrics and `output_rad` stay those of the true angle.
+pub fn simulate_scheme_noisy<S: Scheme<f64>>(
+    mut scheme: S,
+    cfg: &LinearConfig,
+    measurement_noise_rad: &[f64],
+) -> Result<LinearRun> {
     cfg.validate()?;
+    if let Some(bad) = measurement_noise_rad.iter().find(|v| !v.is_finite()) {
+        return Err(Error::new("measurement_noise_rad", Reason::NotFinite, *bad));
+    }
     let ts = cfg.controller.ts_s;
     let inv_ts = 1.0 / ts;
     let l = cfg.plant.delay_s;
@@ -203,7 +217,12 @@ pub fn simulate_scheme<S: Scheme<f64>>(mut scheme: S, cfg: &LinearConfig) -> Res
         if t0 >= td - 1e-12 {
             grid.push((t0, r - y));
         }
-        let u = scheme.step(r, y);
+        let noise = usize::try_from(k)
+            .ok()
+            .and_then(|i| measurement_noise_rad.get(i))
+            .copied()
+            .unwrap_or(0.0);
+        let u = scheme.step(r, y + noise);
         if !u.is_finite() {
             return Err(Error::new("command_v", Reason::NotFinite, u));
         }

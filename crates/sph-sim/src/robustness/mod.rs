@@ -44,13 +44,15 @@
 //! | `discrete` | the sampled loop's poles (Ho–Kalman) |
 //! | `lambda` | the smallest λ meeting a margin |
 //! | `design` | the Smith configuration that rebuilds a built scheme's design |
-//! | `matched` | the matched-robustness comparison (`--tuning matched|lambda`) |
+//! | `matched` | the matched-robustness comparison (`--tuning matched|lambda`), every root |
+//! | `noise` | the measurement-noise-to-command gain and the quantisation RMS |
 
 mod design;
 mod discrete;
 mod lambda;
 mod margins;
 mod matched;
+mod noise;
 mod phi;
 
 pub use design::design_of;
@@ -58,9 +60,12 @@ pub use discrete::{discrete_stability, discrete_stability_of, era_poles, Discret
 pub use lambda::{smallest_lambda, LambdaChoice};
 pub use margins::{fig7, fig7_curves, margin_curve, MarginCurve, MarginSummary, RobustnessTable};
 pub use matched::{
-    free_parameter, margin_with, match_margin, scheme_with, tuned_designs, tuned_fig7, tuned_runs,
-    TunedDesign, TunedMargins, TunedRun, TunedTable, Tuning, DEFAULT_INERTIA_FACTOR,
-    MATCH_TOLERANCE,
+    chosen_root, free_parameter, free_range, margin_with, match_margin, match_roots, scheme_with,
+    tuned_designs, tuned_fig7, tuned_runs, Branch, MatchRoot, MatchedRoot, TunedDesign,
+    TunedMargins, TunedRun, TunedTable, Tuning, DEFAULT_INERTIA_FACTOR, MATCH_TOLERANCE,
+};
+pub use noise::{
+    noise_response, noise_sensitivity_of, sensitivity_of, NoiseSensitivity, NOISE_SAMPLES,
 };
 pub use phi::{delta, inertia_mismatch, phi, phi_dsmc_is, FrequencyGrid};
 
