@@ -54,10 +54,62 @@ fn fig7_json_has_every_robust_scheme_and_fig6_text_one_line_each() {
     let out = bin().args(["paper", "fig6"]).output().unwrap();
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
+    // Two header lines and one per scheme, then the roots block: two header
+    // lines and one per root (SP-F two, SP-IMPACT and DSMC-IS one each).
+    let lines: Vec<&str> = text.lines().collect();
     assert!(
-        text.contains("sp-impact") && text.contains("tuning matched") && text.lines().count() == 8,
+        text.contains("sp-impact") && text.contains("tuning matched") && lines.len() == 8 + 2 + 4,
         "{text}"
     );
+    assert!(
+        lines[8].starts_with("roots of the matched tuning"),
+        "{text}"
+    );
+    assert_eq!(
+        lines[10..].iter().filter(|l| l.contains(" * ")).count(),
+        3,
+        "{text}"
+    );
+}
+
+/// Every Fig. 5/6/7 row carries the sampled spectral radius and the noise
+/// columns, and each comparison scheme its roots with the documented keys.
+#[test]
+fn rows_carry_roots_noise_and_spectral_radius() {
+    for (fig, key, radius) in [
+        ("fig5", "runs", "spectral_radius"),
+        ("fig6", "runs", "spectral_radius"),
+        ("fig7", "curves", "sampled_spectral_radius"),
+    ] {
+        for tuning in ["matched", "lambda"] {
+            let v = json(&["paper", fig, "--json", "--tuning", tuning]);
+            for r in rows(&v, key) {
+                for k in [radius, "noise_gain_v_per_rad", "noise_rms_v"] {
+                    assert!(r[k].as_f64().unwrap() > 0.0, "{fig} {tuning} {k}: {r}");
+                }
+                let roots = r["roots"].as_array().unwrap();
+                let has_free =
+                    ["sp-impact", "sp-f", "dsmc-is"].contains(&r["scheme"].as_str().unwrap());
+                assert_eq!(!roots.is_empty(), has_free, "{r}");
+                for x in roots {
+                    for k in [
+                        "free_value",
+                        "min_margin",
+                        "peak_rad",
+                        "iae_rad_s",
+                        "noise_gain_v_per_rad",
+                        "noise_rms_v",
+                        "spectral_radius",
+                    ] {
+                        assert!(x[k].as_f64().unwrap().is_finite(), "{k}: {x}");
+                    }
+                }
+                if tuning == "matched" && has_free {
+                    assert!(roots.iter().any(|x| x["free_value"] == r["free_value"]));
+                }
+            }
+        }
+    }
 }
 
 #[test]

@@ -42,7 +42,8 @@ mod plant;
 mod tables;
 
 pub use closed_loop::{
-    build_scheme, simulate_linear, simulate_scheme, simulate_scheme_noisy, LinearConfig, LinearMetrics, LinearRun,
+    build_scheme, simulate_linear, simulate_scheme, simulate_scheme_noisy, LinearConfig,
+    LinearMetrics, LinearRun,
 };
 pub use disturbance::Disturbance;
 pub use plant::ExactPlant;

@@ -186,8 +186,7 @@ pub fn match_roots(
     plant: &Plant,
     grid: &FrequencyGrid,
 ) -> Result<Vec<MatchRoot>> {
-    let (lo, hi) =
-        free_range(scheme).ok_or(Error::new("scheme", Reason::OutOfRange, f64::NAN))?;
+    let (lo, hi) = free_range(scheme).ok_or(Error::new("scheme", Reason::OutOfRange, f64::NAN))?;
     if !(target.is_finite() && target > 0.0) {
         return Err(Error::new("min_margin", Reason::NotPositive, target));
     }
@@ -413,10 +412,12 @@ pub fn tuned_designs(
     inertia_factor: f64,
 ) -> Result<Vec<TunedDesign>> {
     let perf = fig5_of(cfg)?;
-    Ok(designs_with_runs(names, cfg, tuning, inertia_factor, &perf)?
-        .into_iter()
-        .map(|(d, _)| d)
-        .collect())
+    Ok(
+        designs_with_runs(names, cfg, tuning, inertia_factor, &perf)?
+            .into_iter()
+            .map(|(d, _)| d)
+            .collect(),
+    )
 }
 
 /// One Fig. 5/6 row of a tuned comparison.

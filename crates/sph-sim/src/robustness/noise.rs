@@ -115,7 +115,10 @@ pub fn sensitivity_of(h: &[f64], ts_s: f64, quantum_rad: f64) -> Result<NoiseSen
         }
     }
     // Golden section on the bracket around the scan's maximum.
-    let (mut a, mut b) = ((at - step).max(1e-9), (at + step).min(core::f64::consts::PI));
+    let (mut a, mut b) = (
+        (at - step).max(1e-9),
+        (at + step).min(core::f64::consts::PI),
+    );
     let r = 0.5 * (5f64.sqrt() - 1.0);
     for _ in 0..60 {
         let x1 = b - r * (b - a);

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use sph_sim::metrics::paper_figure;
-use sph_sim::robustness::{TunedMargins, TunedTable};
+use sph_sim::robustness::{chosen_root, Branch, MatchedRoot, TunedMargins, TunedTable};
 use sph_sim::{RunResult, Scenario};
 
 /// True if `s` is the paper's physical setup (whatever its controller).
@@ -115,12 +115,47 @@ pub(crate) fn print_rest_window(o: &mut String, s: &Scenario) -> sph_sim::Result
     Ok(())
 }
 
+/// The roots block under a tuned table: every root of the matched tuning
+/// of each scheme that has them, the one `matched` uses marked `*`.
+fn roots_block(s: &mut String, rows: &[(&str, &Option<String>, Option<f64>, &[MatchedRoot])]) {
+    if rows.iter().all(|r| r.3.is_empty()) {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "roots of the matched tuning (all at SP-H's margin; * the one --tuning matched uses: the lowest noise gain)\n\
+         scheme                     free value   branch  min_margin  peak_rad  iae_rad_s  noise V/rad  noise rms V  |z|max"
+    );
+    for (scheme, param, _, roots) in rows {
+        let chosen = chosen_root(roots);
+        for (i, r) in roots.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "{:<10} {} {:>24} {:>8} {:>11.4} {:>9.3} {:>10.3} {:>12.3} {:>12.4} {:>6.4}",
+                scheme,
+                if Some(i) == chosen { "*" } else { " " },
+                free(param, Some(r.free_value)),
+                match r.branch {
+                    Branch::Rising => "rising",
+                    Branch::Falling => "falling",
+                },
+                r.min_margin,
+                r.peak_rad,
+                r.iae_rad_s,
+                r.noise_gain_v_per_rad,
+                r.noise_rms_v,
+                r.spectral_radius
+            );
+        }
+    }
+}
+
 /// The Fig. 5/6 table: a header naming the tuning, a fixed-width line per
-/// scheme.
+/// scheme, then every root of the matched tuning.
 pub(crate) fn tuned_linear_table(t: &TunedTable) -> String {
     let mut s = format!(
-        "tuning {}, margins at J = {}·J0\n\
-         scheme       sse_rad   peak_error_rad  iae_rad_s  settling_s  drift_rad_s  min_margin  free parameter\n",
+        "tuning {}, margins and |z|max (the sampled loop's largest pole) at J = {}·J0; noise: measurement to command, nominal loop\n\
+         scheme       sse_rad   peak_error_rad  iae_rad_s  settling_s  drift_rad_s  min_margin  |z|max  noise V/rad  noise rms V  free parameter\n",
         t.tuning.name(),
         t.inertia_factor
     );
@@ -131,7 +166,7 @@ pub(crate) fn tuned_linear_table(t: &TunedTable) -> String {
             .map_or_else(|| "-".to_string(), |v| format!("{v:.3}"));
         let _ = writeln!(
             s,
-            "{:<10} {:>10.4} {:>14.4} {:>10.4} {:>11} {:>12.4} {:>11.4}  {}",
+            "{:<10} {:>10.4} {:>14.4} {:>10.4} {:>11} {:>12.4} {:>11.4} {:>7.4} {:>12.3} {:>12.4}  {}",
             r.scheme,
             r.sse_rad,
             r.peak_error_rad,
@@ -139,31 +174,62 @@ pub(crate) fn tuned_linear_table(t: &TunedTable) -> String {
             settle,
             r.drift_rad_s,
             row.min_margin,
+            row.spectral_radius,
+            row.noise_gain_v_per_rad,
+            row.noise_rms_v,
             free(&row.free_parameter, row.free_value)
         );
     }
+    let rows: Vec<_> = t
+        .runs
+        .iter()
+        .map(|r| {
+            (
+                r.metrics.scheme.as_str(),
+                &r.free_parameter,
+                r.free_value,
+                r.roots.as_slice(),
+            )
+        })
+        .collect();
+    roots_block(&mut s, &rows);
     s
 }
 
 /// The Fig. 7 table: a header naming the tuning, a fixed-width line per
-/// scheme.
+/// scheme, then every root of the matched tuning (peak and IAE of Fig. 5).
 pub(crate) fn tuned_margins_table(t: &TunedMargins) -> String {
     let mut s = format!(
-        "tuning {}, J = {}·J0 (sampled |z|max: the Ts = 25 ms loop's largest pole on it)\n\
-         scheme      min_margin  omega_at_min_rad_s  sampled |z|max  free parameter\n",
+        "tuning {}, J = {}·J0 (sampled |z|max: the Ts = 25 ms loop's largest pole on it; noise: measurement to command, nominal loop)\n\
+         scheme      min_margin  omega_at_min_rad_s  sampled |z|max  noise V/rad  noise rms V  free parameter\n",
         t.tuning.name(),
         t.inertia_factor
     );
     for c in &t.curves {
         let _ = writeln!(
             s,
-            "{:<10} {:>11.4} {:>19.4} {:>15.4}  {}",
+            "{:<10} {:>11.4} {:>19.4} {:>15.4} {:>12.3} {:>12.4}  {}",
             c.scheme,
             c.min_margin,
             c.omega_at_min_rad_s,
             c.sampled_spectral_radius,
+            c.noise_gain_v_per_rad,
+            c.noise_rms_v,
             free(&c.free_parameter, c.free_value)
         );
     }
+    let rows: Vec<_> = t
+        .curves
+        .iter()
+        .map(|c| {
+            (
+                c.scheme.as_str(),
+                &c.free_parameter,
+                c.free_value,
+                c.roots.as_slice(),
+            )
+        })
+        .collect();
+    roots_block(&mut s, &rows);
     s
 }
