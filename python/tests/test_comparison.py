@@ -238,3 +238,144 @@ def test_tuned_designs_match_sph_margin_as_the_cli_does() -> None:
         sph.tuned_designs("fast")
     with pytest.raises(sph.ParameterError, match="schemes"):
         sph.tuned_designs(schemes=["pid"])
+
+
+# --- Noise sensitivity: an independent frequency-domain computation -------------
+
+PULSE_RAD = math.pi / 2  # one encoder pulse at the motor shaft
+
+
+def delayed_plant_ss(plant, ts):
+    """The exact sampled plant A/(s(s+B))·e^(−Ls) under a ZOH, as one
+    discrete state space (scipy's ZOH on the two pieces of the sample the
+    delayed edge splits): x = [θ, ω, u[j−1], …, u[j−d−1]], y = θ(j·Ts)."""
+    from scipy.signal import cont2discrete
+
+    a = np.array([[0.0, 1.0], [0.0, -plant.b]])
+    b = np.array([[0.0], [plant.a]])
+    c = np.array([[1.0, 0.0]])
+    d_whole = int(math.floor(plant.delay_s / ts))
+    tau = plant.delay_s - d_whole * ts  # the old input acts over [0, tau)
+    phi_late, gam_late = cont2discrete((a, b, c, np.zeros((1, 1))), ts - tau, "zoh")[:2]
+    phi_tau, gam_tau = cont2discrete((a, b, c, np.zeros((1, 1))), tau, "zoh")[:2] if tau > 0 else (np.eye(2), np.zeros((2, 1)))
+    phi = phi_late @ phi_tau
+    g_new = gam_late  # u[j−d] over [tau, Ts)
+    g_old = phi_late @ gam_tau  # u[j−d−1] over [0, tau)
+    m = d_whole + 1  # registers u[j−1] … u[j−d−1]
+    n = 2 + m
+    ad = np.zeros((n, n))
+    bd = np.zeros((n, 1))
+    ad[:2, :2] = phi
+    # u[j−k] is register k (k ≥ 1) or the input itself (k = 0).
+    for k, g in ((d_whole, g_new), (d_whole + 1, g_old)):
+        if k == 0:
+            bd[:2] += g
+        else:
+            ad[:2, 2 + k - 1 : 2 + k] += g
+    bd[2, 0] = 1.0
+    for k in range(1, m):
+        ad[2 + k, 2 + k - 1] = 1.0
+    cd = np.zeros((1, n))
+    cd[0, 0] = 1.0
+    return ad, bd, cd
+
+
+ONSET = 8  # the impulse's sample: at the first, the input stage has no previous angle
+
+
+def controller_parts(cls, kw, plant, n=4000):
+    """The controller's command (V) for a 1-rad impulse on its measurement
+    at sample ONSET, open loop (r = 0), split as k[i] = f[i] + c: a decaying
+    part f (an FIR) and the constant c its integrator leaves (the model's
+    integrator, or the PID's), i.e. K(z) = F(z) + c/(1 − z⁻¹). Checked
+    time-invariant: an impulse one sample later gives the same response."""
+
+    def response(onset):
+        ctl = cls(plant, **kw)
+        return np.array([ctl.step(0.0, 1.0 if i == onset else 0.0) for i in range(n + onset)])[onset:]
+
+    k = response(ONSET)
+    np.testing.assert_allclose(response(ONSET + 1), k, rtol=0, atol=1e-12 * np.max(np.abs(k)))
+    c = k[-1]
+    f = k - c
+    big = np.max(np.abs(k))
+    assert np.max(np.abs(f[-n // 4 :])) < 1e-11 * big, "controller response is not FIR + step"
+    last = np.nonzero(np.abs(f) > 1e-15 * big)[0]
+    return f[: (last[-1] + 1 if len(last) else 1)], float(c)
+
+
+def loop_decays(cls, kw, plant, ts, n=3000) -> bool:
+    """The noise loop closed in the time domain on the plant above (a fresh
+    controller, a 1-rad impulse on the measurement): True if the command
+    dies out, i.e. the loop the frequency-domain figures describe is stable."""
+    ap, bp, cp = delayed_plant_ss(plant, ts)
+    ctl = cls(plant, **kw)
+    x = np.zeros((ap.shape[0], 1))
+    us = np.empty(n)
+    for j in range(n):
+        us[j] = ctl.step(0.0, float((cp @ x)[0, 0]) + (1.0 if j == ONSET else 0.0))
+        x = ap @ x + bp * us[j]
+    return bool(np.max(np.abs(us[-n // 4 :])) < 1e-9 * np.max(np.abs(us)))
+
+
+def independent_noise(cls, kw, plant=P, ts=TS):
+    """Peak gain (V/rad) and quantisation RMS (V) of the loop from
+    measurement noise to command, in the frequency domain: the plant's
+    response C·(zI − A)⁻¹·B by a solve per frequency, the controller's by
+    scipy.signal.freqz of its
+    decaying part plus its integrator, T = K/(1 − K·P); the peak of |T| over
+    0 < ω ≤ π/Ts, and the variance σ²·(1/π)∫₀^π |T|² dθ (Parseval)."""
+    from scipy.integrate import trapezoid
+    from scipy.signal import freqz
+
+    assert loop_decays(cls, kw, plant, ts)
+    ap, bp, cp = delayed_plant_ss(plant, ts)
+    f, cst = controller_parts(cls, kw, plant)
+    th = np.linspace(1e-6, math.pi, 200001)  # rad/sample
+    z = np.exp(1j * th)
+    # (scipy's dfreqresp goes through a transfer function, ill-conditioned
+    # for this integrator with a delay line; the resolvent is exact.)
+    res = np.linalg.solve(z[:, None, None] * np.eye(ap.shape[0]) - ap, np.broadcast_to(bp, (len(th),) + bp.shape))
+    p = (cp @ res)[:, 0, 0]
+    _, fz = freqz(f, [1.0], worN=th)
+    k = fz + cst / (1.0 - np.exp(-1j * th))
+    t = k / (1.0 - k * p)
+    gain = float(np.max(np.abs(t)))
+    var = trapezoid(np.abs(t) ** 2, th) / math.pi
+    return gain, PULSE_RAD / math.sqrt(12.0) * math.sqrt(var)
+
+
+def test_noise_columns_match_an_independent_frequency_domain_computation() -> None:
+    # The gain from measurement noise to command and the RMS command from
+    # ±½-pulse quantisation (variance q²/12) of `sph.tuned_designs`, against
+    # scipy: the plant discretised here (scipy's ZOH with the fractional
+    # delay), the controller's measured impulse response as
+    # an FIR plus an integrator, the loop closed in the frequency domain; the
+    # RMS by Parseval's integral (Rust sums the time response instead).
+    designs = {d["scheme"]: d for d in sph.tuned_designs("matched", 4.0)}
+    spf = designs["sp-f"]
+    assert [round(r["free_value"] * 1e3, 1) for r in spf["roots"]] == [8.4, 77.6]
+    # Stationary figures (an impulse at the first sample instead reads
+    # 0.61, 0.69, 0.51 V/rad and 0.148, 0.254, 0.086 V: the increment-based
+    # parts miss it there).
+    cases = [(sph.SPH, {"output_limit_v": BIG}, designs["sp-h"], 0.372, 0.156)]
+    for r, gain, rms in zip(spf["roots"], (0.994, 0.200), (0.317, 0.040)):
+        cases.append((sph.SPF, {"filter_s": r["free_value"], "output_limit_v": BIG}, r, gain, rms))
+    for name in ("sp", "sp-pid", "sp-impact", "dsmc-is"):
+        d = designs[name]
+        cls = {"sp": sph.SP, "sp-pid": sph.SPPID, "sp-impact": sph.SPIMPACT, "dsmc-is": sph.DSMCIS}[name]
+        kw = {} if d["free_parameter"] is None else {d["free_parameter"]: d["free_value"]}
+        # A 1-rad impulse asks for well under a volt: no limit is reached.
+        if name != "sp-pid":
+            kw["output_limit_v"] = BIG
+        cases.append((cls, kw, d, None, None))
+    for cls, kw, row, gain_known, rms_known in cases:
+        gain, rms = independent_noise(cls, kw)
+        assert row["noise_gain_v_per_rad"] == pytest.approx(gain, rel=2e-3), row
+        assert row["noise_rms_v"] == pytest.approx(rms, rel=1e-4), row
+        if gain_known is not None:
+            assert gain == pytest.approx(gain_known, abs=0.002)
+            assert rms == pytest.approx(rms_known, abs=0.001)
+    # The matched tuning uses SP-F's root with the lower noise gain.
+    low = min(spf["roots"], key=lambda r: r["noise_gain_v_per_rad"])
+    assert spf["free_value"] == low["free_value"]

@@ -269,7 +269,9 @@ pub struct MatchedRoot {
     pub branch: Branch,
     /// `min Φ/|Δ|` at the tuning's inertia mismatch.
     pub min_margin: f64,
-    /// Peak disturbance error of the figure's run (Fig. 5 for Fig. 7), rad.
+    /// Error `r − θ` at the end of the figure's run (Fig. 5 for Fig. 7), rad.
+    pub sse_rad: f64,
+    /// Peak disturbance error of the figure's run, rad.
     pub peak_rad: f64,
     /// Its IAE, rad·s.
     pub iae_rad_s: f64,
@@ -357,6 +359,7 @@ fn designs_with_runs(
                         free_value: r.free_value,
                         branch: r.branch,
                         min_margin: e.margin.min_margin,
+                        sse_rad: e.run.metrics.sse_rad,
                         peak_rad: e.run.metrics.peak_error_rad,
                         iae_rad_s: e.run.metrics.iae_rad_s,
                         noise_gain_v_per_rad: e.noise.gain_v_per_rad,

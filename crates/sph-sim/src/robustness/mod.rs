@@ -45,6 +45,7 @@
 //! | `lambda` | the smallest λ meeting a margin |
 //! | `design` | the Smith configuration that rebuilds a built scheme's design |
 //! | `matched` | the matched-robustness comparison (`--tuning matched|lambda`), every root |
+//! | `summary` | the README's comparison tables and ranking sentences, from the numbers |
 //! | `noise` | the measurement-noise-to-command gain and the quantisation RMS |
 
 mod design;
@@ -54,6 +55,7 @@ mod margins;
 mod matched;
 mod noise;
 mod phi;
+mod summary;
 
 pub use design::design_of;
 pub use discrete::{discrete_stability, discrete_stability_of, era_poles, DiscreteStability};
@@ -65,9 +67,11 @@ pub use matched::{
     TunedMargins, TunedRun, TunedTable, Tuning, DEFAULT_INERTIA_FACTOR, MATCH_TOLERANCE,
 };
 pub use noise::{
-    noise_response, noise_sensitivity_of, sensitivity_of, NoiseSensitivity, NOISE_SAMPLES,
+    noise_response, noise_sensitivity_of, sensitivity_of, NoiseSensitivity, NOISE_ONSET,
+    NOISE_SAMPLES,
 };
 pub use phi::{delta, inertia_mismatch, phi, phi_dsmc_is, FrequencyGrid};
+pub use summary::{comparison_summary, embedded_summary, SUMMARY_BEGIN, SUMMARY_END};
 
 /// The schemes Fig. 7 plots (SP + P, SP + PID of ref. \[12\], SP-H + P).
 pub const FIG7_SCHEMES: [&str; 3] = ["sp", "sp-pid", "sp-h"];

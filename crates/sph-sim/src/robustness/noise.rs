@@ -5,8 +5,9 @@
 //! The loop is the one of Fig. 5 (the scheme as implemented at `Ts`, the
 //! plant integrated exactly with its continuous delay, no saturation), run
 //! with `r = 0`, no disturbance and a 1-rad impulse added to the angle the
-//! controller reads at sample 0. The command it answers with, `h[k]` (V/rad),
-//! is the impulse response of the linear map `N(z) → U(z)`, so
+//! controller reads at sample [`NOISE_ONSET`]. The command it answers with
+//! from then on, `h[k]` (V/rad), is the impulse response of the linear map
+//! `N(z) → U(z)`, so
 //!
 //! ```text
 //! gain(ω) = |Σ_k h[k]·e^(−jωk·Ts)|,    peak over 0 < ω ≤ π/Ts
@@ -25,6 +26,14 @@ use crate::linear::{simulate_scheme_noisy, Disturbance, LinearConfig, Result, PU
 /// slowest nominal mode, DSMC-IS's reaching pole at 0.05 1/s, decays by
 /// e^(−40) in it).
 pub const NOISE_SAMPLES: usize = 1 << 15;
+
+/// The sample the impulse is applied at. Not the first: there the
+/// schemes' input stage has no previous angle, so the parts that run on
+/// increments (H, the filters, the derivative) do not see an impulse at
+/// sample 0, and the response is not the stationary loop's (for SP-H its
+/// peak gain reads 0.61 instead of 0.37 V/rad). From the second sample on
+/// the loop is time-invariant (a unit test checks two onsets agree).
+pub const NOISE_ONSET: usize = 8;
 
 /// Frequencies of the first scan of the peak gain (uniform on (0, π/Ts]),
 /// before a golden-section refinement around the largest.
@@ -46,13 +55,18 @@ pub struct NoiseSensitivity {
 
 /// The command `h[k]` (V per rad of noise) of `built` (sample time `ts_s`,
 /// built without an output limit) on `plant`, for a 1-rad impulse added to
-/// its measurement at sample 0, over `samples` samples.
+/// its measurement at sample `onset` (≥ 1; [`NOISE_ONSET`]), over `samples`
+/// samples from the impulse on.
 pub fn noise_response<S: Scheme<f64>>(
     built: S,
     ts_s: f64,
     plant: &Plant,
+    onset: usize,
     samples: usize,
 ) -> Result<Vec<f64>> {
+    if onset == 0 {
+        return Err(Error::new("onset", Reason::OutOfRange, 0.0));
+    }
     let mut controller = SmithConfig::paper_exact();
     controller.ts_s = ts_s;
     controller.output_limit_v = 1e12;
@@ -62,10 +76,13 @@ pub fn noise_response<S: Scheme<f64>>(
         reference_rad: 0.0,
         disturbance: Disturbance::Step { amplitude_v: 0.0 },
         disturbance_time_s: 0.0,
-        duration_s: ts_s * samples as f64,
+        duration_s: ts_s * (onset + samples) as f64,
         substeps: 1,
     };
-    Ok(simulate_scheme_noisy(built, &cfg, &[1.0])?.command_v)
+    let mut noise = vec![0.0; onset + 1];
+    noise[onset] = 1.0;
+    let u = simulate_scheme_noisy(built, &cfg, &noise)?.command_v;
+    Ok(u.get(onset..).map(<[f64]>::to_vec).unwrap_or_default())
 }
 
 /// `|Σ h[k]·z^(−k)|` at `z = e^(jθ)` (Horner).
@@ -152,7 +169,7 @@ pub fn noise_sensitivity_of<S: Scheme<f64>>(
     ts_s: f64,
     plant: &Plant,
 ) -> Result<NoiseSensitivity> {
-    let h = noise_response(built, ts_s, plant, NOISE_SAMPLES)?;
+    let h = noise_response(built, ts_s, plant, NOISE_ONSET, NOISE_SAMPLES)?;
     sensitivity_of(&h, ts_s, PULSE_RAD)
 }
 
@@ -171,6 +188,26 @@ mod tests {
         assert!((s.omega_at_peak_rad_s - core::f64::consts::PI / 0.025).abs() < 1e-3);
         let rms = (1.0 / 12.0 / (1.0 - a * a)).sqrt();
         assert!((s.rms_v - rms).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_loop_is_time_invariant_after_the_first_sample() {
+        let cfg = SmithConfig::paper_exact();
+        let mut c = cfg;
+        c.output_limit_v = 1e12;
+        for name in ["sp-h", "sp-f", "sp-pid", "dsmc-is"] {
+            let run = |onset| {
+                let s = crate::linear::build_scheme(name, &c).unwrap();
+                noise_response(s, c.ts_s, &cfg.model, onset, 400).unwrap()
+            };
+            let (a, b) = (run(1), run(NOISE_ONSET));
+            let big = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (x, y) in a.iter().zip(&b) {
+                assert!((x - y).abs() <= 1e-12 * big, "{name}: {x} vs {y}");
+            }
+            let s = crate::linear::build_scheme(name, &c).unwrap();
+            assert!(noise_response(s, c.ts_s, &cfg.model, 0, 10).is_err());
+        }
     }
 
     #[test]

@@ -100,7 +100,8 @@ pub(crate) struct ExportArgs {
 /// `sph-sim paper <fig5|fig6|fig7>`.
 #[derive(Args)]
 pub(crate) struct PaperArgs {
-    /// fig5 (step disturbance), fig6 (ramp disturbance) or fig7 (margins).
+    /// fig5 (step disturbance), fig6 (ramp disturbance), fig7 (margins) or
+    /// summary (the README's comparison tables and rankings, Markdown).
     #[arg(value_enum)]
     pub(crate) figure: Figure,
     /// Print {"tuning", "inertia_factor", "runs": [...]} (fig5/fig6) or
@@ -139,6 +140,9 @@ pub(crate) enum Figure {
     Fig6,
     /// Fig. 7: smallest Φ/|Δ| for J = F·J0.
     Fig7,
+    /// The Markdown summary README.md and docs/comparison.md carry (every
+    /// tuning and root; ignores --tuning, --inertia-factor, --json).
+    Summary,
 }
 
 #[derive(Args)]

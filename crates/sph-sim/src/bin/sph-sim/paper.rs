@@ -1,9 +1,9 @@
-//! `sph-sim paper fig5|fig6|fig7 [--tuning matched|lambda]
+//! `sph-sim paper fig5|fig6|fig7|summary [--tuning matched|lambda]
 //! [--inertia-factor F] [--json] [--out F.mcap]`: the paper's linear figures
 //! (Section 6) as a table or JSON.
 
 use sph_sim::linear::LinearConfig;
-use sph_sim::robustness::{tuned_fig7, tuned_runs, Tuning};
+use sph_sim::robustness::{comparison_summary, tuned_fig7, tuned_runs, Tuning};
 use sph_sim::{log, Error, Result};
 
 use crate::args::{Figure, PaperArgs, TuningArg};
@@ -46,6 +46,15 @@ pub(crate) fn paper(a: &PaperArgs) -> Result<String> {
             } else {
                 tuned_linear_table(&t)
             }
+        }
+        Figure::Summary => {
+            if a.out.is_some() || a.json {
+                return Err(Error::key(
+                    "summary",
+                    "is Markdown: it takes neither --out nor --json",
+                ));
+            }
+            comparison_summary().map_err(core)?
         }
         Figure::Fig7 => {
             if a.out.is_some() {
