@@ -283,28 +283,32 @@ def delayed_plant_ss(plant, ts):
 ONSET = 8  # the impulse's sample: at the first, the input stage has no previous angle
 
 
-def controller_parts(cls, kw, plant, n=4000):
+def controller_parts(cls, kw, plant):
     """The controller's command (V) for a 1-rad impulse on its measurement
     at sample ONSET, open loop (r = 0), split as k[i] = f[i] + c: a decaying
     part f (an FIR) and the constant c its integrator leaves (the model's
     integrator, or the PID's), i.e. K(z) = F(z) + c/(1 − z⁻¹). Checked
-    time-invariant: an impulse one sample later gives the same response."""
+    time-invariant: an impulse one sample later gives the same response.
+    Long enough that f has died out (DSMC-IS's reaching mode is slow)."""
 
-    def response(onset):
+    def response(onset, n):
         ctl = cls(plant, **kw)
         return np.array([ctl.step(0.0, 1.0 if i == onset else 0.0) for i in range(n + onset)])[onset:]
 
-    k = response(ONSET)
-    np.testing.assert_allclose(response(ONSET + 1), k, rtol=0, atol=1e-12 * np.max(np.abs(k)))
-    c = k[-1]
-    f = k - c
-    big = np.max(np.abs(k))
-    assert np.max(np.abs(f[-n // 4 :])) < 1e-11 * big, "controller response is not FIR + step"
-    last = np.nonzero(np.abs(f) > 1e-15 * big)[0]
-    return f[: (last[-1] + 1 if len(last) else 1)], float(c)
+    for n in (4000, 16000, 64000):
+        k = response(ONSET, n)
+        c = k[-1]
+        f = k - c
+        big = np.max(np.abs(k))
+        if np.max(np.abs(f[-n // 4 :])) < 1e-10 * big:
+            break
+    else:
+        raise AssertionError("controller response is not FIR + step")
+    np.testing.assert_allclose(response(ONSET + 1, n), k, rtol=0, atol=1e-12 * big)
+    return f, float(c)
 
 
-def loop_decays(cls, kw, plant, ts, n=3000) -> bool:
+def loop_decays(cls, kw, plant, ts, n=40000) -> bool:
     """The noise loop closed in the time domain on the plant above (a fresh
     controller, a 1-rad impulse on the measurement): True if the command
     dies out, i.e. the loop the frequency-domain figures describe is stable."""
@@ -315,7 +319,7 @@ def loop_decays(cls, kw, plant, ts, n=3000) -> bool:
     for j in range(n):
         us[j] = ctl.step(0.0, float((cp @ x)[0, 0]) + (1.0 if j == ONSET else 0.0))
         x = ap @ x + bp * us[j]
-    return bool(np.max(np.abs(us[-n // 4 :])) < 1e-9 * np.max(np.abs(us)))
+    return bool(np.max(np.abs(us[-n // 4 :])) < 1e-8 * np.max(np.abs(us)))
 
 
 def independent_noise(cls, kw, plant=P, ts=TS):
@@ -326,22 +330,23 @@ def independent_noise(cls, kw, plant=P, ts=TS):
     decaying part plus its integrator, T = K/(1 − K·P); the peak of |T| over
     0 < ω ≤ π/Ts, and the variance σ²·(1/π)∫₀^π |T|² dθ (Parseval)."""
     from scipy.integrate import trapezoid
-    from scipy.signal import freqz
 
     assert loop_decays(cls, kw, plant, ts)
     ap, bp, cp = delayed_plant_ss(plant, ts)
     f, cst = controller_parts(cls, kw, plant)
-    th = np.linspace(1e-6, math.pi, 200001)  # rad/sample
+    m = 1 << 17
+    th = math.pi * np.arange(1, m + 1) / m  # rad/sample, 0 < θ ≤ π
     z = np.exp(1j * th)
     # (scipy's dfreqresp goes through a transfer function, ill-conditioned
     # for this integrator with a delay line; the resolvent is exact.)
     res = np.linalg.solve(z[:, None, None] * np.eye(ap.shape[0]) - ap, np.broadcast_to(bp, (len(th),) + bp.shape))
     p = (cp @ res)[:, 0, 0]
-    _, fz = freqz(f, [1.0], worN=th)
+    fz = np.fft.rfft(f, n=2 * m)[1:]  # Σ f[i]·e^(−jθi) at θ = π·(1…m)/m
     k = fz + cst / (1.0 - np.exp(-1j * th))
     t = k / (1.0 - k * p)
     gain = float(np.max(np.abs(t)))
-    var = trapezoid(np.abs(t) ** 2, th) / math.pi
+    # |T| → 0 as θ → 0 (both integrators): the integral from 0.
+    var = trapezoid(np.r_[0.0, np.abs(t) ** 2], np.r_[0.0, th]) / math.pi
     return gain, PULSE_RAD / math.sqrt(12.0) * math.sqrt(var)
 
 

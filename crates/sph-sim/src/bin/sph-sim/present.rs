@@ -117,8 +117,11 @@ pub(crate) fn print_rest_window(o: &mut String, s: &Scenario) -> sph_sim::Result
 
 /// The roots block under a tuned table: every root of the matched tuning
 /// of each scheme that has them, the one `matched` uses marked `*`.
-fn roots_block(s: &mut String, rows: &[(&str, &Option<String>, Option<f64>, &[MatchedRoot])]) {
-    if rows.iter().all(|r| r.3.is_empty()) {
+/// One scheme's roots: its name, its free parameter's name, and the roots.
+type RootsRow<'a> = (&'a str, &'a Option<String>, &'a [MatchedRoot]);
+
+fn roots_block(s: &mut String, rows: &[RootsRow<'_>]) {
+    if rows.iter().all(|r| r.2.is_empty()) {
         return;
     }
     let _ = writeln!(
@@ -126,7 +129,7 @@ fn roots_block(s: &mut String, rows: &[(&str, &Option<String>, Option<f64>, &[Ma
         "roots of the matched tuning (all at SP-H's margin; * the one --tuning matched uses: the lowest noise gain)\n\
          scheme                     free value   branch  min_margin  peak_rad  iae_rad_s  noise V/rad  noise rms V  |z|max"
     );
-    for (scheme, param, _, roots) in rows {
+    for (scheme, param, roots) in rows {
         let chosen = chosen_root(roots);
         for (i, r) in roots.iter().enumerate() {
             let _ = writeln!(
@@ -187,7 +190,6 @@ pub(crate) fn tuned_linear_table(t: &TunedTable) -> String {
             (
                 r.metrics.scheme.as_str(),
                 &r.free_parameter,
-                r.free_value,
                 r.roots.as_slice(),
             )
         })
@@ -221,14 +223,7 @@ pub(crate) fn tuned_margins_table(t: &TunedMargins) -> String {
     let rows: Vec<_> = t
         .curves
         .iter()
-        .map(|c| {
-            (
-                c.scheme.as_str(),
-                &c.free_parameter,
-                c.free_value,
-                c.roots.as_slice(),
-            )
-        })
+        .map(|c| (c.scheme.as_str(), &c.free_parameter, c.roots.as_slice()))
         .collect();
     roots_block(&mut s, &rows);
     s
