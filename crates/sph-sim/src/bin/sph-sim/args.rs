@@ -37,6 +37,14 @@ pub(crate) struct DefaultArgs {
     /// Write no log.
     #[arg(long, conflicts_with = "out")]
     pub(crate) no_log: bool,
+    /// Run the comparison schemes with their free parameters tuned as
+    /// `sph-sim paper --tuning` sets them (matched to SP-H's margin at
+    /// J = 4·J0 on this scenario's model, or lambda), one in-band rule for
+    /// all (friction.in_band; `auto` means hold-load here), and print the
+    /// RMS of the command's sample-to-sample change [default schemes:
+    /// sp-pid,sp-h,sp-f,sp-impact,dsmc-is].
+    #[arg(long, value_enum, value_name = "matched|lambda")]
+    pub(crate) tuning: Option<TuningArg>,
     /// Print {"runs": [...]}.
     #[arg(long)]
     pub(crate) json: bool,
@@ -219,6 +227,14 @@ pub(crate) struct CompareArgs {
     /// Write no log.
     #[arg(long, conflicts_with = "out")]
     pub(crate) no_log: bool,
+    /// Run the comparison schemes with their free parameters tuned as
+    /// `sph-sim paper --tuning` sets them (matched to SP-H's margin at
+    /// J = 4·J0 on this scenario's model, or lambda), one in-band rule for
+    /// all (friction.in_band; `auto` means hold-load here), and print the
+    /// RMS of the command's sample-to-sample change [default schemes:
+    /// sp-pid,sp-h,sp-f,sp-impact,dsmc-is].
+    #[arg(long, value_enum, value_name = "matched|lambda")]
+    pub(crate) tuning: Option<TuningArg>,
     /// Print {"runs": [...]}.
     #[arg(long)]
     pub(crate) json: bool,

@@ -8,6 +8,7 @@
 //! | `paper` | `paper fig5|fig6|fig7` |
 //! | `identify` | `identify LOG.mcap` |
 //! | `sweep` | `sweep` |
+//! | `tuned` | `compare --tuning`: the comparison schemes tuned, on the robot |
 //! | `envelope` | `envelope` |
 //! | `export` | `export CONFIG.toml --rust|--c` |
 
@@ -18,6 +19,7 @@ mod identify;
 mod paper;
 mod present;
 mod sweep;
+mod tuned;
 
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Write as _};
@@ -69,6 +71,7 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
                 schemes: d.schemes,
                 out: d.out,
                 no_log: d.no_log,
+                tuning: d.tuning,
                 json: d.json,
             },
         ),
@@ -224,6 +227,9 @@ fn compare_rows(s: &Scenario, asked: &[String]) -> Vec<(String, Option<InBandCho
 
 fn compare(o: &mut String, a: CompareArgs) -> Result<()> {
     let s = a.source.load()?;
+    if let Some(t) = a.tuning {
+        return tuned::compare_tuned(o, &s, &a, t);
+    }
     let rows = compare_rows(&s, &a.schemes);
     let pb = progress(rows.len());
     let mut runs: Vec<RunResult> = Vec::new();
