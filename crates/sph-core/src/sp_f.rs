@@ -27,10 +27,11 @@
 //! (`H = Kp·(Fr − 1)`); the second-order filter is what makes it distinct.
 //!
 //! **Free parameter.** `T_f`. `sph-sim paper --tuning matched` sets it so
-//! that SP-F's `min Φ/|Δ|` equals SP-H's (8.4 ms at J = 4·J0, 46.8 ms at
-//! 1.2·J0: at 4·J0 a *shorter* filter is the more robust one, since `β`
-//! grows with `T_f`); `--tuning lambda` uses 50 ms, at which SP-F fails
-//! eq. 23 at 4·J0 (margin 0.99) (docs/comparison.md).
+//! that SP-F's `min Φ/|Δ|` equals SP-H's: at J = 4·J0 two values do,
+//! 8.4 ms and 77.6 ms (the margin dips below SP-H's between them), and the
+//! matched tuning uses 77.6 ms, the one with the lower measurement-noise
+//! gain; 46.8 ms at 1.2·J0. `--tuning lambda` uses 50 ms, at which SP-F
+//! fails eq. 23 at 4·J0 (margin 0.99) (docs/comparison.md).
 //!
 //! **Discretisation.** `(Fr − 1)/(1 − z⁻¹)` by Tustin with the `(1 − z⁻¹)`
 //! factor removed symbolically ([`crate::tustin_over_difference`]):

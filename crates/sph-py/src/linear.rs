@@ -218,9 +218,16 @@ pub fn inertia_mismatch(
 /// `scheme`, `free_parameter` (the constructor keyword that takes the
 /// value: "t0_s" for SPIMPACT, "filter_s" for SPF, "compensator_kd" for
 /// DSMCIS; "lambda_s" for SP-H, whose keyword is `lam`; None for SP and
-/// SP-PID), `free_value`, `min_margin` (min Φ/|Δ|), `omega_at_min_rad_s`
-/// and `sampled_spectral_radius` (< 1: the sampled loop is stable on the
-/// mismatched plant).
+/// SP-PID), `free_value`, `min_margin` (min Φ/|Δ|), `omega_at_min_rad_s`,
+/// `sampled_spectral_radius` (< 1: the sampled loop is stable on the
+/// mismatched plant), `noise_gain_v_per_rad` (peak gain from measurement
+/// noise to command of the nominal sampled loop), `noise_rms_v` (RMS
+/// command from ±½-pulse quantisation noise) and `roots`: every value of the
+/// free parameter that matches SP-H's margin, each a dict with
+/// `free_value`, `branch` ("rising"/"falling"), `min_margin`, `sse_rad`,
+/// `peak_rad`, `iae_rad_s` (Fig. 5), `noise_gain_v_per_rad`, `noise_rms_v`
+/// and `spectral_radius`; "matched" uses the root with the lowest noise
+/// gain.
 #[pyfunction]
 #[pyo3(signature = (tuning = "matched", inertia_factor = 4.0, plant = None, ts = 0.025, schemes = None))]
 pub fn tuned_designs<'py>(
