@@ -37,6 +37,14 @@ pub(crate) struct DefaultArgs {
     /// Write no log.
     #[arg(long, conflicts_with = "out")]
     pub(crate) no_log: bool,
+    /// Run the comparison schemes with their free parameters tuned as
+    /// `sph-sim paper --tuning` sets them (matched to SP-H's margin at
+    /// J = 4·J0 on this scenario's model, or lambda), one in-band rule for
+    /// all (friction.in_band; `auto` means hold-load here), and print the
+    /// RMS of the command's sample-to-sample change [default schemes:
+    /// sp-pid,sp-h,sp-f,sp-impact,dsmc-is].
+    #[arg(long, value_enum, value_name = "matched|lambda")]
+    pub(crate) tuning: Option<TuningArg>,
     /// Print {"runs": [...]}.
     #[arg(long)]
     pub(crate) json: bool,
@@ -100,7 +108,8 @@ pub(crate) struct ExportArgs {
 /// `sph-sim paper <fig5|fig6|fig7>`.
 #[derive(Args)]
 pub(crate) struct PaperArgs {
-    /// fig5 (step disturbance), fig6 (ramp disturbance) or fig7 (margins).
+    /// fig5 (step disturbance), fig6 (ramp disturbance), fig7 (margins) or
+    /// summary (the README's comparison tables and rankings, Markdown).
     #[arg(value_enum)]
     pub(crate) figure: Figure,
     /// Print {"tuning", "inertia_factor", "runs": [...]} (fig5/fig6) or
@@ -139,6 +148,9 @@ pub(crate) enum Figure {
     Fig6,
     /// Fig. 7: smallest Φ/|Δ| for J = F·J0.
     Fig7,
+    /// The Markdown summary README.md and docs/comparison.md carry (every
+    /// tuning and root; ignores --tuning, --inertia-factor, --json).
+    Summary,
 }
 
 #[derive(Args)]
@@ -215,6 +227,14 @@ pub(crate) struct CompareArgs {
     /// Write no log.
     #[arg(long, conflicts_with = "out")]
     pub(crate) no_log: bool,
+    /// Run the comparison schemes with their free parameters tuned as
+    /// `sph-sim paper --tuning` sets them (matched to SP-H's margin at
+    /// J = 4·J0 on this scenario's model, or lambda), one in-band rule for
+    /// all (friction.in_band; `auto` means hold-load here), and print the
+    /// RMS of the command's sample-to-sample change [default schemes:
+    /// sp-pid,sp-h,sp-f,sp-impact,dsmc-is].
+    #[arg(long, value_enum, value_name = "matched|lambda")]
+    pub(crate) tuning: Option<TuningArg>,
     /// Print {"runs": [...]}.
     #[arg(long)]
     pub(crate) json: bool,
