@@ -11,6 +11,7 @@
 
 /// What an [`Actuator`] is told each sample.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ActuatorInput<T> {
     /// The scheme's linear command `V_r`, V.
     pub command_v: T,
@@ -22,6 +23,7 @@ pub struct ActuatorInput<T> {
 
 /// What an [`Actuator`] did.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Actuation<T> {
     /// Voltage applied to the motor amplifier, V.
     pub applied_v: T,
@@ -48,6 +50,7 @@ pub trait Actuator<T> {
 /// (its models advance with what the plant really got; the command it
 /// computes is dropped).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Held<T>(pub Actuation<T>);
 
 impl<T: Copy> Actuator<T> for Held<T> {

@@ -44,6 +44,7 @@ pub const SCHEME_NAMES: &[&str] = &SchemeName::NAMES;
 /// Not `#[non_exhaustive]`: it exists to be matched, one arm per scheme, to
 /// reach the concrete type; [`SchemeName`] is the open registry.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum AnyScheme<T, const N: usize> {
     /// Standard Smith predictor.
     Sp(Sp<T, N>),

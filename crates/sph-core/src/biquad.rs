@@ -8,6 +8,7 @@ use crate::real::Real;
 /// Run-time coefficients of a biquad
 /// `(b0 + b1 z⁻¹ + b2 z⁻²)/(1 + a1 z⁻¹ + a2 z⁻²)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct BiquadCoeffs<T> {
     /// `b0, b1, b2`.
     pub b: [T; 3],
@@ -85,6 +86,7 @@ impl<T: Real> BiquadCoeffs<T> {
 
 /// Discrete biquad `(b0 + b1 z⁻¹ + b2 z⁻²)/(1 + a1 z⁻¹ + a2 z⁻²)` with state.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Biquad<T> {
     b: [T; 3],
     a: [T; 2],

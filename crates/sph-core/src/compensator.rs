@@ -31,6 +31,7 @@ registry! {
 
 /// `H(s)` design: `k` (V·s/rad) and `λ` (s).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct HDesign {
     /// Numerator gain `k = Kp·L0 + B0/A0`, V·s/rad.
     pub k: f64,
@@ -42,6 +43,7 @@ pub struct HDesign {
 
 /// Run-time coefficients of `H(z)`: `h[k] = a·h[k−1] + b·Δm[k]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct HCoeffs<T> {
     /// Pole (`|a| < 1`).
     pub a: T,
@@ -83,6 +85,7 @@ impl<T: Real> HCoeffs<T> {
 
 /// Discrete `H(z)` with its state.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct HFilter<T> {
     c: HCoeffs<T>,
     h: T,

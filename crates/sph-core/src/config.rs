@@ -22,6 +22,7 @@ pub const PAPER_LAMBDA_S: f64 = 0.05;
 
 /// Everything a Smith-predictor scheme needs to be built.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SmithConfig {
     /// The model inside the predictor (A0, B0 and the model delay L0).
     pub model: Plant,

@@ -13,6 +13,7 @@ use crate::real::Real;
 
 /// Gains of C(s) (design values).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct PdGains {
     /// Proportional gain `Kp`, V/rad.
     pub kp: f64,
@@ -36,6 +37,7 @@ impl PdGains {
 /// Run-time coefficients of `C(z)`: `u = kp·x + D`,
 /// `D[k] = a·D[k−1] + b·(x[k] − x[k−1])`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct PdCoeffs<T> {
     /// `Kp`, V/rad.
     pub kp: T,
@@ -72,6 +74,7 @@ impl<T: Real> PdCoeffs<T> {
 
 /// Discrete `C(z)` with its state.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Pd<T> {
     c: PdCoeffs<T>,
     /// Derivative path present (`b ≠ 0`).

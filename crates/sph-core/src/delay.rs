@@ -12,6 +12,7 @@ use crate::real::Real;
 /// The last `N` values pushed, newest first: `get(1)` is the previous
 /// sample, `get(N)` the oldest held.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct DelayLine<T, const N: usize> {
     /// `buf[i] = x[k−1−i]`.
     buf: [T; N],

@@ -87,6 +87,7 @@ pub const DSMC_REACHING_POLE_PER_S: f64 = 0.05;
 
 /// Configuration of DSMC-IS.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct DsmcIsConfig {
     /// The model inside the predictor (A0, B0 and the model delay L0).
     pub model: Plant,
@@ -220,6 +221,7 @@ impl DsmcIsConfig {
 
 /// DSMC-IS's run-time coefficients ([`DsmcIs::from_coeffs`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct DsmcIsCoeffs<T> {
     /// Predictor, output limit, jump limit.
     pub frame: FrameCoeffs<T>,
@@ -271,6 +273,7 @@ impl<T: Real> DsmcIsCoeffs<T> {
 /// DSMC-IS with a delay line of `N` samples; `D` the design record kept
 /// (see [`SpH`](crate::SpH)).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct DsmcIs<T, const N: usize, D = DsmcIsConfig> {
     design: D,
     frame: SmithFrame<T, N>,

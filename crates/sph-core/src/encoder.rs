@@ -27,6 +27,7 @@ pub const fn wrap_diff_u32(new: u32, old: u32) -> i32 {
 
 /// Conversion between counts and motor-shaft radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Encoder {
     counts_per_turn: u32,
     rad_per_count: f64,
@@ -74,6 +75,7 @@ impl Encoder {
 
 /// Accumulates a free-running hardware counter into a 64-bit position.
 #[derive(Debug, Clone, Copy, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct CountTracker {
     last_raw: Option<u32>,
     total: i64,

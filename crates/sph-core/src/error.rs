@@ -6,6 +6,7 @@ use core::fmt;
 /// Why a parameter was refused.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Reason {
     /// NaN or ±∞.
     NotFinite,
@@ -39,8 +40,21 @@ impl Reason {
     }
 }
 
+/// The two sizes behind a [`Reason::ExceedsCapacity`] refusal: what the
+/// model's delay needs and what the delay line holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Capacity {
+    /// Past inputs the delayed model reads, samples: `⌈L0/Ts⌉` (the
+    /// smallest delay line that holds the delay).
+    pub needed_samples: usize,
+    /// Past inputs the delay line holds (its capacity `N`), samples.
+    pub held_samples: usize,
+}
+
 /// A refused parameter: `param` is its public name (with its unit suffix).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Error {
     /// The parameter's name, e.g. `"delay_s"`.
     pub param: &'static str,
@@ -48,6 +62,9 @@ pub struct Error {
     pub reason: Reason,
     /// The offending value (as `f64`).
     pub value: f64,
+    /// For [`Reason::ExceedsCapacity`] from a delay line: the samples the
+    /// delay needs and the samples the line holds (`None` otherwise).
+    pub capacity: Option<Capacity>,
 }
 
 impl Error {
@@ -57,19 +74,49 @@ impl Error {
             param,
             reason,
             value,
+            capacity: None,
+        }
+    }
+
+    /// A delay that needs a line of `needed_samples` refused by a line of
+    /// `held_samples` ([`Reason::ExceedsCapacity`]).
+    pub const fn exceeds_capacity(
+        param: &'static str,
+        value: f64,
+        needed_samples: usize,
+        held_samples: usize,
+    ) -> Self {
+        Error {
+            param,
+            reason: Reason::ExceedsCapacity,
+            value,
+            capacity: Some(Capacity {
+                needed_samples,
+                held_samples,
+            }),
         }
     }
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} = {} {}",
-            self.param,
-            self.value,
-            self.reason.as_str()
-        )
+        match self.capacity {
+            Some(c) => write!(
+                f,
+                "{} = {} needs a delay line of {} samples, but the line holds {}: \
+                 use a line of at least {} samples (Rust: the N of SpH<T, N>; C: build \
+                 sph-capi with its delay-line-32 or delay-line-64 feature), a longer \
+                 sample time or a shorter model delay",
+                self.param, self.value, c.needed_samples, c.held_samples, c.needed_samples
+            ),
+            None => write!(
+                f,
+                "{} = {} {}",
+                self.param,
+                self.value,
+                self.reason.as_str()
+            ),
+        }
     }
 }
 

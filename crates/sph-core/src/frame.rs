@@ -24,6 +24,7 @@ use crate::zoh::DiscreteModel;
 
 /// Run-time coefficients of the Smith frame every scheme shares.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct FrameCoeffs<T> {
     /// The two models of the predictor.
     pub model: ModelCoeffs<T>,
@@ -54,10 +55,11 @@ impl<T: Real> FrameCoeffs<T> {
     pub(crate) fn discretise(model: Plant, ts_s: f64, n: usize) -> Result<DiscreteModel> {
         let m = DiscreteModel::new(model, ts_s)?;
         if m.split.samples() > n {
-            return Err(Error::new(
+            return Err(Error::exceeds_capacity(
                 "delay_s",
-                Reason::ExceedsCapacity,
                 model.delay_s,
+                m.split.samples(),
+                n,
             ));
         }
         Ok(m)
@@ -66,6 +68,7 @@ impl<T: Real> FrameCoeffs<T> {
 
 /// What a scheme's law computed for one sample.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub(crate) struct LawOutput<T> {
     /// The command `V_r`, V.
     pub command_v: T,
@@ -77,6 +80,7 @@ pub(crate) struct LawOutput<T> {
 
 /// The shared part of every Smith-predictor scheme (see the module docs).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub(crate) struct SmithFrame<T, const N: usize> {
     /// Delay-free and delayed model.
     pub predictor: Predictor<T, N>,

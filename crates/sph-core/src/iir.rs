@@ -156,6 +156,7 @@ pub(crate) fn slope_at_one(p: &Poly) -> f64 {
 /// Run-time coefficients of a third-order (or lower) IIR
 /// `(b0 + … + b3 z⁻³)/(1 + a1 z⁻¹ + … + a3 z⁻³)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Iir3Coeffs<T> {
     /// `b0 … b3`.
     pub b: [T; 4],
@@ -193,6 +194,7 @@ impl<T: Real> Iir3Coeffs<T> {
 /// A third-order (or lower) IIR `(b0 + … + b3 z⁻³)/(1 + a1 z⁻¹ + … + a3 z⁻³)`,
 /// transposed direct form II.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Iir3<T> {
     b: [T; 4],
     a: [T; 4],

@@ -16,6 +16,7 @@ use core::ops::Div;
 /// Geometry of a Mecanum chassis, in the scalar `T` (`f64` by default; a
 /// target uses `Mecanum<f32>`, from [`Mecanum::cast`] on the host).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Mecanum<T: Real = f64> {
     /// Half wheel base (centre to axle, along x), m.
     pub lx_m: T,

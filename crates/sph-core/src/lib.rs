@@ -91,7 +91,7 @@ pub use dsmc_is::{
     DsmcIs, DsmcIsCoeffs, DsmcIsConfig, DSMC_MAX_SWITCHING_GAIN_V, DSMC_REACHING_POLE_PER_S,
 };
 pub use encoder::{wrap_diff_u16, wrap_diff_u32, CountTracker, Encoder, PAPER_COUNTS_PER_TURN};
-pub use error::{Error, Reason, Result};
+pub use error::{Capacity, Error, Reason, Result};
 pub use frame::FrameCoeffs;
 pub use friction::{
     FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput, ModelDrive,

@@ -13,6 +13,7 @@ pub const GRAVITY_M_S2: f64 = 9.80665;
 
 /// Parameters of `A/(s(s+B))·e^(−Ls)` in the motor frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Plant {
     /// Gain `A = K_m/J`, rad/(V·s²).
     pub a: f64,
@@ -55,6 +56,7 @@ impl Plant {
 
 /// Physical parameters of one motor + gear + wheel, motor frame (eq. 3–9).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct MotorPhysics {
     /// Torque per volt of motor + servo amplifier at the motor shaft `K_m`, N·m/V.
     pub torque_constant_nm_per_v: f64,

@@ -22,6 +22,7 @@ use crate::zoh::DiscreteModel;
 /// `Φ`, `Γ` of a full sample, and the weights of the two delayed inputs
 /// `u[k−whole]`, `u[k−whole−1]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ModelCoeffs<T> {
     /// `Φ₁₂ = ∂θ/∂ω0`, s.
     pub phi12: T,
@@ -88,11 +89,12 @@ impl<T: Real> ModelCoeffs<T> {
             return Err(Error::new("phi22", Reason::Unstable, self.phi22.to_f64()));
         }
         if self.samples() > n {
-            return Err(Error::new(
+            return Err(Error::exceeds_capacity(
                 "whole",
-                Reason::ExceedsCapacity,
                 // A small integer: exact in f32, so no soft-float conversion.
                 T::of_i32(self.whole.min(1 << 24) as i32).to_f64(),
+                self.samples(),
+                n,
             ));
         }
         Ok(())
@@ -102,6 +104,7 @@ impl<T: Real> ModelCoeffs<T> {
 /// The predictor's state: delay-free and delayed model of the same plant,
 /// with a delay line of capacity `N` samples (`⌈L0/Ts⌉ ≤ N`).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Predictor<T, const N: usize> {
     c: ModelCoeffs<T>,
     line: DelayLine<T, N>,
@@ -117,10 +120,11 @@ impl<T: Real, const N: usize> Predictor<T, N> {
     pub fn new(model: Plant, ts_s: f64) -> Result<Self> {
         let m = DiscreteModel::new(model, ts_s)?;
         if m.split.samples() > N {
-            return Err(Error::new(
+            return Err(Error::exceeds_capacity(
                 "delay_s",
-                Reason::ExceedsCapacity,
                 model.delay_s,
+                m.split.samples(),
+                N,
             ));
         }
         Self::from_coeffs(ModelCoeffs::of_model(&m))

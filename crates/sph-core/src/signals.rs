@@ -5,6 +5,7 @@ use crate::registry::registry;
 
 /// Internal signals of the last step, for logging and analysis.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Signals<T> {
     /// Reference θ*, rad.
     pub reference_rad: T,

@@ -21,6 +21,7 @@ use crate::zoh::DiscreteModel;
 
 /// The standard SP's run-time coefficients ([`Sp::from_coeffs`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpCoeffs<T> {
     /// Predictor, output limit, jump limit.
     pub frame: FrameCoeffs<T>,
@@ -46,6 +47,7 @@ impl<T: Real> SpCoeffs<T> {
 /// Standard SP with a delay line of `N` samples; `D` the design record
 /// kept (see [`SpH`](crate::SpH)).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Sp<T, const N: usize, D = SmithConfig> {
     design: D,
     frame: SmithFrame<T, N>,

@@ -61,6 +61,7 @@ use crate::zoh::DiscreteModel;
 
 /// Configuration of SP-F.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpFConfig {
     /// The model inside the predictor (A0, B0 and the model delay L0).
     pub model: Plant,
@@ -132,6 +133,7 @@ impl SpFConfig {
 
 /// SP-F's run-time coefficients ([`SpF::from_coeffs`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpFCoeffs<T> {
     /// Predictor, output limit, jump limit.
     pub frame: FrameCoeffs<T>,
@@ -171,6 +173,7 @@ impl<T: Real> SpFCoeffs<T> {
 /// SP-F with a delay line of `N` samples; `D` the design record kept (see
 /// [`SpH`](crate::SpH)).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpF<T, const N: usize, D = SpFConfig> {
     design: D,
     frame: SmithFrame<T, N>,

@@ -74,6 +74,7 @@ pub const IMPACT_ORDER: usize = 3;
 
 /// Configuration of SP-IMPACT.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpImpactConfig {
     /// The model inside the predictor (A0, B0 and the model delay L0).
     pub model: Plant,
@@ -162,6 +163,7 @@ impl SpImpactConfig {
 
 /// SP-IMPACT's run-time coefficients ([`SpImpact::from_coeffs`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpImpactCoeffs<T> {
     /// Predictor (its `whole` is also the estimator loop's), output limit,
     /// jump limit.
@@ -222,6 +224,7 @@ impl<T: Real> SpImpactCoeffs<T> {
 /// SP-IMPACT with a delay line of `N` samples; `D` the design record kept
 /// (see [`SpH`](crate::SpH)).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpImpact<T, const N: usize, D = SpImpactConfig> {
     design: D,
     frame: SmithFrame<T, N>,

@@ -55,6 +55,7 @@ use crate::zoh::DiscreteModel;
 
 /// Configuration of the earlier scheme.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpPidConfig {
     /// The model inside the predictor (with its delay).
     pub model: Plant,
@@ -122,6 +123,7 @@ impl SpPidConfig {
 
 /// The earlier scheme's run-time coefficients ([`SpPid::from_coeffs`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpPidCoeffs<T> {
     /// Predictor, command limit (the frame's limit), jump limit.
     pub frame: FrameCoeffs<T>,
@@ -174,6 +176,7 @@ impl<T: Real> SpPidCoeffs<T> {
 /// The earlier scheme with a delay line of `N` samples; `D` the design
 /// record kept (see [`SpH`](crate::SpH)).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpPid<T, const N: usize, D = SpPidConfig> {
     design: D,
     /// The frame; its limit is the command limit.

@@ -45,6 +45,7 @@ use crate::zoh::DiscreteModel;
 /// SP-H's run-time coefficients: everything [`SpH::from_coeffs`] needs.
 /// Plain data: a `const` of this type is a complete controller design.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpHCoeffs<T> {
     /// Predictor, output limit, jump limit.
     pub frame: FrameCoeffs<T>,
@@ -83,6 +84,7 @@ impl<T: Real> SpHCoeffs<T> {
 /// was designed from (the default, [`SpH::new`], host), or `()` when built
 /// from a coefficient record ([`SpH::from_coeffs`], target).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpH<T, const N: usize, D = SmithConfig> {
     design: D,
     frame: SmithFrame<T, N>,

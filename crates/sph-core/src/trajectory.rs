@@ -34,6 +34,7 @@ use core::ops::Div;
 /// assert!((t.position(5.25) - 0.5).abs() < 1e-6);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Trapezoid<T: Real = f64> {
     distance: T,
     sign: T,
@@ -49,6 +50,7 @@ pub struct Trapezoid<T: Real = f64> {
 /// ([`Trapezoid::from_coeffs`]). Units are the profile's (m, m/s, m/s² for
 /// travel; rad, rad/s, rad/s² for yaw); times in s.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct TrapezoidCoeffs<T> {
     /// The signed distance.
     pub distance: T,
@@ -208,6 +210,7 @@ impl<T: Real> Trapezoid<T> {
 /// assert!(th.iter().all(|a| (a - 75.0 / 0.038).abs() < 1e-3));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct BodyMove<T: Real = f64> {
     translation: Trapezoid<T>,
     rotation: Trapezoid<T>,
@@ -219,6 +222,7 @@ pub struct BodyMove<T: Real = f64> {
 /// The run-time parameters of a [`BodyMove`], as the host's design
 /// ([`BodyMove::coeffs`]) gives them to a target ([`BodyMove::from_coeffs`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct BodyMoveCoeffs<T> {
     /// The translation's profile, m.
     pub translation: TrapezoidCoeffs<T>,
@@ -348,6 +352,7 @@ impl<T: Real + Div<Output = T>> BodyMove<T> {
 /// counts plus a fraction, so the reference does not lose precision however
 /// long it runs. No `f64`, no libm, no division.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Shuttle<T: Real = f64> {
     legs: [BodyMove<T>; 2],
     kinematics: Mecanum<T>,

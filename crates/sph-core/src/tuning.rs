@@ -9,6 +9,7 @@ use crate::plant::Plant;
 /// Two desired closed-loop poles, 1/s.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Poles {
     /// Two real poles `p1, p2 < 0`.
     Real(f64, f64),
@@ -85,6 +86,7 @@ pub fn disturbance_scale(model: &Plant, kp: f64, model_delay_s: f64) -> f64 {
 
 /// Gains of the earlier scheme's PID `C = Kp + Ki/s + Kd·s/(1 + Tf·s)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct PidGains {
     /// Proportional, V/rad.
     pub kp: f64,

@@ -48,6 +48,7 @@ fn g2(x: f64) -> f64 {
 
 /// Free and forced response of `A/(s(s+B))` over one interval of length τ.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Interval {
     /// `∂θ(τ)/∂ω0 = e1(τ)`, s.
     pub phi12: f64,
@@ -81,6 +82,7 @@ impl Interval {
 /// stored as `whole = n−1, frac = 1`, so the oldest input used is always
 /// `u[k − samples()]`, with `samples() = ⌈L/Ts⌉`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct DelaySplit {
     /// Whole samples `n`.
     pub whole: usize,
@@ -131,6 +133,7 @@ impl DelaySplit {
 
 /// The exact discrete model of `A/(s(s+B))·e^(−Ls)` at sample time Ts.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct DiscreteModel {
     /// The plant that was discretised.
     pub plant: Plant,

@@ -132,6 +132,37 @@ fn a_record_that_cannot_be_a_design_is_refused() {
         (e.param, e.reason, e.value),
         ("whole", Reason::ExceedsCapacity, 2.0)
     );
+    assert_eq!(
+        e.capacity,
+        Some(sph_core::Capacity {
+            needed_samples: 3,
+            held_samples: 2
+        })
+    );
+    let msg = e.to_string();
+    assert!(
+        msg.contains("needs a delay line of 3 samples, but the line holds 2")
+            && msg.contains("the N of SpH<T, N>")
+            && msg.contains("delay-line-32")
+            && msg.contains("a longer sample time or a shorter model delay"),
+        "{msg}"
+    );
+    // The design path names the delay and counts the same samples.
+    let e = SpH::<f64, 2>::new(&sph_core::SmithConfig::paper_exact()).unwrap_err();
+    assert_eq!((e.param, e.value), ("delay_s", 0.0539));
+    assert_eq!(
+        e.capacity.map(|c| (c.needed_samples, c.held_samples)),
+        Some((3, 2))
+    );
+    // The motor: 0.12 s at 25 ms is 4.8 samples, 5 past inputs.
+    let mut cfg = sph_core::SmithConfig::paper_exact();
+    cfg.model.delay_s = 0.12;
+    let e = SpH::<f64, 4>::new(&cfg).unwrap_err();
+    assert_eq!(
+        e.capacity.map(|c| (c.needed_samples, c.held_samples)),
+        Some((5, 4))
+    );
+    assert!(SpH::<f64, 5>::new(&cfg).is_ok());
     assert!(SpH::<f32, 3, ()>::from_coeffs(&good).is_ok());
     // The value in the error is the field's, exactly.
     let mut k = good;
