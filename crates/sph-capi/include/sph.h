@@ -9,6 +9,13 @@
  *   cargo build -p sph-capi --release --target thumbv7em-none-eabihf \
  *       --no-default-features --features panic-handler      (Cortex-M4F, hard-float ABI)
  *
+ * Delay-line capacity: the controller holds sph_capacity() past inputs, 16 by
+ * default, 32 or 64 when the library is built with the cargo feature
+ * delay-line-32 or delay-line-64 (add `--features delay-line-32`). A model
+ * delay delay_s at sample time ts_s needs ceil(delay_s / ts_s) samples
+ * (sph_delay_samples); a longer one is SPH_ERR_EXCEEDS_CAPACITY. The state
+ * (SPH_STATE_SIZE) is the same size for every capacity.
+ *
  * Units: angles are motor-shaft radians (a wheel angle times the gear ratio),
  * voltages volts at the servo-amplifier input, times seconds.
  *
@@ -45,7 +52,7 @@ extern "C" {
 #define SPH_ERR_NOT_FINITE (-1)       /* a parameter is NaN or infinite */
 #define SPH_ERR_NOT_POSITIVE (-2)     /* a parameter must be > 0 */
 #define SPH_ERR_NEGATIVE (-3)         /* a parameter must be >= 0 */
-#define SPH_ERR_EXCEEDS_CAPACITY (-4) /* model delay needs more than 4 samples */
+#define SPH_ERR_EXCEEDS_CAPACITY (-4) /* model delay needs more than sph_capacity() samples */
 #define SPH_ERR_UNSTABLE (-5)         /* the design gives an unstable loop */
 #define SPH_ERR_OUT_OF_RANGE (-6)     /* a parameter is out of range */
 #define SPH_ERR_NULL_POINTER (-7)     /* a pointer argument is NULL */
@@ -79,7 +86,7 @@ typedef struct sph_sph {
 typedef struct sph_config {
     double a;                  /* model gain A0, rad/(V s^2) */
     double b;                  /* model pole B0, 1/s */
-    double delay_s;            /* model delay L0, s (at most 4 samples) */
+    double delay_s;            /* model delay L0, s (at most sph_capacity() samples) */
     double ts_s;               /* sample time, s */
     double kp;                 /* C(s) proportional gain, V/rad */
     double kd;                 /* C(s) derivative gain, V s/rad */
@@ -107,7 +114,7 @@ typedef struct sph_sph_coeffs {
     float ga_om;              /* predictor: weight of u[k-whole] on omega, rad/(V s) */
     float gb_th;              /* predictor: weight of u[k-whole-1] on theta, rad/V */
     float gb_om;              /* predictor: weight of u[k-whole-1] on omega, rad/(V s) */
-    uint32_t delay_whole;     /* whole samples of the model delay (<= 3) */
+    uint32_t delay_whole;     /* whole samples of the model delay (< sph_capacity()) */
     float output_limit_v;     /* SP-H's own output limit, V (> 0) */
     float max_increment_rad;  /* input stage's jump limit per sample, rad (INFINITY: none) */
     float kp;                 /* C(z) proportional gain, V/rad (> 0) */
@@ -160,6 +167,15 @@ typedef struct sph_fault {
 /* SPH_ABI_VERSION of the linked library. */
 uint32_t sph_abi_version(void);
 
+/* Samples the controller's delay line holds: 16, 32 or 64 (the library's
+ * delay-line-* build feature). */
+size_t sph_capacity(void);
+
+/* The samples a model delay of delay_s at sample time ts_s needs the delay
+ * line to hold, ceil(delay_s / ts_s), into *out: a design fits when
+ * *out <= sph_capacity(). Returns SPH_OK or SPH_ERR_*. */
+int32_t sph_delay_samples(double delay_s, double ts_s, uint32_t *out);
+
 /* sizeof(sph_sph_t) as the library sees it (SPH_STATE_SIZE). */
 size_t sph_sph_state_size(void);
 
@@ -188,7 +204,7 @@ int32_t sph_sph_coeffs(const sph_config_t *config, sph_sph_coeffs_t *out);
 /* Builds the controller into *state from run-time coefficients, with float
  * operations only (no double, no division, no libm): the same controller
  * sph_sph_init builds from the config they were computed from. The record is
- * checked (finite values, a delay within the 4-sample line, limits > 0, stable
+ * checked (finite values, a delay within sph_capacity(), limits > 0, stable
  * poles). Returns SPH_OK or SPH_ERR_*; on error the state is marked
  * uninitialised. */
 int32_t sph_sph_init_coeffs(sph_sph_t *state, const sph_sph_coeffs_t *coeffs);

@@ -57,6 +57,34 @@ pub extern "C" fn sph_abi_version() -> u32 {
     ABI_VERSION
 }
 
+/// `size_t sph_capacity(void)`: samples the controller's delay line holds
+/// ([`DELAY_LINE`](crate::DELAY_LINE): 16, or 32 / 64 with the
+/// `delay-line-32` / `delay-line-64` feature of the build).
+#[no_mangle]
+pub extern "C" fn sph_capacity() -> usize {
+    crate::DELAY_LINE
+}
+
+/// `int32_t sph_delay_samples(double delay_s, double ts_s, uint32_t *out)`:
+/// the samples a model delay of `delay_s` at sample time `ts_s` needs the
+/// delay line to hold, `⌈delay_s/ts_s⌉` (compare with `sph_capacity()`).
+///
+/// # Safety
+/// `out` is NULL or valid for writes of a `uint32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn sph_delay_samples(delay_s: f64, ts_s: f64, out: *mut u32) -> i32 {
+    if out.is_null() {
+        return code::NULL_POINTER;
+    }
+    match crate::delay_samples(delay_s, ts_s) {
+        Ok(n) => {
+            unsafe { out.write(n) };
+            code::OK
+        }
+        Err(e) => e,
+    }
+}
+
 /// `size_t sph_sph_state_size(void)`: `sizeof(sph_sph_t)` as Rust sees it.
 #[no_mangle]
 pub extern "C" fn sph_sph_state_size() -> usize {

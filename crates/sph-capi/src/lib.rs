@@ -1,6 +1,6 @@
 //! # sph-capi
 //!
-//! The C API of sph-core: SP-H (`SpH<f32, 4>`) followed by the friction
+//! The C API of sph-core: SP-H (`SpH<f32, DELAY_LINE>`) followed by the friction
 //! compensator of eq. 38 and saturation, behind an opaque state of fixed
 //! size that C code allocates itself (static, stack or heap: no allocator
 //! is used). The header is `include/sph.h`; build the static library with
@@ -13,6 +13,14 @@
 //!
 //! and link `libsph_capi.a` (host: add `-lpthread -ldl -lm`).
 //!
+//! **Delay-line capacity.** The controller's delay line holds
+//! [`DELAY_LINE`] samples, chosen when the library is built: 16 by
+//! default, 32 or 64 with the cargo feature `delay-line-32` or
+//! `delay-line-64` (the largest enabled wins). A model delay `L0` needs
+//! `⌈L0/Ts⌉` samples (0.12 s at 25 ms: 5); `sph_capacity()` reports the
+//! capacity of the linked library and `sph_delay_samples()` what a delay
+//! needs. The opaque state is [`STATE_SIZE`] bytes for every capacity.
+//!
 //! **Units.** Angles are motor-shaft radians, voltages volts, times seconds
 //! (sph-core's conventions: see its crate docs).
 //!
@@ -24,13 +32,21 @@ pub mod ffi;
 
 use core::mem::{align_of, size_of};
 use sph_core::{
-    Actuation, Drive, DriveCoeffs, Error, FaultKind, FaultStatus, FrameCoeffs, FrictionCoeffs,
-    FrictionParams, HCoeffs, HDiscretisation, InBand, KickModelInput, ModelCoeffs, PdCoeffs,
-    PdGains, Plant, Reason, Sample, Scheme, Signals, SmithConfig, SpH, SpHCoeffs,
+    Actuation, DelaySplit, Drive, DriveCoeffs, Error, FaultKind, FaultStatus, FrameCoeffs,
+    FrictionCoeffs, FrictionParams, HCoeffs, HDiscretisation, InBand, KickModelInput, ModelCoeffs,
+    PdCoeffs, PdGains, Plant, Reason, Sample, Scheme, Signals, SmithConfig, SpH, SpHCoeffs,
 };
 
-/// Delay-line capacity of the C API's controller, samples.
-pub const DELAY_LINE: usize = 4;
+/// Delay-line capacity of the C API's controller, samples
+/// (`sph_capacity()`): 16, or 32 / 64 with the `delay-line-32` /
+/// `delay-line-64` feature.
+pub const DELAY_LINE: usize = if cfg!(feature = "delay-line-64") {
+    64
+} else if cfg!(feature = "delay-line-32") {
+    32
+} else {
+    16
+};
 
 /// Size of the opaque C state `sph_sph_t`, bytes (`SPH_STATE_SIZE`).
 pub const STATE_SIZE: usize = 640;
@@ -55,7 +71,8 @@ pub mod code {
     pub const NOT_POSITIVE: i32 = -2;
     /// A parameter must be ≥ 0.
     pub const NEGATIVE: i32 = -3;
-    /// The model delay needs more than the 4-sample delay line.
+    /// The model delay needs more samples than the delay line holds
+    /// ([`DELAY_LINE`](crate::DELAY_LINE)).
     pub const EXCEEDS_CAPACITY: i32 = -4;
     /// The design gives an unstable loop.
     pub const UNSTABLE: i32 = -5;
@@ -190,7 +207,7 @@ pub struct Config {
     pub a: f64,
     /// Model pole B0, 1/s.
     pub b: f64,
-    /// Model delay L0, s (at most 4 samples).
+    /// Model delay L0, s (at most [`DELAY_LINE`] samples of `ts_s`).
     pub delay_s: f64,
     /// Sample time, s.
     pub ts_s: f64,
@@ -313,7 +330,7 @@ pub struct CoeffsC {
     pub gb_th: f32,
     /// Predictor: weight of `u[k−whole−1]` on ω, rad/(V·s).
     pub gb_om: f32,
-    /// Whole samples of the model delay (at most 3 for the 4-sample line).
+    /// Whole samples of the model delay (at most [`DELAY_LINE`] − 1).
     pub delay_whole: u32,
     /// SP-H's own output limit, V.
     pub output_limit_v: f32,
@@ -645,6 +662,15 @@ impl State {
 /// Bytes of [`State`] the controller really uses (the rest is padding).
 pub const USED_STATE_SIZE: usize = size_of::<Controller>();
 
+/// Past inputs a model delay of `delay_s` at sample time `ts_s` needs the
+/// delay line to hold, `⌈delay_s/ts_s⌉` (sph-core's [`DelaySplit`]
+/// rounding: a ratio within 1e-9 of an integer is that integer); errors are
+/// [`code`] values.
+pub fn delay_samples(delay_s: f64, ts_s: f64) -> core::result::Result<u32, i32> {
+    let split = DelaySplit::new(delay_s, ts_s).map_err(|e| error_code(&e))?;
+    u32::try_from(split.samples()).map_err(|_| code::EXCEEDS_CAPACITY)
+}
+
 /// The C result code of an sph-core error.
 pub fn error_code(e: &Error) -> i32 {
     match e.reason {
@@ -680,7 +706,11 @@ pub fn code_name(c: i32) -> &'static [u8] {
         code::NOT_FINITE => b"a parameter is not finite\0",
         code::NOT_POSITIVE => b"a parameter must be > 0\0",
         code::NEGATIVE => b"a parameter must be >= 0\0",
-        code::EXCEEDS_CAPACITY => b"the model delay exceeds the 4-sample delay line\0",
+        code::EXCEEDS_CAPACITY => {
+            b"the model delay needs more samples (sph_delay_samples) than the delay line holds \
+              (sph_capacity): build sph-capi with its delay-line-32 or delay-line-64 feature, \
+              or lengthen ts_s, or shorten delay_s\0"
+        }
         code::UNSTABLE => b"the design gives an unstable loop\0",
         code::OUT_OF_RANGE => b"a parameter is out of range\0",
         code::NULL_POINTER => b"a pointer argument is NULL\0",

@@ -172,6 +172,7 @@ static void test_layout(void) {
     check(sizeof(sph_sph_t) == SPH_STATE_SIZE, "sizeof(sph_sph_t) == SPH_STATE_SIZE");
     check(_Alignof(sph_sph_t) == 8, "_Alignof(sph_sph_t) == 8");
     check(sph_sph_state_used() <= SPH_STATE_SIZE, "state used <= SPH_STATE_SIZE");
+    check(sph_capacity() >= 16u, "sph_capacity() >= 16");
     check(sizeof(sph_config_t) == SPH_RUST_SIZEOF_CONFIG, "sizeof(sph_config_t)");
     check(sizeof(sph_sample_t) == SPH_RUST_SIZEOF_SAMPLE, "sizeof(sph_sample_t)");
     check(sizeof(sph_signals_t) == SPH_RUST_SIZEOF_SIGNALS, "sizeof(sph_signals_t)");
@@ -204,8 +205,29 @@ static void test_errors(void) {
     cfg.ts_s = 0.0;
     check_eq_i(sph_sph_init(&bad, &cfg), SPH_ERR_NOT_POSITIVE, "init with ts_s = 0");
     sph_config_paper_exact(&cfg);
+    cfg.delay_s = cfg.ts_s * (double)sph_capacity() + 0.01;
+    check_eq_i(sph_sph_init(&bad, &cfg), SPH_ERR_EXCEEDS_CAPACITY,
+               "init with a delay one sample beyond sph_capacity()");
+    {
+        uint32_t need = 0u;
+        check_eq_i(sph_delay_samples(cfg.delay_s, cfg.ts_s, &need), SPH_OK, "sph_delay_samples");
+        check(need == (uint32_t)sph_capacity() + 1u, "sph_delay_samples = capacity + 1");
+        check_eq_i(sph_delay_samples(0.12, 0.025, &need), SPH_OK, "sph_delay_samples(0.12, 0.025)");
+        check(need == 5u, "0.12 s at 25 ms needs 5 samples");
+        check_eq_i(sph_delay_samples(0.1, 0.025, NULL), SPH_ERR_NULL_POINTER,
+                   "sph_delay_samples(..., NULL)");
+    }
+    cfg.delay_s = cfg.ts_s * (double)sph_capacity();
+    check_eq_i(sph_sph_init(&bad, &cfg), SPH_OK, "init with a delay of exactly sph_capacity()");
+    sph_config_paper_exact(&cfg);
+    cfg.a = 500.0;
+    cfg.b = 8.0;
+    cfg.delay_s = 0.12;
+    cfg.output_limit_v = 12.0;
+    check_eq_i(sph_sph_init(&bad, &cfg), SPH_OK, "init with A = 500, B = 8, L = 0.12 s");
+    sph_config_paper_exact(&cfg);
     cfg.delay_s = 0.2;
-    check_eq_i(sph_sph_init(&bad, &cfg), SPH_ERR_EXCEEDS_CAPACITY, "init with an 8-sample delay");
+    check_eq_i(sph_sph_init(&bad, &cfg), SPH_OK, "init with an 8-sample delay");
     sph_config_paper_exact(&cfg);
     cfg.friction_in_band = 9;
     check_eq_i(sph_sph_init(&bad, &cfg), SPH_ERR_BAD_ENUM, "init with a bad in-band rule");
@@ -221,8 +243,9 @@ static void test_errors(void) {
         k.friction_in_band = 9;
         check_eq_i(sph_sph_init_coeffs(&bad, &k), SPH_ERR_BAD_ENUM, "init_coeffs with a bad rule");
         k = sph_paper_coeffs;
-        k.delay_whole = 7;
-        check_eq_i(sph_sph_init_coeffs(&bad, &k), SPH_ERR_EXCEEDS_CAPACITY, "init_coeffs with 8 samples");
+        k.delay_whole = (uint32_t)sph_capacity();
+        check_eq_i(sph_sph_init_coeffs(&bad, &k), SPH_ERR_EXCEEDS_CAPACITY,
+                   "init_coeffs with capacity + 1 samples");
         k = sph_paper_coeffs;
         k.h_a = 1.5f;
         check_eq_i(sph_sph_init_coeffs(&bad, &k), SPH_ERR_UNSTABLE, "init_coeffs with |h_a| > 1");
@@ -348,7 +371,9 @@ int main(void) {
     put_u((uint32_t)sph_sph_state_used());
     put(" used (");
     put_u((uint32_t)SPH_STATE_SIZE);
-    put(" reserved)\n");
+    put(" reserved); delay line: ");
+    put_u((uint32_t)sph_capacity());
+    put(" samples\n");
     platform_exit(failures != 0);
     return failures != 0;
 }
