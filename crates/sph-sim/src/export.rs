@@ -2,19 +2,60 @@
 //! drive as the plain records [`SpHCoeffs`] and [`DriveCoeffs`] (`f32`),
 //! written as Rust `const`s ([`rust_const`]) or as a C initialiser of
 //! `sph_sph_coeffs_t` ([`c_initialiser`], `crates/sph-capi/include/sph.h`).
-//! The target builds its controller from them with `SpH::from_coeffs` /
-//! `Drive::from_coeffs` (`sph_sph_init_coeffs` in C): no `f64`, no division,
-//! no libm there. Every number is written so that it reads back to the same
-//! `f32` bits; the design values it came from are listed in comments.
+//! The target builds its controller from them with `SpH::from_coeffs` and
+//! `Eq38Drive::eq38_from_coeffs` (`Drive::from_coeffs` for the
+//! `hold-load-pulse` rule; `sph_sph_init_coeffs` in C): no `f64`, no
+//! division, no libm there. Every number is written so that it reads back
+//! to the same `f32` bits; the design values it came from are listed in
+//! comments.
+//!
+//! Each record carries the delay line it needs (`*_DELAY_SAMPLES`), the
+//! sample period and the encoder's `*_RAD_PER_COUNT`. The Rust record adds
+//! two builders, `{prefix}_sph::<N>()` and `{prefix}_drive()` (lower case):
+//! the first fails the *build* when `N` is below the samples the record
+//! needs.
+//!
+//! ```
+//! // The committed export of the paper's design needs 3 samples.
+//! include!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/scenario/src/controller_coeffs.rs"));
+//! fn main() {
+//!     let sph = controller_sph::<3>().unwrap();
+//!     let drive = controller_drive().unwrap();
+//!     assert_eq!(CONTROLLER_DELAY_SAMPLES, 3);
+//!     # let _ = (sph, drive, CONTROLLER_TS_S, CONTROLLER_RAD_PER_COUNT);
+//! }
+//! ```
+//!
+//! ```compile_fail,E0080
+//! include!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/scenario/src/controller_coeffs.rs"));
+//! fn main() {
+//!     // A 2-sample line cannot hold the record's 3: the build fails.
+//!     let sph = controller_sph::<2>();
+//!     # let _ = (sph, controller_drive(), CONTROLLER_TS_S, CONTROLLER_RAD_PER_COUNT);
+//! }
+//! ```
 
 use std::fmt::Write as _;
 
 use sph_core::{
-    DelaySplit, DriveCoeffs, Error, FrictionParams, Reason, Result, SmithConfig, SpH, SpHCoeffs,
+    DelaySplit, DriveCoeffs, Error, FrictionParams, InBand, Reason, Result, SmithConfig, SpH,
+    SpHCoeffs,
 };
 
-/// Delay-line capacity of the C API's controller, samples.
-pub const C_DELAY_LINE: usize = 4;
+/// Delay-line capacity of the C API's controller as built by default
+/// (`cargo build -p sph-capi`), samples.
+pub const C_DELAY_LINE: usize = 16;
+
+/// The largest delay-line capacity the C API can be built with (its
+/// `delay-line-64` feature), samples: `--c` refuses records needing more.
+pub const C_DELAY_LINE_MAX: usize = 64;
+
+/// The C API's build features by the capacity they give, smallest first.
+const C_CAPACITY_FEATURES: [(usize, &str); 3] = [
+    (C_DELAY_LINE, "sph-capi's default build holds 16"),
+    (32, "build sph-capi with --features delay-line-32"),
+    (64, "build sph-capi with --features delay-line-64"),
+];
 
 /// What an export is made from: SP-H's design, its drive's friction
 /// compensator (None: none) and saturation.
@@ -26,6 +67,8 @@ pub struct ExportDesign {
     pub friction: Option<FrictionParams>,
     /// The drive's saturation, V.
     pub drive_limit_v: f64,
+    /// One encoder count at the motor shaft, rad (`2π/counts_per_turn`).
+    pub rad_per_count: f64,
 }
 
 impl ExportDesign {
@@ -37,6 +80,17 @@ impl ExportDesign {
             smith,
             friction: Some(FrictionParams::paper(sph_core::InBand::HoldLoad)),
             drive_limit_v: smith.output_limit_v,
+            rad_per_count: sph_core::Encoder::paper().rad_per_count(),
+        }
+    }
+
+    /// The drive type and constructor the target uses for this record:
+    /// `Eq38Drive` (eq. 38 without the `hold-load-pulse` rule's code, the
+    /// firmware's) unless that rule is chosen, which needs the full `Drive`.
+    fn drive_path(&self) -> (&'static str, &'static str) {
+        match self.friction {
+            Some(f) if f.in_band == InBand::HoldLoadPulse => ("Drive", "Drive::from_coeffs"),
+            _ => ("Eq38Drive", "Eq38Drive::eq38_from_coeffs"),
         }
     }
 
@@ -54,10 +108,16 @@ impl ExportDesign {
         let split = DelaySplit::new(c.model.delay_s, c.ts_s)?;
         // The H design as SP-H implements it (k from the implemented delay).
         let h = SpH::<f64, 1024>::new(c)?.h_design();
+        // An exact multiple is stored as (n − 1) + 1: print it as n.
+        let samples = if split.frac == 0.0 || split.frac == 1.0 {
+            format!("{} samples", split.samples())
+        } else {
+            format!("({} + {:.6}) samples", split.whole, split.frac)
+        };
         let mut v = vec![
             format!(
-                "model: A0 = {} rad/(V·s²), B0 = {} 1/s, L0 = {} s = ({} + {:.6}) samples",
-                c.model.a, c.model.b, c.model.delay_s, split.whole, split.frac
+                "model: A0 = {} rad/(V·s²), B0 = {} 1/s, L0 = {} s = {samples}",
+                c.model.a, c.model.b, c.model.delay_s
             ),
             format!("sample time Ts = {} s", c.ts_s),
             format!(
@@ -77,6 +137,11 @@ impl ExportDesign {
             ),
             None => format!("drive: no friction compensator; saturation ±{} V", self.drive_limit_v),
         });
+        v.push(format!(
+            "encoder: {} rad per count ({} counts per turn)",
+            self.rad_per_count,
+            (std::f64::consts::TAU / self.rad_per_count).round()
+        ));
         Ok(v)
     }
 }
@@ -106,12 +171,18 @@ fn c_f32(x: f32) -> String {
 /// Rust source defining `pub const {PREFIX}_SPH: sph_core::SpHCoeffs<f32>`,
 /// `pub const {PREFIX}_DRIVE: sph_core::DriveCoeffs<f32>`, `pub const
 /// {PREFIX}_DELAY_SAMPLES: usize` (the smallest delay line that holds the
-/// model's delay) and `pub const {PREFIX}_TS_S: f64` (the sample period),
-/// with the design in comments. `prefix` must be an
-/// upper-case Rust identifier.
+/// model's delay), `pub const {PREFIX}_TS_S: f64` (the sample period),
+/// `pub const {PREFIX}_RAD_PER_COUNT: f32` (the encoder the band was
+/// computed for) and the builders `{prefix}_sph::<N>()` (SP-H with a line
+/// of `N`; an `N` below `{PREFIX}_DELAY_SAMPLES` fails the build) and
+/// `{prefix}_drive()`, with the design in comments. Every item allows
+/// `dead_code`, so a firmware that uses part of the record builds without
+/// warnings. `prefix` must be an upper-case Rust identifier.
 pub fn rust_const(design: &ExportDesign, prefix: &str) -> Result<String> {
     let (k, d, samples) = design.coeffs()?;
     let m = &k.frame.model;
+    let lower = prefix.to_lowercase();
+    let (drive_ty, drive_new) = design.drive_path();
     let mut s = String::new();
     let w = &mut s;
     // Writing into a String cannot fail.
@@ -125,7 +196,11 @@ pub fn rust_const(design: &ExportDesign, prefix: &str) -> Result<String> {
     );
     let _ = writeln!(
         w,
-        "// `Drive::from_coeffs` (no f64, no division, no libm on the target)."
+        "// `{drive_new}` (no f64, no division, no libm on the target),"
+    );
+    let _ = writeln!(
+        w,
+        "// or the builders `{lower}_sph::<N>()` and `{lower}_drive()` below."
     );
     let _ = writeln!(w, "// Design:");
     for l in design.design_lines()? {
@@ -136,18 +211,31 @@ pub fn rust_const(design: &ExportDesign, prefix: &str) -> Result<String> {
         w,
         "/// The sample period the coefficients are designed for, s."
     );
+    let _ = writeln!(w, "#[allow(dead_code)]");
     let _ = writeln!(w, "pub const {prefix}_TS_S: f64 = {:?};", design.smith.ts_s);
     let _ = writeln!(w);
     let _ = writeln!(
         w,
         "/// Past inputs the predictor reads: the delay line must hold at least this many."
     );
+    let _ = writeln!(w, "#[allow(dead_code)]");
     let _ = writeln!(w, "pub const {prefix}_DELAY_SAMPLES: usize = {samples};");
+    let _ = writeln!(w);
+    let _ = writeln!(
+        w,
+        "/// One encoder count at the motor shaft, rad (the friction band was computed with it)."
+    );
+    let _ = writeln!(w, "#[allow(dead_code, clippy::approx_constant)]");
+    let _ = writeln!(
+        w,
+        "pub const {prefix}_RAD_PER_COUNT: f32 = {};",
+        rust_f32(design.rad_per_count as f32)
+    );
     let _ = writeln!(w);
     let _ = writeln!(w, "/// SP-H's run-time coefficients.");
     let _ = writeln!(
         w,
-        "#[allow(clippy::approx_constant)] // exact f32 bits, not a rounded π"
+        "#[allow(dead_code, clippy::approx_constant)] // exact f32 bits, not a rounded π"
     );
     let _ = writeln!(
         w,
@@ -195,7 +283,7 @@ pub fn rust_const(design: &ExportDesign, prefix: &str) -> Result<String> {
     let _ = writeln!(w, "/// The drive's run-time coefficients.");
     let _ = writeln!(
         w,
-        "#[allow(clippy::approx_constant)] // exact f32 bits, not a rounded π"
+        "#[allow(dead_code, clippy::approx_constant)] // exact f32 bits, not a rounded π"
     );
     let _ = writeln!(
         w,
@@ -221,24 +309,66 @@ pub fn rust_const(design: &ExportDesign, prefix: &str) -> Result<String> {
     }
     let _ = writeln!(w, "    limit_v: {},", rust_f32(d.limit_v));
     let _ = writeln!(w, "}};");
+    let _ = writeln!(w);
+    let _ = writeln!(
+        w,
+        "/// SP-H from [`{prefix}_SPH`] with a delay line of `N` samples. An `N` below"
+    );
+    let _ = writeln!(
+        w,
+        "/// [`{prefix}_DELAY_SAMPLES`] fails the build (a `const` assertion), not the run."
+    );
+    let _ = writeln!(w, "#[allow(dead_code)]");
+    let _ = writeln!(
+        w,
+        "pub fn {lower}_sph<const N: usize>() -> sph_core::Result<sph_core::SpH<f32, N, ()>> {{"
+    );
+    let _ = writeln!(w, "    const {{");
+    let _ = writeln!(
+        w,
+        "        assert!(N >= {prefix}_DELAY_SAMPLES, \"the delay line N is shorter than {prefix}_DELAY_SAMPLES\")"
+    );
+    let _ = writeln!(w, "    }};");
+    let _ = writeln!(w, "    sph_core::SpH::from_coeffs(&{prefix}_SPH)");
+    let _ = writeln!(w, "}}");
+    let _ = writeln!(w);
+    let _ = writeln!(w, "/// The drive from [`{prefix}_DRIVE`].");
+    let _ = writeln!(w, "#[allow(dead_code)]");
+    let _ = writeln!(
+        w,
+        "pub fn {lower}_drive() -> sph_core::Result<sph_core::{drive_ty}<f32>> {{"
+    );
+    let _ = writeln!(w, "    sph_core::{drive_new}(&{prefix}_DRIVE)");
+    let _ = writeln!(w, "}}");
     Ok(s)
 }
 
 /// C source defining `static const sph_sph_coeffs_t {name}` (see
-/// `sph.h`), with the design in comments. `name` must be a C identifier.
-/// Refused (`delay_s`, exceeds capacity) if the model's delay needs more
-/// than the C API's 4-sample line, and (`kick_model_input`, out of range)
-/// for [`KickModelInput::Plant`](sph_core::KickModelInput::Plant), which
-/// the C API's drive does not run.
+/// `sph.h`) and the macros `{NAME}_DELAY_SAMPLES` (the delay line it needs:
+/// check it against `sph_capacity()`), `{NAME}_TS_S` and
+/// `{NAME}_RAD_PER_COUNT` (`NAME`: `name` in upper case), with the design in
+/// comments. `name` must be a C identifier. Refused (`delay_s`, exceeds
+/// capacity, with the samples needed and held) if the model's delay needs
+/// more than the largest line the C API can be built with
+/// ([`C_DELAY_LINE_MAX`]), and (`kick_model_input`, out of range) for
+/// [`KickModelInput::Plant`](sph_core::KickModelInput::Plant), which the C
+/// API's drive does not run. A record beyond the default build's
+/// [`C_DELAY_LINE`] says which build feature it needs.
 pub fn c_initialiser(design: &ExportDesign, name: &str) -> Result<String> {
     let (k, d, samples) = design.coeffs()?;
-    if samples > C_DELAY_LINE {
-        return Err(Error::new(
+    if samples > C_DELAY_LINE_MAX {
+        return Err(Error::exceeds_capacity(
             "delay_s",
-            Reason::ExceedsCapacity,
             design.smith.model.delay_s,
+            samples,
+            C_DELAY_LINE_MAX,
         ));
     }
+    let build = C_CAPACITY_FEATURES
+        .iter()
+        .find(|(n, _)| samples <= *n)
+        .map_or("build sph-capi with --features delay-line-64", |(_, f)| *f);
+    let upper = name.to_uppercase();
     let m = &k.frame.model;
     let f = d.friction;
     // The C API's drive models the minimum-kick row with `V_r` only.
@@ -263,6 +393,8 @@ pub fn c_initialiser(design: &ExportDesign, name: &str) -> Result<String> {
         " * its drive as run-time coefficients for sph_sph_init_coeffs (float only: no"
     );
     let _ = writeln!(w, " * double, no division, no libm on the target).");
+    let _ = writeln!(w, " * Needs a delay line of {samples} samples: {build}");
+    let _ = writeln!(w, " * (sph_capacity() >= {upper}_DELAY_SAMPLES).");
     let _ = writeln!(w, " * Design:");
     for l in design.design_lines()? {
         let _ = writeln!(w, " * - {l}");
@@ -272,6 +404,26 @@ pub fn c_initialiser(design: &ExportDesign, name: &str) -> Result<String> {
         let _ = writeln!(w, "#include <math.h> /* INFINITY */");
     }
     let _ = writeln!(w, "#include \"sph.h\"");
+    let _ = writeln!(w);
+    let _ = writeln!(
+        w,
+        "/* Past inputs the predictor reads: sph_capacity() must be at least this. */"
+    );
+    let _ = writeln!(w, "#define {upper}_DELAY_SAMPLES {samples}u");
+    let _ = writeln!(
+        w,
+        "/* The sample period the coefficients are designed for, s. */"
+    );
+    let _ = writeln!(w, "#define {upper}_TS_S {:?}", design.smith.ts_s);
+    let _ = writeln!(
+        w,
+        "/* One encoder count at the motor shaft, rad (sph_sph_step_counts' rad_per_count). */"
+    );
+    let _ = writeln!(
+        w,
+        "#define {upper}_RAD_PER_COUNT {}",
+        c_f32(design.rad_per_count as f32)
+    );
     let _ = writeln!(w);
     let _ = writeln!(w, "static const sph_sph_coeffs_t {name} = {{");
     let fields: [(&str, String, &str); 21] = [
@@ -426,12 +578,37 @@ mod tests {
     #[test]
     fn a_delay_beyond_the_c_line_is_refused() {
         let mut d = ExportDesign::paper();
-        d.smith.model.delay_s = 0.2; // 8 samples
+        d.smith.model.delay_s = 2.0; // 80 samples of 25 ms
         let e = c_initialiser(&d, "x").unwrap_err();
         assert_eq!((e.param, e.reason), ("delay_s", Reason::ExceedsCapacity));
+        assert_eq!(
+            e.capacity,
+            Some(sph_core::Capacity {
+                needed_samples: 80,
+                held_samples: C_DELAY_LINE_MAX
+            })
+        );
+        let msg = e.to_string();
+        assert!(
+            msg.contains("needs a delay line of 80 samples, but the line holds 64"),
+            "{msg}"
+        );
         assert!(rust_const(&d, "X")
             .unwrap()
-            .contains("X_DELAY_SAMPLES: usize = 8;"));
+            .contains("X_DELAY_SAMPLES: usize = 80;"));
+        // 0.2 s = 8 samples: the default build holds it; 0.5 s = 20
+        // samples needs the delay-line-32 build, and says so.
+        d.smith.model.delay_s = 0.2;
+        let c = c_initialiser(&d, "x").unwrap();
+        assert!(c.contains("#define X_DELAY_SAMPLES 8u") && c.contains("default build holds 16"));
+        assert!(c.contains("= 8 samples\n"), "{c}");
+        d.smith.model.delay_s = 0.5;
+        let c = c_initialiser(&d, "x").unwrap();
+        assert!(c.contains("#define X_DELAY_SAMPLES 20u") && c.contains("delay-line-32"));
+        // The paper preset's 2-sample delay prints as 2 samples.
+        d.smith = SmithConfig::paper();
+        let r = rust_const(&d, "X").unwrap();
+        assert!(r.contains("L0 = 0.05 s = 2 samples\n"), "{r}");
         let mut nf = ExportDesign::paper();
         nf.friction = None;
         assert!(rust_const(&nf, "X").unwrap().contains("friction: None,"));

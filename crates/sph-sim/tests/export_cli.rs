@@ -50,14 +50,36 @@ fn export_writes_the_records_the_targets_build_from() {
     // 0.06 s = 2.4 samples of 25 ms: whole = 2.
     assert!(text.contains(".delay_whole = 2u,"), "{text}");
 
+    // 0.5 s = 20 samples: beyond the default C build's 16, within the
+    // delay-line-32 build's, and the record says so.
+    let long = dir.join("long.toml");
+    std::fs::write(
+        &long,
+        "[model]\nsource = \"identified\"\na = 1500.0\nb = 18.0\ndelay_s = 0.5\nlambda_s = 0.05\n",
+    )
+    .unwrap();
+    let c = sph_sim(&["export", long.to_str().unwrap(), "--c"]);
+    assert!(c.status.success(), "{}", String::from_utf8_lossy(&c.stderr));
+    let text = String::from_utf8(c.stdout).unwrap();
+    assert!(
+        text.contains("#define SPH_COEFFS_DELAY_SAMPLES 20u")
+            && text.contains("--features delay-line-32"),
+        "{text}"
+    );
+    // 0.9 s at 10 ms = 90 samples: beyond every C build (64).
     let far = dir.join("far.toml");
     std::fs::write(
         &far,
-        "[model]\nsource = \"identified\"\na = 1500.0\nb = 18.0\ndelay_s = 0.2\nlambda_s = 0.05\n",
+        "controller.ts_s = 0.01\n[model]\nsource = \"identified\"\na = 1500.0\nb = 18.0\ndelay_s = 0.9\nlambda_s = 0.05\n",
     )
     .unwrap();
     let refused = sph_sim(&["export", far.to_str().unwrap(), "--c"]);
     assert!(!refused.status.success());
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("delay_s"));
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        err.contains("delay_s = 0.9 needs a delay line of 90 samples, but the line holds 64")
+            && err.contains("a longer sample time or a shorter model delay"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

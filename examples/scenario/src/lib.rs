@@ -101,8 +101,6 @@ impl ScenarioConfig {
 // `SPH_CONTROLLER_COEFFS` names at build time; see build.rs).
 include!(concat!(env!("OUT_DIR"), "/controller_coeffs.rs"));
 
-const _: () = assert!(CONTROLLER_DELAY_SAMPLES <= DELAY_LINE);
-
 /// Builds the firmware's controller from the exported record: SP-H
 /// ([`CONTROLLER_SPH`]) and the drive ([`CONTROLLER_DRIVE`]: eq. 38 with
 /// [`sph_core::InBand::HoldLoad`], ±8.7 V for the paper's record). No `f64`, no
@@ -111,10 +109,9 @@ const _: () = assert!(CONTROLLER_DELAY_SAMPLES <= DELAY_LINE);
 /// Out of line so a minimal firmware can measure the construction code.
 #[inline(never)]
 pub fn build_controller() -> Result<(Controller, Eq38Drive<f32>)> {
-    Ok((
-        Controller::from_coeffs(&CONTROLLER_SPH)?,
-        Eq38Drive::eq38_from_coeffs(&CONTROLLER_DRIVE)?,
-    ))
+    // `controller_sph::<DELAY_LINE>` fails the build if the record needs a
+    // longer line than DELAY_LINE (CONTROLLER_DELAY_SAMPLES).
+    Ok((controller_sph::<DELAY_LINE>()?, controller_drive()?))
 }
 
 /// One encoder pulse of the paper's encoder, rad at the motor (π/2).

@@ -19,6 +19,7 @@ pub(crate) fn export(o: &mut String, a: ExportArgs) -> Result<()> {
         smith: s.smith_config()?,
         friction: drive.friction().map(|f| f.params()),
         drive_limit_v: drive.saturation().limit_v(),
+        rad_per_count: s.encoder()?.rad_per_count(),
     };
     let text = if a.rust {
         sph_sim::export::rust_const(&design, "CONTROLLER")
