@@ -28,7 +28,14 @@ pub(crate) fn core_err_renamed(e: sph_core::Error, renames: &[(&str, &str)]) -> 
         .find(|(c, _)| *c == e.param)
         .map_or(e.param, |(_, p)| *p);
     let mut msg = format!("{} = {} {}", param, e.value, e.reason.as_str());
-    if e.reason == sph_core::Reason::ExceedsCapacity {
+    if let Some(c) = e.capacity {
+        // The samples needed, the samples held and the fixes.
+        msg = format!(
+            "{param} = {} needs a delay line of {} samples, but the bindings' line holds {}: \
+             use a longer sample time ts or a shorter delay",
+            e.value, c.needed_samples, c.held_samples
+        );
+    } else if e.reason == sph_core::Reason::ExceedsCapacity {
         msg.push_str(&format!(
             " (the bindings' delay line holds at most {} samples of ts)",
             crate::controllers::CAPACITY
