@@ -84,6 +84,26 @@ impl ExportDesign {
         }
     }
 
+    /// SP-H as scenario `s` configures it and its drive (friction
+    /// compensator and saturation, as for `sp-h`), with the scenario's
+    /// encoder. With `friction.in_band = "auto"` the record gets the
+    /// target's default rule, `hold-load` (sph-core's `InBand::default()`,
+    /// the C API's presets), not the simulator's `hold-load-pulse`: set the
+    /// rule to export another.
+    pub fn of_scenario(s: &crate::Scenario) -> crate::Result<Self> {
+        let mut s = s.clone();
+        if s.friction.in_band == crate::InBandChoice::Auto {
+            s.friction.in_band = crate::InBandChoice::HoldLoad;
+        }
+        let drive = s.motor_drive("sp-h")?;
+        Ok(ExportDesign {
+            smith: s.smith_config()?,
+            friction: drive.friction().map(|f| f.params()),
+            drive_limit_v: drive.saturation().limit_v(),
+            rad_per_count: s.encoder()?.rad_per_count(),
+        })
+    }
+
     /// The drive type and constructor the target uses for this record:
     /// `Eq38Drive` (eq. 38 without the `hold-load-pulse` rule's code, the
     /// firmware's) unless that rule is chosen, which needs the full `Drive`.
@@ -621,12 +641,24 @@ mod tests {
     }
 
     /// The committed exports (the firmware and board examples' Rust const,
-    /// the C test's initialiser) are this module's output for the paper's design;
+    /// the C test's initialiser) are this module's output for the paper's
+    /// design, the template's and the C example's for
+    /// `examples/template/motor.toml`;
     /// `SPH_BLESS=1 cargo test -p sph-sim --lib export` rewrites them.
     #[test]
     fn committed_exports_are_current() {
         let d = ExportDesign::paper();
+        let motor = crate::Scenario::from_path(&repo("examples/template/motor.toml")).unwrap();
+        let m = ExportDesign::of_scenario(&motor).unwrap();
         for (rel, text) in [
+            (
+                "examples/template/src/controller_coeffs.rs",
+                rust_const(&m, "CONTROLLER").unwrap(),
+            ),
+            (
+                "examples/c/motor_coeffs.h",
+                c_initialiser(&m, "sph_coeffs").unwrap(),
+            ),
             (
                 "examples/scenario/src/controller_coeffs.rs",
                 rust_const(&d, "CONTROLLER").unwrap(),

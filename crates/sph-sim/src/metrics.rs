@@ -189,7 +189,7 @@ pub fn compute(scenario: &Scenario, scheme: &str, series: &Series) -> Result<Met
     m.max_error_mm = e.iter().copied().fold(0.0, f64::max);
     m.hold_band_mm = window.iter().map(|&k| e[k]).fold(0.0, f64::max);
 
-    let sat = scenario.motor.saturation_v;
+    let sat = scenario.motor.supply_v;
     let saturated: usize = series
         .motors
         .iter()

@@ -15,15 +15,17 @@ impl Scenario {
         s.validate()?;
         let m = &s.motor;
         let sp = &s.spread;
+        // The physical constants, or those derived from `motor.a`, `motor.b`.
+        let p = s.motor_physics()?;
         let motor = |i: usize| {
-            let km = m.torque_constant_nm_per_v * sp.torque_constant_scale[i];
+            let km = p.torque_constant_nm_per_v * sp.torque_constant_scale[i];
             MotorModel {
                 torque_constant_nm_per_v: km,
-                rotor_inertia_kg_m2: m.rotor_inertia_kg_m2 * sp.rotor_inertia_scale[i],
-                viscous_nm_s_per_rad: m.viscous_nm_s_per_rad * sp.viscous_scale[i],
+                rotor_inertia_kg_m2: p.rotor_inertia_kg_m2 * sp.rotor_inertia_scale[i],
+                viscous_nm_s_per_rad: p.viscous_nm_s_per_rad * sp.viscous_scale[i],
                 stiction_nm: km * m.stiction_v * sp.stiction_scale[i],
                 coulomb_nm: km * m.coulomb_v * sp.coulomb_scale[i],
-                saturation_v: m.saturation_v,
+                saturation_v: m.supply_v,
                 delay_s: m.delay_s + sp.delay_offset_s[i],
             }
         };

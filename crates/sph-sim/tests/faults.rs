@@ -164,7 +164,7 @@ fn a_one_second_stall_saturates_nothing_and_the_wheels_end_in_band() {
         assert_eq!(fl.speed_rad_s[k], 0.0);
         assert_eq!(fl.angle_rad[k], fl.angle_rad[at(4.0) + 1]);
     }
-    let sat = r.scenario.motor.saturation_v;
+    let sat = r.scenario.motor.supply_v;
     // A blocked motor's load is what it is driven with: |d̂| stays within
     // the ±8.7 V the drive can apply, and H's output (d̂ through the
     // filter's transient) within twice that: nothing integrates the

@@ -69,31 +69,93 @@ impl Scenario {
         Ok(1e3 * m.wheel_radius_m * self.encoder()?.rad_per_count() / m.gear_ratio)
     }
 
+    /// The nominal motor's physical constants: as given, or — with
+    /// `motor.a > 0` — the rotor inertia `J_m = K_m/A − M·R²/(4n²)` and
+    /// viscous friction `ν = B·K_m/A` that make the plant at the scenario's
+    /// total mass `M` exactly `(motor.a, motor.b)` (eq. 7), with the given
+    /// `K_m`, gear and wheel. Refused, naming `motor.a`, if that inertia is
+    /// not positive (the robot alone would be slower than `A` says).
+    pub fn motor_physics(&self) -> Result<MotorPhysics> {
+        let m = &self.motor;
+        let (j_m, nu) = if m.a > 0.0 {
+            let j = m.torque_constant_nm_per_v / m.a;
+            let r = m.wheel_radius_m;
+            let n = m.gear_ratio;
+            let j_m = j - self.total_mass_kg() * r * r / (4.0 * n * n);
+            if !(j_m > 0.0 && j_m.is_finite()) {
+                return Err(Error::key(
+                    "motor.a",
+                    format!(
+                        "A = {} rad/(V·s²) needs a rotor inertia K_m/A − M·R²/(4n²) > 0 \
+                         (got {j_m:e} kg·m²): lower motor.a or raise \
+                         motor.torque_constant_nm_per_v",
+                        m.a
+                    ),
+                ));
+            }
+            (j_m, m.b * j)
+        } else {
+            (m.rotor_inertia_kg_m2, m.viscous_nm_s_per_rad)
+        };
+        MotorPhysics::new(
+            m.torque_constant_nm_per_v,
+            j_m,
+            nu,
+            m.gear_ratio,
+            m.wheel_radius_m,
+        )
+        .map_err(|e| Error::core("motor", e))
+    }
+
+    /// Writes what other keys imply into the keys that hold it, so the
+    /// scenario reads and writes one set of values: with `motor.a > 0`, the
+    /// derived `motor.rotor_inertia_kg_m2` and `motor.viscous_nm_s_per_rad`;
+    /// with `model.source = "physics"`, `model.delay_s = motor.delay_s`.
+    pub(crate) fn normalise(&mut self) -> Result<()> {
+        if self.motor.a > 0.0 {
+            let p = self.motor_physics()?;
+            self.motor.rotor_inertia_kg_m2 = p.rotor_inertia_kg_m2;
+            self.motor.viscous_nm_s_per_rad = p.viscous_nm_s_per_rad;
+        }
+        if self.model.source == ModelSource::Physics {
+            self.model.delay_s = self.motor.delay_s;
+        }
+        Ok(())
+    }
+
+    /// The controller's own output limit, V: `controller.output_limit_v`,
+    /// or the supply `motor.supply_v` when that is 0.
+    pub fn controller_limit_v(&self) -> f64 {
+        match self.controller.output_limit_v {
+            v if v > 0.0 => v,
+            _ => self.motor.supply_v,
+        }
+    }
+
     /// The design each motor's controller is built from: the model of
-    /// `model.source` (the nominal motor at `controller.model_mass_kg`, or the
-    /// identified `model.a`, `model.b`, `model.delay_s`), with the model delay
-    /// of `controller.model`, the paper's tuning (double pole at −B0/2,
-    /// λ = `model.lambda_s`, Tustin H), output limit `motor.saturation_v`.
+    /// `model.source` (`physics`: the plain motor `(motor.a, motor.b)`, or
+    /// the nominal motor's constants at `controller.model_mass_kg`;
+    /// `identified`: `model.a`, `model.b`, `model.delay_s`), with the model
+    /// delay of `controller.model` (`exact`: `motor.delay_s`, or
+    /// `model.delay_s` for an identified model), the paper's tuning (double
+    /// pole at −B0/2, λ = `model.lambda_s`, Tustin H), output limit
+    /// [`controller_limit_v`](Self::controller_limit_v).
     pub fn smith_config(&self) -> Result<SmithConfig> {
         let m = &self.motor;
         let c = &self.controller;
         let plant = match self.model.source {
             ModelSource::Physics => {
-                let physics = MotorPhysics::new(
-                    m.torque_constant_nm_per_v,
-                    m.rotor_inertia_kg_m2,
-                    m.viscous_nm_s_per_rad,
-                    m.gear_ratio,
-                    m.wheel_radius_m,
-                )
-                .map_err(|e| Error::core("motor", e))?;
                 let delay = match c.model {
                     ModelPreset::Exact => m.delay_s,
                     ModelPreset::Paper => 2.0 * c.ts_s,
                 };
-                physics
-                    .plant(c.model_mass_kg, delay)
-                    .map_err(|e| Error::core("controller", e))?
+                if m.a > 0.0 {
+                    Plant::new(m.a, m.b, delay).map_err(|e| Error::core("motor", e))?
+                } else {
+                    self.motor_physics()?
+                        .plant(c.model_mass_kg, delay)
+                        .map_err(|e| Error::core("controller", e))?
+                }
             }
             ModelSource::Identified => {
                 let delay = match c.model {
@@ -107,7 +169,7 @@ impl Scenario {
         let mut cfg =
             SmithConfig::exact(plant, c.ts_s).map_err(|e| Error::core("controller", e))?;
         cfg.lambda_s = self.model.lambda_s;
-        cfg.output_limit_v = m.saturation_v;
+        cfg.output_limit_v = self.controller_limit_v();
         Ok(cfg)
     }
 
@@ -135,7 +197,7 @@ impl Scenario {
 
     /// One motor's drive for `scheme`: friction compensator and saturation.
     pub fn motor_drive(&self, scheme: &str) -> Result<Drive<f64>> {
-        Drive::new(self.friction_params(scheme)?, self.motor.saturation_v)
+        Drive::new(self.friction_params(scheme)?, self.motor.supply_v)
             .map_err(|e| Error::core("friction", e))
     }
 }

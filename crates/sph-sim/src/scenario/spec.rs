@@ -39,9 +39,28 @@ pub struct RobotSpec {
 
 /// The nominal motor, shared by all four (see [`Spread`] for per-motor
 /// differences). Motor-shaft frame.
+///
+/// The motor is given either by its physical constants (`K_m`, `J_m`, `ν`,
+/// gear, wheel: the plant then follows from the robot's mass, eq. 7) or,
+/// plainly, by its plant `A`, `B` (`a`, `b`, e.g. from a datasheet or a
+/// step test of the loaded motor): with `a > 0`, `J_m` and `ν` are derived
+/// so that the plant at the scenario's total mass is exactly `(a, b)`, and
+/// the controller's model is `(a, b, delay_s)` (the `physics` model source;
+/// `controller.model_mass_kg` is then not used). Giving `a`, `b` and a
+/// different `rotor_inertia_kg_m2` or `viscous_nm_s_per_rad` is an error.
+///
+/// `delay_s` is the one delay: the plant's, and the model's (with
+/// `controller.model = "exact"`); `model.delay_s` is read only with
+/// `model.source = "identified"`. `saturation_v` is read as the old name of
+/// `supply_v`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MotorSpec {
+    /// Plant gain `A = K_m/J` at the motor shaft with the whole robot on it,
+    /// rad/(V·s²); 0 (the default): from the physical constants.
+    pub a: f64,
+    /// Plant pole `B = ν/J`, 1/s (read with `a > 0`; must be 0 otherwise).
+    pub b: f64,
     /// Torque per volt of motor + servo amplifier `K_m`, N·m/V.
     pub torque_constant_nm_per_v: f64,
     /// Rotor + gear inertia `J_m` at the motor shaft, kg·m².
@@ -56,8 +75,8 @@ pub struct MotorSpec {
     pub stiction_v: f64,
     /// Coulomb friction `V_f^K` as an equivalent voltage, V (0.2898).
     pub coulomb_v: f64,
-    /// Saturation of the amplifier input, V (8.7).
-    pub saturation_v: f64,
+    /// Supply: the drive's saturation of the amplifier input, ±V (8.7).
+    pub supply_v: f64,
     /// Input delay `L`, s (0.0539; continuous, not a multiple of Ts).
     pub delay_s: f64,
     /// Encoder pulses per motor turn (4); the decoder truncates.
@@ -133,6 +152,9 @@ pub struct ControllerSpec {
     pub model: ModelPreset,
     /// Robot mass the model's A, B are identified for, kg (3.8: Table 1).
     pub model_mass_kg: f64,
+    /// The controller's own output limit ±V; 0 (the default): the supply,
+    /// `motor.supply_v`.
+    pub output_limit_v: f64,
 }
 
 /// In-band rule of the friction compensator (eq. 38, first row).
@@ -254,7 +276,9 @@ pub struct ModelSpec {
     /// Identified B0, 1/s (used when `source = "identified"`).
     pub b: f64,
     /// Identified delay L0, s (used when `source = "identified"` and
-    /// `controller.model = "exact"`; the `paper` preset uses 2·Ts).
+    /// `controller.model = "exact"`; the `paper` preset uses 2·Ts). With
+    /// `source = "physics"` the model's delay is `motor.delay_s`, and this
+    /// key holds it (giving another value is an error).
     pub delay_s: f64,
     /// Time constant λ of H(s), s (0.05, eq. 37).
     pub lambda_s: f64,
@@ -468,6 +492,8 @@ impl Default for MotorSpec {
     fn default() -> Self {
         let p = MotorPhysics::paper();
         MotorSpec {
+            a: 0.0,
+            b: 0.0,
             torque_constant_nm_per_v: p.torque_constant_nm_per_v,
             rotor_inertia_kg_m2: p.rotor_inertia_kg_m2,
             viscous_nm_s_per_rad: p.viscous_nm_s_per_rad,
@@ -475,7 +501,7 @@ impl Default for MotorSpec {
             wheel_radius_m: p.wheel_radius_m,
             stiction_v: 0.85,
             coulomb_v: 0.2898,
-            saturation_v: 8.7,
+            supply_v: 8.7,
             delay_s: 0.0539,
             counts_per_turn: 4,
         }
@@ -517,6 +543,7 @@ impl Default for ControllerSpec {
             ts_s: 0.025,
             model: ModelPreset::Exact,
             model_mass_kg: MotorPhysics::PAPER_ROBOT_MASS_KG,
+            output_limit_v: 0.0,
         }
     }
 }

@@ -64,8 +64,13 @@ impl Scenario {
     }
 
     /// This scenario with the keys of `table` (nested like the TOML file)
-    /// replaced; checked and validated.
+    /// replaced; checked and validated. `motor.saturation_v` is read as the
+    /// old name of `motor.supply_v` (giving both is an error); keys that
+    /// other keys imply (see [`MotorSpec`](super::MotorSpec)) may be given
+    /// only with the value implied.
     pub fn merged(&self, table: &toml::Table) -> Result<Self> {
+        let table = renamed_old_keys(table)?;
+        let table = &table;
         let mut base = self.to_table()?;
         merge(&mut base, table, "")?;
         for (key, allowed) in ENUM_KEYS {
@@ -78,15 +83,43 @@ impl Scenario {
                 }
             }
         }
-        Scenario::from_table(base)
+        let s = Scenario::from_table(base)?;
+        // A key given by the user that another key implies must agree with it.
+        for (key, implied, why) in [
+            (
+                "motor.rotor_inertia_kg_m2",
+                s.motor.rotor_inertia_kg_m2,
+                "derived from motor.a and motor.b: give the plant or the physical constants",
+            ),
+            (
+                "motor.viscous_nm_s_per_rad",
+                s.motor.viscous_nm_s_per_rad,
+                "derived from motor.a and motor.b: give the plant or the physical constants",
+            ),
+        ] {
+            if s.motor.a > 0.0 {
+                check_implied(table, key, implied, why)?;
+            }
+        }
+        if s.model.source == ModelSource::Physics {
+            check_implied(
+                table,
+                "model.delay_s",
+                s.motor.delay_s,
+                "read only with model.source = \"identified\"; the delay is motor.delay_s",
+            )?;
+        }
+        Ok(s)
     }
 
     /// The scenario a complete table (as [`Self::to_table`] gives) describes,
-    /// validated.
+    /// normalised (the keys other keys imply written) and validated.
     pub(crate) fn from_table(table: toml::Table) -> Result<Self> {
-        let s: Scenario = toml::Value::Table(table)
+        let mut s: Scenario = toml::Value::Table(table)
             .try_into()
             .map_err(|e: toml::de::Error| Error::key("scenario", one_line(e.message())))?;
+        s.validate()?;
+        s.normalise()?;
         s.validate()?;
         Ok(s)
     }
@@ -204,7 +237,12 @@ impl Scenario {
     }
 
     pub(crate) fn to_table(&self) -> Result<toml::Table> {
-        toml::Table::try_from(self).map_err(|e| Error::key("scenario", one_line(&e.to_string())))
+        // Written normalised, so that it reads back to the same values.
+        let mut s = self.clone();
+        if s.validate().is_ok() {
+            s.normalise()?;
+        }
+        toml::Table::try_from(&s).map_err(|e| Error::key("scenario", one_line(&e.to_string())))
     }
 }
 
@@ -258,6 +296,41 @@ impl NumberKey {
             _ => {}
         }
     }
+}
+
+/// `table` with the old names of keys replaced by the current ones:
+/// `motor.saturation_v` is `motor.supply_v`.
+fn renamed_old_keys(table: &toml::Table) -> Result<toml::Table> {
+    let mut t = table.clone();
+    if let Some(toml::Value::Table(motor)) = t.get_mut("motor") {
+        if let Some(v) = motor.remove("saturation_v") {
+            if motor.contains_key("supply_v") {
+                return Err(Error::key(
+                    "motor.saturation_v",
+                    "the old name of motor.supply_v: give one of them",
+                ));
+            }
+            motor.insert("supply_v".to_string(), v);
+        }
+    }
+    Ok(t)
+}
+
+/// Refuses `key` in the user's `table` unless its value is `implied`
+/// (to 1e-12 relative: what a written scenario reads back as).
+fn check_implied(table: &toml::Table, key: &str, implied: f64, why: &str) -> Result<()> {
+    let given = match lookup(table, key) {
+        Some(toml::Value::Float(x)) => *x,
+        Some(toml::Value::Integer(i)) => *i as f64,
+        _ => return Ok(()),
+    };
+    if (given - implied).abs() <= 1e-12 * implied.abs().max(f64::MIN_POSITIVE) {
+        return Ok(());
+    }
+    Err(Error::key(
+        key,
+        format!("{why} (it is {implied}, got {given})"),
+    ))
 }
 
 fn one_line(s: &str) -> String {

@@ -28,7 +28,17 @@ impl Scenario {
         positive("motor.wheel_radius_m", m.wheel_radius_m)?;
         non_negative("motor.stiction_v", m.stiction_v)?;
         non_negative("motor.coulomb_v", m.coulomb_v)?;
-        positive("motor.saturation_v", m.saturation_v)?;
+        positive("motor.supply_v", m.supply_v)?;
+        non_negative("motor.a", m.a)?;
+        non_negative("motor.b", m.b)?;
+        if m.a == 0.0 && m.b != 0.0 {
+            return Err(Error::key(
+                "motor.b",
+                "needs motor.a: A and B go together (motor.a = 0 takes both from the \
+                 physical constants)",
+            ));
+        }
+        non_negative("controller.output_limit_v", self.controller.output_limit_v)?;
         range("motor.delay_s", m.delay_s, 0.0, 1.0)?;
         if m.counts_per_turn == 0 || m.counts_per_turn > 1 << 20 {
             return Err(Error::key(
@@ -92,10 +102,10 @@ impl Scenario {
         non_negative("friction.min_v", f.min_v)?;
         non_negative("friction.coulomb_v", f.coulomb_v)?;
         non_negative("friction.band_pulses", f.band_pulses)?;
-        if f.enabled && f.min_v > m.saturation_v {
+        if f.enabled && f.min_v > m.supply_v {
             return Err(Error::key(
                 "friction.min_v",
-                "must not exceed motor.saturation_v",
+                "must not exceed motor.supply_v",
             ));
         }
         if self.sim.substeps == 0 || self.sim.substeps > 1000 {
@@ -170,10 +180,10 @@ impl Scenario {
                 format!("must not exceed excitation.max_v ({})", ex.max_v),
             ));
         }
-        if ex.max_v > m.saturation_v {
+        if ex.max_v > m.supply_v {
             return Err(Error::key(
                 "excitation.max_v",
-                format!("must not exceed motor.saturation_v ({})", m.saturation_v),
+                format!("must not exceed motor.supply_v ({})", m.supply_v),
             ));
         }
         if ex.levels == 0 || ex.levels > 100 {
@@ -181,7 +191,7 @@ impl Scenario {
         }
         positive("excitation.on_s", ex.on_s)?;
         non_negative("excitation.off_s", ex.off_s)?;
-        range("excitation.ramp_v", ex.ramp_v, 0.0, m.saturation_v)?;
+        range("excitation.ramp_v", ex.ramp_v, 0.0, m.supply_v)?;
         positive("excitation.ramp_s", ex.ramp_s)?;
         if ex.enabled {
             let total = ex.duration_s();
