@@ -43,6 +43,77 @@
 //! let volts = ctl.step(1.0, 0.0);
 //! assert!(volts > 0.0);
 //! ```
+//!
+//! ## On the target: the exported record
+//!
+//! Design on the host, run `f32` on the target. `sph-sim export
+//! MOTOR.toml --rust` writes the design as `const` coefficient records
+//! ([`SpHCoeffs`], [`DriveCoeffs`]) with the delay line they need, the
+//! sample period, `RAD_PER_COUNT` and two builders; the target builds its
+//! controller from them with `f32` multiplies and compares only (no `f64`,
+//! no division, no libm: `scripts/firmware` scans the image). The builder
+//! `controller_sph::<N>()` fails the *build* when `N` is below the record's
+//! `CONTROLLER_DELAY_SAMPLES`; [`SpH::from_coeffs`] checks the same at run
+//! time and says the samples needed and held ([`Capacity`]).
+//!
+//! ```
+//! // What `sph-sim export examples/template/motor.toml --rust` wrote:
+//! // A = 500 rad/(V·s²), B = 8 1/s, L = 0.12 s (5 samples of 25 ms), ±12 V,
+//! // a 1,024-count encoder.
+//! include!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/template/src/controller_coeffs.rs"));
+//! use sph_core::Scheme;
+//! fn main() -> sph_core::Result<()> {
+//!     let mut ctl = controller_sph::<8>()?;   // SpH<f32, 8, ()>
+//!     let mut drive = controller_drive()?;    // Eq38Drive<f32>: eq. 38 + ±12 V
+//!     // Every 25 ms: reference in counts (whole + fraction), the encoder count.
+//!     let volts = ctl
+//!         .step_counts(2048, 0.5, 0, CONTROLLER_RAD_PER_COUNT, &mut drive)
+//!         .applied_v;
+//!     assert!(volts > 0.0 && volts <= 12.0);
+//!     # let _ = (CONTROLLER_TS_S, CONTROLLER_DELAY_SAMPLES);
+//!     Ok(())
+//! }
+//! ```
+//!
+//! ## In an interrupt, `Send` and `Sync`
+//!
+//! A controller is a plain `Copy` value with no interior mutability, no
+//! allocation and no global state: every scheme, drive and tracker is
+//! `Send` and `Sync` when its number type is (`f32`, `f64`; checked by
+//! `tests/embedded.rs`), so it can be moved into an interrupt handler or an
+//! RTIC task's local resource, or shared behind a
+//! `critical_section::Mutex<RefCell<_>>`. A step runs a bounded number of
+//! instructions (its only loops run over the fixed-length delay line; no
+//! division; docs/firmware.md counts them) and never allocates, blocks or
+//! panics, so calling it from the timer interrupt of the control period is
+//! the intended use. One controller belongs to one
+//! context: step it from one interrupt (or task) only, and read its
+//! [`Signals`] there or after copying them out. Construction from a record
+//! ([`SpH::from_coeffs`]) is cheap and may run in `init`; the `f64` design
+//! ([`SpH::new`]) is host work (soft-float on an M4F).
+//!
+//! ## Counting encoder pulses
+//!
+//! The count-based step ([`Scheme::step_counts`]) takes the encoder's
+//! position as an `i64` count. [`CountTracker`] is the one count extender:
+//! it turns a wrapping 16- or 32-bit hardware counter into that `i64`
+//! (exact over any distance while the counter moves less than half its
+//! range per read). sph-hal's `QuadratureCount` is its form for sph-hal's
+//! motor channel: the same arithmetic ([`wrap_diff_u16`], [`wrap_diff_u32`];
+//! sph-hal's tests check the counts agree) plus the counter's read and the
+//! direction. Use `QuadratureCount` with sph-hal's channel and
+//! [`CountTracker`] everywhere else.
+//!
+//! ## Features and MSRV
+//!
+//! | feature | default | what |
+//! |---|---|---|
+//! | `defmt` | off | `defmt::Format` for the public types (records, configurations, errors, signals, names) |
+//!
+//! No feature is needed on a target: the crate is `no_std` and allocation
+//! free as it stands. The minimum supported Rust is 1.85 (the workspace's
+//! `rust-version`); the exported records' build-time capacity check uses
+//! inline `const` blocks (1.79).
 #![no_std]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]

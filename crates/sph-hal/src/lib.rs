@@ -41,12 +41,19 @@
 //! line of the disc in ×4 mode); convert with the controller's
 //! `rad_per_count`.
 //!
+//! The controller comes from the record `sph-sim export MOTOR.toml --rust`
+//! wrote (here the template's motor: A = 500 rad/(V·s²), B = 8 1/s,
+//! L = 0.12 s, ±12 V, 1,024 counts), built in `f32` with no `f64` design on
+//! the target:
+//!
 //! ```
 //! use core::convert::Infallible;
 //! use embedded_hal::digital::{ErrorType as PinErrorType, OutputPin};
 //! use embedded_hal::pwm::{ErrorType as PwmErrorType, SetDutyCycle};
-//! use sph_core::{Drive, FrictionParams, InBand, Scheme, SmithConfig, SpH};
+//! use sph_core::Scheme;
 //! use sph_hal::{MotorChannel, QuadratureCount, SignMagnitude};
+//!
+//! include!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/template/src/controller_coeffs.rs"));
 //!
 //! // Stand-ins for a timer's PWM channel and a GPIO pin.
 //! struct Pwm(u16);
@@ -62,23 +69,25 @@
 //!     fn set_high(&mut self) -> Result<(), Infallible> { Ok(()) }
 //! }
 //!
-//! let config = SmithConfig::paper_exact();
-//! let mut ctl = SpH::<f32, 4>::new(&config).unwrap();
-//! let mut drive = Drive::<f32>::new(Some(FrictionParams::paper(InBand::HoldLoad)),
-//!                                   config.output_limit_v).unwrap();
-//! let bridge = SignMagnitude::new(Pwm(0), Pin, 12.0).unwrap(); // 12 V supply
-//! let timer_count: u16 = 65_530; // the encoder timer's CNT register
-//! let mut motor = MotorChannel::new(bridge, QuadratureCount::start(move || timer_count));
+//! fn main() {
+//!     // SP-H with an 8-sample line (the record needs 5: fewer fails the build).
+//!     let mut ctl = controller_sph::<8>().unwrap();
+//!     let mut drive = controller_drive().unwrap(); // eq. 38 + ±12 V
+//!     let bridge = SignMagnitude::new(Pwm(0), Pin, 12.0).unwrap(); // 12 V supply
+//!     let timer_count: u16 = 65_530; // the encoder timer's CNT register
+//!     let mut motor = MotorChannel::new(bridge, QuadratureCount::start(move || timer_count));
 //!
-//! // One 25 ms period: reference 100.25 counts (π/2 rad per count).
-//! let step = motor
-//!     .step(|measured| {
-//!         ctl.step_counts(100, 0.25, measured, core::f32::consts::FRAC_PI_2, &mut drive)
-//!             .applied_v
-//!     })
-//!     .unwrap();
-//! assert_eq!(step.measured_counts, 0);
-//! assert!(step.commanded_v > 0.0 && step.output_v > 0.0);
+//!     // One 25 ms period: reference 100.25 counts.
+//!     let step = motor
+//!         .step(|measured| {
+//!             ctl.step_counts(100, 0.25, measured, CONTROLLER_RAD_PER_COUNT, &mut drive)
+//!                 .applied_v
+//!         })
+//!         .unwrap();
+//!     assert_eq!(step.measured_counts, 0);
+//!     assert!(step.commanded_v > 0.0 && step.output_v > 0.0);
+//!     # let _ = (CONTROLLER_TS_S, CONTROLLER_DELAY_SAMPLES);
+//! }
 //! ```
 #![no_std]
 #![forbid(unsafe_code)]

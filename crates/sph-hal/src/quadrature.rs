@@ -1,5 +1,12 @@
 //! Quadrature counts from a wrapping hardware counter, extended to `i64`.
 //!
+//! sph has one count extender, sph-core's `CountTracker`; [`QuadratureCount`]
+//! is its sph-hal form: the same arithmetic (its counts equal
+//! `CountTracker`'s, tested) plus the counter's read (a register closure or
+//! a fallible source) and the direction, which [`MotorChannel`](crate::MotorChannel)
+//! needs. Use `QuadratureCount` with sph-hal's channel, `CountTracker` where
+//! the firmware reads the counter itself.
+//!
 //! A timer in encoder mode (or any counter chip) gives a 16- or 32-bit
 //! register that wraps. [`QuadratureCount`] reads it once per control
 //! period and adds the wrapped difference to an `i64` count, the input of
@@ -26,6 +33,8 @@ pub trait WrappingCount: Copy + core::fmt::Debug + sealed::Sealed {
     fn wrapping_delta(self, earlier: Self) -> i64;
 }
 
+// The arithmetic of sph-core's `wrap_diff_u16` / `wrap_diff_u32` (the tests
+// check that the extended counts equal `CountTracker`'s).
 impl WrappingCount for u16 {
     #[inline]
     fn wrapping_delta(self, earlier: Self) -> i64 {

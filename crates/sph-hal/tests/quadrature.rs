@@ -124,3 +124,30 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    /// The one count extender: `QuadratureCount`'s counts are sph-core's
+    /// `CountTracker`'s, for both counter widths, over any walk that moves
+    /// less than half the counter's range per read.
+    #[test]
+    fn counts_equal_sph_core_count_tracker(
+        start in any::<i64>().prop_map(|x| x >> 20),
+        steps in proptest::collection::vec(-32_767i64..=32_767, 1..200),
+    ) {
+        let pos = Rc::new(Cell::new(start));
+        let mut q16 = QuadratureCount::start(register16(&pos));
+        let mut q32 = QuadratureCount::start(register32(&pos));
+        let mut t16 = sph_core::CountTracker::new();
+        let mut t32 = sph_core::CountTracker::new();
+        t16.update_u16(pos.get().rem_euclid(1 << 16) as u16);
+        t32.update_u32(pos.get().rem_euclid(1 << 32) as u32);
+        for d in steps {
+            pos.set(pos.get() + d);
+            t16.update_u16(pos.get().rem_euclid(1 << 16) as u16);
+            t32.update_u32(pos.get().rem_euclid(1 << 32) as u32);
+            prop_assert_eq!(q16.poll(), t16.position_counts());
+            prop_assert_eq!(q32.poll(), t32.position_counts());
+            prop_assert_eq!(q16.counts(), pos.get() - start);
+        }
+    }
+}
