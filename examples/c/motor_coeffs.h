@@ -9,7 +9,7 @@
  * - C(s): Kp = 0.032 V/rad, Kd = 0 V·s/rad, Tf = 0 s
  * - H(s) = k·s/(1 + λs): k = 0.01984 V·s/rad, λ = 0.05 s, tustin
  * - SP-H output limit ±11 V
- * - drive: eq. 38 V_f^min = 0.3 V, V_f^K = 0.2 V, e_min = 0.04908738521234052 rad, in band: hold-load, kick models: command; saturation ±12 V
+ * - drive: no friction compensator; saturation ±12 V
  * - encoder: 0.006135923151542565 rad per count (1024 counts per turn)
  */
 #include "sph.h"
@@ -40,10 +40,10 @@ static const sph_sph_coeffs_t sph_coeffs = {
     .h_b = 0.31744f, /* H(z) gain, V/rad */
     .d_scale = 0.8064516f, /* d_hat = d_scale h */
     .drive_limit_v = 12.0f, /* V */
-    .friction_min_v = 0.3f, /* V */
-    .friction_coulomb_v = 0.2f, /* V */
-    .friction_band_rad = 0.049087387f, /* rad */
-    .friction_enabled = 1,
+    .friction_min_v = 0.0f, /* V */
+    .friction_coulomb_v = 0.0f, /* V */
+    .friction_band_rad = 0.0f, /* rad */
+    .friction_enabled = 0,
     .friction_in_band = 2, /* SPH_IN_BAND_HOLD_LOAD */
     .reserved = 0,
 };

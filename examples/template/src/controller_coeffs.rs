@@ -8,7 +8,7 @@
 // - C(s): Kp = 0.032 V/rad, Kd = 0 V·s/rad, Tf = 0 s
 // - H(s) = k·s/(1 + λs): k = 0.01984 V·s/rad, λ = 0.05 s, tustin
 // - SP-H output limit ±11 V
-// - drive: eq. 38 V_f^min = 0.3 V, V_f^K = 0.2 V, e_min = 0.04908738521234052 rad, in band: hold-load, kick models: command; saturation ±12 V
+// - drive: no friction compensator; saturation ±12 V
 // - encoder: 0.006135923151542565 rad per count (1024 counts per turn)
 
 /// The sample period the coefficients are designed for, s.
@@ -49,13 +49,7 @@ pub const CONTROLLER_SPH: sph_core::SpHCoeffs<f32> = sph_core::SpHCoeffs {
 /// The drive's run-time coefficients.
 #[allow(dead_code, clippy::approx_constant)] // exact f32 bits, not a rounded π
 pub const CONTROLLER_DRIVE: sph_core::DriveCoeffs<f32> = sph_core::DriveCoeffs {
-    friction: Some(sph_core::FrictionCoeffs {
-        min_v: 0.3,
-        coulomb_v: 0.2,
-        band_rad: 0.049087387,
-        in_band: sph_core::InBand::HoldLoad,
-        kick_model_input: sph_core::KickModelInput::Command,
-    }),
+    friction: None,
     limit_v: 12.0,
 };
 
