@@ -14,24 +14,49 @@ fn manifest(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
-/// The `libsph_capi.a` cargo built with the library this test links: the
-/// newest `target/<profile>/deps/libsph_capi-*.a` (cargo writes the
-/// `staticlib` there beside the `rlib`; `target/<profile>/libsph_capi.a` is
-/// only refreshed by `cargo build`). The C test checks it is the library
-/// of this build: its capacity and every output bit.
+/// `libsph_capi.a` with this test's features, built once per test run by
+/// `cargo build -p sph-capi` into its own target directory (`target/c-programs`:
+/// the cargo running this test holds the lock of the main one, and
+/// `cargo test` leaves the `staticlib` it builds under a hashed name).
 fn static_lib() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let deps = exe.parent().unwrap();
-    let newest = std::fs::read_dir(deps)
-        .unwrap()
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("libsph_capi-") && n.ends_with(".a"))
-        })
-        .max_by_key(|p| p.metadata().and_then(|m| m.modified()).ok());
-    newest.unwrap_or_else(|| panic!("no libsph_capi-*.a in {}", deps.display()))
+    static LIB: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    LIB.get_or_init(|| {
+        let exe = std::env::current_exe().unwrap();
+        // target/<profile>/deps/<test> → target
+        let target = exe.ancestors().nth(3).unwrap().to_path_buf();
+        let dir = target.join("c-programs");
+        let mut features = Vec::new();
+        if cfg!(feature = "delay-line-32") {
+            features.push("delay-line-32");
+        }
+        if cfg!(feature = "delay-line-64") {
+            features.push("delay-line-64");
+        }
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+        let mut cmd = Command::new(cargo);
+        cmd.args([
+            "build",
+            "--quiet",
+            "-p",
+            "sph-capi",
+            "--lib",
+            "--target-dir",
+        ])
+        .arg(&dir)
+        .arg("--manifest-path")
+        .arg(manifest("../../Cargo.toml"));
+        if !features.is_empty() {
+            cmd.arg("--features").arg(features.join(","));
+        }
+        let out = cmd.output().expect("run cargo");
+        assert!(
+            out.status.success(),
+            "cargo build -p sph-capi: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        dir.join("debug").join("libsph_capi.a")
+    })
+    .clone()
 }
 
 /// Compiles `sources` (warnings are errors) against the library into
@@ -118,4 +143,17 @@ fn the_c_example_settles_the_templates_motor() {
         out.contains("ok: settled within the band after each move"),
         "{out}"
     );
+    // docs/your-motor-firmware.md shows this output (default build).
+    if sph_capi::DELAY_LINE == 16 {
+        let guide = std::fs::read_to_string(manifest("../../docs/your-motor-firmware.md")).unwrap();
+        let shown = guide
+            .split("```text\n")
+            .nth(1)
+            .and_then(|b| b.split("```").next())
+            .unwrap();
+        assert_eq!(
+            shown, out,
+            "docs/your-motor-firmware.md shows another output"
+        );
+    }
 }
