@@ -103,7 +103,7 @@ impl fmt::Display for Error {
         match self.capacity {
             Some(c) => write!(
                 f,
-                "{} = {} needs a delay line of {} samples, but the line holds {}: \
+                "{} = {} needs a delay line of {} samples, but the line holds {} samples: \
                  use a line of at least {} samples (Rust: the N of SpH<T, N>; C: build \
                  sph-capi with its delay-line-32 or delay-line-64 feature), a longer \
                  sample time or a shorter model delay",

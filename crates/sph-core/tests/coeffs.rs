@@ -141,7 +141,7 @@ fn a_record_that_cannot_be_a_design_is_refused() {
     );
     let msg = e.to_string();
     assert!(
-        msg.contains("needs a delay line of 3 samples, but the line holds 2")
+        msg.contains("needs a delay line of 3 samples, but the line holds 2 samples:")
             && msg.contains("the N of SpH<T, N>")
             && msg.contains("delay-line-32")
             && msg.contains("a longer sample time or a shorter model delay"),

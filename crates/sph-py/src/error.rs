@@ -31,7 +31,7 @@ pub(crate) fn core_err_renamed(e: sph_core::Error, renames: &[(&str, &str)]) -> 
     if let Some(c) = e.capacity {
         // The samples needed, the samples held and the fixes.
         msg = format!(
-            "{param} = {} needs a delay line of {} samples, but the bindings' line holds {}: \
+            "{param} = {} needs a delay line of {} samples, but the bindings' line holds {} samples: \
              use a longer sample time ts or a shorter delay",
             e.value, c.needed_samples, c.held_samples
         );

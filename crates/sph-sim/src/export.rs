@@ -610,7 +610,7 @@ mod tests {
         );
         let msg = e.to_string();
         assert!(
-            msg.contains("needs a delay line of 80 samples, but the line holds 64"),
+            msg.contains("needs a delay line of 80 samples, but the line holds 64 samples:"),
             "{msg}"
         );
         assert!(rust_const(&d, "X")

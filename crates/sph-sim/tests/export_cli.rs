@@ -77,8 +77,9 @@ fn export_writes_the_records_the_targets_build_from() {
     assert!(!refused.status.success());
     let err = String::from_utf8_lossy(&refused.stderr);
     assert!(
-        err.contains("delay_s = 0.9 needs a delay line of 90 samples, but the line holds 64")
-            && err.contains("a longer sample time or a shorter model delay"),
+        err.contains(
+            "delay_s = 0.9 needs a delay line of 90 samples, but the line holds 64 samples:"
+        ) && err.contains("a longer sample time or a shorter model delay"),
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&dir);
