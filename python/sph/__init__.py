@@ -21,13 +21,23 @@ Every refused argument raises :class:`sph.ParameterError` (a ``ValueError``);
 a wrong type raises ``TypeError``.
 """
 
-import os
-from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
-
-import numpy as np
+import functools as _functools
+import inspect as _inspect
+import math as _math
+import os as _os
+from typing import Any as _Any
+from typing import Callable as _Callable
+from typing import TypeVar as _TypeVar
+from typing import cast as _cast
+from typing import Dict as _Dict
+from typing import Mapping as _Mapping
+from typing import Optional as _Optional
+from typing import Sequence as _Sequence
+from typing import Tuple as _Tuple
+from typing import Union as _Union
 
 from sph import _sph, _sweep
-from sph._results import LinearResult, Log, LoggedRun, SimResult, SweepResult
+from sph._results import LinearResult, Log, LoggedRun, Margin, SimResult, SweepResult
 from sph._sph import (
     DELAY_CAPACITY,
     DSMCIS,
@@ -57,13 +67,36 @@ from sph._sph import (
     pid_pole_placement,
 )
 
-ScenarioLike = Union[str, "os.PathLike[str]", Dict[str, Any], Scenario]
+_F = _TypeVar("_F", bound=_Callable[..., _Any])
 
 
+def _keywords_listed(fn: _F) -> _F:
+    """``fn``, refusing an unknown keyword with the message the Rust
+    callables give: the keyword, and every keyword ``fn`` accepts."""
+    accepted = list(_inspect.signature(fn).parameters)
+
+    @_functools.wraps(fn)
+    def wrapper(*args: _Any, **kwargs: _Any) -> _Any:
+        unknown = [k for k in kwargs if k not in accepted]
+        if unknown:
+            what = "an unexpected keyword argument" if len(unknown) == 1 else "unexpected keyword arguments"
+            raise TypeError(
+                f"{fn.__name__}() got {what} {', '.join(repr(k) for k in unknown)}; "
+                f"it accepts {', '.join(repr(k) for k in accepted)}"
+            )
+        return fn(*args, **kwargs)
+
+    return _cast(_F, wrapper)
+
+
+_ScenarioLike = _Union[str, "_os.PathLike[str]", _Dict[str, _Any], Scenario]
+
+
+@_keywords_listed
 def simulate(
-    scenario: ScenarioLike = "paper",
-    scheme: Optional[str] = None,
-    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    scenario: _ScenarioLike = "paper",
+    scheme: _Optional[str] = None,
+    out: _Optional[_Union[str, "_os.PathLike[str]"]] = None,
 ) -> SimResult:
     """Runs the four-motor robot of sph-sim in Rust (the GIL released).
 
@@ -75,25 +108,27 @@ def simulate(
     return SimResult._from_raw(_sph.simulate(scenario, scheme, out))
 
 
-def read_log(path: Union[str, "os.PathLike[str]"]) -> Log:
+@_keywords_listed
+def read_log(path: _Union[str, "_os.PathLike[str]"]) -> Log:
     """Reads an MCAP log written by sph-sim (or :func:`simulate`): every
     run's scenario, metrics and signals, and every channel, as numpy arrays."""
     return Log._from_raw(_sph.read_log(path))
 
 
+@_keywords_listed
 def sweep(
-    scenario: ScenarioLike,
+    scenario: _ScenarioLike,
     n: int,
     seed: int = 0,
-    schemes: Optional[Sequence[str]] = None,
-    slope_deg: Optional[Tuple[float, float]] = None,
-    payload_kg: Optional[Tuple[float, float]] = None,
+    schemes: _Optional[_Sequence[str]] = None,
+    slope_deg: _Optional[_Tuple[float, float]] = None,
+    payload_kg: _Optional[_Tuple[float, float]] = None,
     motor_spread: float = 0.0,
     delay_spread_s: float = 0.0,
-    threads: Optional[int] = None,
-    vary: Optional[Mapping[str, Tuple[float, float]]] = None,
-    executor: Any = None,
-    chunk_runs: Optional[int] = None,
+    threads: _Optional[int] = None,
+    vary: _Optional[_Mapping[str, _Tuple[float, float]]] = None,
+    executor: _Any = None,
+    chunk_runs: _Optional[int] = None,
     sampling: str = "uniform",
 ) -> SweepResult:
     """A Monte Carlo sweep of ``scenario`` over ``n`` random draws, run by
@@ -149,15 +184,16 @@ def sweep(
     )
 
 
+@_keywords_listed
 def simulate_linear(
     controller: Controller,
-    plant: Optional[Plant] = None,
+    plant: _Optional[Plant] = None,
     t_end_s: float = 20.0,
-    reference_rad: float = float(np.pi),
+    reference_rad: float = _math.pi,
     disturbance: str = "step",
     amplitude: float = 2.0,
     t_disturbance_s: float = 2.0,
-    width_s: Optional[float] = None,
+    width_s: _Optional[float] = None,
     substeps: int = 25,
 ) -> LinearResult:
     """The nominal closed loop of the paper's Fig. 5/6, run in Rust.
@@ -192,10 +228,41 @@ def simulate_linear(
     return LinearResult._from_raw(raw)
 
 
+@_keywords_listed
+def margin(
+    controller: Controller,
+    true_plant: Plant,
+    *,
+    omega_min_rad_s: float = 0.01,
+    omega_max_rad_s: float = 1000.0,
+    points: int = 4001,
+) -> Margin:
+    """The robustness of ``controller``'s design against ``true_plant``.
+
+    ``min_margin`` = min Φ(ω)/|Δ(jω)| (eq. 23–25) over ``points``
+    log-spaced frequencies from ``omega_min_rad_s`` to ``omega_max_rad_s``
+    (rad/s), with ``omega_at_min_rad_s``; beside it the sampled loop's
+    ``spectral_radius`` and ``stable``. Φ is the continuous-time loop's and
+    is evaluated past the Nyquist frequency π/Ts (``nyquist_rad_s``): trust
+    ``stable`` for the sampled loop. Computed in Rust (sph-sim's
+    robustness module).
+    """
+    return Margin._from_raw(
+        _sph.margin(
+            controller,
+            true_plant,
+            omega_min_rad_s=omega_min_rad_s,
+            omega_max_rad_s=omega_max_rad_s,
+            points=points,
+        )
+    )
+
+
 __all__ = [
     "DELAY_CAPACITY",
     "DSMCIS",
     "LinearResult",
+    "Margin",
     "SP",
     "SPF",
     "SPH",
@@ -220,6 +287,7 @@ __all__ = [
     "h_gain",
     "identify",
     "inertia_mismatch",
+    "margin",
     "tuned_designs",
     "pd_from_poles",
     "phi",

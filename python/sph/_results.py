@@ -14,8 +14,29 @@ import numpy.typing as npt
 F64 = npt.NDArray[np.float64]
 
 
-@dataclass(frozen=True)
-class SimResult:
+def _short(value: Any) -> str:
+    """One field of a result as a short repr: arrays by shape, dicts and
+    lists by size, scalars and strings as themselves."""
+    if isinstance(value, np.ndarray):
+        return f"<array {value.shape} {value.dtype}>"
+    if isinstance(value, dict):
+        return f"<dict of {len(value)}>"
+    if isinstance(value, (list, tuple)) and len(value) > 4:
+        return f"<{type(value).__name__} of {len(value)}>"
+    r = repr(value)
+    return r if len(r) <= 60 else r[:57] + "..."
+
+
+class _ShortRepr:
+    """``Type(field=short, ...)``: a result's repr without its arrays."""
+
+    def __repr__(self) -> str:
+        parts = ", ".join(f"{f.name}={_short(getattr(self, f.name))}" for f in fields(self))  # type: ignore[arg-type]
+        return f"{type(self).__name__}({parts})"
+
+
+@dataclass(frozen=True, repr=False)
+class SimResult(_ShortRepr):
     """One robot run of sph-sim.
 
     ``signals`` maps flat names to arrays, one value per controller sample:
@@ -46,8 +67,8 @@ class SimResult:
         return cls(**{f.name: raw[f.name] for f in fields(cls)})
 
 
-@dataclass(frozen=True)
-class LoggedRun:
+@dataclass(frozen=True, repr=False)
+class LoggedRun(_ShortRepr):
     """One run of an sph MCAP log: the scenario and metrics stored with it,
     its series rebuilt (same flat names as :class:`SimResult`), and every
     channel as ``{topic: {"schema", "log_time_s", field: array}}``."""
@@ -59,8 +80,8 @@ class LoggedRun:
     channels: Dict[str, Dict[str, Any]]
 
 
-@dataclass(frozen=True)
-class Log:
+@dataclass(frozen=True, repr=False)
+class Log(_ShortRepr):
     """An sph MCAP log read back: its runs by scheme, and the channels
     outside any run (``/tf``)."""
 
@@ -73,8 +94,8 @@ class Log:
         return cls(runs=runs, channels=raw["channels"])
 
 
-@dataclass(frozen=True)
-class SweepResult:
+@dataclass(frozen=True, repr=False)
+class SweepResult(_ShortRepr):
     """A Monte Carlo sweep: ``parameters`` of each run (``slope_deg``,
     ``payload_kg``: shape (n,); per-motor ``*_scale`` and ``delay_offset_s``:
     shape (n, 4), wheels FL, FR, BL, BR; every ``vary`` key under its dotted
@@ -149,8 +170,8 @@ def _optional(module: str, what: str) -> Any:
         ) from e
 
 
-@dataclass(frozen=True)
-class LinearResult:
+@dataclass(frozen=True, repr=False)
+class LinearResult(_ShortRepr):
     """One run of the nominal linear loop (Fig. 5/6), sampled at k·Ts.
 
     Arrays (one value per sample): ``t_s`` (s), ``reference_rad`` and
@@ -158,8 +179,17 @@ class LinearResult:
     ``disturbance_estimate_v`` (V). Metrics, after the disturbance onset:
     ``sse_rad`` (error r − θ at the end, rad), ``peak_error_rad``,
     ``iae_rad_s`` (∫|e| dt, rad·s), ``settling_s`` (time after the onset
-    from which |e| stays within one encoder pulse, π/2 rad; None if it does
-    not end within it), ``drift_rad_s`` (slope of e over the last second).
+    from which |e| stays within ``settling_band_rad``; None if it does not
+    end within it, or if there is no band), ``drift_rad_s`` (slope of e
+    over the last second).
+
+    ``settling_band_rad``: one encoder count of the true plant's encoder
+    (``Plant(..., counts_per_turn=...)``; the controller's model's if the
+    true plant has none), rad; None when neither has an encoder.
+    ``spectral_radius``: the largest pole magnitude |z| of the sampled
+    closed loop (controller at Ts on the true plant, linear: without the
+    output limit), and ``stable`` = ``spectral_radius < 1``; an unstable
+    loop's metrics describe a diverging run.
     """
 
     scheme: str
@@ -174,6 +204,9 @@ class LinearResult:
     iae_rad_s: float
     settling_s: Optional[float]
     drift_rad_s: float
+    settling_band_rad: Optional[float] = None
+    spectral_radius: float = float("nan")
+    stable: bool = False
 
     @property
     def error_rad(self) -> F64:
@@ -190,6 +223,9 @@ class LinearResult:
             "iae_rad_s": self.iae_rad_s,
             "settling_s": self.settling_s,
             "drift_rad_s": self.drift_rad_s,
+            "settling_band_rad": self.settling_band_rad,
+            "spectral_radius": self.spectral_radius,
+            "stable": self.stable,
         }
 
     def to_dict(self) -> Dict[str, Any]:
@@ -207,3 +243,32 @@ class LinearResult:
 
 
 _LINEAR_FIELDS = tuple(f.name for f in fields(LinearResult))
+
+
+@dataclass(frozen=True, repr=False)
+class Margin(_ShortRepr):
+    """The robustness of a controller's design against a true plant
+    (:func:`sph.margin`).
+
+    ``min_margin`` = min over the grid of Φ(ω)/|Δ(jω)| (eq. 23 holds on the
+    grid when > 1) at ``omega_at_min_rad_s``; the curves ``omega_rad_s``,
+    ``phi`` and ``delta_abs``. Φ is the continuous-time loop's and the grid
+    runs past the Nyquist frequency ``nyquist_rad_s`` = π/Ts, where it says
+    nothing about the sampled loop: ``spectral_radius`` (largest closed-loop
+    pole |z| of the controller at Ts on the true plant) and ``stable``
+    (< 1) are the sampled loop's verdict.
+    """
+
+    scheme: str
+    min_margin: float
+    omega_at_min_rad_s: float
+    spectral_radius: float
+    stable: bool
+    nyquist_rad_s: float
+    omega_rad_s: F64
+    phi: F64
+    delta_abs: F64
+
+    @classmethod
+    def _from_raw(cls, raw: Dict[str, Any]) -> "Margin":
+        return cls(**{f.name: raw[f.name] for f in fields(cls)})

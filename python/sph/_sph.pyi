@@ -42,6 +42,7 @@ __all__ = [
     "delta",
     "inertia_mismatch",
     "tuned_designs",
+    "margin",
 ]
 
 __version__: str
@@ -58,13 +59,15 @@ class ParameterError(ValueError):
 
     param: str
     reason: str
-    value: float
+    value: Union[float, str]
 
 @final
 class Plant:
     """A/(s(s+B))·e^(−L·s), motor frame: a rad/(V·s²), b 1/s, delay_s s."""
 
-    def __new__(cls, a: float, b: float, delay_s: float) -> Self: ...
+    def __new__(
+        cls, a: float, *, b: float, delay_s: float, counts_per_turn: Optional[int] = None
+    ) -> Self: ...
     @staticmethod
     def paper() -> Plant: ...
     @staticmethod
@@ -72,6 +75,7 @@ class Plant:
         mass_kg: float, delay_s: float = 0.0539, physics: Optional[MotorPhysics] = None
     ) -> Plant: ...
     def with_delay(self, delay_s: float) -> Plant: ...
+    def with_counts_per_turn(self, counts_per_turn: Optional[int]) -> Plant: ...
     @property
     def a(self) -> float: ...
     @property
@@ -79,11 +83,15 @@ class Plant:
     @property
     def delay_s(self) -> float: ...
     @property
+    def counts_per_turn(self) -> Optional[int]: ...
+    @property
+    def rad_per_count(self) -> Optional[float]: ...
+    @property
     def velocity_gain(self) -> float: ...
     def __eq__(self, other: object, /) -> bool: ...
     def __ne__(self, other: object, /) -> bool: ...
     def __hash__(self) -> int: ...
-    def __reduce__(self) -> Tuple[Any, Tuple[float, float, float]]: ...
+    def __reduce__(self) -> Tuple[Any, Tuple[Any, Tuple[float], Dict[str, Any]]]: ...
 
 @final
 class MotorPhysics:
@@ -135,6 +143,16 @@ class FrictionCompensator:
     ) -> Self: ...
     @staticmethod
     def paper(in_band: str = "hold-last") -> FrictionCompensator: ...
+    @staticmethod
+    def for_plant(
+        plant: Plant,
+        ts: float = 0.025,
+        *,
+        min_v: Optional[float] = None,
+        band_rad: Optional[float] = None,
+        coulomb_v: float = 0.2898,
+        in_band: Optional[str] = None,
+    ) -> FrictionCompensator: ...
     def compensate(
         self, command_v: float, error_rad: float, disturbance_v: float = 0.0
     ) -> float: ...
@@ -190,9 +208,10 @@ class Controller:
     def step_counts(
         self,
         reference_counts: int,
+        reference_frac: float,
         measured_counts: int,
-        reference_frac: float = 0.0,
-        rad_per_count: float = 1.5707963267948966,
+        *,
+        rad_per_count: Optional[float] = None,
     ) -> float: ...
     def step_many(self, reference_rad: _ArrayLike, measured_rad: _ArrayLike) -> _F64Array: ...
     def run(self, reference_rad: _ArrayLike, measured_rad: _ArrayLike) -> dict[str, _F64Array]: ...
@@ -556,3 +575,11 @@ def tuned_designs(
     ts: float = 0.025,
     schemes: Optional[Sequence[str]] = None,
 ) -> List[Dict[str, Any]]: ...
+def margin(
+    controller: Controller,
+    true_plant: Plant,
+    *,
+    omega_min_rad_s: float = 0.01,
+    omega_max_rad_s: float = 1000.0,
+    points: int = 4001,
+) -> dict[str, Any]: ...

@@ -161,6 +161,35 @@ def _linear_figure(
     return fig
 
 
+def _angle(x: float) -> str:
+    """An angle in rad, as a multiple of π when it is one."""
+    k = x / np.pi
+    if k != 0 and abs(k - round(k)) < 1e-9:
+        n = int(round(k))
+        return {1: "π", -1: "−π"}.get(n, f"{n}π") + " rad"
+    return f"{x:.4g} rad"
+
+
+def describe_linear(r: sph.LinearResult) -> str:
+    """What a linear run was, read from its data: the reference step and the
+    input disturbance (shape, size, onset), e.g. "π rad reference, 2 V step
+    input disturbance at t = 2 s"."""
+    ref = f"{_angle(float(r.reference_rad[0]))} reference" if len(r.reference_rad) else "no reference"
+    d = np.asarray(r.disturbance_v, dtype=float)
+    on = np.flatnonzero(d != 0.0)
+    if on.size == 0:
+        return f"{ref}, no disturbance"
+    i0, t0 = int(on[0]), float(r.t_s[on[0]])
+    tail = d[i0:]
+    if on[-1] < len(d) - 1:
+        width = float(r.t_s[on[-1] + 1] - r.t_s[i0])
+        return f"{ref}, {tail[0]:.3g} V pulse input disturbance of {width:.3g} s at t = {t0:.3g} s"
+    if np.allclose(tail, tail[0]):
+        return f"{ref}, {tail[0]:.3g} V step input disturbance at t = {t0:.3g} s"
+    slope, intercept = (float(c) for c in np.polyfit(r.t_s[i0:], tail, 1))
+    return f"{ref}, {slope:.3g} V/s ramp input disturbance from t = {-intercept / slope:.3g} s"
+
+
 def _tuning_note(tuning: str) -> str:
     if tuning == "matched":
         return "comparison schemes matched to SP-H's robustness at J = 4·J0"
@@ -171,26 +200,25 @@ def fig5(results: Optional[Sequence[sph.LinearResult]] = None, tuning: str = "ma
     """Fig. 5: set-point tracking (π rad) and rejection of a 2 V step input
     disturbance at 2 s, nominal plant, exact continuous-time loop; the
     comparison schemes under ``tuning`` ("matched" or "lambda", the tuning
-    ``results`` were made with if given)."""
+    ``results`` were made with if given). Given ``results``, the title
+    describes them (:func:`describe_linear`), not the paper's figure."""
     if results is None:
         results = linear_runs("step", tuning=tuning)
-    return _linear_figure(
-        results,
-        "Fig. 5 — π rad reference, 2 V step input disturbance at t = 2 s\n"
-        f"(nominal plant; {_tuning_note(tuning)})",
-        t_max_s=8.0,
-    )
+        title = f"Fig. 5 — {describe_linear(results[0])}\n(nominal plant; {_tuning_note(tuning)})"
+    else:
+        title = describe_linear(results[0])
+    return _linear_figure(results, title, t_max_s=8.0)
 
 
 def fig6(results: Optional[Sequence[sph.LinearResult]] = None, tuning: str = "matched") -> "Figure":
-    """Fig. 6: as Fig. 5 with a unit-slope (1 V/s) ramp disturbance from 2 s."""
+    """Fig. 6: as Fig. 5 with a unit-slope (1 V/s) ramp disturbance from 2 s.
+    Given ``results``, the title describes them (:func:`describe_linear`)."""
     if results is None:
         results = linear_runs("ramp", tuning=tuning)
-    return _linear_figure(
-        results,
-        "Fig. 6 — π rad reference, 1 V/s ramp input disturbance from t = 2 s\n"
-        f"(nominal plant; {_tuning_note(tuning)})",
-    )
+        title = f"Fig. 6 — {describe_linear(results[0])}\n(nominal plant; {_tuning_note(tuning)})"
+    else:
+        title = describe_linear(results[0])
+    return _linear_figure(results, title)
 
 
 def fig7(

@@ -27,8 +27,8 @@ def test_plant_paper_and_payload() -> None:
     assert heavy.delay_s == 0.06
     assert heavy.a / heavy.b == pytest.approx(P.a / P.b)
     assert sph.MotorPhysics.paper().plant(7.08) == sph.Plant.for_mass(7.08)
-    assert P == sph.Plant(1631.32, 19.97, 0.0539) and P != P.with_delay(0.05)
-    assert hash(P) == hash(sph.Plant(1631.32, 19.97, 0.0539))
+    assert P == sph.Plant(1631.32, b=19.97, delay_s=0.0539, counts_per_turn=4) and P != P.with_delay(0.05)
+    assert hash(P) == hash(sph.Plant(1631.32, b=19.97, delay_s=0.0539, counts_per_turn=4))
     assert len({P, sph.Plant.paper(), P.with_delay(0.0)}) == 2
     assert eval(repr(P), {"Plant": sph.Plant}) == P
     with pytest.raises(AttributeError):
@@ -81,7 +81,8 @@ def test_step_api(cls) -> None:
         "disturbance_estimate_v",
     }
     for k, val in s.items():
-        assert getattr(c, k) == val
+        np.testing.assert_equal(getattr(c, k), val)  # SP's d̂: NaN in both
+    assert math.isnan(s["disturbance_estimate_v"]) is (cls is sph.SP)
     c.step(math.pi, 0.1)
     c.reset()
     assert c.applied_v == 0.0
@@ -122,7 +123,7 @@ def test_step_many_equals_step_and_run(cls) -> None:
     out = c.run(list(r), y.astype(np.float32).astype(np.float64))
     assert set(out) == set(a.signals)
     np.testing.assert_array_equal(out["reference_rad"], r)
-    assert a.signals == b.signals
+    np.testing.assert_equal(a.signals, b.signals)  # NaN-aware: SP has no d̂
     # The state carried over: the next sample agrees too.
     assert a.step(1.0, 0.0) == b.step(1.0, 0.0)
     assert len(a.step_many([], [])) == 0
@@ -152,7 +153,7 @@ def test_copy_keeps_state_and_pickle_rebuilds(cls) -> None:
         c.step(1.0 + k, 0.5 * k)
     for d in (c.copy(), copy.copy(c), copy.deepcopy(c)):
         assert type(d) is cls
-        assert d.signals == c.signals
+        np.testing.assert_equal(d.signals, c.signals)
         assert d.step(30.0, 12.0) == c.copy().step(30.0, 12.0)
     p = pickle.loads(pickle.dumps(c))
     assert type(p) is cls and repr(p) == repr(c)
@@ -236,10 +237,10 @@ def test_overflow_raises_and_leaves_the_state() -> None:
     before = c.signals
     with pytest.raises(ValueError, match="finite"):
         c.step(1e308, -1e308)
-    assert c.signals == before
+    np.testing.assert_equal(c.signals, before)
     with pytest.raises(ValueError, match="sample 1"):
         c.step_many([1.0, 1e308], [0.0, -1e308])
-    assert c.signals == before
+    np.testing.assert_equal(c.signals, before)
 
 
 @pytest.mark.parametrize("cls", SCHEMES)
@@ -255,7 +256,7 @@ def test_a_refused_call_is_undone_after_many_accepted_ones(cls) -> None:
     for calls in (1, 127, 128, 129, 300, 1023, 1024, 1025):
         for _ in range(calls):
             c.step(float(rng.normal(0, 30)), float(rng.normal(0, 30)))
-        c.step_counts(int(rng.integers(-50, 50)), int(rng.integers(-50, 50)), 0.5)
+        c.step_counts(int(rng.integers(-50, 50)), 0.5, int(rng.integers(-50, 50)))
         before = c.copy()
         with pytest.raises(ValueError, match="finite"):
             c.step(1e308, -1e308)
@@ -263,7 +264,8 @@ def test_a_refused_call_is_undone_after_many_accepted_ones(cls) -> None:
             c.step_many([1.0, 2.0, 1e308], [0.0, 0.5, -1e308])
         with pytest.raises(ValueError, match="sample 1"):
             c.run([1.0, 1e308], [0.0, -1e308])
-        assert c.signals == before.signals and c.fault_count == before.fault_count
+        np.testing.assert_equal(c.signals, before.signals)
+        assert c.fault_count == before.fault_count
         r, y = rng.normal(0, 30, 50), rng.normal(0, 30, 50)
         np.testing.assert_array_equal(c.copy().step_many(r, y), before.copy().step_many(r, y))
     # A reset and a new jump limit are kept by a later undo.
@@ -282,11 +284,27 @@ def test_step_counts_matches_step() -> None:
     y = 0
     for k in range(100):
         y += int(rng.integers(-3, 4))
-        va = a.step_counts(k, y, 0.25)
+        va = a.step_counts(k, 0.25, y)
         vb = b.step((k + 0.25) * math.pi / 2, y * math.pi / 2)
         assert va == pytest.approx(vb, rel=1e-9, abs=1e-12)
     with pytest.raises(sph.ParameterError, match="rad_per_count"):
-        a.step_counts(0, 0, rad_per_count=0.0)
+        a.step_counts(0, 0.0, 0, rad_per_count=0.0)
+    # The order of sph-core and C: an old (reference, measured, frac) call
+    # with an integer third argument is refused, not silently reread.
+    with pytest.raises(sph.ParameterError, match="reference_frac") as ei:
+        a.step_counts(3, 2, 0)
+    assert ei.value.param == "reference_frac"
+    with pytest.raises(TypeError, match="measured_counts"):
+        a.step_counts(3, 2, 0.25)
+    # rad_per_count defaults to one count of the model's encoder.
+    fine = sph.Plant(P.a, b=P.b, delay_s=P.delay_s, counts_per_turn=1024)
+    c, d = sph.SPH(fine), sph.SPH(fine)
+    assert c.step_counts(10, 0.5, 3) == pytest.approx(d.step(10.5 * 2 * math.pi / 1024, 3 * 2 * math.pi / 1024), rel=1e-12)
+    bare = sph.SPH(sph.Plant(P.a, b=P.b, delay_s=P.delay_s))
+    with pytest.raises(sph.ParameterError, match="counts_per_turn") as ei:
+        bare.step_counts(1, 0.0, 0)
+    assert ei.value.param == "rad_per_count"
+    assert bare.step_counts(1, 0.0, 0, rad_per_count=0.01) == pytest.approx(sph.SPH(bare.model).step(0.01, 0.0), rel=1e-12)
 
 
 def test_friction_compensator_rows_of_eq_38() -> None:

@@ -172,7 +172,7 @@ def test_kick_model_input_picks_what_the_models_see_in_the_kick_row() -> None:
 )
 def test_sph_zero_offset_over_random_plants(a, b, delay_samples, lam, d, method) -> None:
     ts = 0.01
-    p = sph.Plant(a, b, delay_samples * ts)
+    p = sph.Plant(a, b=b, delay_s=delay_samples * ts)
     # A slow, well-damped design so every random case settles in 30 s and
     # the output stays within the limit.
     pole = -min(b / 2.0, 0.25 / max(p.delay_s, ts))

@@ -176,7 +176,7 @@ def test_delta_is_eq_24() -> None:
     w = np.logspace(-2, 3, 40)
     heavy = sph.inertia_mismatch(P, 4.0)
     assert (heavy.a, heavy.b, heavy.delay_s) == pytest.approx((P.a / 4, P.b / 4, P.delay_s))
-    true = sph.Plant(1500.0, 25.0, 0.07)
+    true = sph.Plant(1500.0, b=25.0, delay_s=0.07)
     s = 1j * w
     g = true.a / (s * (s + true.b)) * np.exp(-s * true.delay_s)
     g0 = P.a / (s * (s + P.b)) * np.exp(-s * P.delay_s)

@@ -56,7 +56,7 @@ def test_paper_fractional_delay_split() -> None:
     delay_samples=st.floats(0.0, 8.0),
 )
 def test_modified_z_transform_matches_scipy(a, b, ts, delay_samples) -> None:
-    p = sph.Plant(a, b, delay_samples * ts)
+    p = sph.Plant(a, b=b, delay_s=delay_samples * ts)
     m = sph.discretise(p, ts)
     # Undelayed pair: cont2discrete.
     ad, bd = zoh(a, b, ts)
@@ -75,7 +75,7 @@ def test_augmented_expm_agrees_with_the_recursion() -> None:
     # Drive the recursion with a random input sequence and compare with the
     # exact solution through the augmented matrix exponential, input
     # switching at j·Ts + L.
-    p = sph.Plant(1500.0, 25.0, 0.0617)
+    p = sph.Plant(1500.0, b=25.0, delay_s=0.0617)
     ts = 0.02
     m = sph.discretise(p, ts)
     rng = np.random.default_rng(1)

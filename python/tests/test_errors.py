@@ -55,7 +55,7 @@ def call(f, *args, **kwargs):
 @SETTINGS
 @given(a=anything, b=anything, d=anything)
 def test_plant_constructor(a, b, d) -> None:
-    p = call(sph.Plant, a, b, d)
+    p = call(sph.Plant, a, b=b, delay_s=d)
     if p is not None:
         assert p.a > 0 and p.b >= 0 and p.delay_s >= 0
         assert all(math.isfinite(x) for x in (p.a, p.b, p.delay_s))
@@ -93,7 +93,7 @@ def test_motor_physics_constructor(args) -> None:
     poles=st.one_of(st.none(), st.tuples(numbers, numbers), st.complex_numbers(), anything),
 )
 def test_sph_constructor(a, b, d, ts, kp, kd, lam, tf, limit, method, poles) -> None:
-    plant = call(sph.Plant, a, b, d)
+    plant = call(sph.Plant, a, b=b, delay_s=d)
     if plant is None:
         return
     kw = dict(ts=ts, kp=kp, kd=kd, lam=lam, tf=tf, h_method=method, output_limit_v=limit)
@@ -115,7 +115,7 @@ def test_sph_constructor(a, b, d, ts, kp, kd, lam, tf, limit, method, poles) -> 
     with_friction=st.booleans(),
 )
 def test_sppid_constructor(b, ts, gains, sat, with_friction) -> None:
-    plant = call(sph.Plant, 1631.32, b, 0.0539)
+    plant = call(sph.Plant, 1631.32, b=b, delay_s=0.0539)
     if plant is None:
         return
     fc = sph.FrictionCompensator() if with_friction else None
@@ -145,9 +145,10 @@ def test_steps_never_panic(r, y, cls, limit, jump) -> None:
     if out is not None:
         assert np.all(np.isfinite(out)) and np.all(np.abs(out) <= limit)
     call(c.run, r, y)
-    call(c.step_counts, int(len(r)), -int(len(y)), 0.5)
+    call(c.step_counts, int(len(r)), 0.5, -int(len(y)))
     for attr in ("prediction_rad", "model_error_rad", "h_v", "disturbance_estimate_v"):
-        assert math.isfinite(getattr(c, attr))
+        # SP has no disturbance estimate: NaN by design.
+        assert math.isfinite(getattr(c, attr)) or (attr == "disturbance_estimate_v" and c.name == "sp")
 
 
 @SETTINGS
@@ -170,7 +171,7 @@ def test_comparison_constructors(args, t0, f) -> None:
 def test_other_entry_points(x, y, z, w) -> None:
     c = sph.SPH(P)
     call(c.step, x, y)
-    call(c.step_counts, x, y, z, w)
+    call(c.step_counts, x, y, z, rad_per_count=w)
     call(c.step_many, x, y)
     call(c.run, x, y)
     try:
@@ -201,9 +202,9 @@ def test_other_entry_points(x, y, z, w) -> None:
 
 def test_messages_name_the_parameter() -> None:
     cases = [
-        (lambda: sph.Plant(float("nan"), 1, 0), "a", "finite"),
-        (lambda: sph.Plant(1, -1, 0), "b", ">= 0"),
-        (lambda: sph.Plant(1, 1, -0.1), "delay_s", ">= 0"),
+        (lambda: sph.Plant(float("nan"), b=1, delay_s=0), "a", "finite"),
+        (lambda: sph.Plant(1, b=-1, delay_s=0), "b", ">= 0"),
+        (lambda: sph.Plant(1, b=1, delay_s=-0.1), "delay_s", ">= 0"),
         (lambda: sph.SPH(P, ts=0.0), "ts", "> 0"),
         (lambda: sph.SPH(P, kp=-1.0), "kp", "> 0"),
         (lambda: sph.SPH(P, lam=0.0), "lam", "> 0"),
@@ -213,13 +214,13 @@ def test_messages_name_the_parameter() -> None:
         (lambda: sph.SPH(P, ts=1e-4), "delay_s", "512 samples"),
         (lambda: sph.SPPID(P, saturation_v=-1.0), "saturation_v", "> 0"),
         (lambda: sph.SPPID(P, ki=0.0), "ki", "> 0"),
-        (lambda: sph.SPPID(sph.Plant(1.0, 0.0, 0.0)), "b", "pass it explicitly"),
+        (lambda: sph.SPPID(sph.Plant(1.0, b=0.0, delay_s=0.0)), "b", "pass it explicitly"),
         (lambda: sph.SPH(P).step(float("inf"), 0.0), "reference_rad", "finite"),
         (lambda: sph.SPH(P).step(0.0, float("nan")), "measured_rad", "finite"),
         (lambda: sph.SPH(P).step_many([0.0, np.nan], [0.0, 0.0]), "reference_rad", "[1]"),
         (lambda: sph.SPH(P).step_many([0.0], [0.0, 0.0]), "measured_rad", "same length"),
         (lambda: sph.FrictionCompensator(min_v=-1.0), "min_v", ">= 0"),
-        (lambda: sph.Plant(10**400, 1.0, 0.0), "value", "too large"),
+        (lambda: sph.Plant(10**400, b=1.0, delay_s=0.0), "a", "too large"),
     ]
     for f, param, text in cases:
         with pytest.raises(sph.ParameterError) as ei:
@@ -227,12 +228,12 @@ def test_messages_name_the_parameter() -> None:
         assert isinstance(ei.value, ValueError)
         assert ei.value.param == param, (ei.value, param)
         assert text in str(ei.value), (str(ei.value), text)
-        assert param in str(ei.value) or param == "value"
+        assert str(ei.value).startswith(param), (str(ei.value), param)
 
 
 def test_type_errors() -> None:
     with pytest.raises(TypeError):
-        sph.Plant("1", 2, 3)  # type: ignore[arg-type]
+        sph.Plant("1", b=2, delay_s=3)  # type: ignore[arg-type]
     with pytest.raises(TypeError):
         sph.SPH(object())  # type: ignore[arg-type]
     with pytest.raises(TypeError):

@@ -34,7 +34,7 @@ kp, kd = sph.pd_from_poles(plant, -10 + 2j)
 pid: tuple[float, float, float, float] = sph.pid_pole_placement(plant)
 others: list[sph.Controller] = [sph.SP(plant), sph.SPPID(plant), ctl.copy()]
 try:
-    sph.Plant(-1.0, 1.0, 0.0)
+    sph.Plant(-1.0, b=1.0, delay_s=0.0)
 except sph.ParameterError as e:
     name: str = e.param
 """

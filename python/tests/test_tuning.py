@@ -62,7 +62,7 @@ def test_h_gain_eq_36_and_eq_37() -> None:
 def test_disturbance_scale() -> None:
     kp = 0.06
     assert sph.disturbance_scale(P, kp) == pytest.approx(1 / (1 + kp * P.a * P.delay_s / P.b))
-    assert sph.disturbance_scale(P.__class__(1.0, 0.0, 0.1), kp) == 0.0
+    assert sph.disturbance_scale(P.__class__(1.0, b=0.0, delay_s=0.1), kp) == 0.0
     assert sph.SPH(P).disturbance_scale == pytest.approx(sph.disturbance_scale(P, sph.SPH(P).kp))
 
 
@@ -81,8 +81,8 @@ def test_pid_quadruple_pole_closed_forms() -> None:
     with pytest.raises(sph.ParameterError, match="pole_rad_s"):
         sph.pid_pole_placement(P, pole_rad_s=1.0)
     with pytest.raises(sph.ParameterError, match="b = 0"):
-        sph.pid_pole_placement(sph.Plant(1.0, 0.0, 0.0))
-    assert sph.pid_pole_placement(sph.Plant(1.0, 0.0, 0.0), -1.0, 0.5)[0] > 0
+        sph.pid_pole_placement(sph.Plant(1.0, b=0.0, delay_s=0.0))
+    assert sph.pid_pole_placement(sph.Plant(1.0, b=0.0, delay_s=0.0), -1.0, 0.5)[0] > 0
 
 
 def test_controller_gains_follow_the_rules() -> None:

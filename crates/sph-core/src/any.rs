@@ -36,6 +36,17 @@ registry! {
     }
 }
 
+impl SchemeName {
+    /// Whether the scheme estimates the input disturbance
+    /// ([`Signals::disturbance_estimate_v`]): every scheme but the standard
+    /// SP, whose signal is 0 only so that a drive's in-band rule holding
+    /// −d̂ holds 0 V. Reports (Python's signals, the robot's slope estimate)
+    /// show NaN for an estimate the scheme does not have.
+    pub const fn has_disturbance_estimate(self) -> bool {
+        !matches!(self, SchemeName::Sp)
+    }
+}
+
 /// Names accepted by [`AnyScheme::by_name`]: [`SchemeName::NAMES`].
 pub const SCHEME_NAMES: &[&str] = &SchemeName::NAMES;
 
@@ -60,6 +71,12 @@ pub enum AnyScheme<T, const N: usize> {
 }
 
 impl<T: Real, const N: usize> AnyScheme<T, N> {
+    /// Whether this scheme estimates the input disturbance
+    /// ([`SchemeName::has_disturbance_estimate`]).
+    pub const fn has_disturbance_estimate(&self) -> bool {
+        !matches!(self, AnyScheme::Sp(_))
+    }
+
     /// Builds the scheme `name` with the paper's tuning rules for the model
     /// and sample time of `config`. The comparison schemes take their filter
     /// time constant (SP-F's `T_f`, SP-IMPACT's `T0`) from `config.lambda_s`,

@@ -42,7 +42,7 @@ impl SmithConfig {
     /// controller), λ = 0.05 s, Tustin H, ±8.7 V.
     pub fn exact(model: Plant, ts_s: f64) -> Result<Self> {
         positive("ts_s", ts_s)?;
-        let model = Plant::new(model.a, model.b, model.delay_s)?;
+        let model = model.validated()?;
         Ok(SmithConfig {
             model,
             ts_s,

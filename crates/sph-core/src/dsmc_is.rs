@@ -120,7 +120,7 @@ impl DsmcIsConfig {
         compensator: PdGains,
         output_limit_v: f64,
     ) -> Result<Self> {
-        let model = Plant::new(model.a, model.b, model.delay_s)?;
+        let model = model.validated()?;
         positive("ts_s", ts_s)?;
         positive("lambda1_per_s", lambda1_per_s)?;
         non_negative("lambda0_per_s2", lambda0_per_s2)?;
@@ -160,7 +160,7 @@ impl DsmcIsConfig {
     /// λ (the inner PD's `T_d`) and limit of `c`. Needs `B0 > 0` and
     /// `L0 > 0`.
     pub fn from_smith(c: &SmithConfig) -> Result<Self> {
-        let m = Plant::new(c.model.a, c.model.b, c.model.delay_s)?;
+        let m = c.model.validated()?;
         positive("b", m.b)?;
         let l0 = positive("delay_s", m.delay_s)?;
         let kp = positive("kp", c.gains.kp)?;

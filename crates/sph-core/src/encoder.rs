@@ -43,7 +43,7 @@ impl Encoder {
     }
 
     /// The paper's 4 pulses per motor turn.
-    pub fn paper() -> Self {
+    pub const fn paper() -> Self {
         Encoder {
             counts_per_turn: PAPER_COUNTS_PER_TURN,
             rad_per_count: core::f64::consts::FRAC_PI_2,
@@ -51,12 +51,12 @@ impl Encoder {
     }
 
     /// Pulses per motor turn.
-    pub fn counts_per_turn(&self) -> u32 {
+    pub const fn counts_per_turn(&self) -> u32 {
         self.counts_per_turn
     }
 
     /// One pulse, rad at the motor shaft.
-    pub fn rad_per_count(&self) -> f64 {
+    pub const fn rad_per_count(&self) -> f64 {
         self.rad_per_count
     }
 

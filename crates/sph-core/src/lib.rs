@@ -62,6 +62,7 @@ mod encoder;
 mod error;
 mod frame;
 mod friction;
+mod friction_design;
 mod iir;
 mod input;
 mod kinematics;
@@ -96,6 +97,9 @@ pub use frame::FrameCoeffs;
 pub use friction::{
     FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput, ModelDrive,
     PULSE_MAX_MIN_V, PULSE_PERIOD_SAMPLES, PULSE_REST_SAMPLES, PULSE_STEP_V,
+};
+pub use friction_design::{
+    friction_band_rad, kick_extent, kick_travel_rad, max_kick_v, KickDesign,
 };
 pub use iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs, Poly, IIR_MAX_ORDER};
 pub use input::{FaultKind, FaultStatus, Sample, Tracker};

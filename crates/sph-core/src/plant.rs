@@ -6,12 +6,20 @@
 //! frame in which Table 1's `A0 = 1631.32` is physical; see
 //! docs/frames-and-units.md). Travel is `x = R·θ/n`.
 
+use crate::encoder::Encoder;
 use crate::error::{finite, non_negative, positive, Error, Reason, Result};
 
 /// Standard gravity, m/s².
 pub const GRAVITY_M_S2: f64 = 9.80665;
 
-/// Parameters of `A/(s(s+B))·e^(−Ls)` in the motor frame.
+/// Parameters of `A/(s(s+B))·e^(−Ls)` in the motor frame, and the encoder
+/// that measures θ.
+///
+/// The encoder is the one place that knows the measurement's resolution:
+/// the settling band of the linear runs (one count) and the friction
+/// compensator's design rule ([`crate::friction_band_rad`]) read it from here.
+/// `None` when the plant is given without one (a model of the dynamics
+/// only).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plant {
     /// Gain `A = K_m/J`, rad/(V·s²).
@@ -20,31 +28,55 @@ pub struct Plant {
     pub b: f64,
     /// Input delay `L`, s.
     pub delay_s: f64,
+    /// The encoder on the motor shaft, if known.
+    pub encoder: Option<Encoder>,
 }
 
 impl Plant {
-    /// Validated constructor: `a > 0`, `b ≥ 0`, `delay_s ≥ 0`, all finite.
+    /// Validated constructor: `a > 0`, `b ≥ 0`, `delay_s ≥ 0`, all finite;
+    /// no encoder (see [`with_encoder`](Self::with_encoder)).
     pub fn new(a: f64, b: f64, delay_s: f64) -> Result<Self> {
         Ok(Plant {
             a: positive("a", a)?,
             b: non_negative("b", b)?,
             delay_s: non_negative("delay_s", delay_s)?,
+            encoder: None,
         })
     }
 
     /// The nominal plant of Table 1 / eq. 13: `A0 = 1631.32`, `B0 = 19.97`,
-    /// `L0 = 0.0539 s` (3.8 kg robot).
+    /// `L0 = 0.0539 s` (3.8 kg robot), with the paper's encoder (4 counts
+    /// per motor turn).
     pub const fn paper() -> Self {
         Plant {
             a: 1631.32,
             b: 19.97,
             delay_s: 0.0539,
+            encoder: Some(Encoder::paper()),
         }
     }
 
-    /// The same rational part with another delay.
+    /// The same rational part and encoder with another delay.
     pub fn with_delay(self, delay_s: f64) -> Result<Self> {
-        Plant::new(self.a, self.b, delay_s)
+        Ok(Plant {
+            encoder: self.encoder,
+            ..Plant::new(self.a, self.b, delay_s)?
+        })
+    }
+
+    /// `self`, validated as [`new`](Self::new) does, with its encoder.
+    pub fn validated(&self) -> Result<Self> {
+        Ok(Plant::new(self.a, self.b, self.delay_s)?.with_encoder(self.encoder))
+    }
+
+    /// The same dynamics measured by `encoder` (`None`: no encoder).
+    pub const fn with_encoder(self, encoder: Option<Encoder>) -> Self {
+        Plant { encoder, ..self }
+    }
+
+    /// One encoder count, motor-shaft rad (`None` without an encoder).
+    pub fn rad_per_count(&self) -> Option<f64> {
+        self.encoder.map(|e| e.rad_per_count())
     }
 
     /// Velocity gain `K = A/B`, rad/(V·s) (∞ when `b = 0`).

@@ -96,7 +96,7 @@ impl SpImpactConfig {
         t0_s: f64,
         output_limit_v: f64,
     ) -> Result<Self> {
-        let model = Plant::new(model.a, model.b, model.delay_s)?;
+        let model = model.validated()?;
         positive("ts_s", ts_s)?;
         positive("kp", gains.kp)?;
         positive("t0_s", t0_s)?;

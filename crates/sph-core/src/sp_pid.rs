@@ -74,7 +74,7 @@ impl SpPidConfig {
     /// Pole placement for `model` at `ts_s`: quadruple pole at `−B0/2`,
     /// `Tt = √(Ti·Td)`, command limit `8.7 − 0.2898 V`.
     pub fn exact(model: Plant, ts_s: f64) -> Result<Self> {
-        let model = Plant::new(model.a, model.b, model.delay_s)?;
+        let model = model.validated()?;
         positive("ts_s", ts_s)?;
         let b = positive("b", model.b)?;
         let pole = -b / 2.0;

@@ -68,7 +68,7 @@ proptest! {
         y in prop::num::f64::ANY,
     ) {
         let mut cfg = SmithConfig::paper_exact();
-        cfg.model = Plant { a, b, delay_s: delay };
+        cfg.model = Plant { a, b, delay_s: delay, encoder: None };
         cfg.ts_s = ts;
         cfg.lambda_s = lam;
         cfg.gains.kp = kp;

@@ -103,8 +103,8 @@ impl DiscreteModel {
 #[pyfunction]
 #[pyo3(signature = (plant, ts = 0.025))]
 pub fn discretise(
-    plant: &Plant,
-    #[pyo3(from_py_with = crate::util::float)] ts: f64,
+    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
 ) -> PyResult<DiscreteModel> {
     Ok(DiscreteModel {
         inner: sph_core::DiscreteModel::new(plant.inner, ts).py()?,
@@ -116,17 +116,19 @@ pub fn discretise(
 /// in s, `method` "tustin" (default), "backward-euler" or "matched-pole".
 /// Every method keeps `H(1) = 0` and `dH/dz(1) = k/ts`.
 #[pyfunction]
-#[pyo3(signature = (k, lam = 0.05, ts = 0.025, method = "tustin"))]
+#[pyo3(signature = (k, lam = 0.05, ts = 0.025, method = "tustin".to_string(), **kwargs), text_signature = "(k, lam=0.05, ts=0.025, method='tustin')")]
 pub fn h_coefficients(
-    #[pyo3(from_py_with = crate::util::float)] k: f64,
-    #[pyo3(from_py_with = crate::util::float)] lam: f64,
-    #[pyo3(from_py_with = crate::util::float)] ts: f64,
-    method: &str,
+    #[pyo3(from_py_with = crate::util::arg::float::k)] k: f64,
+    #[pyo3(from_py_with = crate::util::arg::float::lam)] lam: f64,
+    #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
+    #[pyo3(from_py_with = crate::util::arg::text::method)] method: String,
+    kwargs: Option<&Bound<'_, pyo3::types::PyDict>>,
 ) -> PyResult<(f64, f64)> {
+    crate::error::fn_keywords("h_coefficients", kwargs)?;
     let design = sph_core::HDesign {
         k,
         lambda_s: lam,
-        method: crate::controllers::h_method_from(method)?,
+        method: crate::controllers::h_method_from(&method)?,
     };
     let f = sph_core::HFilter::<f64>::new(design, ts).py()?;
     Ok(f.coefficients())

@@ -33,7 +33,7 @@ pub(crate) fn in_band_name(r: InBand) -> &'static str {
 /// - `|e| <= band_rad`: the in-band rule: "zero" (the earlier scheme),
 ///   "hold-last" (hold the last output: eq. 38 as printed) or "hold-load"
 ///   (hold the load-equivalent voltage −d̂ from the scheme's disturbance
-///   estimate: sph's default, which stops cleanly under stiction) or
+///   estimate, which stops cleanly under stiction) or
 ///   "hold-load-pulse" ("hold-load", and outside the band, once held by
 ///   stiction, hold −d̂ with one-sample pulses toward the reference);
 /// - `|V_r| + coulomb_v <= min_v`: the minimum kick `min_v·sign(V_r)`;
@@ -42,11 +42,15 @@ pub(crate) fn in_band_name(r: InBand) -> &'static str {
 /// Args:
 ///     min_v: minimum kick V_f^min, V, >= 0 (paper: 0.9).
 ///     coulomb_v: Coulomb equivalent V_f^K, V, >= 0 (paper: 0.2898).
-///     band_rad: error band e_min, motor-shaft rad, >= 0 (paper: 2 pulses = π).
+///     band_rad: error band e_min, motor-shaft rad, >= 0 (paper: 2 counts of
+///         its 4-count encoder = π; for another encoder use `for_plant`).
 ///     in_band: "zero", "hold-last", "hold-load" or "hold-load-pulse".
 ///     kick_model_input: what a controller's models get in the minimum-kick
 ///         row: "command" (V_r, sph's default) or "plant" (V_c − V_f^K·sign(V_c),
 ///         what reaches the plant's linear part; docs/model-inputs.md).
+///
+/// Which in-band rule is the default here and elsewhere: docs/in-band-rules.md
+/// ("The four in-band rules").
 #[pyclass(module = "sph._sph")]
 #[derive(Debug, Clone, Copy)]
 pub struct FrictionCompensator {
@@ -63,20 +67,22 @@ impl FrictionCompensator {
 #[pymethods]
 impl FrictionCompensator {
     #[new]
-    #[pyo3(signature = (min_v = 0.9, coulomb_v = 0.2898, band_rad = std::f64::consts::PI, in_band = "hold-load", kick_model_input = "command"), text_signature = "(min_v=0.9, coulomb_v=0.2898, band_rad=3.141592653589793, in_band='hold-load', kick_model_input='command')")]
+    #[pyo3(signature = (min_v = 0.9, coulomb_v = 0.2898, band_rad = std::f64::consts::PI, in_band = "hold-load".to_string(), kick_model_input = "command".to_string(), **kwargs), text_signature = "(min_v=0.9, coulomb_v=0.2898, band_rad=3.141592653589793, in_band='hold-load', kick_model_input='command')")]
     fn new(
-        #[pyo3(from_py_with = crate::util::float)] min_v: f64,
-        #[pyo3(from_py_with = crate::util::float)] coulomb_v: f64,
-        #[pyo3(from_py_with = crate::util::float)] band_rad: f64,
-        in_band: &str,
-        kick_model_input: &str,
+        #[pyo3(from_py_with = crate::util::arg::float::min_v)] min_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::coulomb_v)] coulomb_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::band_rad)] band_rad: f64,
+        #[pyo3(from_py_with = crate::util::arg::text::in_band)] in_band: String,
+        #[pyo3(from_py_with = crate::util::arg::text::kick_model_input)] kick_model_input: String,
+        kwargs: Option<&Bound<'_, pyo3::types::PyDict>>,
     ) -> PyResult<Self> {
+        crate::error::class_keywords::<Self>(kwargs)?;
         let params = FrictionParams {
             min_v,
             coulomb_v,
             band_rad,
-            in_band: in_band_from(in_band)?,
-            kick_model_input: kick_model_input_from(kick_model_input)?,
+            in_band: in_band_from(&in_band)?,
+            kick_model_input: kick_model_input_from(&kick_model_input)?,
         };
         Ok(FrictionCompensator {
             inner: sph_core::FrictionCompensator::new(params).py()?,
@@ -96,15 +102,71 @@ impl FrictionCompensator {
         })
     }
 
+    /// A compensator for `plant` sampled at `ts` (s) whose band and minimum
+    /// kick do not limit-cycle (sph-core's design rule, docs/your-motor.md):
+    /// give `min_v` (V; default 0.9) and get the smallest band, in whole
+    /// counts of the plant's encoder, with 2·band_rad >= Δ + q (Δ the
+    /// shaft's travel after a kick lasting until the loop sees it, q one
+    /// count); or give `band_rad` (rad) and get the largest such kick.
+    /// `coulomb_v` (V) is the compensator's Coulomb equivalent and the
+    /// plant's friction the rule assumes (0: the frictionless worst case).
+    /// `in_band`: None for the default rule (FrictionCompensator's).
+    /// The plant needs an encoder (`Plant(..., counts_per_turn=...)`).
+    #[staticmethod]
+    #[pyo3(signature = (plant, ts = 0.025, *, min_v = None, band_rad = None, coulomb_v = 0.2898, in_band = None), text_signature = "(plant, ts=0.025, *, min_v=None, band_rad=None, coulomb_v=0.2898, in_band=None)")]
+    fn for_plant(
+        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: crate::plant::Plant,
+        #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::min_v)] min_v: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::band_rad)] band_rad: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::float::coulomb_v)] coulomb_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_text::in_band)] in_band: Option<String>,
+    ) -> PyResult<Self> {
+        let p = &plant.inner;
+        if p.encoder.is_none() {
+            return Err(crate::error::param_err(
+                "plant",
+                "has no encoder",
+                f64::NAN,
+                "plant has no encoder: the band is a number of its counts \
+                 (build it with Plant(..., counts_per_turn=...))",
+            ));
+        }
+        let design = match (min_v, band_rad) {
+            (Some(_), Some(_)) => return Err(crate::error::param_err(
+                "band_rad",
+                "conflicts with min_v",
+                f64::NAN,
+                "give min_v (the rule sets band_rad) or band_rad (the rule sets min_v), not both",
+            )),
+            (None, Some(b)) => sph_core::max_kick_v(p, ts, b, coulomb_v),
+            (m, None) => sph_core::friction_band_rad(p, ts, m.unwrap_or(0.9), coulomb_v),
+        }
+        .py_renamed(&[("ts_s", "ts")])?;
+        let params = FrictionParams {
+            min_v: design.min_v,
+            coulomb_v,
+            band_rad: design.band_rad,
+            in_band: match in_band {
+                Some(name) => in_band_from(&name)?,
+                None => InBand::default(),
+            },
+            kick_model_input: KickModelInput::Command,
+        };
+        Ok(FrictionCompensator {
+            inner: sph_core::FrictionCompensator::new(params).py()?,
+        })
+    }
+
     /// V_c, V, for command `command_v` (V), raw tracking error `error_rad`
     /// (rad) and the scheme's disturbance estimate `disturbance_v` (V).
     /// Updates the held voltage.
     #[pyo3(signature = (command_v, error_rad, disturbance_v = 0.0))]
     fn compensate(
         &mut self,
-        #[pyo3(from_py_with = crate::util::float)] command_v: f64,
-        #[pyo3(from_py_with = crate::util::float)] error_rad: f64,
-        #[pyo3(from_py_with = crate::util::float)] disturbance_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::command_v)] command_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::error_rad)] error_rad: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::disturbance_v)] disturbance_v: f64,
     ) -> PyResult<f64> {
         check_finite("command_v", command_v)?;
         check_finite("error_rad", error_rad)?;
@@ -118,9 +180,11 @@ impl FrictionCompensator {
     fn compensate_many<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::util::array)] command_v: Vec<f64>,
-        #[pyo3(from_py_with = crate::util::array)] error_rad: Vec<f64>,
-        #[pyo3(from_py_with = crate::util::opt_array)] disturbance_v: Option<Vec<f64>>,
+        #[pyo3(from_py_with = crate::util::arg::array::command_v)] command_v: Vec<f64>,
+        #[pyo3(from_py_with = crate::util::arg::array::error_rad)] error_rad: Vec<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_array::disturbance_v)] disturbance_v: Option<
+            Vec<f64>,
+        >,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let c = finite_vec("command_v", command_v)?;
         let e = finite_vec("error_rad", error_rad)?;

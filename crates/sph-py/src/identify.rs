@@ -38,10 +38,10 @@ fn identify_err(e: &IdentifyError) -> PyErr {
 #[pyo3(signature = (time_s, voltage_v, angle_rad, pulse_rad = core::f64::consts::FRAC_PI_2))]
 pub fn identify<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::util::array)] time_s: Vec<f64>,
-    #[pyo3(from_py_with = crate::util::array)] voltage_v: Vec<f64>,
-    #[pyo3(from_py_with = crate::util::array)] angle_rad: Vec<f64>,
-    #[pyo3(from_py_with = crate::util::float)] pulse_rad: f64,
+    #[pyo3(from_py_with = crate::util::arg::array::time_s)] time_s: Vec<f64>,
+    #[pyo3(from_py_with = crate::util::arg::array::voltage_v)] voltage_v: Vec<f64>,
+    #[pyo3(from_py_with = crate::util::arg::array::angle_rad)] angle_rad: Vec<f64>,
+    #[pyo3(from_py_with = crate::util::arg::float::pulse_rad)] pulse_rad: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let id = py
         .detach(move || sph_sim::identify::identify(&time_s, &voltage_v, &angle_rad, pulse_rad))

@@ -71,5 +71,6 @@ pub fn sph_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(linear::delta, m)?)?;
     m.add_function(wrap_pyfunction!(linear::inertia_mismatch, m)?)?;
     m.add_function(wrap_pyfunction!(linear::tuned_designs, m)?)?;
+    m.add_function(wrap_pyfunction!(linear::margin, m)?)?;
     Ok(())
 }

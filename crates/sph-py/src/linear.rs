@@ -28,22 +28,29 @@ const DISTURBANCES: [&str; 4] = ["step", "ramp", "pulse", "none"];
 /// Returns a dict: arrays `t_s`, `reference_rad`, `output_rad`, `command_v`,
 /// `disturbance_v`, `disturbance_estimate_v` (one value per sample), and the
 /// metrics `scheme`, `sse_rad`, `peak_error_rad`, `iae_rad_s`, `settling_s`
-/// (None if not settled within one pulse), `drift_rad_s`.
+/// (None if not settled within `settling_band_rad`), `drift_rad_s`,
+/// `settling_band_rad` (one count of the true plant's encoder, else of the
+/// controller's model's; None without an encoder), and the sampled loop's
+/// `spectral_radius` (largest closed-loop pole |z| of the controller at ts
+/// on the true plant, from its 1-V pulse response) with `stable`
+/// (`spectral_radius < 1`).
 #[pyfunction]
-#[pyo3(signature = (controller, plant = None, t_end_s = 20.0, reference_rad = std::f64::consts::PI, disturbance = "step", amplitude = 2.0, t_disturbance_s = 2.0, width_s = None, substeps = 25), text_signature = "(controller, plant=None, t_end_s=20.0, reference_rad=3.141592653589793, disturbance='step', amplitude=2.0, t_disturbance_s=2.0, width_s=None, substeps=25)")]
+#[pyo3(signature = (controller, plant = None, t_end_s = 20.0, reference_rad = std::f64::consts::PI, disturbance = "step".to_string(), amplitude = 2.0, t_disturbance_s = 2.0, width_s = None, substeps = 25, **kwargs), text_signature = "(controller, plant=None, t_end_s=20.0, reference_rad=3.141592653589793, disturbance='step', amplitude=2.0, t_disturbance_s=2.0, width_s=None, substeps=25)")]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_linear<'py>(
     py: Python<'py>,
-    controller: PyRef<'py, Controller>,
-    plant: Option<PyRef<'py, Plant>>,
-    #[pyo3(from_py_with = crate::util::float)] t_end_s: f64,
-    #[pyo3(from_py_with = crate::util::float)] reference_rad: f64,
-    disturbance: &str,
-    #[pyo3(from_py_with = crate::util::float)] amplitude: f64,
-    #[pyo3(from_py_with = crate::util::float)] t_disturbance_s: f64,
-    #[pyo3(from_py_with = crate::util::opt_float)] width_s: Option<f64>,
-    #[pyo3(from_py_with = crate::util::int)] substeps: i64,
+    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'py, Controller>,
+    #[pyo3(from_py_with = crate::util::arg::plant::opt_plant)] plant: Option<Plant>,
+    #[pyo3(from_py_with = crate::util::arg::float::t_end_s)] t_end_s: f64,
+    #[pyo3(from_py_with = crate::util::arg::float::reference_rad)] reference_rad: f64,
+    #[pyo3(from_py_with = crate::util::arg::text::disturbance)] disturbance: String,
+    #[pyo3(from_py_with = crate::util::arg::float::amplitude)] amplitude: f64,
+    #[pyo3(from_py_with = crate::util::arg::float::t_disturbance_s)] t_disturbance_s: f64,
+    #[pyo3(from_py_with = crate::util::arg::opt_float::width_s)] width_s: Option<f64>,
+    #[pyo3(from_py_with = crate::util::arg::int::substeps)] substeps: i64,
+    kwargs: Option<&Bound<'_, pyo3::types::PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    crate::error::fn_keywords("simulate_linear", kwargs)?;
     let substeps = usize::try_from(substeps).map_err(|_| {
         param_err(
             "substeps",
@@ -53,7 +60,7 @@ pub fn simulate_linear<'py>(
         )
     })?;
     let (model, ts) = controller.model_ts()?;
-    let d = match disturbance {
+    let d = match disturbance.as_str() {
         "step" => Disturbance::Step {
             amplitude_v: amplitude,
         },
@@ -76,7 +83,7 @@ pub fn simulate_linear<'py>(
             return Err(param_err(
                 "disturbance",
                 "is not a known shape",
-                f64::NAN,
+                disturbance.as_str(),
                 format!(
                     "disturbance = {disturbance:?} is not one of {}",
                     DISTURBANCES.map(|n| format!("{n:?}")).join(", ")
@@ -98,10 +105,16 @@ pub fn simulate_linear<'py>(
         substeps,
     };
     let mut scheme = *controller.scheme();
+    let has_estimate = scheme.has_disturbance_estimate();
     sph_core::Scheme::reset(&mut scheme);
     drop(controller);
-    let run = py
-        .detach(move || simulate_scheme(scheme, &cfg))
+    let (run, stability) = py
+        .detach(move || {
+            let run = simulate_scheme(scheme, &cfg)?;
+            let name = sph_core::Scheme::name(&scheme);
+            let stability = robustness::discrete_stability_of(name, scheme, ts, &cfg.plant)?;
+            Ok::<_, sph_core::Error>((run, stability))
+        })
         .py_renamed(&[
             ("duration_s", "t_end_s"),
             ("disturbance_time_s", "t_disturbance_s"),
@@ -114,10 +127,12 @@ pub fn simulate_linear<'py>(
     out.set_item("output_rad", run.output_rad.into_pyarray(py))?;
     out.set_item("command_v", run.command_v.into_pyarray(py))?;
     out.set_item("disturbance_v", run.disturbance_v.into_pyarray(py))?;
-    out.set_item(
-        "disturbance_estimate_v",
-        run.disturbance_estimate_v.into_pyarray(py),
-    )?;
+    let mut estimate = run.disturbance_estimate_v;
+    if !has_estimate {
+        // A scheme without an estimate (SP): NaN, not a flat 0 V.
+        estimate.fill(f64::NAN);
+    }
+    out.set_item("disturbance_estimate_v", estimate.into_pyarray(py))?;
     let m = run.metrics;
     out.set_item("scheme", m.scheme)?;
     out.set_item("sse_rad", m.sse_rad)?;
@@ -125,6 +140,76 @@ pub fn simulate_linear<'py>(
     out.set_item("iae_rad_s", m.iae_rad_s)?;
     out.set_item("settling_s", m.settling_s)?;
     out.set_item("drift_rad_s", m.drift_rad_s)?;
+    out.set_item("settling_band_rad", m.settling_band_rad)?;
+    out.set_item("spectral_radius", stability.spectral_radius)?;
+    out.set_item("stable", stability.stable)?;
+    Ok(out)
+}
+
+/// The error of a design the robustness functions cannot rebuild.
+fn design_err(controller: &Controller, e: sph_core::Error) -> PyErr {
+    let what = match e.param {
+        "gains" => "the PID gains",
+        "compensator" => "the sliding-mode or inner-PD parameters",
+        _ => return core_err(e),
+    };
+    PyValueError::new_err(format!(
+        "{}: {what} differ from the default tuning, which is the only one \
+         sph-sim's robustness functions rebuild for this scheme",
+        sph_core::Scheme::name(controller.scheme())
+    ))
+}
+
+/// The robustness of `controller`'s design against the true plant
+/// `true_plant`: `min_margin` = min Φ(ω)/|Δ(jω)| over a log grid of
+/// `points` frequencies from `omega_min_rad_s` to `omega_max_rad_s` (> 1:
+/// eq. 23 holds on the grid), `omega_at_min_rad_s`, the curves
+/// `omega_rad_s`, `phi`, `delta_abs`; beside it the sampled loop's
+/// `spectral_radius` (largest closed-loop |z| of the controller at ts on
+/// `true_plant`, no output limit) and `stable`, and `nyquist_rad_s` = π/ts.
+/// Φ is the continuous-time loop's and the grid runs past Nyquist: the
+/// spectral radius is the sampled loop's verdict.
+#[pyfunction]
+#[pyo3(signature = (controller, true_plant, *, omega_min_rad_s = 0.01, omega_max_rad_s = 1000.0, points = 4001, **kwargs), text_signature = "(controller, true_plant, *, omega_min_rad_s=0.01, omega_max_rad_s=1000.0, points=4001)")]
+pub fn margin<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'py, Controller>,
+    #[pyo3(from_py_with = crate::util::arg::plant::true_plant)] true_plant: Plant,
+    #[pyo3(from_py_with = crate::util::arg::float::omega_min_rad_s)] omega_min_rad_s: f64,
+    #[pyo3(from_py_with = crate::util::arg::float::omega_max_rad_s)] omega_max_rad_s: f64,
+    #[pyo3(from_py_with = crate::util::arg::int::points)] points: i64,
+    kwargs: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    crate::error::fn_keywords("margin", kwargs)?;
+    let grid = robustness::FrequencyGrid {
+        min_rad_s: omega_min_rad_s,
+        max_rad_s: omega_max_rad_s,
+        points: usize::try_from(points).unwrap_or(0),
+    };
+    let scheme = *controller.scheme();
+    let m = py
+        .detach(move || robustness::margin_against(&scheme, &true_plant.inner, &grid))
+        .map_err(|e| match e.param {
+            "gains" | "compensator" => design_err(&controller, e),
+            _ => crate::error::core_arg_err(
+                e,
+                &[
+                    ("min_rad_s", "omega_min_rad_s"),
+                    ("max_rad_s", "omega_max_rad_s"),
+                ],
+            )
+            .into(),
+        })?;
+    let out = PyDict::new(py);
+    out.set_item("scheme", &m.curve.scheme)?;
+    out.set_item("min_margin", m.curve.min_margin)?;
+    out.set_item("omega_at_min_rad_s", m.curve.omega_at_min_rad_s)?;
+    out.set_item("spectral_radius", m.spectral_radius)?;
+    out.set_item("stable", m.stable)?;
+    out.set_item("nyquist_rad_s", m.nyquist_rad_s)?;
+    out.set_item("omega_rad_s", m.curve.omega_rad_s.into_pyarray(py))?;
+    out.set_item("phi", m.curve.phi.into_pyarray(py))?;
+    out.set_item("delta_abs", m.curve.delta_abs.into_pyarray(py))?;
     Ok(out)
 }
 
@@ -141,6 +226,14 @@ fn omegas(
             format!("omega contains {x}: every frequency must be finite (rad/s)"),
         ));
     }
+    if let Some(x) = a.iter().find(|x| **x < 0.0) {
+        return Err(param_err(
+            "omega",
+            sph_core::Reason::Negative.as_str(),
+            *x,
+            format!("omega contains {x}: every frequency must be >= 0 (rad/s)"),
+        ));
+    }
     Ok(a)
 }
 
@@ -151,21 +244,15 @@ fn omegas(
 #[pyfunction]
 pub fn phi<'py>(
     py: Python<'py>,
-    controller: PyRef<'py, Controller>,
-    #[pyo3(from_py_with = crate::util::array_dyn)] omega: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'py, Controller>,
+    #[pyo3(from_py_with = crate::util::arg::omega)] omega: PyArrayLikeDyn<
+        'py,
+        f64,
+        AllowTypeChange,
+    >,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let (name, cfg) = robustness::design_of(controller.scheme()).map_err(|e| {
-        let what = match e.param {
-            "gains" => "the PID gains",
-            "compensator" => "the sliding-mode or inner-PD parameters",
-            _ => return core_err(e),
-        };
-        PyValueError::new_err(format!(
-            "{}: {what} differ from the default tuning, which is the only one \
-             sph-sim's robustness functions rebuild for this scheme",
-            sph_core::Scheme::name(controller.scheme())
-        ))
-    })?;
+    let (name, cfg) =
+        robustness::design_of(controller.scheme()).map_err(|e| design_err(&controller, e))?;
     let w = omegas(&omega)?;
     let out = py.detach(move || {
         let mut out = w.clone();
@@ -185,9 +272,13 @@ pub fn phi<'py>(
 #[pyfunction]
 pub fn delta<'py>(
     py: Python<'py>,
-    plant: &Plant,
-    model: &Plant,
-    #[pyo3(from_py_with = crate::util::array_dyn)] omega: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::util::arg::plant::model)] model: Plant,
+    #[pyo3(from_py_with = crate::util::arg::omega)] omega: PyArrayLikeDyn<
+        'py,
+        f64,
+        AllowTypeChange,
+    >,
 ) -> PyResult<Bound<'py, PyArrayDyn<Complex64>>> {
     let w = omegas(&omega)?;
     let (p, m) = (plant.inner, model.inner);
@@ -198,8 +289,8 @@ pub fn delta<'py>(
 /// delay: Fig. 7's mismatch is `inertia_mismatch(Plant.paper(), 4.0)`.
 #[pyfunction]
 pub fn inertia_mismatch(
-    model: &Plant,
-    #[pyo3(from_py_with = crate::util::float)] factor: f64,
+    #[pyo3(from_py_with = crate::util::arg::plant::model)] model: Plant,
+    #[pyo3(from_py_with = crate::util::arg::float::factor)] factor: f64,
 ) -> PyResult<Plant> {
     Ok(Plant::from_core(
         robustness::inertia_mismatch(&model.inner, factor).py()?,
@@ -216,29 +307,30 @@ pub fn inertia_mismatch(
 ///
 /// Returns one dict per scheme of `schemes` (default: the six of Fig. 5/6):
 /// `scheme`, `free_parameter` (the constructor keyword that takes the
-/// value: "t0_s" for SPIMPACT, "filter_s" for SPF, "compensator_kd" for
-/// DSMCIS; "lambda_s" for SP-H, whose keyword is `lam`; None for SP and
-/// SP-PID), `free_value`, `min_margin` (min Φ/|Δ|), `omega_at_min_rad_s`
+/// value: "lam" for SPH, "t0_s" for SPIMPACT, "filter_s" for SPF,
+/// "compensator_kd" for DSMCIS; None for SP and SP-PID), `free_value`, `min_margin` (min Φ/|Δ|), `omega_at_min_rad_s`
 /// and `sampled_spectral_radius` (< 1: the sampled loop is stable on the
 /// mismatched plant).
 #[pyfunction]
-#[pyo3(signature = (tuning = "matched", inertia_factor = 4.0, plant = None, ts = 0.025, schemes = None))]
+#[pyo3(signature = (tuning = "matched".to_string(), inertia_factor = 4.0, plant = None, ts = 0.025, schemes = None, **kwargs), text_signature = "(tuning='matched', inertia_factor=4.0, plant=None, ts=0.025, schemes=None)")]
 pub fn tuned_designs<'py>(
     py: Python<'py>,
-    tuning: &str,
-    #[pyo3(from_py_with = crate::util::float)] inertia_factor: f64,
-    plant: Option<PyRef<'py, Plant>>,
-    #[pyo3(from_py_with = crate::util::float)] ts: f64,
+    #[pyo3(from_py_with = crate::util::arg::text::tuning)] tuning: String,
+    #[pyo3(from_py_with = crate::util::arg::float::inertia_factor)] inertia_factor: f64,
+    #[pyo3(from_py_with = crate::util::arg::plant::opt_plant)] plant: Option<Plant>,
+    #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
     schemes: Option<Vec<String>>,
+    kwargs: Option<&Bound<'_, pyo3::types::PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let tuning = match tuning {
+    crate::error::fn_keywords("tuned_designs", kwargs)?;
+    let tuning = match tuning.as_str() {
         "matched" => robustness::Tuning::Matched,
         "lambda" => robustness::Tuning::Lambda,
         other => {
             return Err(param_err(
                 "tuning",
                 "is not a known tuning",
-                f64::NAN,
+                other,
                 format!("tuning = {other:?} is not one of \"matched\", \"lambda\""),
             ))
         }
@@ -265,11 +357,17 @@ pub fn tuned_designs<'py>(
             ));
         }
     }
-    let designs = py
+    let mut designs = py
         .detach(move || {
             let refs: Vec<&str> = names.iter().map(String::as_str).collect();
             robustness::tuned_designs(&refs, &cfg, tuning, inertia_factor)
         })
         .py()?;
+    // The free parameter as the constructor's keyword: SP-H's λ is `lam`.
+    for d in &mut designs {
+        if d.free_parameter.as_deref() == Some("lambda_s") {
+            d.free_parameter = Some("lam".to_string());
+        }
+    }
     crate::sim::to_py(py, &designs)
 }

@@ -2,17 +2,25 @@
 //! and the physics behind A and B (paper eq. 7–9, motor frame).
 
 use pyo3::prelude::*;
-use pyo3::types::PyTuple;
+use pyo3::types::{PyDict, PyTuple};
 
 use crate::error::IntoPy;
 
 /// The motor model `θ(s)/V(s) = A/(s(s+B))·e^(−L·s)` (paper eq. 13), motor
-/// frame.
+/// frame, and the encoder that measures θ.
 ///
 /// Args:
 ///     a: gain A = K_m/J, rad/(V·s²), > 0.
-///     b: pole B = ν/J, 1/s, >= 0 (0 is a double integrator).
-///     delay_s: input delay L, s, >= 0.
+///     b: pole B = ν/J, 1/s, >= 0 (0 is a double integrator). Keyword-only.
+///     delay_s: input delay L, s, >= 0. Keyword-only.
+///     counts_per_turn: encoder counts per motor-shaft turn (after the
+///         quadrature decoder), > 0; None: no encoder. Keyword-only.
+///
+/// `Plant(500.0, b=8.0, delay_s=0.12, counts_per_turn=1024)`: b and delay_s
+/// are keyword-only, so that a swapped pair cannot pass unnoticed. The
+/// encoder is the one place that knows the measurement's resolution: the
+/// settling band of `simulate_linear` (one count) and
+/// `FrictionCompensator.for_plant` read it from here.
 ///
 /// Angles are motor-shaft radians (the frame of Table 1); travel is
 /// x = R·θ/n. Immutable, hashable by value, picklable.
@@ -22,17 +30,37 @@ pub struct Plant {
     pub(crate) inner: sph_core::Plant,
 }
 
+/// The encoder of `counts_per_turn` counts (None: none), named in errors.
+fn encoder(counts_per_turn: Option<i64>) -> PyResult<Option<sph_core::Encoder>> {
+    match counts_per_turn {
+        None => Ok(None),
+        Some(n) => match u32::try_from(n) {
+            Ok(c) if c > 0 => Ok(Some(sph_core::Encoder::new(c).py()?)),
+            _ => Err(crate::error::param_err(
+                "counts_per_turn",
+                "is out of range",
+                n as f64,
+                format!("counts_per_turn = {n} is out of range (1..=4294967295)"),
+            )),
+        },
+    }
+}
+
 impl Plant {
     /// Wraps a core plant.
     pub(crate) fn from_core(inner: sph_core::Plant) -> Self {
         Plant { inner }
     }
 
-    /// `Plant(a=..., b=..., delay_s=...)`.
+    /// `Plant(a, b=..., delay_s=...[, counts_per_turn=...])`.
     pub(crate) fn repr(&self) -> String {
+        let p = &self.inner;
+        let enc = p.encoder.map_or(String::new(), |e| {
+            format!(", counts_per_turn={}", e.counts_per_turn())
+        });
         format!(
-            "Plant(a={:?}, b={:?}, delay_s={:?})",
-            self.inner.a, self.inner.b, self.inner.delay_s
+            "Plant({:?}, b={:?}, delay_s={:?}{enc})",
+            p.a, p.b, p.delay_s
         )
     }
 }
@@ -40,19 +68,26 @@ impl Plant {
 #[pymethods]
 impl Plant {
     #[new]
-    #[pyo3(signature = (a, b, delay_s))]
+    #[pyo3(signature = (a, *, b, delay_s, counts_per_turn = None, **kwargs), text_signature = "(a, *, b, delay_s, counts_per_turn=None)")]
     fn new(
-        #[pyo3(from_py_with = crate::util::float)] a: f64,
-        #[pyo3(from_py_with = crate::util::float)] b: f64,
-        #[pyo3(from_py_with = crate::util::float)] delay_s: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::a)] a: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::b)] b: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::delay_s)] delay_s: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_int::counts_per_turn)] counts_per_turn: Option<
+            i64,
+        >,
+        kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
+        crate::error::class_keywords::<Self>(kwargs)?;
+        let inner = sph_core::Plant::new(a, b, delay_s).py()?;
         Ok(Plant {
-            inner: sph_core::Plant::new(a, b, delay_s).py()?,
+            inner: inner.with_encoder(encoder(counts_per_turn)?),
         })
     }
 
     /// The nominal plant of Table 1 / eq. 13 (3.8 kg robot):
-    /// A0 = 1631.32 rad/(V·s²), B0 = 19.97 1/s, L0 = 0.0539 s.
+    /// A0 = 1631.32 rad/(V·s²), B0 = 19.97 1/s, L0 = 0.0539 s, with the
+    /// paper's encoder (4 counts per motor turn: one count is π/2 rad).
     #[staticmethod]
     fn paper() -> Self {
         Plant {
@@ -64,11 +99,12 @@ impl Plant {
     /// payload (eq. 7, motor frame): A = K_m/J, B = ν/J with
     /// J = J_m + M·R²/(4n²). `delay_s` is the input delay, s; `physics`
     /// defaults to `MotorPhysics.paper()`, for which 3.8 kg gives Table 1.
+    /// No encoder (see `with_counts_per_turn`).
     #[staticmethod]
     #[pyo3(signature = (mass_kg, delay_s = 0.0539, physics = None))]
     fn for_mass(
-        #[pyo3(from_py_with = crate::util::float)] mass_kg: f64,
-        #[pyo3(from_py_with = crate::util::float)] delay_s: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::mass_kg)] mass_kg: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::delay_s)] delay_s: f64,
         physics: Option<&MotorPhysics>,
     ) -> PyResult<Self> {
         let m = physics.map_or_else(sph_core::MotorPhysics::paper, |p| p.inner);
@@ -77,13 +113,26 @@ impl Plant {
         })
     }
 
-    /// The same rational part with another delay `delay_s`, s.
+    /// The same rational part and encoder with another delay `delay_s`, s.
     fn with_delay(
         &self,
-        #[pyo3(from_py_with = crate::util::float)] delay_s: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::delay_s)] delay_s: f64,
     ) -> PyResult<Self> {
         Ok(Plant {
             inner: self.inner.with_delay(delay_s).py()?,
+        })
+    }
+
+    /// The same dynamics measured by an encoder of `counts_per_turn` counts
+    /// per motor turn (None: no encoder).
+    fn with_counts_per_turn(
+        &self,
+        #[pyo3(from_py_with = crate::util::arg::opt_int::counts_per_turn)] counts_per_turn: Option<
+            i64,
+        >,
+    ) -> PyResult<Self> {
+        Ok(Plant {
+            inner: self.inner.with_encoder(encoder(counts_per_turn)?),
         })
     }
 
@@ -105,6 +154,18 @@ impl Plant {
         self.inner.delay_s
     }
 
+    /// Encoder counts per motor turn, or None without an encoder.
+    #[getter]
+    fn counts_per_turn(&self) -> Option<u32> {
+        self.inner.encoder.map(|e| e.counts_per_turn())
+    }
+
+    /// One encoder count, motor-shaft rad (2π/counts_per_turn), or None.
+    #[getter]
+    fn rad_per_count(&self) -> Option<f64> {
+        self.inner.rad_per_count()
+    }
+
     /// Velocity gain K = A/B, rad/(V·s) (inf when B = 0).
     #[getter]
     fn velocity_gain(&self) -> f64 {
@@ -118,6 +179,7 @@ impl Plant {
             // +0.0 and -0.0 compare equal: hash them alike.
             (x + 0.0).to_bits().hash(&mut h);
         }
+        self.counts_per_turn().hash(&mut h);
         h.finish()
     }
 
@@ -126,9 +188,17 @@ impl Plant {
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
-        let p = slf.get().inner;
-        let args = PyTuple::new(slf.py(), [p.a, p.b, p.delay_s])?;
-        PyTuple::new(slf.py(), [slf.get_type().into_any(), args.into_any()])
+        // copyreg.__newobj_ex__(cls, (a,), {b, delay_s, counts_per_turn}):
+        // b and the rest are keyword-only.
+        let py = slf.py();
+        let p = slf.get();
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("b", p.inner.b)?;
+        kwargs.set_item("delay_s", p.inner.delay_s)?;
+        kwargs.set_item("counts_per_turn", p.counts_per_turn())?;
+        let newobj = py.import("copyreg")?.getattr("__newobj_ex__")?;
+        let args = (slf.get_type(), (p.inner.a,), kwargs).into_pyobject(py)?;
+        PyTuple::new(py, [newobj, args.into_any()])
     }
 }
 
@@ -162,11 +232,13 @@ impl MotorPhysics {
         wheel_radius_m
     ))]
     fn new(
-        #[pyo3(from_py_with = crate::util::float)] torque_constant_nm_per_v: f64,
-        #[pyo3(from_py_with = crate::util::float)] rotor_inertia_kg_m2: f64,
-        #[pyo3(from_py_with = crate::util::float)] viscous_nm_s_per_rad: f64,
-        #[pyo3(from_py_with = crate::util::float)] gear_ratio: f64,
-        #[pyo3(from_py_with = crate::util::float)] wheel_radius_m: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::torque_constant_nm_per_v)]
+        torque_constant_nm_per_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::rotor_inertia_kg_m2)]
+        rotor_inertia_kg_m2: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::viscous_nm_s_per_rad)] viscous_nm_s_per_rad: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::gear_ratio)] gear_ratio: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::wheel_radius_m)] wheel_radius_m: f64,
     ) -> PyResult<Self> {
         Ok(MotorPhysics {
             inner: sph_core::MotorPhysics::new(
@@ -230,7 +302,7 @@ impl MotorPhysics {
     /// four wheels: J = J_m + M·R²/(4n²), kg·m².
     fn inertia_kg_m2(
         &self,
-        #[pyo3(from_py_with = crate::util::float)] mass_kg: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::mass_kg)] mass_kg: f64,
     ) -> PyResult<f64> {
         self.inner.inertia_kg_m2(mass_kg).py()
     }
@@ -239,8 +311,8 @@ impl MotorPhysics {
     #[pyo3(signature = (mass_kg, delay_s = 0.0539))]
     fn plant(
         &self,
-        #[pyo3(from_py_with = crate::util::float)] mass_kg: f64,
-        #[pyo3(from_py_with = crate::util::float)] delay_s: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::mass_kg)] mass_kg: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::delay_s)] delay_s: f64,
     ) -> PyResult<Plant> {
         Ok(Plant::from_core(self.inner.plant(mass_kg, delay_s).py()?))
     }
@@ -250,8 +322,8 @@ impl MotorPhysics {
     /// (rad). Positive when climbing (it opposes the motion).
     fn slope_load_v(
         &self,
-        #[pyo3(from_py_with = crate::util::float)] mass_kg: f64,
-        #[pyo3(from_py_with = crate::util::float)] slope_rad: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::mass_kg)] mass_kg: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::slope_rad)] slope_rad: f64,
     ) -> PyResult<f64> {
         self.inner.slope_load_v(mass_kg, slope_rad).py()
     }
@@ -260,8 +332,8 @@ impl MotorPhysics {
     /// of `mass_kg` (kg). ParameterError if |sin α| would exceed 1.
     fn slope_from_load_v(
         &self,
-        #[pyo3(from_py_with = crate::util::float)] load_v: f64,
-        #[pyo3(from_py_with = crate::util::float)] mass_kg: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::load_v)] load_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::mass_kg)] mass_kg: f64,
     ) -> PyResult<f64> {
         self.inner.slope_from_load_v(load_v, mass_kg).py()
     }
@@ -271,8 +343,8 @@ impl MotorPhysics {
     /// positive slope.
     fn slope_from_disturbance_rad(
         &self,
-        #[pyo3(from_py_with = crate::util::float)] d_hat_v: f64,
-        #[pyo3(from_py_with = crate::util::float)] mass_kg: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::d_hat_v)] d_hat_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::mass_kg)] mass_kg: f64,
     ) -> PyResult<f64> {
         self.inner.slope_from_disturbance_rad(d_hat_v, mass_kg).py()
     }

@@ -6,9 +6,7 @@ use std::path::PathBuf;
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
-use pyo3::exceptions::{
-    PyFileNotFoundError, PyOSError, PyPermissionError, PyTypeError, PyValueError,
-};
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use sph_sim::sweep::{available_threads, Range, Sampling, SweepSpec, SweepTable, Vary};
@@ -16,38 +14,15 @@ use sph_sim::{Metrics, RunResult, Scenario as SimScenario, Series};
 
 use crate::error::param_err;
 
-/// `sph_sim::Error` → the Python exception: input errors (a scenario key, a
-/// TOML syntax error, an unknown scheme, a refused parameter) raise
-/// `ParameterError` naming the key; file errors raise `OSError`
-/// (`FileNotFoundError`, `PermissionError`); a file that is not an sph log,
-/// or a run that cannot continue, raises `ValueError`.
-pub(crate) fn sim_err(e: sph_sim::Error) -> PyErr {
-    use sph_sim::Error as E;
-    let msg = e.to_string();
-    match &e {
-        E::Scenario { key, reason } => param_err(key, reason, f64::NAN, msg),
-        E::Parse { .. } => param_err("toml", "does not parse", f64::NAN, msg),
-        E::UnknownScheme { .. } => param_err("scheme", "is not a known scheme", f64::NAN, msg),
-        E::Core { source, .. } => {
-            param_err(source.param, source.reason.as_str(), source.value, msg)
-        }
-        E::Io { source, .. } => match source.kind() {
-            std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(msg),
-            std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(msg),
-            _ => PyOSError::new_err(msg),
-        },
-        _ => PyValueError::new_err(msg),
-    }
-}
-
-/// `sph_sim::Result<T>` → `PyResult<T>`.
+/// `sph_sim::Result<T>` → `PyResult<T>` through the one mapping
+/// ([`crate::error::sim_err`]).
 trait SimPy<T> {
     fn sim(self) -> PyResult<T>;
 }
 
 impl<T> SimPy<T> for sph_sim::Result<T> {
     fn sim(self) -> PyResult<T> {
-        self.map_err(sim_err)
+        self.map_err(crate::error::sim_err)
     }
 }
 
@@ -393,6 +368,14 @@ pub fn simulate<'py>(
     scheme: Option<String>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if let Some(name) = scheme.as_deref() {
+        crate::util::parse_name::<sph_core::SchemeName>(
+            "scheme",
+            "is not a known scheme",
+            sph_core::SCHEME_NAMES,
+            name,
+        )?;
+    }
     let s = Scenario::from_any(scenario)?;
     let out = out.map(path_arg).transpose()?;
     let r = py
@@ -615,7 +598,7 @@ fn vary_arg(vary: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<Vary>> {
 /// checked (every key and range, the scenario at their extremes) before
 /// any run: see `sph.sweep`. Draw i depends only on (`seed`, i).
 #[pyfunction]
-#[pyo3(signature = (scenario, n, seed = 0, schemes = None, slope_deg = None, payload_kg = None, motor_spread = 0.0, delay_spread_s = 0.0, vary = None, sampling = "uniform"))]
+#[pyo3(signature = (scenario, n, seed = 0, schemes = None, slope_deg = None, payload_kg = None, motor_spread = 0.0, delay_spread_s = 0.0, vary = None, sampling = "uniform".to_string(), **kwargs), text_signature = "(scenario, n, seed=0, schemes=None, slope_deg=None, payload_kg=None, motor_spread=0.0, delay_spread_s=0.0, vary=None, sampling='uniform')")]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_spec(
     scenario: &Bound<'_, PyAny>,
@@ -624,11 +607,13 @@ pub fn sweep_spec(
     schemes: Option<Vec<String>>,
     slope_deg: Option<(f64, f64)>,
     payload_kg: Option<(f64, f64)>,
-    #[pyo3(from_py_with = crate::util::float)] motor_spread: f64,
-    #[pyo3(from_py_with = crate::util::float)] delay_spread_s: f64,
+    #[pyo3(from_py_with = crate::util::arg::float::motor_spread)] motor_spread: f64,
+    #[pyo3(from_py_with = crate::util::arg::float::delay_spread_s)] delay_spread_s: f64,
     vary: Option<&Bound<'_, PyDict>>,
-    sampling: &str,
+    #[pyo3(from_py_with = crate::util::arg::text::sampling)] sampling: String,
+    kwargs: Option<&Bound<'_, pyo3::types::PyDict>>,
 ) -> PyResult<PySweepSpec> {
+    crate::error::fn_keywords("sweep_spec", kwargs)?;
     let mut spec = SweepSpec::new(Scenario::from_any(scenario)?, n);
     spec.seed = seed;
     if let Some(s) = schemes {

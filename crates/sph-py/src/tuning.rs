@@ -1,12 +1,11 @@
 //! The tuning rules: eq. 28 (PD from two poles), eq. 36 (k of H), the
 //! disturbance-estimate scale, and the earlier scheme's PID pole placement.
 
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyComplex, PyComplexMethods};
 use sph_core::Poles;
 
-use crate::error::{param_err, IntoPy};
+use crate::error::{param_err, ArgError, IntoPy};
 use crate::plant::Plant;
 
 /// One pole as `(re, im)`: a real number or a complex one.
@@ -14,13 +13,10 @@ fn pole_parts(x: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
     if let Ok(c) = x.cast::<PyComplex>() {
         return Ok((c.real(), c.imag()));
     }
-    match crate::util::float(x) {
+    match crate::util::float("poles", x) {
         Ok(r) => Ok((r, 0.0)),
         Err(e) if e.is_instance_of::<crate::error::ParameterError>(x.py()) => Err(e),
-        Err(_) => Err(PyTypeError::new_err(format!(
-            "a pole must be a real or complex number, not {}",
-            x.get_type().name()?
-        ))),
+        Err(_) => Err(ArgError::wrong_type("poles", "real or complex numbers", x).into()),
     }
 }
 
@@ -48,7 +44,11 @@ pub(crate) fn parse_poles(
     let items: Vec<Bound<'_, PyAny>> = p
         .try_iter()
         .map_err(|_| {
-            PyTypeError::new_err("poles must be None, a complex number or a pair of numbers")
+            PyErr::from(ArgError::wrong_type(
+                "poles",
+                "None, a complex number or a pair of numbers",
+                p,
+            ))
         })?
         .collect::<PyResult<_>>()?;
     if items.len() != 2 {
@@ -82,7 +82,10 @@ pub(crate) fn parse_poles(
 /// half-plane.
 #[pyfunction]
 #[pyo3(signature = (plant, poles = None))]
-pub fn pd_from_poles(plant: &Plant, poles: Option<&Bound<'_, PyAny>>) -> PyResult<(f64, f64)> {
+pub fn pd_from_poles(
+    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+    poles: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(f64, f64)> {
     let poles = parse_poles(&plant.inner, poles)?;
     let g = sph_core::pd_from_poles(&plant.inner, poles, 0.0).py()?;
     Ok((g.kp, g.kd))
@@ -95,9 +98,9 @@ pub fn pd_from_poles(plant: &Plant, poles: Option<&Bound<'_, PyAny>>) -> PyResul
 #[pyfunction]
 #[pyo3(signature = (plant, kp = None, delay_s = None))]
 pub fn h_gain(
-    plant: &Plant,
-    #[pyo3(from_py_with = crate::util::opt_float)] kp: Option<f64>,
-    #[pyo3(from_py_with = crate::util::opt_float)] delay_s: Option<f64>,
+    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
+    #[pyo3(from_py_with = crate::util::arg::opt_float::delay_s)] delay_s: Option<f64>,
 ) -> PyResult<f64> {
     let p = plant.inner;
     let kp = match kp {
@@ -122,9 +125,9 @@ pub fn h_gain(
 #[pyfunction]
 #[pyo3(signature = (plant, kp, delay_s = None))]
 pub fn disturbance_scale(
-    plant: &Plant,
-    #[pyo3(from_py_with = crate::util::float)] kp: f64,
-    #[pyo3(from_py_with = crate::util::opt_float)] delay_s: Option<f64>,
+    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::util::arg::float::kp)] kp: f64,
+    #[pyo3(from_py_with = crate::util::arg::opt_float::delay_s)] delay_s: Option<f64>,
 ) -> PyResult<f64> {
     crate::error::check_finite("kp", kp)?;
     let l = match delay_s {
@@ -143,9 +146,9 @@ pub fn disturbance_scale(
 #[pyfunction]
 #[pyo3(signature = (plant, pole_rad_s = None, tf = None))]
 pub fn pid_pole_placement(
-    plant: &Plant,
-    #[pyo3(from_py_with = crate::util::opt_float)] pole_rad_s: Option<f64>,
-    #[pyo3(from_py_with = crate::util::opt_float)] tf: Option<f64>,
+    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::util::arg::opt_float::pole_rad_s)] pole_rad_s: Option<f64>,
+    #[pyo3(from_py_with = crate::util::arg::opt_float::tf)] tf: Option<f64>,
 ) -> PyResult<(f64, f64, f64, f64)> {
     let (pole, tf) = pid_defaults(&plant.inner, pole_rad_s, tf)?;
     let g = sph_core::pid_pole_placement(&plant.inner, pole, tf).py()?;

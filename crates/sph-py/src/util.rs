@@ -4,7 +4,7 @@ use numpy::{AllowTypeChange, PyArrayLike1};
 use pyo3::prelude::*;
 use pyo3::types::PyFloat;
 
-use crate::error::param_err;
+use crate::error::{param_err, ArgError};
 
 /// `name` as a value of one of sph-core's name sets (`FromStr`, spellings
 /// `names`), or a `ParameterError` on `param` with reason `reason` that
@@ -20,7 +20,7 @@ pub(crate) fn parse_name<T: core::str::FromStr>(
         param_err(
             param,
             reason,
-            f64::NAN,
+            name,
             format!("{param} = {name:?} is not one of {}", known.join(", ")),
         )
     })
@@ -29,13 +29,35 @@ pub(crate) fn parse_name<T: core::str::FromStr>(
 /// A 1-D float array argument (anything `numpy.asarray(x, float)` accepts).
 pub(crate) type Array1Arg<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
 
-/// `from_py_with` for 1-D float array arguments (anything
-/// `numpy.asarray(x, float)` accepts), copied into a `Vec`; an int too large
-/// for a float raises `ParameterError` instead of `OverflowError`.
-pub(crate) fn array(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+/// The error of converting `obj`, given for `param`, to `expected`: an int
+/// too large for the target type is a `ParameterError`, anything else a
+/// `TypeError`; both name `param`.
+fn conversion_err(param: &str, expected: &str, obj: &Bound<'_, PyAny>, e: PyErr) -> PyErr {
+    if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(obj.py()) {
+        let shown = obj
+            .repr()
+            .map_or_else(|_| "?".to_string(), |r| r.to_string());
+        let shown = if shown.chars().count() > 24 {
+            format!("{}...", shown.chars().take(24).collect::<String>())
+        } else {
+            shown
+        };
+        param_err(
+            param,
+            "is too large",
+            f64::INFINITY,
+            format!("{param} = {shown} is too large: {expected} is needed"),
+        )
+    } else {
+        ArgError::wrong_type(param, expected, obj).into()
+    }
+}
+
+/// A 1-D float array argument `param`, copied into a `Vec`.
+pub(crate) fn array(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     let a = obj
         .extract::<Array1Arg<'_>>()
-        .map_err(|e| overflow_to_value(obj.py(), e, "a finite float is needed"))?;
+        .map_err(|e| conversion_err(param, "a 1-D array of floats", obj, e))?;
     let view = a.as_array();
     Ok(match view.as_slice() {
         Some(contiguous) => contiguous.to_vec(),
@@ -43,12 +65,12 @@ pub(crate) fn array(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     })
 }
 
-/// `from_py_with` for optional 1-D float array arguments.
-pub(crate) fn opt_array(obj: &Bound<'_, PyAny>) -> PyResult<Option<Vec<f64>>> {
+/// An optional 1-D float array argument `param` (None stays None).
+pub(crate) fn opt_array(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<Vec<f64>>> {
     if obj.is_none() {
         Ok(None)
     } else {
-        array(obj).map(Some)
+        array(param, obj).map(Some)
     }
 }
 
@@ -84,56 +106,188 @@ pub(crate) fn same_len(a: (&str, usize), b: (&str, usize)) -> PyResult<()> {
             b.1 as f64,
             format!(
                 "{} has {} samples but {} has {}: they must have the same length",
-                a.0, a.1, b.0, b.1
+                b.0, b.1, a.0, a.1
             ),
         ))
     }
 }
 
-/// The `OverflowError` of an int too large for the target type, as a
-/// `ParameterError` (a `ValueError`); other errors unchanged.
-fn overflow_to_value(py: Python<'_>, e: PyErr, what: &str) -> PyErr {
-    if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(py) {
-        let msg = format!("{}: {what}", e.value(py));
-        param_err("value", what, f64::NAN, msg)
-    } else {
-        e
-    }
-}
-
-/// `from_py_with` for `f64` arguments: an int too large for a float raises
-/// `ParameterError` (a `ValueError`) instead of `OverflowError`.
+/// A float argument `param` (a float, an int, a numpy scalar, anything
+/// with `__float__`).
 #[inline]
-pub(crate) fn float(obj: &Bound<'_, PyAny>) -> PyResult<f64> {
+pub(crate) fn float(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<f64> {
     // An exact `float` (the common case: a pointer compare) cannot fail:
-    // its value without the general path's error checks. Everything else
-    // (ints, numpy scalars, objects with `__float__`) as before.
+    // its value without the general path's error checks.
     if let Ok(f) = obj.cast_exact::<PyFloat>() {
         return Ok(f.value());
     }
     obj.extract::<f64>()
-        .map_err(|e| overflow_to_value(obj.py(), e, "a finite float is needed"))
+        .map_err(|e| conversion_err(param, "a real number", obj, e))
 }
 
-/// `from_py_with` for `Option<f64>` arguments (None stays None).
-pub(crate) fn opt_float(obj: &Bound<'_, PyAny>) -> PyResult<Option<f64>> {
+/// An optional float argument `param` (None stays None).
+pub(crate) fn opt_float(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<f64>> {
     if obj.is_none() {
         Ok(None)
     } else {
-        float(obj).map(Some)
+        float(param, obj).map(Some)
     }
 }
 
-/// `from_py_with` for `i64` arguments: out of range raises `ParameterError`.
-pub(crate) fn int(obj: &Bound<'_, PyAny>) -> PyResult<i64> {
+/// A 64-bit integer argument `param`.
+pub(crate) fn int(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<i64> {
     obj.extract::<i64>()
-        .map_err(|e| overflow_to_value(obj.py(), e, "a 64-bit integer is needed"))
+        .map_err(|e| conversion_err(param, "an integer (64-bit)", obj, e))
 }
 
-/// `from_py_with` for float array arguments of any shape.
+/// An optional 64-bit integer argument `param` (None stays None).
+pub(crate) fn opt_int(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<i64>> {
+    if obj.is_none() {
+        Ok(None)
+    } else {
+        int(param, obj).map(Some)
+    }
+}
+
+/// A float array argument `param` of any shape.
 pub(crate) fn array_dyn<'py>(
+    param: &str,
     obj: &Bound<'py, PyAny>,
 ) -> PyResult<numpy::PyArrayLikeDyn<'py, f64, AllowTypeChange>> {
     obj.extract::<numpy::PyArrayLikeDyn<'py, f64, AllowTypeChange>>()
-        .map_err(|e| overflow_to_value(obj.py(), e, "a finite float is needed"))
+        .map_err(|e| conversion_err(param, "a float or an array of floats", obj, e))
+}
+
+/// A string argument `param`.
+pub(crate) fn text(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<String> {
+    obj.extract::<String>()
+        .map_err(|_| ArgError::wrong_type(param, "a str", obj).into())
+}
+
+/// An optional string argument `param` (None stays None).
+pub(crate) fn opt_text(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
+    if obj.is_none() {
+        Ok(None)
+    } else {
+        text(param, obj).map(Some)
+    }
+}
+
+/// An instance of the pyclass `T` for argument `param`, copied out.
+pub(crate) fn instance<T: pyo3::PyClass + Copy>(
+    param: &str,
+    expected: &str,
+    obj: &Bound<'_, PyAny>,
+) -> PyResult<T> {
+    match obj.cast::<T>() {
+        Ok(b) => Ok(*b.borrow()),
+        Err(_) => Err(ArgError::wrong_type(param, expected, obj).into()),
+    }
+}
+
+/// `from_py_with` converters that name their argument: `arg::KIND::NAME`
+/// converts argument `NAME` with [`KIND`](self) and names it in every
+/// error. The attribute and the parameter carry the same name:
+/// `#[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64`.
+pub(crate) mod arg {
+    use pyo3::prelude::*;
+
+    /// One module of named converters of one kind.
+    macro_rules! named {
+        ($kind:ident -> $ty:ty: $($name:ident),* $(,)?) => {
+            /// Named converters (see the parent module).
+            pub(crate) mod $kind {
+                use pyo3::prelude::*;
+                $(
+                    #[doc = concat!("Argument `", stringify!($name), "`.")]
+                    #[inline]
+                    pub(crate) fn $name(obj: &Bound<'_, PyAny>) -> PyResult<$ty> {
+                        super::super::$kind(stringify!($name), obj)
+                    }
+                )*
+            }
+        };
+    }
+
+    named!(float -> f64: a, amplitude, b, band_rad, command_v, coulomb_v, d_hat_v, delay_s,
+        delay_spread_s, disturbance_v, error_rad, factor, filter_s, gear_ratio, inertia_factor,
+        k, kd, kp, lam, load_v, mass_kg, measured_rad, min_v, motor_spread, output_limit_v,
+        pulse_rad, omega_min_rad_s, omega_max_rad_s, reference_frac, reference_rad, rotor_inertia_kg_m2,
+        saturation_v, slope_rad, t0_s, t_disturbance_s, t_end_s, tf, torque_constant_nm_per_v,
+        ts, max_increment_rad, viscous_nm_s_per_rad, wheel_radius_m);
+    named!(opt_float -> Option<f64>: boundary_rad_s, command_limit_v, compensator_kd, delay_s,
+        kc, kd, ki, kp, lambda0_per_s2, lambda1_per_s, pole_rad_s, switching_gain_v, td_s, tf,
+        tracking_time_s, width_s, rad_per_count, min_v, band_rad);
+    named!(opt_int -> Option<i64>: counts_per_turn);
+    named!(int -> i64: measured_counts, reference_counts, substeps, points);
+    named!(array -> Vec<f64>: angle_rad, command_v, error_rad, measured_rad, reference_rad,
+        time_s, voltage_v);
+    named!(opt_array -> Option<Vec<f64>>: disturbance_v);
+    named!(opt_text -> Option<String>: in_band);
+    named!(text -> String: h_method, in_band, kick_model_input, disturbance, tuning, method,
+        sampling);
+
+    /// Named `Plant` converters.
+    pub(crate) mod plant {
+        use pyo3::prelude::*;
+
+        use crate::plant::Plant;
+
+        /// Argument `plant`.
+        pub(crate) fn plant(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
+            super::super::instance("plant", "an sph.Plant", obj)
+        }
+
+        /// Argument `true_plant`.
+        pub(crate) fn true_plant(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
+            super::super::instance("true_plant", "an sph.Plant", obj)
+        }
+
+        /// Argument `model`.
+        pub(crate) fn model(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
+            super::super::instance("model", "an sph.Plant", obj)
+        }
+
+        /// Optional argument `plant` (None stays None).
+        pub(crate) fn opt_plant(obj: &Bound<'_, PyAny>) -> PyResult<Option<Plant>> {
+            if obj.is_none() {
+                Ok(None)
+            } else {
+                plant(obj).map(Some)
+            }
+        }
+    }
+
+    /// Argument `friction`: a FrictionCompensator (copied) or None.
+    pub(crate) fn opt_friction(
+        obj: &Bound<'_, PyAny>,
+    ) -> PyResult<Option<crate::friction::FrictionCompensator>> {
+        if obj.is_none() {
+            Ok(None)
+        } else {
+            super::instance("friction", "an sph.FrictionCompensator or None", obj).map(Some)
+        }
+    }
+
+    /// Argument `controller`.
+    pub(crate) fn controller<'py>(
+        obj: &Bound<'py, PyAny>,
+    ) -> PyResult<PyRef<'py, crate::controllers::Controller>> {
+        match obj.cast::<crate::controllers::Controller>() {
+            Ok(c) => Ok(c.borrow()),
+            Err(_) => Err(crate::error::ArgError::wrong_type(
+                "controller",
+                "an sph controller (SP, SPH, SPPID, ...)",
+                obj,
+            )
+            .into()),
+        }
+    }
+
+    /// Argument `omega`.
+    pub(crate) fn omega<'py>(
+        obj: &Bound<'py, PyAny>,
+    ) -> PyResult<numpy::PyArrayLikeDyn<'py, f64, numpy::AllowTypeChange>> {
+        super::array_dyn("omega", obj)
+    }
 }

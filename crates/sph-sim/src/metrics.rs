@@ -69,7 +69,8 @@ pub struct Metrics {
     /// Fraction of motor samples at the saturation limit.
     pub saturated_fraction: f64,
     /// Slope the robot infers from its disturbance estimates over the last
-    /// second, degrees (null if they imply `|sin α| > 1`).
+    /// second, degrees (null if they imply `|sin α| > 1`, or if the scheme
+    /// has no disturbance estimate: SP).
     pub slope_estimate_deg: Option<f64>,
     /// Signed final error along the direction of travel, mm (> 0: short of the target).
     pub along_track_sse_mm: f64,
@@ -264,7 +265,12 @@ pub fn compute(scenario: &Scenario, scheme: &str, series: &Series) -> Result<Met
         let fx = k * km * (d[0] + d[1] + d[2] + d[3]);
         let fy = k * km * (-d[0] + d[1] + d[2] - d[3]);
         let s = fx.hypot(fy) / (scenario.total_mass_kg() * GRAVITY_M_S2);
-        if s <= 1.0 {
+        // A scheme without a disturbance estimate (SP) has no slope
+        // estimate either: null, not a flat 0°.
+        let estimates = scheme
+            .parse::<sph_core::SchemeName>()
+            .map_or(true, |n| n.has_disturbance_estimate());
+        if s <= 1.0 && estimates {
             m.slope_estimate_deg = Some(s.asin().to_degrees());
         }
     }

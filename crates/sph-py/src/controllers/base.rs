@@ -210,7 +210,7 @@ impl Controller {
     pub(crate) fn build(
         scheme: Inner,
         own_limit_v: f64,
-        friction: Option<PyRef<'_, FrictionCompensator>>,
+        friction: Option<FrictionCompensator>,
         saturation: (&str, f64),
     ) -> PyResult<Self> {
         let (name, saturation_v) = saturation;
@@ -264,9 +264,14 @@ impl Controller {
         })
     }
 
-    /// The signals of the last step.
-    fn sig(&self) -> &Signals<f64> {
-        self.scheme().signals()
+    /// The signals of the last step, as reported: a disturbance estimate
+    /// the scheme does not have (SP) is NaN.
+    fn sig(&self) -> Signals<f64> {
+        let mut s = *self.scheme().signals();
+        if !self.scheme().has_disturbance_estimate() {
+            s.disturbance_estimate_v = f64::NAN;
+        }
+        s
     }
 
     /// `step_many`/`run`: every sample in place, all or nothing; `each`
@@ -301,8 +306,8 @@ impl Controller {
     /// until the next valid sample.
     fn step(
         &mut self,
-        #[pyo3(from_py_with = crate::util::float)] reference_rad: f64,
-        #[pyo3(from_py_with = crate::util::float)] measured_rad: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::reference_rad)] reference_rad: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::measured_rad)] measured_rad: f64,
     ) -> PyResult<f64> {
         check_finite("reference_rad", reference_rad)?;
         check_finite("measured_rad", measured_rad)?;
@@ -311,21 +316,50 @@ impl Controller {
             .map_err(|()| overflow_err("step"))
     }
 
-    /// One sample from encoder counts: the reference is
-    /// `reference_counts + reference_frac` pulses, the measurement
-    /// `measured_counts` pulses, each `rad_per_count` rad (default π/2: the
-    /// paper's 4 pulses per motor turn). Errors and increments are formed in
+    /// One sample from encoder counts, in the order of sph-core's
+    /// `Scheme::step_counts` and C's `sph_*_step_counts`: the reference is
+    /// `reference_counts + reference_frac` counts (`reference_frac` a
+    /// fraction of one count, −1 < reference_frac < 1), the measurement
+    /// `measured_counts` counts, each `rad_per_count` rad (keyword-only;
+    /// None: one count of the encoder of the controller's model, see
+    /// `Plant(counts_per_turn=...)`). Errors and increments are formed in
     /// integers, so they stay exact however far the robot has driven.
     /// Returns the voltage to apply, V.
-    #[pyo3(signature = (reference_counts, measured_counts, reference_frac = 0.0, rad_per_count = std::f64::consts::FRAC_PI_2), text_signature = "($self, reference_counts, measured_counts, reference_frac=0.0, rad_per_count=1.5707963267948966)")]
+    #[pyo3(signature = (reference_counts, reference_frac, measured_counts, *, rad_per_count = None), text_signature = "($self, reference_counts, reference_frac, measured_counts, *, rad_per_count=None)")]
     fn step_counts(
         &mut self,
-        #[pyo3(from_py_with = crate::util::int)] reference_counts: i64,
-        #[pyo3(from_py_with = crate::util::int)] measured_counts: i64,
-        #[pyo3(from_py_with = crate::util::float)] reference_frac: f64,
-        #[pyo3(from_py_with = crate::util::float)] rad_per_count: f64,
+        #[pyo3(from_py_with = crate::util::arg::int::reference_counts)] reference_counts: i64,
+        #[pyo3(from_py_with = crate::util::arg::float::reference_frac)] reference_frac: f64,
+        #[pyo3(from_py_with = crate::util::arg::int::measured_counts)] measured_counts: i64,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::rad_per_count)] rad_per_count: Option<
+            f64,
+        >,
     ) -> PyResult<f64> {
         check_finite("reference_frac", reference_frac)?;
+        if reference_frac.abs() >= 1.0 {
+            return Err(param_err(
+                "reference_frac",
+                sph_core::Reason::OutOfRange.as_str(),
+                reference_frac,
+                format!(
+                    "reference_frac = {reference_frac} is out of range: a fraction of one \
+                     count, -1 < reference_frac < 1 (the order is reference_counts, \
+                     reference_frac, measured_counts)"
+                ),
+            ));
+        }
+        let rad_per_count = match rad_per_count {
+            Some(r) => r,
+            None => self.model_ts()?.0.rad_per_count().ok_or_else(|| {
+                param_err(
+                    "rad_per_count",
+                    "is required",
+                    f64::NAN,
+                    "rad_per_count is required: the controller's model has no encoder \
+                     (build it from Plant(..., counts_per_turn=...))",
+                )
+            })?,
+        };
         if !(rad_per_count.is_finite() && rad_per_count > 0.0) {
             return Err(param_err(
                 "rad_per_count",
@@ -352,8 +386,8 @@ impl Controller {
     fn step_many<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::util::array)] reference_rad: Vec<f64>,
-        #[pyo3(from_py_with = crate::util::array)] measured_rad: Vec<f64>,
+        #[pyo3(from_py_with = crate::util::arg::array::reference_rad)] reference_rad: Vec<f64>,
+        #[pyo3(from_py_with = crate::util::arg::array::measured_rad)] measured_rad: Vec<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let mut out = Vec::with_capacity(reference_rad.len());
         self.batch(
@@ -371,12 +405,16 @@ impl Controller {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::util::array)] reference_rad: Vec<f64>,
-        #[pyo3(from_py_with = crate::util::array)] measured_rad: Vec<f64>,
+        #[pyo3(from_py_with = crate::util::arg::array::reference_rad)] reference_rad: Vec<f64>,
+        #[pyo3(from_py_with = crate::util::arg::array::measured_rad)] measured_rad: Vec<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let mut sigs: Vec<Signals<f64>> = Vec::with_capacity(reference_rad.len());
+        let has_estimate = self.scheme().has_disturbance_estimate();
         let each = |sig: &Signals<f64>, refused: bool, r: f64, y: f64, v: f64| {
             let mut s = *sig;
+            if !has_estimate {
+                s.disturbance_estimate_v = f64::NAN;
+            }
             if refused {
                 // A refused sample: the core outputs 0 V and keeps the
                 // previous signals; report the inputs and the safe output.
@@ -452,7 +490,10 @@ impl Controller {
     }
 
     #[setter]
-    fn set_max_increment_rad(&mut self, #[pyo3(from_py_with = crate::util::float)] value: f64) {
+    fn set_max_increment_rad(
+        &mut self,
+        #[pyo3(from_py_with = crate::util::arg::float::max_increment_rad)] value: f64,
+    ) {
         self.state
             .modify(|s| s.scheme.tracker().set_max_increment_rad(value));
     }
@@ -494,7 +535,7 @@ impl Controller {
         let s = self.sig();
         let d = PyDict::new(py);
         for (k, get) in SIGNALS {
-            d.set_item(k, get(s))?;
+            d.set_item(k, get(&s))?;
         }
         Ok(d)
     }
@@ -531,7 +572,8 @@ impl Controller {
     }
 
     /// Estimated input disturbance d̂ of the last step, V (the plant is
-    /// driven by u + d; a climb gives d̂ < 0; 0 for the standard SP).
+    /// driven by u + d; a climb gives d̂ < 0; NaN for the standard SP,
+    /// which has no estimate).
     #[getter]
     fn disturbance_estimate_v(&self) -> f64 {
         self.sig().disturbance_estimate_v

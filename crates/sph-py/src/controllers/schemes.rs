@@ -3,7 +3,7 @@
 //! constructor arguments that `__repr__` and `__reduce__` rebuild it from.
 
 use pyo3::prelude::*;
-use pyo3::types::PyTuple;
+use pyo3::types::{PyDict, PyTuple};
 use sph_core::{AnyScheme, DsmcIsConfig, SmithConfig, SpFConfig, SpImpactConfig, SpPidConfig};
 
 use super::args::{ctor_reduce, ctor_repr, h_method_name, smith_config, Arg};
@@ -129,19 +129,21 @@ scheme_class! {
     /// Under a step input disturbance d on the nominal plant it leaves the
     /// offset d·(1/Kp + A0·L0/B0).
     class Sp("SP") holds Sp;
-    #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, tf = 0.0, output_limit_v = 8.7, friction = None, poles = None))]
+    #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, tf = 0.0, output_limit_v = 8.7, friction = None, poles = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, kd=0.0, tf=0.0, output_limit_v=8.7, friction=None, poles=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        plant: &Plant,
-        #[pyo3(from_py_with = crate::util::float)] ts: f64,
-        #[pyo3(from_py_with = crate::util::opt_float)] kp: Option<f64>,
-        #[pyo3(from_py_with = crate::util::float)] kd: f64,
-        #[pyo3(from_py_with = crate::util::float)] tf: f64,
-        #[pyo3(from_py_with = crate::util::float)] output_limit_v: f64,
-        friction: Option<PyRef<'_, FrictionCompensator>>,
+        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::float::kd)] kd: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::tf)] tf: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::output_limit_v)] output_limit_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
         poles: Option<&Bound<'_, PyAny>>,
+        kwargs: Option<&Bound<'_, PyDict>>,
     ) {
-        let c = smith_config(plant, ts, kp, kd, tf, 0.05, "tustin", output_limit_v, poles)?;
+        crate::error::class_keywords::<Self>(kwargs)?;
+        let c = smith_config(&plant, ts, kp, kd, tf, 0.05, "tustin", output_limit_v, poles)?;
         let s = sph_core::Sp::new(&c).py_renamed(&[("limit_v", OUTPUT_LIMIT)])?;
         Controller::build(AnyScheme::Sp(s), output_limit_v, friction, (OUTPUT_LIMIT, output_limit_v))
     }
@@ -196,21 +198,23 @@ scheme_class! {
     ///         saturation; its "hold-load" rule holds −d̂.
     ///     poles: instead of kp/kd, two closed-loop poles (1/s) for eq. 28.
     class SpH("SPH") holds SpH;
-    #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, lam = 0.05, tf = 0.0, h_method = "tustin", output_limit_v = 8.7, friction = None, poles = None))]
+    #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, lam = 0.05, tf = 0.0, h_method = "tustin".to_string(), output_limit_v = 8.7, friction = None, poles = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, kd=0.0, lam=0.05, tf=0.0, h_method='tustin', output_limit_v=8.7, friction=None, poles=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        plant: &Plant,
-        #[pyo3(from_py_with = crate::util::float)] ts: f64,
-        #[pyo3(from_py_with = crate::util::opt_float)] kp: Option<f64>,
-        #[pyo3(from_py_with = crate::util::float)] kd: f64,
-        #[pyo3(from_py_with = crate::util::float)] lam: f64,
-        #[pyo3(from_py_with = crate::util::float)] tf: f64,
-        h_method: &str,
-        #[pyo3(from_py_with = crate::util::float)] output_limit_v: f64,
-        friction: Option<PyRef<'_, FrictionCompensator>>,
+        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::float::kd)] kd: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::lam)] lam: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::tf)] tf: f64,
+        #[pyo3(from_py_with = crate::util::arg::text::h_method)] h_method: String,
+        #[pyo3(from_py_with = crate::util::arg::float::output_limit_v)] output_limit_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
         poles: Option<&Bound<'_, PyAny>>,
+        kwargs: Option<&Bound<'_, PyDict>>,
     ) {
-        let c = smith_config(plant, ts, kp, kd, tf, lam, h_method, output_limit_v, poles)?;
+        crate::error::class_keywords::<Self>(kwargs)?;
+        let c = smith_config(&plant, ts, kp, kd, tf, lam, &h_method, output_limit_v, poles)?;
         let s = sph_core::SpH::new(&c).py_renamed(&[("limit_v", OUTPUT_LIMIT)])?;
         Controller::build(AnyScheme::SpH(s), output_limit_v, friction, (OUTPUT_LIMIT, output_limit_v))
     }
@@ -283,21 +287,23 @@ scheme_class! {
     ///     saturation_v: saturation after the compensator, V (used with friction).
     ///     friction: an optional FrictionCompensator (eq. 38).
     class SpPid("SPPID") holds SpPid;
-    #[pyo3(signature = (plant, ts = 0.025, kp = None, ki = None, kd = None, tf = None, pole_rad_s = None, tracking_time_s = None, command_limit_v = None, saturation_v = 8.7, friction = None))]
+    #[pyo3(signature = (plant, ts = 0.025, kp = None, ki = None, kd = None, tf = None, pole_rad_s = None, tracking_time_s = None, command_limit_v = None, saturation_v = 8.7, friction = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, ki=None, kd=None, tf=None, pole_rad_s=None, tracking_time_s=None, command_limit_v=None, saturation_v=8.7, friction=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        plant: &Plant,
-        #[pyo3(from_py_with = crate::util::float)] ts: f64,
-        #[pyo3(from_py_with = crate::util::opt_float)] kp: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] ki: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] kd: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] tf: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] pole_rad_s: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] tracking_time_s: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] command_limit_v: Option<f64>,
-        #[pyo3(from_py_with = crate::util::float)] saturation_v: f64,
-        friction: Option<PyRef<'_, FrictionCompensator>>,
+        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::ki)] ki: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::kd)] kd: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::tf)] tf: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::pole_rad_s)] pole_rad_s: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::tracking_time_s)] tracking_time_s: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::command_limit_v)] command_limit_v: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::float::saturation_v)] saturation_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
+        kwargs: Option<&Bound<'_, PyDict>>,
     ) {
+        crate::error::class_keywords::<Self>(kwargs)?;
         let model = plant.inner;
         check_finite("ts", ts)?;
         if !(saturation_v.is_finite() && saturation_v > 0.0) {
@@ -356,10 +362,11 @@ scheme_class! {
                 ))
             }
             Err(e) => {
-                return Err(crate::error::core_err_renamed(
+                return Err(crate::error::core_arg_err(
                     e,
                     &[("limit_v", "command_limit_v")],
-                ))
+                )
+                .into())
             }
         };
         Controller::build(AnyScheme::SpPid(s), cfg.command_limit_v, friction, ("saturation_v", saturation_v))
@@ -426,20 +433,22 @@ scheme_class! {
     ///     output_limit_v: saturation of the output, V.
     ///     friction: an optional FrictionCompensator (eq. 38).
     class SpF("SPF") holds SpF;
-    #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, tf = 0.0, filter_s = 0.05, output_limit_v = 8.7, friction = None, poles = None))]
+    #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, tf = 0.0, filter_s = 0.05, output_limit_v = 8.7, friction = None, poles = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, kd=0.0, tf=0.0, filter_s=0.05, output_limit_v=8.7, friction=None, poles=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        plant: &Plant,
-        #[pyo3(from_py_with = crate::util::float)] ts: f64,
-        #[pyo3(from_py_with = crate::util::opt_float)] kp: Option<f64>,
-        #[pyo3(from_py_with = crate::util::float)] kd: f64,
-        #[pyo3(from_py_with = crate::util::float)] tf: f64,
-        #[pyo3(from_py_with = crate::util::float)] filter_s: f64,
-        #[pyo3(from_py_with = crate::util::float)] output_limit_v: f64,
-        friction: Option<PyRef<'_, FrictionCompensator>>,
+        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::float::kd)] kd: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::tf)] tf: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::filter_s)] filter_s: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::output_limit_v)] output_limit_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
         poles: Option<&Bound<'_, PyAny>>,
+        kwargs: Option<&Bound<'_, PyDict>>,
     ) {
-        let c = smith_config(plant, ts, kp, kd, tf, 0.05, "tustin", output_limit_v, poles)?;
+        crate::error::class_keywords::<Self>(kwargs)?;
+        let c = smith_config(&plant, ts, kp, kd, tf, 0.05, "tustin", output_limit_v, poles)?;
         let cfg = SpFConfig::new(c.model, c.ts_s, c.gains, filter_s, output_limit_v).py()?;
         let s = sph_core::SpF::new(&cfg).py()?;
         Controller::build(AnyScheme::SpF(s), output_limit_v, friction, (OUTPUT_LIMIT, output_limit_v))
@@ -486,20 +495,22 @@ scheme_class! {
     ///     output_limit_v: saturation of the output, V.
     ///     friction: an optional FrictionCompensator (eq. 38).
     class SpImpact("SPIMPACT") holds SpImpact;
-    #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, tf = 0.0, t0_s = 0.05, output_limit_v = 8.7, friction = None, poles = None))]
+    #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, tf = 0.0, t0_s = 0.05, output_limit_v = 8.7, friction = None, poles = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, kd=0.0, tf=0.0, t0_s=0.05, output_limit_v=8.7, friction=None, poles=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        plant: &Plant,
-        #[pyo3(from_py_with = crate::util::float)] ts: f64,
-        #[pyo3(from_py_with = crate::util::opt_float)] kp: Option<f64>,
-        #[pyo3(from_py_with = crate::util::float)] kd: f64,
-        #[pyo3(from_py_with = crate::util::float)] tf: f64,
-        #[pyo3(from_py_with = crate::util::float)] t0_s: f64,
-        #[pyo3(from_py_with = crate::util::float)] output_limit_v: f64,
-        friction: Option<PyRef<'_, FrictionCompensator>>,
+        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::float::kd)] kd: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::tf)] tf: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::t0_s)] t0_s: f64,
+        #[pyo3(from_py_with = crate::util::arg::float::output_limit_v)] output_limit_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
         poles: Option<&Bound<'_, PyAny>>,
+        kwargs: Option<&Bound<'_, PyDict>>,
     ) {
-        let c = smith_config(plant, ts, kp, kd, tf, 0.05, "tustin", output_limit_v, poles)?;
+        crate::error::class_keywords::<Self>(kwargs)?;
+        let c = smith_config(&plant, ts, kp, kd, tf, 0.05, "tustin", output_limit_v, poles)?;
         let cfg = SpImpactConfig::new(c.model, c.ts_s, c.gains, t0_s, output_limit_v).py()?;
         let s = sph_core::SpImpact::new(&cfg).py()?;
         Controller::build(AnyScheme::SpImpact(s), output_limit_v, friction, (OUTPUT_LIMIT, output_limit_v))
@@ -560,24 +571,26 @@ scheme_class! {
     /// Every None takes the value of the default tuning (module docs of
     /// sph_core::dsmc_is).
     class DsmcIs("DSMCIS") holds DsmcIs;
-    #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, lambda1_per_s = None, lambda0_per_s2 = None, switching_gain_v = None, boundary_rad_s = None, kc = None, compensator_kd = None, td_s = None, output_limit_v = 8.7, friction = None))]
+    #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, lambda1_per_s = None, lambda0_per_s2 = None, switching_gain_v = None, boundary_rad_s = None, kc = None, compensator_kd = None, td_s = None, output_limit_v = 8.7, friction = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, kd=0.0, lambda1_per_s=None, lambda0_per_s2=None, switching_gain_v=None, boundary_rad_s=None, kc=None, compensator_kd=None, td_s=None, output_limit_v=8.7, friction=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        plant: &Plant,
-        #[pyo3(from_py_with = crate::util::float)] ts: f64,
-        #[pyo3(from_py_with = crate::util::opt_float)] kp: Option<f64>,
-        #[pyo3(from_py_with = crate::util::float)] kd: f64,
-        #[pyo3(from_py_with = crate::util::opt_float)] lambda1_per_s: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] lambda0_per_s2: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] switching_gain_v: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] boundary_rad_s: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] kc: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] compensator_kd: Option<f64>,
-        #[pyo3(from_py_with = crate::util::opt_float)] td_s: Option<f64>,
-        #[pyo3(from_py_with = crate::util::float)] output_limit_v: f64,
-        friction: Option<PyRef<'_, FrictionCompensator>>,
+        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::float::kd)] kd: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::lambda1_per_s)] lambda1_per_s: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::lambda0_per_s2)] lambda0_per_s2: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::switching_gain_v)] switching_gain_v: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::boundary_rad_s)] boundary_rad_s: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::kc)] kc: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::compensator_kd)] compensator_kd: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::td_s)] td_s: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::float::output_limit_v)] output_limit_v: f64,
+        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
+        kwargs: Option<&Bound<'_, PyDict>>,
     ) {
-        let c = smith_config(plant, ts, kp, kd, 0.0, 0.05, "tustin", output_limit_v, None)?;
+        crate::error::class_keywords::<Self>(kwargs)?;
+        let c = smith_config(&plant, ts, kp, kd, 0.0, 0.05, "tustin", output_limit_v, None)?;
         let d = DsmcIsConfig::from_smith(&c).py()?;
         let mut comp = d.compensator;
         comp.kp = kc.unwrap_or(comp.kp);

@@ -7,7 +7,7 @@ use sph_core::{AnyScheme, Error, Plant, Reason, Scheme, SmithConfig, SpPid, SpPi
 
 use super::disturbance::Disturbance;
 use super::plant::{ExactPlant, IntervalCache};
-use super::{Result, DELAY_CAPACITY, PULSE_RAD};
+use super::{Result, DELAY_CAPACITY};
 
 /// One linear experiment.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,12 +108,27 @@ pub struct LinearMetrics {
     pub peak_error_rad: f64,
     /// `∫|r − θ| dt` from the disturbance onset to the end, rad·s.
     pub iae_rad_s: f64,
-    /// Time from the disturbance onset after which `|r − θ| ≤ π/2 rad`
-    /// (one pulse) for good, s; `None` if not within it at the end.
+    /// Time from the disturbance onset after which `|r − θ|` stays within
+    /// `settling_band_rad` for good, s; `None` if not within it at the end,
+    /// or without a band.
     pub settling_s: Option<f64>,
     /// Slope of the error over the last second, rad/s (≈ 0 when settled;
     /// non-zero when the error grows without bound).
     pub drift_rad_s: f64,
+    /// The settling band, rad: one count of the true plant's encoder
+    /// (the controller model's when the true plant has none;
+    /// [`settling_band_rad`]); `None` without an encoder.
+    #[serde(default)]
+    pub settling_band_rad: Option<f64>,
+}
+
+/// The settling band of a run of `cfg`, rad: one count of the encoder of
+/// the true plant, else of the controller's model; `None` if neither has
+/// one (no band is assumed).
+pub fn settling_band_rad(cfg: &LinearConfig) -> Option<f64> {
+    cfg.plant
+        .rad_per_count()
+        .or_else(|| cfg.controller.model.rad_per_count())
 }
 
 /// One run with its curves (sampled at the controller instants `k·Ts`).
@@ -268,6 +283,7 @@ pub fn simulate_scheme<S: Scheme<f64>>(mut scheme: S, cfg: &LinearConfig) -> Res
             iae_rad_s: 0.0,
             settling_s: None,
             drift_rad_s: 0.0,
+            settling_band_rad: settling_band_rad(cfg),
         },
         reference_rad: vec![r; n],
         output_rad,
@@ -287,9 +303,10 @@ pub fn simulate_scheme<S: Scheme<f64>>(mut scheme: S, cfg: &LinearConfig) -> Res
             iae += 0.5 * (tb - ta) * (ea.abs() + eb.abs());
         }
     }
+    let band = run.metrics.settling_band_rad;
     for &(t, e) in &grid {
         peak = peak.max(e.abs());
-        if e.abs() > PULSE_RAD {
+        if band.is_some_and(|b| e.abs() > b) {
             last_out = Some(t);
         }
     }
@@ -303,10 +320,9 @@ pub fn simulate_scheme<S: Scheme<f64>>(mut scheme: S, cfg: &LinearConfig) -> Res
     run.metrics.sse_rad = e_end;
     run.metrics.peak_error_rad = peak;
     run.metrics.iae_rad_s = iae;
-    run.metrics.settling_s = if e_end.abs() > PULSE_RAD {
-        None
-    } else {
-        Some(last_out.map_or(0.0, |t| t - td))
+    run.metrics.settling_s = match band {
+        Some(b) if e_end.abs() <= b => Some(last_out.map_or(0.0, |t| t - td)),
+        _ => None,
     };
     run.metrics.drift_rad_s = (e_end - e_before) / 1.0f64.min(t_end);
     Ok(run)

@@ -24,8 +24,10 @@
 //! Metrics (after the disturbance, on a 1-ms grid of the exact solution):
 //! the error `e = r − θ` at the end of the run (`sse_rad`), its peak
 //! magnitude, the IAE (trapezoidal), and the settling time: how long after
-//! the disturbance `|e|` stays within one encoder pulse (π/2 rad at the
-//! motor) for good (`None` if it is not within it at the end).
+//! the disturbance `|e|` stays within one count of the plant's encoder
+//! (π/2 rad at the motor for the paper's 4 counts per turn;
+//! [`settling_band_rad`]) for good (`None` if it is not within it at the
+//! end, or if the plant has no encoder).
 //!
 //! | file | idea |
 //! |---|---|
@@ -42,7 +44,8 @@ mod plant;
 mod tables;
 
 pub use closed_loop::{
-    build_scheme, simulate_linear, simulate_scheme, LinearConfig, LinearMetrics, LinearRun,
+    build_scheme, settling_band_rad, simulate_linear, simulate_scheme, LinearConfig, LinearMetrics,
+    LinearRun,
 };
 pub use disturbance::Disturbance;
 pub use plant::ExactPlant;

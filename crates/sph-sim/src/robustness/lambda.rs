@@ -49,7 +49,7 @@ fn sph_margin(
 
 fn fig5_with(cfg: &SmithConfig, lambda: f64) -> Result<(f64, f64)> {
     let mut lc = LinearConfig::fig5();
-    lc.plant = Plant::new(cfg.model.a, cfg.model.b, cfg.model.delay_s)?;
+    lc.plant = cfg.model.validated()?;
     lc.controller = *cfg;
     lc.controller.lambda_s = lambda;
     lc.controller.output_limit_v = 1e9;

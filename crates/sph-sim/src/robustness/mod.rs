@@ -45,7 +45,9 @@
 //! | `lambda` | the smallest λ meeting a margin |
 //! | `design` | the Smith configuration that rebuilds a built scheme's design |
 //! | `matched` | the matched-robustness comparison (`--tuning matched|lambda`) |
+//! | `against` | one built design against a true plant: margin and spectral radius |
 
+mod against;
 mod design;
 mod discrete;
 mod lambda;
@@ -53,6 +55,7 @@ mod margins;
 mod matched;
 mod phi;
 
+pub use against::{margin_against, MarginAgainst};
 pub use design::design_of;
 pub use discrete::{discrete_stability, discrete_stability_of, era_poles, DiscreteStability};
 pub use lambda::{smallest_lambda, LambdaChoice};

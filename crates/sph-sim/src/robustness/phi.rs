@@ -57,7 +57,7 @@ pub fn inertia_mismatch(model: &Plant, factor: f64) -> Result<Plant> {
     if !(factor.is_finite() && factor > 0.0) {
         return Err(Error::new("factor", Reason::NotPositive, factor));
     }
-    Plant::new(model.a / factor, model.b / factor, model.delay_s)
+    Ok(Plant::new(model.a / factor, model.b / factor, model.delay_s)?.with_encoder(model.encoder))
 }
 
 fn jw(omega: f64) -> Complex64 {
