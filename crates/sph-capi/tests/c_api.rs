@@ -402,7 +402,10 @@ fn errors_are_reported() {
     // Config round trip.
     let c = Config::paper();
     let (smith, friction) = c.to_core().unwrap();
-    assert_eq!(smith, SmithConfig::paper());
+    // The C configuration carries no encoder: the model's dynamics match.
+    let mut paper = SmithConfig::paper();
+    paper.model = paper.model.with_encoder(None);
+    assert_eq!(smith, paper);
     assert_eq!(friction, Some(FrictionParams::paper(InBand::HoldLoad)));
 }
 
