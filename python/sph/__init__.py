@@ -6,8 +6,10 @@ run in Rust (``sph._sph``); this package re-exports them.
 
 Units and frame: every angle is a **motor-shaft** angle in radians (the frame
 of the paper's Table 1; travel ``x = R·θ/n`` with R = 38 mm, n = 75; one
-encoder pulse is π/2 rad), voltages are volts at the servo-amplifier input,
-times are seconds.
+count of the paper's 4-count encoder is π/2 rad, ``Plant(...,
+counts_per_turn=...)`` carries yours), voltages are volts at the
+servo-amplifier input, times are seconds. docs/your-motor.md walks a motor
+of your own from datasheet to export.
 
 Quick start::
 
