@@ -37,6 +37,12 @@ P = sph.Plant.paper()
         (lambda: sph.margin(sph.SPH(P), 3.0), "true_plant"),
         (lambda: sph.SPH(P).step("1", 0.0), "reference_rad"),
         (lambda: sph.SPH(P).step_counts(1, 0.0, "2"), "measured_counts"),
+        (lambda: sph.tuned_designs(schemes=3), "schemes"),
+        (lambda: sph.Plant.for_mass(7.0, physics=3), "physics"),
+        (lambda: sph.sweep("paper", "x"), "n"),
+        (lambda: sph.sweep("paper", 2, slope_deg="x"), "slope_deg"),
+        (lambda: sph.delta(P, "m", 1.0), "model"),
+        (lambda: sph.identify("a", [1.0], [2.0]), "time_s"),
     ],
 )
 def test_type_errors_name_the_argument(call, param) -> None:

@@ -319,7 +319,7 @@ pub fn tuned_designs<'py>(
     #[pyo3(from_py_with = crate::util::arg::float::inertia_factor)] inertia_factor: f64,
     #[pyo3(from_py_with = crate::util::arg::plant::opt_plant)] plant: Option<Plant>,
     #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
-    schemes: Option<Vec<String>>,
+    #[pyo3(from_py_with = crate::util::arg::opt_names::schemes)] schemes: Option<Vec<String>>,
     kwargs: Option<&Bound<'_, pyo3::types::PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     crate::error::fn_keywords("tuned_designs", kwargs)?;

@@ -105,7 +105,7 @@ impl Plant {
     fn for_mass(
         #[pyo3(from_py_with = crate::util::arg::float::mass_kg)] mass_kg: f64,
         #[pyo3(from_py_with = crate::util::arg::float::delay_s)] delay_s: f64,
-        physics: Option<&MotorPhysics>,
+        #[pyo3(from_py_with = crate::util::arg::opt_physics)] physics: Option<MotorPhysics>,
     ) -> PyResult<Self> {
         let m = physics.map_or_else(sph_core::MotorPhysics::paper, |p| p.inner);
         Ok(Plant {

@@ -602,11 +602,11 @@ fn vary_arg(vary: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<Vary>> {
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_spec(
     scenario: &Bound<'_, PyAny>,
-    n: usize,
-    seed: u64,
-    schemes: Option<Vec<String>>,
-    slope_deg: Option<(f64, f64)>,
-    payload_kg: Option<(f64, f64)>,
+    #[pyo3(from_py_with = crate::util::arg::uint::n)] n: u64,
+    #[pyo3(from_py_with = crate::util::arg::uint::seed)] seed: u64,
+    #[pyo3(from_py_with = crate::util::arg::opt_names::schemes)] schemes: Option<Vec<String>>,
+    #[pyo3(from_py_with = crate::util::arg::opt_range::slope_deg)] slope_deg: Option<(f64, f64)>,
+    #[pyo3(from_py_with = crate::util::arg::opt_range::payload_kg)] payload_kg: Option<(f64, f64)>,
     #[pyo3(from_py_with = crate::util::arg::float::motor_spread)] motor_spread: f64,
     #[pyo3(from_py_with = crate::util::arg::float::delay_spread_s)] delay_spread_s: f64,
     vary: Option<&Bound<'_, PyDict>>,
@@ -614,6 +614,14 @@ pub fn sweep_spec(
     kwargs: Option<&Bound<'_, pyo3::types::PyDict>>,
 ) -> PyResult<PySweepSpec> {
     crate::error::fn_keywords("sweep_spec", kwargs)?;
+    let n = usize::try_from(n).map_err(|_| {
+        crate::error::param_err(
+            "n",
+            "is out of range",
+            n as f64,
+            format!("n = {n} is out of range"),
+        )
+    })?;
     let mut spec = SweepSpec::new(Scenario::from_any(scenario)?, n);
     spec.seed = seed;
     if let Some(s) = schemes {

@@ -173,6 +173,36 @@ pub(crate) fn opt_text(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<S
     }
 }
 
+/// A non-negative integer argument `param` (a count, a seed).
+pub(crate) fn uint(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<u64> {
+    obj.extract::<u64>()
+        .map_err(|e| conversion_err(param, "a non-negative integer", obj, e))
+}
+
+/// An optional list of names `param` (None stays None).
+pub(crate) fn opt_names(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<Vec<String>>> {
+    if obj.is_none() {
+        return Ok(None);
+    }
+    // A str is a sequence of one-letter names: refused.
+    if obj.is_instance_of::<pyo3::types::PyString>() {
+        return Err(ArgError::wrong_type(param, "a list of names", obj).into());
+    }
+    obj.extract::<Vec<String>>()
+        .map(Some)
+        .map_err(|_| ArgError::wrong_type(param, "a list of names", obj).into())
+}
+
+/// An optional `(lo, hi)` pair of floats `param` (None stays None).
+pub(crate) fn opt_range(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<(f64, f64)>> {
+    if obj.is_none() {
+        return Ok(None);
+    }
+    obj.extract::<(f64, f64)>()
+        .map(Some)
+        .map_err(|_| ArgError::wrong_type(param, "a (lo, hi) pair of numbers", obj).into())
+}
+
 /// An instance of the pyclass `T` for argument `param`, copied out.
 pub(crate) fn instance<T: pyo3::PyClass + Copy>(
     param: &str,
@@ -224,6 +254,20 @@ pub(crate) mod arg {
         time_s, voltage_v);
     named!(opt_array -> Option<Vec<f64>>: disturbance_v);
     named!(opt_text -> Option<String>: in_band);
+    named!(uint -> u64: n, seed);
+    named!(opt_names -> Option<Vec<String>>: schemes);
+    named!(opt_range -> Option<(f64, f64)>: slope_deg, payload_kg);
+
+    /// Optional argument `physics`: a MotorPhysics (copied) or None.
+    pub(crate) fn opt_physics(
+        obj: &Bound<'_, PyAny>,
+    ) -> PyResult<Option<crate::plant::MotorPhysics>> {
+        if obj.is_none() {
+            Ok(None)
+        } else {
+            super::instance("physics", "an sph.MotorPhysics or None", obj).map(Some)
+        }
+    }
     named!(text -> String: h_method, in_band, kick_model_input, disturbance, tuning, method,
         sampling);
 
