@@ -227,7 +227,7 @@ def simulate_linear(
         width_s,
         substeps,
     )
-    return LinearResult._from_raw(raw)
+    return LinearResult._from_raw(raw, controller.copy(), plant)
 
 
 @_keywords_listed

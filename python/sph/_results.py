@@ -186,9 +186,9 @@ class LinearResult(_ShortRepr):
     ``settling_band_rad``: one encoder count of the true plant's encoder
     (``Plant(..., counts_per_turn=...)``; the controller's model's if the
     true plant has none), rad; None when neither has an encoder.
-    ``spectral_radius``: the largest pole magnitude |z| of the sampled
-    closed loop (controller at Ts on the true plant, linear: without the
-    output limit), and ``stable`` = ``spectral_radius < 1``; an unstable
+    ``spectral_radius`` (a property, computed when first read): the largest
+    pole magnitude |z| of the sampled closed loop (the controller at Ts on
+    the true plant), and ``stable`` = ``spectral_radius < 1``; an unstable
     loop's metrics describe a diverging run.
     """
 
@@ -205,8 +205,31 @@ class LinearResult(_ShortRepr):
     settling_s: Optional[float]
     drift_rad_s: float
     settling_band_rad: Optional[float] = None
-    spectral_radius: float = float("nan")
-    stable: bool = False
+
+    def _stability(self) -> Tuple[float, bool]:
+        # Computed when first read (a pulse response and its realisation
+        # cost about as much as the run): kept with the result.
+        cached = self.__dict__.get("_stability_value")
+        if cached is None:
+            from sph import _sph
+
+            controller = self.__dict__.get("_controller")
+            if controller is None:
+                raise ValueError("stable needs the run's controller: a LinearResult from sph.simulate_linear")
+            cached = _sph.sampled_stability(controller, self.__dict__.get("_plant"))
+            self.__dict__["_stability_value"] = cached
+        return cached
+
+    @property
+    def spectral_radius(self) -> float:
+        """Largest closed-loop pole |z| of the sampled loop (the controller
+        at Ts on the run's true plant; ``sph.sampled_stability``)."""
+        return self._stability()[0]
+
+    @property
+    def stable(self) -> bool:
+        """``spectral_radius < 1``: False flags a diverging run."""
+        return self._stability()[1]
 
     @property
     def error_rad(self) -> F64:
@@ -229,16 +252,21 @@ class LinearResult(_ShortRepr):
         }
 
     def to_dict(self) -> Dict[str, Any]:
-        """Every field as a dict."""
-        return asdict(self)
+        """Every field as a dict, with ``spectral_radius`` and ``stable``."""
+        d = asdict(self)
+        d["spectral_radius"], d["stable"] = self._stability()
+        return d
 
     @classmethod
-    def _from_raw(cls, raw: Dict[str, Any]) -> "LinearResult":
+    def _from_raw(cls, raw: Dict[str, Any], controller: Any = None, plant: Any = None) -> "LinearResult":
         # The frozen __init__ sets every field through object.__setattr__,
         # several µs per result; `simulate_linear` of a short loop takes
         # ~80 µs in all, so the instance dictionary is filled directly.
+        # `controller` and `plant` (the run's) give `stable` when read.
         obj = object.__new__(cls)
         obj.__dict__.update({name: raw[name] for name in _LINEAR_FIELDS})
+        obj.__dict__["_controller"] = controller
+        obj.__dict__["_plant"] = plant
         return obj
 
 

@@ -43,6 +43,7 @@ __all__ = [
     "inertia_mismatch",
     "tuned_designs",
     "margin",
+    "sampled_stability",
 ]
 
 __version__: str
@@ -575,6 +576,7 @@ def tuned_designs(
     ts: float = 0.025,
     schemes: Optional[Sequence[str]] = None,
 ) -> List[Dict[str, Any]]: ...
+def sampled_stability(controller: Controller, plant: Optional[Plant] = None) -> Tuple[float, bool]: ...
 def margin(
     controller: Controller,
     true_plant: Plant,

@@ -184,7 +184,7 @@ def test_linear_results_flag_an_unstable_loop() -> None:
 def test_result_reprs_are_short() -> None:
     r = sph.simulate_linear(sph.SPH(P), t_end_s=20.0)
     text = repr(r)
-    assert len(text) < 700 and "<array (800,) float64>" in text and "stable=True" in text
+    assert len(text) < 700 and "<array (800,) float64>" in text and "settling_band_rad=" in text
     m = sph.margin(sph.SPH(P), sph.inertia_mismatch(P, 4.0))
     assert len(repr(m)) < 500 and "min_margin=" in repr(m)
     s = sph.simulate("paper", scheme="sp-h")

@@ -72,5 +72,6 @@ pub fn sph_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(linear::inertia_mismatch, m)?)?;
     m.add_function(wrap_pyfunction!(linear::tuned_designs, m)?)?;
     m.add_function(wrap_pyfunction!(linear::margin, m)?)?;
+    m.add_function(wrap_pyfunction!(linear::sampled_stability, m)?)?;
     Ok(())
 }

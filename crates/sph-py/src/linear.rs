@@ -30,10 +30,9 @@ const DISTURBANCES: [&str; 4] = ["step", "ramp", "pulse", "none"];
 /// metrics `scheme`, `sse_rad`, `peak_error_rad`, `iae_rad_s`, `settling_s`
 /// (None if not settled within `settling_band_rad`), `drift_rad_s`,
 /// `settling_band_rad` (one count of the true plant's encoder, else of the
-/// controller's model's; None without an encoder), and the sampled loop's
-/// `spectral_radius` (largest closed-loop pole |z| of the controller at ts
-/// on the true plant, from its 1-V pulse response) with `stable`
-/// (`spectral_radius < 1`).
+/// controller's model's; None without an encoder). The sampled loop's
+/// stability is [`sampled_stability`]'s (`sph.LinearResult.stable`
+/// computes it when first read).
 #[pyfunction]
 #[pyo3(signature = (controller, plant = None, t_end_s = 20.0, reference_rad = std::f64::consts::PI, disturbance = "step".to_string(), amplitude = 2.0, t_disturbance_s = 2.0, width_s = None, substeps = 25, **kwargs), text_signature = "(controller, plant=None, t_end_s=20.0, reference_rad=3.141592653589793, disturbance='step', amplitude=2.0, t_disturbance_s=2.0, width_s=None, substeps=25)")]
 #[allow(clippy::too_many_arguments)]
@@ -108,13 +107,8 @@ pub fn simulate_linear<'py>(
     let has_estimate = scheme.has_disturbance_estimate();
     sph_core::Scheme::reset(&mut scheme);
     drop(controller);
-    let (run, stability) = py
-        .detach(move || {
-            let run = simulate_scheme(scheme, &cfg)?;
-            let name = sph_core::Scheme::name(&scheme);
-            let stability = robustness::discrete_stability_of(name, scheme, ts, &cfg.plant)?;
-            Ok::<_, sph_core::Error>((run, stability))
-        })
+    let run = py
+        .detach(move || simulate_scheme(scheme, &cfg))
         .py_renamed(&[
             ("duration_s", "t_end_s"),
             ("disturbance_time_s", "t_disturbance_s"),
@@ -141,9 +135,33 @@ pub fn simulate_linear<'py>(
     out.set_item("settling_s", m.settling_s)?;
     out.set_item("drift_rad_s", m.drift_rad_s)?;
     out.set_item("settling_band_rad", m.settling_band_rad)?;
-    out.set_item("spectral_radius", stability.spectral_radius)?;
-    out.set_item("stable", stability.stable)?;
     Ok(out)
+}
+
+/// The sampled loop's stability: `(spectral_radius, stable)`, the largest
+/// closed-loop pole |z| of `controller` (a copy, reset) at its ts on
+/// `plant` (default: its model), from the loop's 1-V pulse response
+/// (Ho–Kalman realisation; sph_sim::robustness::discrete_stability_of),
+/// and `spectral_radius < 1`. The scheme's own output limit applies.
+#[pyfunction]
+#[pyo3(signature = (controller, plant = None))]
+pub fn sampled_stability(
+    py: Python<'_>,
+    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'_, Controller>,
+    #[pyo3(from_py_with = crate::util::arg::plant::opt_plant)] plant: Option<Plant>,
+) -> PyResult<(f64, bool)> {
+    let (model, ts) = controller.model_ts()?;
+    let mut scheme = *controller.scheme();
+    sph_core::Scheme::reset(&mut scheme);
+    drop(controller);
+    let plant = plant.map_or(model, |p| p.inner);
+    let s = py
+        .detach(move || {
+            let name = sph_core::Scheme::name(&scheme);
+            robustness::discrete_stability_of(name, scheme, ts, &plant)
+        })
+        .py()?;
+    Ok((s.spectral_radius, s.stable))
 }
 
 /// The error of a design the robustness functions cannot rebuild.
