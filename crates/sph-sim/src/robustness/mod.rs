@@ -47,7 +47,9 @@
 //! | `matched` | the matched-robustness comparison (`--tuning matched|lambda`), every root |
 //! | `summary` | the README's comparison tables and ranking sentences, from the numbers |
 //! | `noise` | the measurement-noise-to-command gain and the quantisation RMS |
+//! | `against` | one built design against a true plant: margin and spectral radius |
 
+mod against;
 mod design;
 mod discrete;
 mod lambda;
@@ -57,6 +59,7 @@ mod noise;
 mod phi;
 mod summary;
 
+pub use against::{margin_against, MarginAgainst};
 pub use design::design_of;
 pub use discrete::{discrete_stability, discrete_stability_of, era_poles, DiscreteStability};
 pub use lambda::{smallest_lambda, LambdaChoice};
