@@ -130,7 +130,7 @@ class FrictionCompensator:
         min_v: float = 0.9,
         coulomb_v: float = 0.2898,
         band_rad: float = 3.141592653589793,
-        in_band: str = "hold-load",
+        in_band: str = "hold-load-pulse",
         kick_model_input: str = "command",
     ) -> Self: ...
     @staticmethod

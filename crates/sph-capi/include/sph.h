@@ -60,8 +60,8 @@ extern "C" {
 /* sph_config_t.friction_in_band: compensator output inside |e| <= e_min. */
 #define SPH_IN_BAND_ZERO 0      /* zero (the earlier scheme) */
 #define SPH_IN_BAND_HOLD_LAST 1 /* hold the last output (eq. 38 as printed) */
-#define SPH_IN_BAND_HOLD_LOAD 2 /* hold the load voltage -d_hat (default) */
-#define SPH_IN_BAND_HOLD_LOAD_PULSE 3 /* hold -d_hat; pulse out of stiction */
+#define SPH_IN_BAND_HOLD_LOAD 2 /* hold the load voltage -d_hat */
+#define SPH_IN_BAND_HOLD_LOAD_PULSE 3 /* hold -d_hat; pulse out of stiction (default) */
 
 /* sph_fault_t.last: why the input stage refused a sample. */
 #define SPH_FAULT_NONE 0
@@ -69,6 +69,7 @@ extern "C" {
 #define SPH_FAULT_NON_FINITE_MEASUREMENT 2
 #define SPH_FAULT_ENCODER_JUMP 3     /* moved further than the motor can in a sample */
 #define SPH_FAULT_NON_FINITE_STATE 4 /* a state went non-finite: re-initialised */
+#define SPH_FAULT_STALL 5 /* no encoder edge under strain: voltage limited until an edge */
 
 /* Opaque controller state. Do not touch its bytes. */
 typedef struct sph_sph {
@@ -122,7 +123,7 @@ typedef struct sph_sph_coeffs {
     float friction_band_rad;  /* eq. 38 e_min, rad */
     int32_t friction_enabled; /* non-zero: compensator on */
     int32_t friction_in_band; /* SPH_IN_BAND_* */
-    int32_t reserved;         /* set to 0 */
+    int32_t friction_rest_samples; /* samples without an edge: held (>= 1) */
 } sph_sph_coeffs_t;
 
 /* One sample from increments: exact for encoder counts however far the
@@ -148,10 +149,12 @@ typedef struct sph_signals {
     float disturbance_estimate_v; /* input-disturbance estimate d_hat, V (climb: < 0) */
 } sph_signals_t;
 
-/* Fault state of the input stage. While active, the steps output 0 V and
- * leave the controller untouched; the next valid sample resumes bumplessly. */
+/* Fault state of the input stage and the drive. While active after a refused
+ * sample, the steps output 0 V and leave the controller untouched; the next
+ * valid sample resumes bumplessly. While stalled (last == SPH_FAULT_STALL),
+ * the voltage is limited to +-V_f^min until the next encoder edge or reset. */
 typedef struct sph_fault {
-    int32_t active;   /* non-zero while the last sample was refused */
+    int32_t active;   /* non-zero while the last sample was refused or stalled */
     uint32_t count;   /* refused samples since init (saturating) */
     int32_t last;     /* SPH_FAULT_* */
     int32_t reserved; /* 0 */
@@ -170,7 +173,7 @@ size_t sph_sph_state_used(void);
 const char *sph_strerror(int32_t code);
 
 /* The paper's plant (Table 1) with its exact 53.9 ms delay, Ts = 25 ms,
- * paper tuning, friction compensator on (SPH_IN_BAND_HOLD_LOAD). */
+ * paper tuning, friction compensator on (SPH_IN_BAND_HOLD_LOAD_PULSE). */
 int32_t sph_config_paper_exact(sph_config_t *out);
 
 /* The same with the 2-sample model delay that eq. 37's printed H implies. */

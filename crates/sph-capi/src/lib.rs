@@ -85,9 +85,10 @@ pub mod in_band {
     pub const ZERO: i32 = 0;
     /// Hold the last output (eq. 38 as printed).
     pub const HOLD_LAST: i32 = 1;
-    /// Hold the load-equivalent voltage −d̂ (sph's default).
+    /// Hold the load-equivalent voltage −d̂.
     pub const HOLD_LOAD: i32 = 2;
-    /// Hold −d̂, and pulse out of stiction just outside the band.
+    /// Hold −d̂, and pulse out of stiction just outside the band (the
+    /// default: SP-H's rule everywhere).
     pub const HOLD_LOAD_PULSE: i32 = 3;
 }
 
@@ -103,6 +104,9 @@ pub mod fault {
     pub const ENCODER_JUMP: i32 = 3;
     /// A state or the output became non-finite; the controller was re-initialised.
     pub const NON_FINITE_STATE: i32 = 4;
+    /// The motor is stalled: no encoder edge through the drive's strain
+    /// limit; the voltage is limited until the next edge.
+    pub const STALL: i32 = 5;
 }
 
 // The C values are the registries' indices (see `index_of`).
@@ -149,15 +153,17 @@ const _: () = {
         F::ALL[fault::NON_FINITE_STATE as usize - 1],
         F::NonFiniteState
     ));
-    assert!(F::ALL.len() == 4);
+    assert!(matches!(F::ALL[fault::STALL as usize - 1], F::Stall));
+    assert!(F::ALL.len() == 5);
 };
 
-/// Fault state of the input stage (`sph_fault_t`); see
-/// [`sph_core::FaultStatus`]. While `active`, the steps output 0 V.
+/// Fault state of the input stage and the drive (`sph_fault_t`); see
+/// [`sph_core::FaultStatus`]. While `active`, the steps output 0 V (a
+/// refused sample) or a voltage limited to `±V_f^min` (`SPH_FAULT_STALL`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct FaultC {
-    /// Non-zero while the last sample was refused.
+    /// Non-zero while the last sample was refused or the motor is stalled.
     pub active: i32,
     /// Refused samples since init (saturating).
     pub count: u32,
@@ -222,11 +228,11 @@ pub struct Config {
 
 impl Config {
     /// The paper's plant with its exact 53.9 ms delay, Ts = 25 ms, paper
-    /// tuning, friction compensator on with [`in_band::HOLD_LOAD`].
+    /// tuning, friction compensator on with [`in_band::HOLD_LOAD_PULSE`].
     pub fn paper_exact() -> Self {
         Self::from_core(
             &SmithConfig::paper_exact(),
-            Some(FrictionParams::paper(InBand::HoldLoad)),
+            Some(FrictionParams::paper(InBand::HoldLoadPulse)),
         )
     }
 
@@ -235,13 +241,13 @@ impl Config {
     pub fn paper() -> Self {
         Self::from_core(
             &SmithConfig::paper(),
-            Some(FrictionParams::paper(InBand::HoldLoad)),
+            Some(FrictionParams::paper(InBand::HoldLoadPulse)),
         )
     }
 
     /// From sph-core's types.
     pub fn from_core(c: &SmithConfig, friction: Option<FrictionParams>) -> Self {
-        let f = friction.unwrap_or(FrictionParams::paper(InBand::HoldLoad));
+        let f = friction.unwrap_or(FrictionParams::paper(InBand::HoldLoadPulse));
         Config {
             a: c.model.a,
             b: c.model.b,
@@ -278,13 +284,22 @@ impl Config {
             h_method: method,
             output_limit_v: self.output_limit_v,
         };
-        let friction = (self.friction_enabled != 0).then_some(FrictionParams {
-            min_v: self.friction_min_v,
-            coulomb_v: self.friction_coulomb_v,
-            band_rad: self.friction_band_rad,
-            in_band: rule,
-            kick_model_input: KickModelInput::Command,
-        });
+        // The rest time from the model and the paper's 4-count encoder.
+        let friction = match self.friction_enabled != 0 {
+            true => Some(
+                FrictionParams {
+                    min_v: self.friction_min_v,
+                    coulomb_v: self.friction_coulomb_v,
+                    band_rad: self.friction_band_rad,
+                    in_band: rule,
+                    kick_model_input: KickModelInput::Command,
+                    rest_samples: sph_core::PAPER_REST_SAMPLES,
+                }
+                .with_encoder(&smith.model, smith.ts_s, core::f64::consts::FRAC_PI_2)
+                .map_err(|e| error_code(&e))?,
+            ),
+            false => None,
+        };
         Ok((smith, friction))
     }
 }
@@ -343,8 +358,9 @@ pub struct CoeffsC {
     pub friction_enabled: i32,
     /// In-band rule: one of [`in_band`].
     pub friction_in_band: i32,
-    /// Reserved, set to 0.
-    pub reserved: i32,
+    /// Samples without an encoder edge after which a motor outside the band
+    /// is held by stiction (≥ 1; `sph-sim export` computes it).
+    pub friction_rest_samples: i32,
 }
 
 impl CoeffsC {
@@ -355,8 +371,9 @@ impl CoeffsC {
             min_v: 0.0,
             coulomb_v: 0.0,
             band_rad: 0.0,
-            in_band: InBand::HoldLoad,
+            in_band: InBand::HoldLoadPulse,
             kick_model_input: KickModelInput::Command,
+            rest_samples: sph_core::PAPER_REST_SAMPLES,
         });
         CoeffsC {
             phi12: m.phi12,
@@ -382,7 +399,7 @@ impl CoeffsC {
             friction_band_rad: f.band_rad,
             friction_enabled: i32::from(drive.friction.is_some()),
             friction_in_band: index_of(&InBand::ALL, f.in_band),
-            reserved: 0,
+            friction_rest_samples: i32::from(f.rest_samples),
         }
     }
 
@@ -425,6 +442,8 @@ impl CoeffsC {
                 band_rad: self.friction_band_rad,
                 in_band: rule,
                 kick_model_input: KickModelInput::Command,
+                // Out of range (0, negative, > 65,535): refused when built.
+                rest_samples: u16::try_from(self.friction_rest_samples).unwrap_or(0),
             }),
             limit_v: self.drive_limit_v,
         };
@@ -572,7 +591,7 @@ impl Controller {
 
     /// Fault state of the input stage.
     pub fn fault(&self) -> FaultC {
-        FaultC::from(self.sph.fault_status())
+        FaultC::from(self.drive.fault_status(self.sph.fault_status()))
     }
 
     /// One prepared sample straight into the control law

@@ -18,6 +18,9 @@ pub struct ActuatorInput<T> {
     pub error_rad: T,
     /// The scheme's estimate of the input disturbance, V (0 if it has none).
     pub disturbance_estimate_v: T,
+    /// The measured increment `θ[k] − θ[k−1]`, rad: zero when the encoder
+    /// showed no edge (the compensator's rest and stall detection).
+    pub measured_increment_rad: T,
 }
 
 /// What an [`Actuator`] did.

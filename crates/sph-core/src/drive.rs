@@ -5,7 +5,7 @@
 //! drives the models is `sat(V_c) − (V_c − V_r)`: the command, minus whatever
 //! saturation removed.
 //!
-//! Except while [`InBand::HoldLoad`] holds inside the band: then the held
+//! Except while [`InBand::HoldLoad`](crate::InBand::HoldLoad) holds inside the band: then the held
 //! voltage `sat(−d̂)` itself drives the models. The plant is meant to be at
 //! rest there, held against its load, and the model must see the voltage
 //! that holds it: with the command `V_r` instead, the loop around a plant
@@ -17,9 +17,8 @@
 
 use crate::actuator::{Actuation, Actuator, ActuatorInput};
 use crate::error::{positive, rt, Error, Reason, Result};
-use crate::friction::{
-    FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput, ModelDrive,
-};
+use crate::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams, ModelDrive};
+use crate::input::{FaultKind, FaultStatus};
 use crate::real::Real;
 
 /// Symmetric saturation `±limit_v`.
@@ -98,23 +97,16 @@ impl<T: Real> DriveCoeffs<T> {
     }
 }
 
-/// Friction compensator (optional) followed by saturation.
-///
-/// `PULSE_RULE` (default `true`) says whether the drive carries the code of
-/// [`InBand::HoldLoadPulse`] and [`KickModelInput::Plant`] (the models
-/// following [`ModelDrive`]). [`Eq38Drive`] (`false`) runs eq. 38's rules
-/// only, the models fed as in its rows, and refuses both: its step has none of the pulse rule's
-/// code, which a Cortex-M4F pays for on every sample even when the rule is
-/// not in use (docs/firmware.md) — the drive for firmware.
+/// Friction compensator (optional) followed by saturation: every rule of
+/// eq. 38, the one drive of the simulator, the bindings, the C API and the
+/// firmware. Its step keeps the rare arms — the held motor's pulses, a
+/// stall — out of line, so the common path costs the firmware what eq. 38
+/// alone does (docs/firmware.md).
 #[derive(Debug, Clone, Copy)]
-pub struct Drive<T, const PULSE_RULE: bool = true> {
+pub struct Drive<T> {
     friction: Option<FrictionCompensator<T>>,
     saturation: Saturation<T>,
 }
-
-/// A [`Drive`] without the code of [`InBand::HoldLoadPulse`] (eq. 38's rules
-/// `Zero`, `HoldLast`, `HoldLoad` only): the firmware's.
-pub type Eq38Drive<T> = Drive<T, false>;
 
 impl<T: Real> Drive<T> {
     /// A drive with compensator `friction` (None: none) and limit `limit_v`;
@@ -126,32 +118,6 @@ impl<T: Real> Drive<T> {
     /// From run-time coefficients (checked as [`Drive::new`] checks its
     /// parameters), with no `f64`: for a drive built on the target.
     pub fn from_coeffs(c: &DriveCoeffs<T>) -> Result<Self> {
-        Self::build(c)
-    }
-}
-
-impl<T: Real> Eq38Drive<T> {
-    /// As [`Drive::from_coeffs`], for eq. 38's rules only.
-    ///
-    /// # Errors
-    /// As [`Drive::from_coeffs`]; and `in_band` ([`Reason::OutOfRange`]) for
-    /// [`InBand::HoldLoadPulse`], `kick_model_input` for
-    /// [`KickModelInput::Plant`]: each needs a [`Drive`].
-    pub fn eq38_from_coeffs(c: &DriveCoeffs<T>) -> Result<Self> {
-        if let Some(f) = c.friction {
-            if f.in_band == InBand::HoldLoadPulse {
-                return Err(Error::new("in_band", Reason::OutOfRange, f64::NAN));
-            }
-            if f.kick_model_input == KickModelInput::Plant {
-                return Err(Error::new("kick_model_input", Reason::OutOfRange, f64::NAN));
-            }
-        }
-        Self::build(c)
-    }
-}
-
-impl<T: Real, const PULSE_RULE: bool> Drive<T, PULSE_RULE> {
-    fn build(c: &DriveCoeffs<T>) -> Result<Self> {
         let saturation = Saturation::from_limit(c.limit_v)?;
         let friction = match c.friction {
             Some(f) => {
@@ -187,40 +153,60 @@ impl<T: Real, const PULSE_RULE: bool> Drive<T, PULSE_RULE> {
     pub fn saturation(&self) -> &Saturation<T> {
         &self.saturation
     }
+
+    /// True while the compensator holds a stalled motor (no encoder edge
+    /// through [`STALL_STRAIN_SAMPLES`](crate::STALL_STRAIN_SAMPLES) samples
+    /// at saturation or at the top of the pulse ladder): the voltage is
+    /// limited to `clamp(−d̂, ±V_f^min)` until the next edge or a reset.
+    pub fn stalled(&self) -> bool {
+        self.friction.is_some_and(|f| f.stalled())
+    }
+
+    /// The fault status of a controller driving this drive: the scheme's
+    /// own `scheme` ([`Scheme::fault_status`](crate::Scheme::fault_status)),
+    /// with a stall folded in — while stalled, `active` and `last =
+    /// Some(FaultKind::Stall)` (`count` counts refused samples only).
+    pub fn fault_status(&self, scheme: FaultStatus) -> FaultStatus {
+        if self.stalled() {
+            FaultStatus {
+                active: true,
+                last: Some(FaultKind::Stall),
+                ..scheme
+            }
+        } else {
+            scheme
+        }
+    }
 }
 
-impl<T: Real, const PULSE_RULE: bool> Actuator<T> for Drive<T, PULSE_RULE> {
+impl<T: Real> Actuator<T> for Drive<T> {
     #[inline]
     fn actuate(&mut self, input: ActuatorInput<T>) -> Actuation<T> {
-        let vr = input.command_v;
         let sat = self.saturation;
-        // Each case computes its own linear voltage (no flag carried over).
-        let linear = |vc: T, vs: T| vs - (vc - vr);
         match &mut self.friction {
-            Some(f) if PULSE_RULE && f.needs_model_drive() => model_drive(f, sat, input),
-            Some(f) => match f.eq38_holding(vr, input.error_rad, input.disturbance_estimate_v) {
-                (vc, true) => {
-                    let vs = sat.apply(vc);
-                    Actuation {
-                        applied_v: vs,
-                        linear_v: vs,
-                        compensated_v: vc,
-                    }
+            Some(f) => {
+                let (vc, m) = f.compensate_sample(input);
+                let vs = sat.apply(vc);
+                if vs != vc {
+                    f.strain_saturated(input.error_rad);
                 }
-                (vc, false) => {
-                    let vs = sat.apply(vc);
-                    Actuation {
-                        applied_v: vs,
-                        linear_v: linear(vc, vs),
-                        compensated_v: vc,
-                    }
+                let linear_v = match m {
+                    ModelDrive::Applied => vs,
+                    ModelDrive::Held(h) => sat.apply(h),
+                    ModelDrive::Offset(o) => vs - o,
+                };
+                Actuation {
+                    applied_v: vs,
+                    linear_v,
+                    compensated_v: vc,
                 }
-            },
+            }
             None => {
+                let vr = input.command_v;
                 let vs = sat.apply(vr);
                 Actuation {
                     applied_v: vs,
-                    linear_v: linear(vr, vs),
+                    linear_v: vs - (vr - vr),
                     compensated_v: vr,
                 }
             }
@@ -233,60 +219,28 @@ impl<T: Real, const PULSE_RULE: bool> Actuator<T> for Drive<T, PULSE_RULE> {
     }
 }
 
-/// [`Drive`] under [`InBand::HoldLoadPulse`](crate::InBand::HoldLoadPulse)
-/// or [`KickModelInput::Plant`](crate::KickModelInput::Plant): the models
-/// follow [`ModelDrive`] (its own arm: the other rules' path is eq. 38 as
-/// before; what its code costs the firmware's step is in docs/firmware.md).
-#[inline(always)]
-fn model_drive<T: Real>(
-    f: &mut FrictionCompensator<T>,
-    sat: Saturation<T>,
-    input: ActuatorInput<T>,
-) -> Actuation<T> {
-    let (vc, m) = f.compensate_for_models(
-        input.command_v,
-        input.error_rad,
-        input.disturbance_estimate_v,
-    );
-    let vs = sat.apply(vc);
-    let linear_v = match m {
-        ModelDrive::Applied => vs,
-        ModelDrive::Held(h) => sat.apply(h),
-        ModelDrive::Offset(o) => vs - o,
-    };
-    Actuation {
-        applied_v: vs,
-        linear_v,
-        compensated_v: vc,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::InBand;
+    use crate::{InBand, KickModelInput};
 
     #[test]
-    fn eq38_drive_is_the_drive_without_the_pulse_rule() {
-        for rule in [InBand::Zero, InBand::HoldLast, InBand::HoldLoad] {
-            let c = DriveCoeffs::<f32>::design(Some(FrictionParams::paper(rule)), 8.7).unwrap();
-            let mut full = Drive::from_coeffs(&c).unwrap();
-            let mut lean = Eq38Drive::eq38_from_coeffs(&c).unwrap();
-            for k in 0..400 {
-                let x = k as f32;
-                let input = ActuatorInput {
-                    command_v: 9.5 * (0.05 * x).sin(),
-                    error_rad: 6.0 * (0.031 * x).cos(),
-                    disturbance_estimate_v: -1.3 + 0.2 * (0.2 * x).sin(),
-                };
-                assert_eq!(full.actuate(input), lean.actuate(input), "{rule:?} {k}");
-            }
+    fn the_pulse_rule_is_hold_load_while_the_motor_moves() {
+        // An edge every sample: never at rest, so the pulse rule runs
+        // eq. 38 with hold-load's band, bit for bit.
+        let c = |rule| DriveCoeffs::<f32>::design(Some(FrictionParams::paper(rule)), 8.7).unwrap();
+        let mut pulse = Drive::from_coeffs(&c(InBand::HoldLoadPulse)).unwrap();
+        let mut load = Drive::from_coeffs(&c(InBand::HoldLoad)).unwrap();
+        for k in 0..400 {
+            let x = k as f32;
+            let input = ActuatorInput {
+                command_v: 9.5 * (0.05 * x).sin(),
+                error_rad: 6.0 * (0.031 * x).cos(),
+                disturbance_estimate_v: -1.3 + 0.2 * (0.2 * x).sin(),
+                measured_increment_rad: 0.5,
+            };
+            assert_eq!(pulse.actuate(input), load.actuate(input), "{k}");
         }
-        let c = DriveCoeffs::<f32>::design(Some(FrictionParams::paper(InBand::HoldLoadPulse)), 8.7)
-            .unwrap();
-        let e = Eq38Drive::eq38_from_coeffs(&c).unwrap_err();
-        assert_eq!((e.param, e.reason), ("in_band", Reason::OutOfRange));
-        assert!(Drive::from_coeffs(&c).is_ok());
     }
 
     #[test]
@@ -296,6 +250,7 @@ mod tests {
             command_v: 3.0,
             error_rad: 100.0,
             disturbance_estimate_v: 0.0,
+            measured_increment_rad: 1.0,
         });
         assert!((a.applied_v - 3.2898).abs() < 1e-15 && (a.linear_v - 3.0).abs() < 1e-15);
         assert_eq!(a.compensated_v, a.applied_v);
@@ -303,6 +258,7 @@ mod tests {
             command_v: 20.0,
             error_rad: 100.0,
             disturbance_estimate_v: 0.0,
+            measured_increment_rad: 1.0,
         });
         assert_eq!(a.applied_v, 8.7);
         assert!((a.linear_v - (8.7 - 0.2898)).abs() < 1e-12);
@@ -315,6 +271,7 @@ mod tests {
             command_v: -12.0,
             error_rad: 1.0,
             disturbance_estimate_v: 3.0,
+            measured_increment_rad: 1.0,
         });
         assert_eq!((a.applied_v, a.compensated_v), (-8.7, -12.0));
     }
@@ -355,25 +312,20 @@ mod tests {
                 command_v: vr,
                 error_rad: e,
                 disturbance_estimate_v: d,
+                measured_increment_rad: 1.0,
             });
             assert!(
                 (a.applied_v - applied).abs() < 1e-12 && (a.linear_v - models).abs() < 1e-12,
                 "plant {rule:?} {vr}: {a:?}"
             );
         }
-        // The firmware's drive has no ModelDrive path: it refuses the variant.
-        let c = DriveCoeffs::<f32>::design(Some(plant(InBand::HoldLoad)), 8.7).unwrap();
-        let e = Eq38Drive::eq38_from_coeffs(&c).unwrap_err();
-        assert_eq!(
-            (e.param, e.reason),
-            ("kick_model_input", Reason::OutOfRange)
-        );
         for (rule, vr, e, d, applied, models) in cases {
             let mut dr = Drive::<f64>::new(Some(FrictionParams::paper(rule)), 8.7).unwrap();
             let a = dr.actuate(ActuatorInput {
                 command_v: vr,
                 error_rad: e,
                 disturbance_estimate_v: d,
+                measured_increment_rad: 1.0,
             });
             assert!(
                 (a.applied_v - applied).abs() < 1e-12,
@@ -390,6 +342,7 @@ mod tests {
             command_v: 2.0,
             error_rad: 1.0,
             disturbance_estimate_v: -1.3,
+            measured_increment_rad: 1.0,
         };
         let a = d.actuate(inside);
         assert_eq!((a.applied_v, a.linear_v, a.compensated_v), (1.3, 1.3, 1.3));
@@ -461,29 +414,32 @@ mod tests {
 
     #[test]
     fn pulse_rule_holds_the_load_and_pulses_out_of_stiction() {
-        use crate::{PULSE_PERIOD_SAMPLES, PULSE_REST_SAMPLES, PULSE_STEP_V};
+        use crate::{PAPER_REST_SAMPLES, PULSE_PERIOD_SAMPLES, PULSE_STEP_V};
         use core::f64::consts::PI;
         let mut d =
             Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLoadPulse)), 8.7).unwrap();
-        // 3 pulses (1.5π rad) outside a 2-pulse band, held: the error never
-        // changes. d̂ = −1.2 V (a climb), the command 1.6 V.
+        // 3 pulses (1.5π rad) outside a 2-pulse band, held: no encoder edge.
+        // d̂ = −1.2 V (a climb), the command 1.6 V.
         let held = ActuatorInput {
             command_v: 1.6,
             error_rad: 1.5 * PI,
             disturbance_estimate_v: -1.2,
+            measured_increment_rad: 0.0,
         };
-        let rest = PULSE_REST_SAMPLES as usize;
+        let rest = PAPER_REST_SAMPLES as usize;
         let period = PULSE_PERIOD_SAMPLES as usize;
         let mut pulses = 0;
-        for k in 0..rest + 4 * period {
+        // Sample k is the (k+1)-th without an edge.
+        for k in 0..rest - 1 + 4 * period {
             let a = d.actuate(held);
-            if k < rest {
-                // Not yet known to be at rest: eq. 38's third row, V_r to the models.
+            let quiet = k + 1;
+            if quiet < rest {
+                // Not yet known to be held: eq. 38's third row, V_r to the models.
                 assert!(
                     (a.applied_v - 1.8898).abs() < 1e-12 && a.linear_v == 1.6,
                     "k={k}: {a:?}"
                 );
-            } else if (k - rest) % period == 0 {
+            } else if (quiet - rest) % period == 0 {
                 let height = 0.9 + PULSE_STEP_V * pulses as f64;
                 assert!((a.applied_v - (1.2 + height)).abs() < 1e-12, "k={k}: {a:?}");
                 assert_eq!(a.linear_v, 1.2, "the pulse is not fed to the models");
@@ -493,14 +449,19 @@ mod tests {
             }
         }
         assert_eq!(pulses, 4);
-        // It moved (the error changed): eq. 38 again, and the ladder restarts
-        // at V_f^min, toward the reference (now behind: negative pulses).
+        // An edge (it moved, now behind the reference): eq. 38 again, and
+        // the ladder restarts at V_f^min, toward the reference (negative).
         let behind = ActuatorInput {
             command_v: 0.4,
             error_rad: -1.5 * PI,
             ..held
         };
-        for k in 0..=rest {
+        let a = d.actuate(ActuatorInput {
+            measured_increment_rad: -PI / 2.0,
+            ..behind
+        });
+        assert!((a.applied_v - 0.9).abs() < 1e-12, "{a:?}");
+        for k in 1..=rest {
             let a = d.actuate(behind);
             if k < rest {
                 assert!((a.applied_v - 0.9).abs() < 1e-12, "k={k}: {a:?}");
@@ -526,18 +487,98 @@ mod tests {
             let a = d.actuate(steep);
             assert!(a.applied_v <= 8.7);
         }
-        // The ladder stops at 10·V_f^min (the compensator alone, no saturation).
+        // The ladder stops at 10·V_f^min (the compensator alone, no
+        // saturation); after STALL_STRAIN_SAMPLES pulses there the motor is
+        // stalled: clamp(−d̂, ±V_f^min) from then on.
         let mut f =
             FrictionCompensator::<f64>::new(FrictionParams::paper(InBand::HoldLoadPulse)).unwrap();
-        let mut top: f64 = 0.0;
-        for _ in 0..1000 {
-            top = top.max(f.compensate(1.6, 1.5 * PI, -1.2));
+        let (mut top, mut at_top, mut n): (f64, u32, u32) = (0.0, 0, 0);
+        while !f.stalled() {
+            let v = f.compensate_sample(held).0;
+            at_top += u32::from((v - (1.2 + 9.0)).abs() < 1e-9);
+            top = top.max(v);
+            n += 1;
+            assert!(n < 1000);
         }
         assert!((top - (1.2 + 9.0)).abs() < 1e-9, "{top}");
+        assert_eq!(at_top, u32::from(crate::STALL_STRAIN_SAMPLES));
+        assert_eq!(f.compensate_sample(held).0, 0.9);
         // Reset forgets the rest count.
         d.reset();
         let a = d.actuate(held);
         assert!((a.applied_v - 1.8898).abs() < 1e-12);
+    }
+
+    /// A blocked motor (no edge ever): under the pulse rule the ladder climbs
+    /// to saturation and the drive stalls after STALL_STRAIN_SAMPLES
+    /// saturated pulses; under hold-load the command ramps to saturation and
+    /// the drive stalls after as many saturated samples. Stalled, the drive
+    /// applies clamp(−d̂, ±V_f^min), drives the models with it and reports
+    /// FaultKind::Stall; the first edge ends it.
+    #[test]
+    fn a_blocked_motor_stalls_and_an_edge_frees_it() {
+        use crate::{FaultKind, FaultStatus, STALL_STRAIN_SAMPLES};
+        use core::f64::consts::PI;
+        let blocked = ActuatorInput {
+            command_v: 1.6,
+            error_rad: 3.0 * PI,
+            disturbance_estimate_v: -1.2,
+            measured_increment_rad: 0.0,
+        };
+        for rule in [InBand::HoldLoadPulse, InBand::HoldLoad, InBand::Zero] {
+            let mut d = Drive::<f64>::new(Some(FrictionParams::paper(rule)), 8.7).unwrap();
+            let (mut saturated, mut k) = (0u32, 0u32);
+            let mut input = blocked;
+            while !d.stalled() {
+                // hold-load and zero: a command ramping 0.05 V per sample.
+                if rule != InBand::HoldLoadPulse {
+                    input.command_v = 1.6 + 0.05 * f64::from(k);
+                }
+                let a = d.actuate(input);
+                // Cut by the saturation.
+                saturated += u32::from(a.applied_v != a.compensated_v);
+                k += 1;
+                assert!(k < 2000, "{rule:?}");
+            }
+            assert_eq!(saturated, u32::from(STALL_STRAIN_SAMPLES), "{rule:?}");
+            let f = d.fault_status(FaultStatus::default());
+            assert_eq!((f.active, f.last), (true, Some(FaultKind::Stall)));
+            for _ in 0..100 {
+                let a = d.actuate(input);
+                assert_eq!((a.applied_v, a.linear_v), (0.9, 0.9), "{rule:?}");
+            }
+            // An edge: eq. 38 again (third row), the fault gone.
+            let a = d.actuate(ActuatorInput {
+                measured_increment_rad: PI / 2.0,
+                ..input
+            });
+            assert!(a.applied_v > 0.9 && !d.stalled(), "{rule:?} {a:?}");
+            assert_eq!(
+                d.fault_status(FaultStatus::default()),
+                FaultStatus::default()
+            );
+        }
+        // Pulse rule: the first saturated pulse comes once the ladder's
+        // height reaches 8.7 − 1.2 V; the stall STALL_STRAIN_SAMPLES − 1
+        // pulse periods later.
+        let mut d =
+            Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLoadPulse)), 8.7).unwrap();
+        let mut k = 0usize;
+        while !d.stalled() {
+            d.actuate(blocked);
+            k += 1;
+        }
+        // The first pulse the saturation cuts, in the drive's arithmetic.
+        let n_sat = (0..)
+            .find(|&n| 1.2 + (0.9 + crate::PULSE_STEP_V * f64::from(n)) > 8.7)
+            .unwrap() as usize;
+        let rest = crate::PAPER_REST_SAMPLES as usize;
+        let period = crate::PULSE_PERIOD_SAMPLES as usize;
+        assert_eq!(
+            k,
+            rest + period * (n_sat + STALL_STRAIN_SAMPLES as usize - 1),
+            "samples to the stall"
+        );
     }
 
     /// SP-H on a plant held by stiction 3 pulses short of its reference (the
@@ -549,7 +590,7 @@ mod tests {
     #[test]
     fn sph_held_outside_the_band_ramps_unless_it_pulses() {
         use crate::PULSE_STEP_V;
-        use crate::{Scheme, SmithConfig, SpH, PULSE_PERIOD_SAMPLES, PULSE_REST_SAMPLES};
+        use crate::{Scheme, SmithConfig, SpH, PAPER_REST_SAMPLES, PULSE_PERIOD_SAMPLES};
         let run = |rule: InBand| {
             let mut c = SpH::<f64, 4>::new(&SmithConfig::paper_exact()).unwrap();
             c.start_at(0.0, 0.0, -1.3);
@@ -583,13 +624,18 @@ mod tests {
             );
             assert!((dd + rate).abs() < 2e-3 * rate, "k={k}: d̂ {dd}");
         }
-        assert_eq!(old[199][0], 8.7, "saturates");
+        // It saturates; STALL_STRAIN_SAMPLES saturated samples without an
+        // edge later the drive stalls and limits the voltage to V_f^min.
+        let first = old.iter().position(|o| o[0] == 8.7).expect("saturates");
+        let stall = first + crate::STALL_STRAIN_SAMPLES as usize;
+        assert!(old[first..stall].iter().all(|o| o[0] == 8.7));
+        assert!(old[stall..].iter().all(|o| o[0] == 0.9), "stalled");
 
         let new = run(InBand::HoldLoadPulse);
-        let rest = PULSE_REST_SAMPLES as usize;
+        let rest = PAPER_REST_SAMPLES as usize;
         let period = PULSE_PERIOD_SAMPLES as usize;
-        let hold = new[199][0];
-        let d_hat = new[199][1];
+        let hold = new[198][0];
+        let d_hat = new[198][1];
         assert!(
             (hold + d_hat).abs() < 1e-9 && hold > 0.5 && hold < 2.0,
             "{:?}",
@@ -597,9 +643,10 @@ mod tests {
         );
         for (k, [v, d]) in new.iter().copied().enumerate().skip(40) {
             assert!((d - d_hat).abs() < 1e-9, "k={k}: d̂ moved: {d}");
-            let pulse = (k - rest) % period == 0;
+            // Sample k is the (k+1)-th without an edge.
+            let pulse = (k + 1 - rest) % period == 0;
             if pulse {
-                let n = (k - rest) / period;
+                let n = (k + 1 - rest) / period;
                 let height = (0.9 + PULSE_STEP_V * n as f64).min(9.0);
                 assert!((v - (hold + height).min(8.7)).abs() < 1e-9, "k={k}: {v}");
             } else {

@@ -180,6 +180,7 @@ impl<T: Real, const N: usize> SmithFrame<T, N> {
             command_v: law.command_v,
             error_rad: s.error_rad,
             disturbance_estimate_v: law.disturbance_estimate_v,
+            measured_increment_rad: s.measured_increment_rad,
         });
         self.signals = Signals {
             reference_rad: s.reference_rad,

@@ -9,6 +9,15 @@
 //!
 //! [`Drive`](crate::Drive) composes it with saturation.
 //!
+//! **Held by stiction.** The compensator counts the samples since the
+//! encoder's last edge (the measured increment of [`ActuatorInput`] was not
+//! zero). Outside the band eq. 38 drives the motor with at least `V_f^min`;
+//! under the slowest of those commands, `V_f^min − V_f^K` on its linear part,
+//! the model moves the motor one encoder count from rest after
+//! [`FrictionParams::rest_samples`] samples at most (the model delay
+//! included; [`rest_samples_for`]). A motor without an edge for that long
+//! while outside the band is held.
+//!
 //! [`InBand::HoldLoadPulse`] applies the argument for holding `−d̂` just
 //! *outside* the band too. On a Mecanum chassis three stuck wheels hold the
 //! fourth: a wheel can stop a fraction of a pulse outside its band with the
@@ -18,19 +27,28 @@
 //! overcomes them, and the voltage stored by then — in `d̂` and in the
 //! models, released only after the delay — throws the chassis 3–5 pulses
 //! past, knocking another wheel out of its band (a stick-slip cycle of about
-//! 1 s). So, once the error has not changed for [`PULSE_REST_SAMPLES`]
-//! samples outside the band, the rule holds `−d̂` and drives the models with
-//! it (nothing ramps), and breaks the stiction with one-sample pulses
-//! `−d̂ + sign(e)·V_p` every [`PULSE_PERIOD_SAMPLES`] samples: `V_p = V_f^min`
-//! first, [`PULSE_STEP_V`] more after each pulse that moved nothing (at most
-//! [`PULSE_MAX_MIN_V`]`·V_f^min`), back to `V_f^min` as soon as the error
-//! changes. A pulse's effect is bounded by its height times `Ts` whatever
+//! 1 s). So, once held outside the band, the rule holds `−d̂` and drives the
+//! models with it (nothing ramps), and breaks the stiction with one-sample
+//! pulses `−d̂ + sign(e)·V_p` every [`PULSE_PERIOD_SAMPLES`] samples:
+//! `V_p = V_f^min` first, [`PULSE_STEP_V`] more after each pulse that moved
+//! nothing (at most [`PULSE_MAX_MIN_V`]`·V_f^min`), back to `V_f^min` at the
+//! next edge. A pulse's effect is bounded by its height times `Ts` whatever
 //! the delay (the delay only shifts it), and the ladder breaks the chassis
 //! at most one step above its threshold, so it moves about a pulse at a
 //! time. The pulse is not fed to the models (stiction takes most of it, like
 //! the Coulomb offset of the third row). docs/in-band-rules.md.
+//!
+//! **Stall.** A motor that gets no edge through [`STALL_STRAIN_SAMPLES`]
+//! samples of strain — samples at saturation, or pulses at the top of the
+//! ladder — is blocked: the compensator gives up. Until the next edge (or a
+//! reset) it outputs the held load limited to the break-away voltage,
+//! `clamp(−d̂, ±V_f^min)`, and drives the models with it (an equilibrium:
+//! nothing ramps), and [`Drive::fault_status`](crate::Drive::fault_status)
+//! reports [`FaultKind::Stall`](crate::FaultKind::Stall).
 
-use crate::error::{non_negative, rt, Result};
+use crate::actuator::ActuatorInput;
+use crate::error::{non_negative, rt, Error, Reason, Result};
+use crate::plant::Plant;
 use crate::real::Real;
 use crate::registry::registry;
 
@@ -45,18 +63,20 @@ registry! {
         /// scheme). Hunts with stiction on the net voltage.
         HoldLast => "hold-last",
         /// Hold the load-equivalent voltage `−d̂` from the scheme's disturbance
-        /// estimate: stops cleanly (sph's default).
-        #[default]
+        /// estimate: stops cleanly inside the band, but a motor held by
+        /// stiction just outside it ramps.
         HoldLoad => "hold-load",
-        /// [`InBand::HoldLoad`] inside the band; outside it, once the error
-        /// has not changed for [`PULSE_REST_SAMPLES`] samples (held by
-        /// stiction), hold `−d̂` too and add, every [`PULSE_PERIOD_SAMPLES`]
+        /// [`InBand::HoldLoad`] inside the band; outside it, once held by
+        /// stiction (no encoder edge for [`FrictionParams::rest_samples`]
+        /// samples), hold `−d̂` too and add, every [`PULSE_PERIOD_SAMPLES`]
         /// samples, a one-sample pulse `sign(e)·V_p` toward the reference,
         /// `V_p` starting at `V_f^min` and growing by [`PULSE_STEP_V`] per
         /// pulse that moved nothing (to at most
         /// [`PULSE_MAX_MIN_V`]`·V_f^min`). The models see `−d̂` throughout.
         /// Needs a scheme whose `d̂` is the load (SP-H, SP-F): with `d̂ = 0`
-        /// on a slope the motor slides back between pulses.
+        /// on a slope the motor slides back between pulses. sph's default,
+        /// the rule SP-H ships with from the simulator to the firmware.
+        #[default]
         HoldLoadPulse => "hold-load-pulse",
     }
 }
@@ -77,9 +97,6 @@ registry! {
     }
 }
 
-/// Samples of unchanged error after which [`InBand::HoldLoadPulse`] treats
-/// a motor outside the band as held by stiction.
-pub const PULSE_REST_SAMPLES: u16 = 2;
 /// Samples between two pulses of [`InBand::HoldLoadPulse`] (one pulse, then
 /// the hold: long enough for the pulse to pass the delay and show in the
 /// counts).
@@ -89,6 +106,77 @@ pub const PULSE_STEP_V: f64 = 0.15;
 /// The pulse height grows to at most this many times `V_f^min` (9 V with the
 /// paper's 0.9 V: beyond the 8.7 V saturation).
 pub const PULSE_MAX_MIN_V: f64 = 10.0;
+/// Samples of strain (at saturation, or pulses at the top of the ladder)
+/// without an encoder edge after which the motor is stalled. Under
+/// [`InBand::HoldLoadPulse`] against a blocked wheel: at most 8 saturated
+/// one-sample pulses, 0.2 s of saturated voltage at the paper's 25 ms.
+pub const STALL_STRAIN_SAMPLES: u8 = 8;
+/// [`FrictionParams::rest_samples`] of the paper's robot: its model, 25 ms
+/// sampling, 4 counts per motor revolution, `V_f^min − V_f^K = 0.61 V`
+/// ([`rest_samples_for`] gives it).
+pub const PAPER_REST_SAMPLES: u16 = 5;
+
+/// The samples without an encoder edge after which a motor outside the band
+/// is held by stiction: the samples the model `plant` (its delay included),
+/// started from rest under the slowest voltage eq. 38 applies outside the
+/// band — `V_f^min − V_f^K` on the linear part — needs to move one count of
+/// `rad_per_count` rad, rounded up (at least 1). Any motor driven outside
+/// the band that moves at all shows an edge by then. Host.
+///
+/// With `min_v ≤ coulomb_v` the model predicts no motion under the minimum
+/// kick: `u16::MAX` (a motor is not judged held by time).
+///
+/// # Errors
+/// `rad_per_count` or `ts_s` not finite and > 0, `min_v` or `coulomb_v`
+/// not finite; a plant with `A ≤ 0` ([`Reason::OutOfRange`]).
+pub fn rest_samples_for(
+    plant: &Plant,
+    ts_s: f64,
+    rad_per_count: f64,
+    min_v: f64,
+    coulomb_v: f64,
+) -> Result<u16> {
+    let count = crate::error::positive("rad_per_count", rad_per_count)?;
+    let ts = crate::error::positive("ts_s", ts_s)?;
+    let u = crate::error::finite("min_v", min_v)? - crate::error::finite("coulomb_v", coulomb_v)?;
+    if u <= 0.0 {
+        return Ok(u16::MAX);
+    }
+    if !(plant.a > 0.0 && plant.b >= 0.0 && plant.delay_s >= 0.0) {
+        return Err(Error::new("a", Reason::OutOfRange, plant.a));
+    }
+    // θ(t) = (A·u/B)·(t − (1 − e^(−Bt))/B) after the delay (A·u·t²/2 for
+    // B = 0): increasing, so bisect for θ(t) = one count.
+    let theta = |t: f64| {
+        if plant.b > 0.0 {
+            plant.a * u / plant.b * (t - (1.0 - libm::exp(-plant.b * t)) / plant.b)
+        } else {
+            0.5 * plant.a * u * t * t
+        }
+    };
+    let mut hi = ts;
+    while theta(hi) < count {
+        hi *= 2.0;
+        if hi > 1e6 {
+            return Err(Error::new("rad_per_count", Reason::OutOfRange, count));
+        }
+    }
+    let mut lo = 0.0;
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if theta(mid) < count {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let samples = libm::ceil((plant.delay_s + hi) / ts);
+    Ok(if samples >= f64::from(u16::MAX) {
+        u16::MAX
+    } else {
+        (samples as u16).max(1)
+    })
+}
 
 /// What drives the predictor's models for one output of the compensator
 /// (docs/model-inputs.md).
@@ -119,6 +207,10 @@ pub struct FrictionParams {
     pub in_band: InBand,
     /// What the models get in the minimum-kick row.
     pub kick_model_input: KickModelInput,
+    /// Samples without an encoder edge after which a motor outside the band
+    /// is held by stiction (≥ 1; [`rest_samples_for`] from the model and
+    /// the encoder; paper: [`PAPER_REST_SAMPLES`]).
+    pub rest_samples: u16,
 }
 
 impl FrictionParams {
@@ -130,7 +222,17 @@ impl FrictionParams {
             band_rad: core::f64::consts::PI,
             in_band,
             kick_model_input: KickModelInput::Command,
+            rest_samples: PAPER_REST_SAMPLES,
         }
+    }
+
+    /// These parameters with [`rest_samples`](Self::rest_samples) from the
+    /// model `plant`, sampled every `ts_s` s, and an encoder of
+    /// `rad_per_count` rad per count ([`rest_samples_for`]). Host.
+    pub fn with_encoder(mut self, plant: &Plant, ts_s: f64, rad_per_count: f64) -> Result<Self> {
+        self.rest_samples =
+            rest_samples_for(plant, ts_s, rad_per_count, self.min_v, self.coulomb_v)?;
+        Ok(self)
     }
 }
 
@@ -147,26 +249,36 @@ pub struct FrictionCoeffs<T> {
     pub in_band: InBand,
     /// What the models get in the minimum-kick row.
     pub kick_model_input: KickModelInput,
+    /// Samples without an encoder edge after which a motor outside the band
+    /// is held (≥ 1).
+    pub rest_samples: u16,
 }
 
 impl<T: Real> FrictionCoeffs<T> {
     /// `params` in the run-time type (host), validated: all three values
-    /// finite and ≥ 0.
+    /// finite and ≥ 0, `rest_samples` ≥ 1.
     pub fn design(params: &FrictionParams) -> Result<Self> {
-        Ok(FrictionCoeffs {
+        let c = FrictionCoeffs {
             min_v: T::of(non_negative("min_v", params.min_v)?),
             coulomb_v: T::of(non_negative("coulomb_v", params.coulomb_v)?),
             band_rad: T::of(non_negative("band_rad", params.band_rad)?),
             in_band: params.in_band,
             kick_model_input: params.kick_model_input,
-        })
+            rest_samples: params.rest_samples,
+        };
+        c.check()?;
+        Ok(c)
     }
 
-    /// Checks a record built elsewhere: all three values finite and ≥ 0.
+    /// Checks a record built elsewhere: all three values finite and ≥ 0,
+    /// `rest_samples` ≥ 1.
     pub(crate) fn check(&self) -> Result<()> {
         rt::non_negative("min_v", self.min_v)?;
         rt::non_negative("coulomb_v", self.coulomb_v)?;
         rt::non_negative("band_rad", self.band_rad)?;
+        if self.rest_samples == 0 {
+            return Err(Error::new("rest_samples", Reason::OutOfRange, 0.0));
+        }
         Ok(())
     }
 }
@@ -176,13 +288,13 @@ impl<T: Real> FrictionCoeffs<T> {
 pub struct FrictionCompensator<T> {
     c: FrictionCoeffs<T>,
     last_v: T,
-    /// Error at the last sample (pulse rule: unchanged = at rest).
-    last_error: T,
-    /// Samples with an unchanged error: counts to [`PULSE_REST_SAMPLES`],
-    /// then cycles through one pulse period (never saturates).
-    rest_samples: u16,
-    /// Height of the next pulse, V.
-    pulse_v: T,
+    /// Samples since the last encoder edge (wrapping: after 65,536 samples
+    /// without one the rest is judged afresh).
+    quiet: u16,
+    /// Pulses since the last edge ([`InBand::HoldLoadPulse`]).
+    pulses: u8,
+    /// Samples of strain since the last edge (saturating).
+    strain: u8,
 }
 
 impl<T: Real> FrictionCompensator<T> {
@@ -191,15 +303,16 @@ impl<T: Real> FrictionCompensator<T> {
         Self::from_coeffs(FrictionCoeffs::design(&params)?)
     }
 
-    /// From run-time coefficients (checked: finite and ≥ 0).
+    /// From run-time coefficients (checked: finite and ≥ 0, `rest_samples`
+    /// ≥ 1).
     pub fn from_coeffs(c: FrictionCoeffs<T>) -> Result<Self> {
         c.check()?;
         Ok(FrictionCompensator {
             c,
             last_v: T::ZERO,
-            last_error: T::ZERO,
-            rest_samples: 0,
-            pulse_v: c.min_v,
+            quiet: 0,
+            pulses: 0,
+            strain: 0,
         })
     }
 
@@ -216,6 +329,7 @@ impl<T: Real> FrictionCompensator<T> {
             band_rad: self.c.band_rad.to_f64(),
             in_band: self.c.in_band,
             kick_model_input: self.c.kick_model_input,
+            rest_samples: self.c.rest_samples,
         }
     }
 
@@ -225,176 +339,144 @@ impl<T: Real> FrictionCompensator<T> {
         error_rad.abs_val() <= self.c.band_rad
     }
 
+    /// True while the motor is stalled (see the module docs): the output is
+    /// limited to `clamp(−d̂, ±V_f^min)` until the next edge or a reset.
+    #[inline]
+    pub fn stalled(&self) -> bool {
+        self.strain >= STALL_STRAIN_SAMPLES
+    }
+
+    /// Samples since the last encoder edge (wrapping at 65,536).
+    pub fn samples_without_edge(&self) -> u16 {
+        self.quiet
+    }
+
     /// `V_c` for command `command_v` (V), raw error `error_rad`, and the
-    /// scheme's disturbance estimate `disturbance_v` (V).
+    /// scheme's disturbance estimate `disturbance_v` (V), the motor having
+    /// moved (an encoder edge this sample): eq. 38 with the in-band rule,
+    /// never at rest. [`compensate_sample`](Self::compensate_sample) tells
+    /// it the measured increment.
     #[inline]
     pub fn compensate(&mut self, command_v: T, error_rad: T, disturbance_v: T) -> T {
-        self.compensate_for_models(command_v, error_rad, disturbance_v)
-            .0
+        self.compensate_sample(ActuatorInput {
+            command_v,
+            error_rad,
+            disturbance_estimate_v: disturbance_v,
+            measured_increment_rad: T::ONE,
+        })
+        .0
     }
 
-    /// [`compensate`](Self::compensate), and whether the output holds the
-    /// load (then the models see `−d̂`, see [`ModelDrive::Held`]).
-    #[inline]
-    pub fn compensate_holding(
-        &mut self,
-        command_v: T,
-        error_rad: T,
-        disturbance_v: T,
-    ) -> (T, bool) {
-        let (v, m) = self.compensate_for_models(command_v, error_rad, disturbance_v);
-        (v, !matches!(m, ModelDrive::Offset(_)))
-    }
-
-    /// Eq. 38's three rows under a rule other than the pulse rule (whose
-    /// band holds the load as [`InBand::HoldLoad`]): the output, and whether
-    /// it holds the load. Inlined into [`Drive`](crate::Drive)'s step.
-    #[inline(always)]
-    pub(crate) fn eq38_holding(
-        &mut self,
-        command_v: T,
-        error_rad: T,
-        disturbance_v: T,
-    ) -> (T, bool) {
-        let c = &self.c;
-        let (v, holding) = if self.in_band(error_rad) {
-            match c.in_band {
-                InBand::Zero => (T::ZERO, false),
-                InBand::HoldLast => (self.last_v, false),
-                InBand::HoldLoad | InBand::HoldLoadPulse => (-disturbance_v, true),
-            }
-        } else if command_v == T::ZERO {
-            // sign(0) = 0.
-            (T::ZERO, false)
-        } else {
-            // `V_f^min·sign(V_r)` or `V_r + V_f^K·sign(V_r)`: the larger
-            // magnitude, with the sign of V_r (`V_r + V_f^K·sign(V_r)` is
-            // exactly `sign(V_r)·(|V_r| + V_f^K)`). The models get `V_r` in
-            // both rows here; in the minimum-kick row
-            // [`KickModelInput::Plant`] gives them `V_c − V_f^K·sign(V_c)`
-            // instead (`compensate_eq38`; docs/model-inputs.md: measured
-            // worse).
-            let kicked = command_v.abs_val() + c.coulomb_v;
-            let magnitude = if kicked <= c.min_v { c.min_v } else { kicked };
-            let v = if command_v < T::ZERO {
-                -magnitude
-            } else {
-                magnitude
-            };
-            (v, false)
-        };
-        self.last_v = v;
-        (v, holding)
-    }
-
-    /// [`compensate`](Self::compensate), and what the models must be driven
-    /// by (docs/model-inputs.md): the held `−d̂` while a load-holding rule
+    /// `V_c` for one sample, and what the models must be driven by
+    /// (docs/model-inputs.md): the held `−d̂` while a load-holding rule
     /// holds; otherwise the offset `V_c − V_r` the compensator added, so
     /// that the models see `sat(V_c) − (V_c − V_r)`: the command, minus what
     /// saturation removed (in the minimum-kick row too, unless
     /// [`KickModelInput::Plant`] asks for `V_c − V_f^K·sign(V_c)`, which was
-    /// measured worse).
-    #[inline]
-    pub fn compensate_for_models(
-        &mut self,
-        command_v: T,
-        error_rad: T,
-        disturbance_v: T,
-    ) -> (T, ModelDrive<T>) {
-        if self.pulses() {
-            return self.compensate_pulse_rule(command_v, error_rad, disturbance_v);
-        }
-        self.compensate_eq38(command_v, error_rad, disturbance_v)
-    }
-
-    /// Whether the rule is [`InBand::HoldLoadPulse`] (it keeps a rest count
-    /// and pulses: [`Drive`](crate::Drive) takes it out of line).
+    /// measured worse). Saturation is [`Drive`](crate::Drive)'s: here only
+    /// the ladder's top strains the motor.
     #[inline(always)]
-    pub fn pulses(&self) -> bool {
-        self.c.in_band == InBand::HoldLoadPulse
-    }
-
-    /// Eq. 38's three rows with the in-band rule, as
-    /// [`compensate_holding`](Self::compensate_holding), with the models'
-    /// drive.
-    #[inline(always)]
-    fn compensate_eq38(
-        &mut self,
-        command_v: T,
-        error_rad: T,
-        disturbance_v: T,
-    ) -> (T, ModelDrive<T>) {
-        match self.eq38_holding(command_v, error_rad, disturbance_v) {
-            (v, true) => (v, ModelDrive::Applied),
-            (v, false) if self.kick_feeds_plant_input(command_v, error_rad) => {
-                // The models see `V_c − V_f^K·sign(V_c)`.
-                (v, ModelDrive::Offset(self.c.coulomb_v * v.signum0()))
-            }
-            (v, false) => (v, ModelDrive::Offset(v - command_v)),
-        }
-    }
-
-    /// Whether the models follow [`ModelDrive`] rather than eq. 38's plain
-    /// rows: under [`InBand::HoldLoadPulse`] or
-    /// [`KickModelInput::Plant`] (the host's general path in
-    /// [`Drive`](crate::Drive)).
-    #[inline(always)]
-    pub fn needs_model_drive(&self) -> bool {
-        self.pulses() || self.c.kick_model_input == KickModelInput::Plant
-    }
-
-    /// Under [`KickModelInput::Plant`], whether `command_v` at `error_rad`
-    /// falls in the minimum-kick row.
-    #[inline(always)]
-    fn kick_feeds_plant_input(&self, command_v: T, error_rad: T) -> bool {
-        self.c.kick_model_input == KickModelInput::Plant
-            && !self.in_band(error_rad)
-            && command_v != T::ZERO
-            && command_v.abs_val() + self.c.coulomb_v <= self.c.min_v
-    }
-
-    /// [`InBand::HoldLoadPulse`]: the rest count, then the held load and
-    /// its pulses outside the band once at rest, else eq. 38.
-    #[inline(always)]
-    fn compensate_pulse_rule(
-        &mut self,
-        command_v: T,
-        error_rad: T,
-        disturbance_v: T,
-    ) -> (T, ModelDrive<T>) {
-        if error_rad == self.last_error {
-            self.rest_samples = self.rest_samples.saturating_add(1);
-            if self.rest_samples >= PULSE_REST_SAMPLES + PULSE_PERIOD_SAMPLES {
-                self.rest_samples = PULSE_REST_SAMPLES;
-            }
+    pub fn compensate_sample(&mut self, input: ActuatorInput<T>) -> (T, ModelDrive<T>) {
+        if input.measured_increment_rad != T::ZERO {
+            // An edge: it moves. The rest, the ladder and the strain restart.
+            self.quiet = 0;
+            self.pulses = 0;
+            self.strain = 0;
         } else {
-            self.rest_samples = 0;
-            self.pulse_v = self.c.min_v;
+            self.quiet = self.quiet.wrapping_add(1);
         }
-        self.last_error = error_rad;
-        if self.in_band(error_rad) || self.rest_samples < PULSE_REST_SAMPLES {
-            return self.compensate_eq38(command_v, error_rad, disturbance_v);
-        }
-        let held = -disturbance_v;
-        let (v, m) = if self.rest_samples == PULSE_REST_SAMPLES {
-            let p = self.pulse_v;
-            let next = p + T::of(PULSE_STEP_V);
-            let cap = T::of(PULSE_MAX_MIN_V) * self.c.min_v;
-            self.pulse_v = if next > cap { cap } else { next };
-            (held + p * error_rad.signum0(), ModelDrive::Held(held))
+        let held = -input.disturbance_estimate_v;
+        let c = &self.c;
+        let (v, m) = if self.strain >= STALL_STRAIN_SAMPLES {
+            (self.stalled_output(held), ModelDrive::Applied)
+        } else if self.in_band(input.error_rad) {
+            match c.in_band {
+                InBand::Zero => (T::ZERO, ModelDrive::Offset(-input.command_v)),
+                InBand::HoldLast => (
+                    self.last_v,
+                    ModelDrive::Offset(self.last_v - input.command_v),
+                ),
+                InBand::HoldLoad | InBand::HoldLoadPulse => (held, ModelDrive::Applied),
+            }
+        } else if c.in_band == InBand::HoldLoadPulse && self.quiet >= c.rest_samples {
+            self.held_outside(held, input.error_rad)
         } else {
-            (held, ModelDrive::Applied)
+            self.eq38_row(input.command_v)
         };
         self.last_v = v;
         (v, m)
     }
 
-    /// Clears the held voltage.
+    /// Eq. 38's two rows outside the band.
+    #[inline(always)]
+    fn eq38_row(&self, command_v: T) -> (T, ModelDrive<T>) {
+        let c = &self.c;
+        if command_v == T::ZERO {
+            // sign(0) = 0.
+            return (T::ZERO, ModelDrive::Offset(T::ZERO));
+        }
+        // `V_f^min·sign(V_r)` or `V_r + V_f^K·sign(V_r)`: the larger
+        // magnitude, with the sign of V_r (`V_r + V_f^K·sign(V_r)` is
+        // exactly `sign(V_r)·(|V_r| + V_f^K)`).
+        let kicked = command_v.abs_val() + c.coulomb_v;
+        let kick = kicked <= c.min_v;
+        let magnitude = if kick { c.min_v } else { kicked };
+        let v = if command_v < T::ZERO {
+            -magnitude
+        } else {
+            magnitude
+        };
+        if kick && c.kick_model_input == KickModelInput::Plant {
+            // The models see `V_c − V_f^K·sign(V_c)`.
+            return (v, ModelDrive::Offset(c.coulomb_v * v.signum0()));
+        }
+        (v, ModelDrive::Offset(v - command_v))
+    }
+
+    /// [`InBand::HoldLoadPulse`] outside the band, held: `−d̂`, and on
+    /// schedule a pulse on top. Out of line: the common path stays short.
+    #[inline(never)]
+    #[cold]
+    fn held_outside(&mut self, held: T, error_rad: T) -> (T, ModelDrive<T>) {
+        let due = u32::from(self.c.rest_samples)
+            + u32::from(PULSE_PERIOD_SAMPLES) * u32::from(self.pulses);
+        if u32::from(self.quiet) < due {
+            return (held, ModelDrive::Applied);
+        }
+        let min_v = self.c.min_v;
+        let cap = T::of(PULSE_MAX_MIN_V) * min_v;
+        let mut p = min_v + T::of(PULSE_STEP_V) * T::of_i32(i32::from(self.pulses));
+        if p >= cap {
+            p = cap;
+            self.strain = self.strain.saturating_add(1);
+        }
+        self.pulses = self.pulses.saturating_add(1);
+        (held + p * error_rad.signum0(), ModelDrive::Held(held))
+    }
+
+    /// The stalled output `clamp(−d̂, ±V_f^min)`.
+    #[inline(never)]
+    #[cold]
+    fn stalled_output(&self, held: T) -> T {
+        held.clamp_sym(self.c.min_v)
+    }
+
+    /// Counts one sample at saturation with error `error_rad` as strain,
+    /// outside the band ([`Drive`](crate::Drive); inside it the motor is
+    /// where it should be, and a load beyond the limit moves it).
+    #[inline(always)]
+    pub(crate) fn strain_saturated(&mut self, error_rad: T) {
+        if !self.in_band(error_rad) {
+            self.strain = self.strain.saturating_add(1);
+        }
+    }
+
+    /// Clears the held voltage, the rest, the ladder and a stall.
     pub fn reset(&mut self) {
         self.last_v = T::ZERO;
-        self.last_error = T::ZERO;
-        self.rest_samples = 0;
-        self.pulse_v = self.c.min_v;
+        self.quiet = 0;
+        self.pulses = 0;
+        self.strain = 0;
     }
 }
 
@@ -431,7 +513,7 @@ mod tests {
             InBand::NAMES,
             ["zero", "hold-last", "hold-load", "hold-load-pulse"]
         );
-        assert_eq!(InBand::default(), InBand::HoldLoad);
+        assert_eq!(InBand::default(), InBand::HoldLoadPulse);
         for r in InBand::ALL {
             assert_eq!(r.as_str().parse::<InBand>(), Ok(r));
         }
@@ -439,5 +521,54 @@ mod tests {
         assert_eq!(KickModelInput::NAMES, ["command", "plant"]);
         assert_eq!(KickModelInput::default(), KickModelInput::Command);
         assert_eq!("plant".parse(), Ok(KickModelInput::Plant));
+    }
+
+    /// The rest time against an independent truth: the exact discrete
+    /// simulation of the plant (first-order velocity, its delay in whole
+    /// and fractional samples, fine Euler steps) under `V_f^min − V_f^K`
+    /// from rest, read once per sample, until one count shows.
+    #[test]
+    fn rest_samples_are_the_model_time_to_one_count() {
+        let plant = Plant::paper();
+        let ts = 0.025;
+        let first_edge = |count: f64| {
+            let u = 0.9 - 0.2898;
+            let dt = 1e-6;
+            let (mut th, mut om, mut t) = (0.0f64, 0.0f64, 0.0f64);
+            let mut k = 0u32;
+            loop {
+                k += 1;
+                let end = f64::from(k) * ts;
+                while t < end {
+                    let v = if t >= plant.delay_s { u } else { 0.0 };
+                    om += (plant.a * v - plant.b * om) * dt;
+                    th += om * dt;
+                    t += dt;
+                }
+                if th >= count {
+                    return k;
+                }
+            }
+        };
+        for cpt in [4u32, 16, 1024] {
+            let count = 2.0 * core::f64::consts::PI / f64::from(cpt);
+            let n = rest_samples_for(&plant, ts, count, 0.9, 0.2898).unwrap();
+            assert_eq!(u32::from(n), first_edge(count), "{cpt} counts");
+        }
+        assert_eq!(
+            rest_samples_for(&plant, ts, core::f64::consts::FRAC_PI_2, 0.9, 0.2898),
+            Ok(PAPER_REST_SAMPLES)
+        );
+        assert_eq!(rest_samples_for(&plant, ts, 1.0, 0.2, 0.3), Ok(u16::MAX));
+        let e = rest_samples_for(&plant, ts, 1.0, f64::NAN, 0.3).unwrap_err();
+        assert_eq!(e.param, "min_v");
+        let e = rest_samples_for(&plant, ts, 0.0, 0.9, 0.3).unwrap_err();
+        assert_eq!(e.param, "rad_per_count");
+        let bad = FrictionParams {
+            rest_samples: 0,
+            ..FrictionParams::paper(InBand::HoldLoadPulse)
+        };
+        let e = FrictionCompensator::<f32>::new(bad).unwrap_err();
+        assert_eq!((e.param, e.reason), ("rest_samples", Reason::OutOfRange));
     }
 }

@@ -38,13 +38,19 @@ registry! {
         EncoderJump => "encoder-jump",
         /// An internal state or the output became non-finite (the scheme was re-initialised).
         NonFiniteState => "non-finite-state",
+        /// The motor got no encoder edge through a stated strain (at
+        /// saturation, or at the top of the pulse ladder): the drive limits
+        /// the voltage until the next edge ([`Drive::fault_status`](crate::Drive::fault_status)).
+        Stall => "stall",
     }
 }
 
 /// The fault state of a scheme's input stage.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct FaultStatus {
-    /// True while the last sample was refused (the output is the safe 0 V).
+    /// True while a fault is in effect: the last sample was refused (the
+    /// output is the safe 0 V), or the drive holds a stalled motor
+    /// ([`FaultKind::Stall`]: the output is limited).
     pub active: bool,
     /// Refused samples since construction (saturating).
     pub count: u32,

@@ -86,7 +86,7 @@ pub use compensator::{HCoeffs, HDesign, HDiscretisation, HFilter};
 pub use config::{SmithConfig, PAPER_LAMBDA_S, PAPER_SATURATION_V, PAPER_TS_S};
 pub use controller::{Pd, PdCoeffs, PdGains};
 pub use delay::DelayLine;
-pub use drive::{Drive, DriveCoeffs, Eq38Drive, Saturation};
+pub use drive::{Drive, DriveCoeffs, Saturation};
 pub use dsmc_is::{
     DsmcIs, DsmcIsCoeffs, DsmcIsConfig, DSMC_MAX_SWITCHING_GAIN_V, DSMC_REACHING_POLE_PER_S,
 };
@@ -94,8 +94,9 @@ pub use encoder::{wrap_diff_u16, wrap_diff_u32, CountTracker, Encoder, PAPER_COU
 pub use error::{Error, Reason, Result};
 pub use frame::FrameCoeffs;
 pub use friction::{
-    FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput, ModelDrive,
-    PULSE_MAX_MIN_V, PULSE_PERIOD_SAMPLES, PULSE_REST_SAMPLES, PULSE_STEP_V,
+    rest_samples_for, FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput,
+    ModelDrive, PAPER_REST_SAMPLES, PULSE_MAX_MIN_V, PULSE_PERIOD_SAMPLES, PULSE_STEP_V,
+    STALL_STRAIN_SAMPLES,
 };
 pub use iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs, Poly, IIR_MAX_ORDER};
 pub use input::{FaultKind, FaultStatus, Sample, Tracker};

@@ -33,9 +33,14 @@ pub(crate) fn in_band_name(r: InBand) -> &'static str {
 /// - `|e| <= band_rad`: the in-band rule: "zero" (the earlier scheme),
 ///   "hold-last" (hold the last output: eq. 38 as printed) or "hold-load"
 ///   (hold the load-equivalent voltage −d̂ from the scheme's disturbance
-///   estimate: sph's default, which stops cleanly under stiction) or
-///   "hold-load-pulse" ("hold-load", and outside the band, once held by
-///   stiction, hold −d̂ with one-sample pulses toward the reference);
+///   estimate, which stops cleanly under stiction) or "hold-load-pulse"
+///   (sph's default, SP-H's rule from the simulator to the firmware:
+///   "hold-load", and outside the band, once held by stiction — no encoder
+///   edge for the time the model needs to move one count of the paper's
+///   4-count encoder under the minimum kick — hold −d̂ with one-sample
+///   pulses toward the reference; a motor that gets no edge through 8
+///   samples at saturation is stalled: the voltage is limited to ±min_v
+///   until the next edge and the controller's `last_fault` is "stall");
 /// - `|V_r| + coulomb_v <= min_v`: the minimum kick `min_v·sign(V_r)`;
 /// - otherwise `V_r + coulomb_v·sign(V_r)`.
 ///
@@ -63,7 +68,7 @@ impl FrictionCompensator {
 #[pymethods]
 impl FrictionCompensator {
     #[new]
-    #[pyo3(signature = (min_v = 0.9, coulomb_v = 0.2898, band_rad = std::f64::consts::PI, in_band = "hold-load", kick_model_input = "command"), text_signature = "(min_v=0.9, coulomb_v=0.2898, band_rad=3.141592653589793, in_band='hold-load', kick_model_input='command')")]
+    #[pyo3(signature = (min_v = 0.9, coulomb_v = 0.2898, band_rad = std::f64::consts::PI, in_band = "hold-load-pulse", kick_model_input = "command"), text_signature = "(min_v=0.9, coulomb_v=0.2898, band_rad=3.141592653589793, in_band='hold-load-pulse', kick_model_input='command')")]
     fn new(
         #[pyo3(from_py_with = crate::util::float)] min_v: f64,
         #[pyo3(from_py_with = crate::util::float)] coulomb_v: f64,
@@ -77,6 +82,7 @@ impl FrictionCompensator {
             band_rad,
             in_band: in_band_from(in_band)?,
             kick_model_input: kick_model_input_from(kick_model_input)?,
+            rest_samples: sph_core::PAPER_REST_SAMPLES,
         };
         Ok(FrictionCompensator {
             inner: sph_core::FrictionCompensator::new(params).py()?,
@@ -97,8 +103,9 @@ impl FrictionCompensator {
     }
 
     /// V_c, V, for command `command_v` (V), raw tracking error `error_rad`
-    /// (rad) and the scheme's disturbance estimate `disturbance_v` (V).
-    /// Updates the held voltage.
+    /// (rad) and the scheme's disturbance estimate `disturbance_v` (V), the
+    /// motor taken as moving (the compensator alone sees no encoder: rest,
+    /// pulses and stall need a controller's step). Updates the held voltage.
     #[pyo3(signature = (command_v, error_rad, disturbance_v = 0.0))]
     fn compensate(
         &mut self,

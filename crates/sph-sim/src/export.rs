@@ -30,12 +30,13 @@ pub struct ExportDesign {
 
 impl ExportDesign {
     /// The paper's design: `SmithConfig::paper_exact()`, eq. 38 with the
-    /// `hold-load` rule, ±8.7 V (the firmware example's controller).
+    /// `hold-load-pulse` rule (SP-H's, everywhere), ±8.7 V (the firmware
+    /// example's controller).
     pub fn paper() -> Self {
         let smith = SmithConfig::paper_exact();
         ExportDesign {
             smith,
-            friction: Some(FrictionParams::paper(sph_core::InBand::HoldLoad)),
+            friction: Some(FrictionParams::paper(sph_core::InBand::HoldLoadPulse)),
             drive_limit_v: smith.output_limit_v,
         }
     }
@@ -72,8 +73,8 @@ impl ExportDesign {
         ];
         v.push(match self.friction {
             Some(f) => format!(
-                "drive: eq. 38 V_f^min = {} V, V_f^K = {} V, e_min = {} rad, in band: {}, kick models: {}; saturation ±{} V",
-                f.min_v, f.coulomb_v, f.band_rad, f.in_band, f.kick_model_input, self.drive_limit_v
+                "drive: eq. 38 V_f^min = {} V, V_f^K = {} V, e_min = {} rad, in band: {}, kick models: {}, held after {} samples without an edge; saturation ±{} V",
+                f.min_v, f.coulomb_v, f.band_rad, f.in_band, f.kick_model_input, f.rest_samples, self.drive_limit_v
             ),
             None => format!("drive: no friction compensator; saturation ±{} V", self.drive_limit_v),
         });
@@ -213,6 +214,7 @@ pub fn rust_const(design: &ExportDesign, prefix: &str) -> Result<String> {
                 "        kick_model_input: sph_core::KickModelInput::{:?},",
                 f.kick_model_input
             );
+            let _ = writeln!(w, "        rest_samples: {},", f.rest_samples);
             let _ = writeln!(w, "    }}),");
         }
         None => {
@@ -247,7 +249,7 @@ pub fn c_initialiser(design: &ExportDesign, name: &str) -> Result<String> {
             return Err(Error::new("kick_model_input", Reason::OutOfRange, f64::NAN));
         }
     }
-    let rule = f.map_or(sph_core::InBand::HoldLoad, |f| f.in_band);
+    let rule = f.map_or(sph_core::InBand::HoldLoadPulse, |f| f.in_band);
     let rule_index = sph_core::InBand::ALL
         .iter()
         .position(|r| *r == rule)
@@ -338,7 +340,11 @@ pub fn c_initialiser(design: &ExportDesign, name: &str) -> Result<String> {
         "    .friction_in_band = {rule_index}, /* SPH_IN_BAND_{} */",
         rule.as_str().to_uppercase().replace('-', "_")
     );
-    let _ = writeln!(w, "    .reserved = 0,");
+    let _ = writeln!(
+        w,
+        "    .friction_rest_samples = {},",
+        f.map_or(sph_core::PAPER_REST_SAMPLES, |f| f.rest_samples)
+    );
     let _ = writeln!(w, "}};");
     Ok(s)
 }

@@ -42,6 +42,10 @@ pub struct MotorSeries {
     pub terminal_v: Vec<f64>,
     /// 1 while the wheel is held by stiction, else 0.
     pub stuck: Vec<f64>,
+    /// The controller's active fault: 0 none, else the C API's
+    /// `SPH_FAULT_*` code (1 + the index in `sph_core::FaultKind::ALL`;
+    /// 5: stall).
+    pub fault: Vec<f64>,
 }
 
 /// One motor at one sample: one value of each [`MotorSeries`] signal.
@@ -77,6 +81,8 @@ pub struct MotorSample {
     pub terminal_v: f64,
     /// Held by stiction.
     pub stuck: bool,
+    /// The controller's active fault (see [`MotorSeries::fault`]).
+    pub fault: u8,
 }
 
 /// The chassis' signals, world (plane) frame unless noted.
@@ -130,6 +136,7 @@ pub const MOTOR_FIELDS: &[&str] = &[
     "speed_rad_s",
     "terminal_v",
     "stuck",
+    "fault",
 ];
 
 /// Names of the [`ChassisSeries`] fields, in order.
@@ -147,7 +154,7 @@ pub const CHASSIS_FIELDS: &[&str] = &[
 
 impl MotorSeries {
     /// The fields in [`MOTOR_FIELDS`] order.
-    pub fn fields(&self) -> [&Vec<f64>; 15] {
+    pub fn fields(&self) -> [&Vec<f64>; 16] {
         [
             &self.reference_rad,
             &self.counts,
@@ -164,6 +171,7 @@ impl MotorSeries {
             &self.speed_rad_s,
             &self.terminal_v,
             &self.stuck,
+            &self.fault,
         ]
     }
 
@@ -185,6 +193,7 @@ impl MotorSeries {
             s.speed_rad_s,
             s.terminal_v,
             if s.stuck { 1.0 } else { 0.0 },
+            f64::from(s.fault),
         ];
         for (f, x) in self.fields_mut().into_iter().zip(row) {
             f.push(x);
@@ -192,7 +201,7 @@ impl MotorSeries {
     }
 
     /// The fields in [`MOTOR_FIELDS`] order, mutable.
-    pub fn fields_mut(&mut self) -> [&mut Vec<f64>; 15] {
+    pub fn fields_mut(&mut self) -> [&mut Vec<f64>; 16] {
         [
             &mut self.reference_rad,
             &mut self.counts,
@@ -209,6 +218,7 @@ impl MotorSeries {
             &mut self.speed_rad_s,
             &mut self.terminal_v,
             &mut self.stuck,
+            &mut self.fault,
         ]
     }
 }

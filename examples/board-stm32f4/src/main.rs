@@ -2,7 +2,7 @@
 //!
 //! Four DC motors (the wheels of the paper's Mecanum robot: FL, FR, BL,
 //! BR) each under sph-core's SP-H (`SpH<f32, 4>`, `SmithConfig::paper_exact()`,
-//! eq. 38 with `InBand::HoldLoad`, ±8.7 V) on the paper's trapezoid move,
+//! eq. 38 with `InBand::HoldLoadPulse`, ±8.7 V) on the paper's trapezoid move,
 //! in one hardware task bound to TIM9's update interrupt at 40 Hz.
 //!
 //! - PWM: TIM4 CH1–CH4 at 20 kHz (PB6–PB9), one per motor, through

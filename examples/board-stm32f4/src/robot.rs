@@ -6,7 +6,7 @@
 //! drives it back, holds, and so on.
 
 use sph_core::{
-    BodyMove, BodyMoveCoeffs, Eq38Drive, Error, FaultStatus, Mecanum, Reason, Scheme, Shuttle, SpH,
+    BodyMove, BodyMoveCoeffs, Drive, Error, FaultStatus, Mecanum, Reason, Scheme, Shuttle, SpH,
     TrapezoidCoeffs,
 };
 use sph_hal::{ChannelError, ChannelStep, CountSource, MotorChannel, MotorOutput};
@@ -51,7 +51,7 @@ pub const WHEELS: [&str; 4] = ["FL", "FR", "BL", "BR"];
 struct Motor<O, S: CountSource> {
     channel: MotorChannel<O, S>,
     ctl: Controller,
-    drive: Eq38Drive<f32>,
+    drive: Drive<f32>,
 }
 
 impl<O: MotorOutput, S: CountSource> Motor<O, S> {
@@ -87,13 +87,13 @@ pub struct Robot<O, S: CountSource> {
     references: [Reference; 4],
 }
 
-/// SP-H and the drive of eq. 38 ([`sph_core::InBand::HoldLoad`], ±8.7 V)
+/// SP-H and the drive of eq. 38 ([`sph_core::InBand::HoldLoadPulse`], ±8.7 V)
 /// from the exported record, as the QEMU firmware builds them: no `f64`,
 /// no division, no libm.
-fn controller() -> sph_core::Result<(Controller, Eq38Drive<f32>)> {
+fn controller() -> sph_core::Result<(Controller, Drive<f32>)> {
     Ok((
         Controller::from_coeffs(&CONTROLLER_SPH)?,
-        Eq38Drive::eq38_from_coeffs(&CONTROLLER_DRIVE)?,
+        Drive::from_coeffs(&CONTROLLER_DRIVE)?,
     ))
 }
 

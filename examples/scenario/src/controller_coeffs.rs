@@ -7,7 +7,7 @@
 // - C(s): Kp = 0.06111628926268298 V/rad, Kd = 0 V·s/rad, Tf = 0 s
 // - H(s) = k·s/(1 + λs): k = 0.01553578827421965 V·s/rad, λ = 0.05 s, tustin
 // - SP-H output limit ±8.7 V
-// - drive: eq. 38 V_f^min = 0.9 V, V_f^K = 0.2898 V, e_min = 3.141592653589793 rad, in band: hold-load, kick models: command; saturation ±8.7 V
+// - drive: eq. 38 V_f^min = 0.9 V, V_f^K = 0.2898 V, e_min = 3.141592653589793 rad, in band: hold-load-pulse, kick models: command, held after 5 samples without an edge; saturation ±8.7 V
 
 /// The sample period the coefficients are designed for, s.
 pub const CONTROLLER_TS_S: f64 = 0.025;
@@ -45,8 +45,9 @@ pub const CONTROLLER_DRIVE: sph_core::DriveCoeffs<f32> = sph_core::DriveCoeffs {
         min_v: 0.9,
         coulomb_v: 0.2898,
         band_rad: 3.1415927,
-        in_band: sph_core::InBand::HoldLoad,
+        in_band: sph_core::InBand::HoldLoadPulse,
         kick_model_input: sph_core::KickModelInput::Command,
+        rest_samples: 5,
     }),
     limit_v: 8.7,
 };

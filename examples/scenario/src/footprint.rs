@@ -2,7 +2,7 @@
 //! on the platform that runs it.
 //!
 //! Two figures:
-//! - **object bytes**: `SpH<f32, 4, ()>` plus `Eq38Drive<f32>` as sph-core
+//! - **object bytes**: `SpH<f32, 4, ()>` plus `Drive<f32>` as sph-core
 //!   stores them: the run-time state and the `f32` coefficients (built from
 //!   a coefficient record, they keep no `f64` design record).
 //! - **state bytes**: what a step writes, the part that must live in RAM
@@ -17,7 +17,7 @@
 //! | `Pd` | `d`, `prev`, `started` | 3 × `f32` |
 //! | `HFilter` | `h` | `f32` |
 //! | Smith frame (in `SpH`) | `model_error`, `signals` | `f32`, `Signals<f32>` |
-//! | `FrictionCompensator` | `last_v` | `f32` |
+//! | `FrictionCompensator` | `last_v`; `quiet`; `pulses`, `strain` | `f32`; `u16`; 2 × `u8` |
 //!
 //!   The production step ([`crate::controller_step`]) adds sph-core's input
 //!   stage, the whole `Tracker<f32>` (previous samples, fault status and
@@ -30,7 +30,7 @@
 use core::fmt::{self, Write};
 use core::mem::size_of;
 use sph_core::DelayLine;
-use sph_core::{Eq38Drive, Signals, Tracker};
+use sph_core::{Drive, Signals, Tracker};
 
 use crate::{Controller, DELAY_LINE};
 
@@ -42,7 +42,7 @@ pub const STATE_BUDGET_BYTES: usize = 128;
 pub struct Footprint {
     /// `size_of::<SpH<f32, 4, ()>>()`.
     pub controller_object: usize,
-    /// `size_of::<Eq38Drive<f32>>()`.
+    /// `size_of::<Drive<f32>>()`.
     pub drive_object: usize,
     /// Mutable state of the control law (the table above).
     pub control_law_state: usize,
@@ -60,10 +60,10 @@ impl Footprint {
         let pd = 3 * f;
         let h = f;
         let sph = f + size_of::<Signals<f32>>();
-        let friction = f;
+        let friction = f + size_of::<u16>() + 2 * size_of::<u8>();
         Footprint {
             controller_object: size_of::<Controller>(),
-            drive_object: size_of::<Eq38Drive<f32>>(),
+            drive_object: size_of::<Drive<f32>>(),
             control_law_state: predictor + pd + h + sph + friction,
             signals: size_of::<Signals<f32>>(),
             input_stage: size_of::<Tracker<f32>>(),
@@ -74,7 +74,7 @@ impl Footprint {
     pub fn write<W: Write>(&self, w: &mut W, label: &str) -> fmt::Result {
         writeln!(
             w,
-            "# {label} size_of SpH<f32,{DELAY_LINE},()>: {} B, Eq38Drive<f32>: {} B, object total: {} B",
+            "# {label} size_of SpH<f32,{DELAY_LINE},()>: {} B, Drive<f32>: {} B, object total: {} B",
             self.controller_object,
             self.drive_object,
             self.controller_object + self.drive_object

@@ -12,7 +12,7 @@
 //! line; the reference and the four steps, not the plants).
 
 use core::fmt::{self, Write};
-use sph_core::{BodyMove, Eq38Drive, Mecanum, Result, Scheme, Shuttle};
+use sph_core::{BodyMove, Drive, Mecanum, Result, Scheme, Shuttle};
 
 use crate::{
     build_controller, Controller, Fnv64, PlantSim, ScenarioConfig, CONTROLLER_TS_S, RAD_PER_COUNT,
@@ -31,7 +31,7 @@ pub const LEGS_RUN: u32 = 2;
 #[derive(Debug, Clone, Copy)]
 pub struct FourMotor {
     ctl: [Controller; 4],
-    drive: [Eq38Drive<f32>; 4],
+    drive: [Drive<f32>; 4],
     /// The forward and the return leg, in counts.
     reference: Shuttle<f32>,
 }

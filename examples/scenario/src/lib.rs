@@ -7,7 +7,7 @@
 //!
 //! - **Controller**: sph-core's SP-H (`SpH<f32, 4, ()>`, exact 53.9 ms model
 //!   delay, paper tuning) followed by the friction compensator of eq. 38
-//!   ([`sph_core::InBand::HoldLoad`]) and ±8.7 V saturation, built from the
+//!   ([`sph_core::InBand::HoldLoadPulse`]) and ±8.7 V saturation, built from the
 //!   coefficient record the host exported ([`build_controller`]). The run is made twice,
 //!   through two entry points kept out of line so that their code, stack
 //!   and instruction count can be measured on the target:
@@ -40,7 +40,7 @@ pub mod four_motor;
 
 use core::fmt::{self, Write};
 use sph_core::{
-    Actuation, Actuator, ActuatorInput, DelaySplit, Encoder, Eq38Drive, Interval, MotorPhysics,
+    Actuation, Actuator, ActuatorInput, DelaySplit, Encoder, Drive, Interval, MotorPhysics,
     Real, Result, Sample, Scheme, SpH, Trapezoid,
 };
 
@@ -105,16 +105,25 @@ const _: () = assert!(CONTROLLER_DELAY_SAMPLES <= DELAY_LINE);
 
 /// Builds the firmware's controller from the exported record: SP-H
 /// ([`CONTROLLER_SPH`]) and the drive ([`CONTROLLER_DRIVE`]: eq. 38 with
-/// [`sph_core::InBand::HoldLoad`], ±8.7 V for the paper's record). No `f64`, no
+/// [`sph_core::InBand::HoldLoadPulse`], ±8.7 V for the paper's record). No `f64`, no
 /// division, no libm: `scripts/firmware` checks the minimal image's symbols.
 ///
 /// Out of line so a minimal firmware can measure the construction code.
 #[inline(never)]
-pub fn build_controller() -> Result<(Controller, Eq38Drive<f32>)> {
+pub fn build_controller() -> Result<(Controller, Drive<f32>)> {
     Ok((
         Controller::from_coeffs(&CONTROLLER_SPH)?,
-        Eq38Drive::eq38_from_coeffs(&CONTROLLER_DRIVE)?,
+        Drive::from_coeffs(&CONTROLLER_DRIVE)?,
     ))
+}
+
+/// The in-band rule of the exported drive ([`CONTROLLER_DRIVE`]), by its
+/// registry name (`"none"` without a compensator).
+pub fn in_band_name() -> &'static str {
+    match CONTROLLER_DRIVE.friction {
+        Some(f) => f.in_band.as_str(),
+        None => "none",
+    }
 }
 
 /// One encoder pulse of the paper's encoder, rad at the motor (π/2).
@@ -142,7 +151,7 @@ pub struct CountInput {
 #[inline(never)]
 pub fn controller_step(
     ctl: &mut Controller,
-    drive: &mut Eq38Drive<f32>,
+    drive: &mut Drive<f32>,
     input: &CountInput,
 ) -> Actuation<f32> {
     ctl.step_counts(
@@ -159,7 +168,7 @@ pub fn controller_step(
 #[inline(never)]
 pub fn control_law_step(
     ctl: &mut Controller,
-    drive: &mut Eq38Drive<f32>,
+    drive: &mut Drive<f32>,
     sample: &Sample<f32>,
 ) -> Actuation<f32> {
     ctl.step_sample(sample, &mut LawDrive(drive))
@@ -169,7 +178,7 @@ pub fn control_law_step(
 /// instance of SP-H's step, as a firmware with only that entry point would
 /// (with one shared instance the compiler keeps it out of line for both).
 /// Same arithmetic: every call is forwarded.
-struct LawDrive<'a>(&'a mut Eq38Drive<f32>);
+struct LawDrive<'a>(&'a mut Drive<f32>);
 
 impl Actuator<f32> for LawDrive<'_> {
     #[inline]
@@ -463,7 +472,7 @@ impl Summary {
 pub struct Scenario {
     path: Path,
     ctl: Controller,
-    drive: Eq38Drive<f32>,
+    drive: Drive<f32>,
     plant: PlantSim,
     trajectory: Trapezoid,
     ts_s: f64,
@@ -621,10 +630,11 @@ pub fn run<W: Write>(w: &mut W, per_step: bool) -> core::result::Result<[Summary
         if i == 0 {
             writeln!(
                 w,
-                "sph-scenario v{REPORT_VERSION}: SP-H<f32,{DELAY_LINE}> + eq.38 HoldLoad, 1 m trapezoid, 7.08 kg, 15 deg, load {:.6} V",
+                "sph-scenario v{REPORT_VERSION}: SP-H<f32,{DELAY_LINE}> + eq.38, 1 m trapezoid, 7.08 kg, 15 deg, load {:.6} V",
                 sc.plant().load_v()
             )
             .map_err(|_| RunError::Write)?;
+            writeln!(w, "in_band: {}", in_band_name()).map_err(|_| RunError::Write)?;
         }
         while let Some(rec) = sc.next_step() {
             if per_step {

@@ -7,7 +7,7 @@
  * - C(s): Kp = 0.06111628926268298 V/rad, Kd = 0 V·s/rad, Tf = 0 s
  * - H(s) = k·s/(1 + λs): k = 0.01553578827421965 V·s/rad, λ = 0.05 s, tustin
  * - SP-H output limit ±8.7 V
- * - drive: eq. 38 V_f^min = 0.9 V, V_f^K = 0.2898 V, e_min = 3.141592653589793 rad, in band: hold-load, kick models: command; saturation ±8.7 V
+ * - drive: eq. 38 V_f^min = 0.9 V, V_f^K = 0.2898 V, e_min = 3.141592653589793 rad, in band: hold-load-pulse, kick models: command, held after 5 samples without an edge; saturation ±8.7 V
  */
 #include "sph.h"
 
@@ -34,6 +34,6 @@ static const sph_sph_coeffs_t sph_paper_coeffs = {
     .friction_coulomb_v = 0.2898f, /* V */
     .friction_band_rad = 3.1415927f, /* rad */
     .friction_enabled = 1,
-    .friction_in_band = 2, /* SPH_IN_BAND_HOLD_LOAD */
-    .reserved = 0,
+    .friction_in_band = 3, /* SPH_IN_BAND_HOLD_LOAD_PULSE */
+    .friction_rest_samples = 5,
 };

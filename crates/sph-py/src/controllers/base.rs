@@ -237,6 +237,15 @@ impl Controller {
         &self.state.get().scheme
     }
 
+    /// The scheme's fault status with the drive's stall folded in.
+    fn fault_status(&self) -> sph_core::FaultStatus {
+        let f = self.scheme().fault_status();
+        match &self.state.get().drive {
+            Some(d) => d.fault_status(f),
+            None => f,
+        }
+    }
+
     /// Friction parameters of the drive, if there is one.
     pub(crate) fn friction_params(&self) -> Option<FrictionParams> {
         self.friction
@@ -421,23 +430,26 @@ impl Controller {
         self.wrap(py)
     }
 
-    /// True while the last sample was refused (its output was the safe 0 V).
+    /// True while a fault is in effect: the last sample was refused (its
+    /// output was the safe 0 V), or the drive holds a stalled motor ("stall":
+    /// the voltage limited to ±V_f^min until the next encoder edge).
     #[getter]
     fn fault_active(&self) -> bool {
-        self.scheme().fault_status().active
+        self.fault_status().active
     }
 
     /// Refused samples since construction (kept across `reset`).
     #[getter]
     fn fault_count(&self) -> u32 {
-        self.scheme().fault_status().count
+        self.fault_status().count
     }
 
     /// The latest fault: "encoder-jump", "non-finite-reference",
-    /// "non-finite-measurement", "non-finite-state", or None.
+    /// "non-finite-measurement", "non-finite-state", "stall" (while the
+    /// drive holds a stalled motor), or None.
     #[getter]
     fn last_fault(&self) -> Option<&'static str> {
-        self.scheme().fault_status().last.map(fault_name)
+        self.fault_status().last.map(fault_name)
     }
 
     /// The largest measured increment per sample accepted, rad; a larger

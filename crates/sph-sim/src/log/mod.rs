@@ -8,7 +8,7 @@
 //!
 //! | topic | schema | content, one message per controller sample |
 //! |---|---|---|
-//! | `/<scheme>/motor/<fl\|fr\|bl\|br>` | `sph.MotorSample` | reference, counts, measured angle, prediction, model error, H output, controller / compensated / applied / linear voltage, disturbance estimate, true angle and speed, terminal voltage, stuck |
+//! | `/<scheme>/motor/<fl\|fr\|bl\|br>` | `sph.MotorSample` | reference, counts, measured angle, prediction, model error, H output, controller / compensated / applied / linear voltage, disturbance estimate, true angle and speed, terminal voltage, stuck, active fault (0 none, 5 stall: the C API's `SPH_FAULT_*`) |
 //! | `/<scheme>/chassis/pose` | `foxglove.PoseInFrame` | pose in frame `slope` (the 3D panel draws it) |
 //! | `/<scheme>/chassis/reference_pose` | `foxglove.PoseInFrame` | reference pose |
 //! | `/<scheme>/chassis/velocity` | `sph.ChassisVelocity` | body-frame velocities |

@@ -102,7 +102,7 @@ fn pose_msg(t_s: f64, x: f64, y: f64, yaw: f64) -> PoseInFrame {
 }
 
 /// `sph.MotorSample`: `t_s`, then the [`MOTOR_FIELDS`] in order (`counts`
-/// and `stuck` as integers).
+/// `stuck` and `fault` as integers).
 struct MotorMsg {
     t_s: f64,
     values: [f64; MOTOR_FIELDS.len()],
@@ -113,7 +113,7 @@ impl WriteJson for MotorMsg {
         let mut o = Obj::new(out);
         o.num("t_s", self.t_s);
         for (name, &x) in MOTOR_FIELDS.iter().zip(&self.values) {
-            if *name == "counts" || *name == "stuck" {
+            if *name == "counts" || *name == "stuck" || *name == "fault" {
                 o.int(name, x as i64);
             } else {
                 o.num(name, x);

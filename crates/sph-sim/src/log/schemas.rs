@@ -37,6 +37,7 @@ pub(super) fn motor_schema() -> Vec<u8> {
         "true speed, rad/s",
         "voltage at the motor terminals (delayed), V",
         "1 while held by stiction",
+        "active fault: 0 none, else SPH_FAULT_* (1 + index in sph_core::FaultKind::ALL; 5 stall)",
     ];
     let fields: Vec<(&str, &str)> = MOTOR_FIELDS.iter().copied().zip(d).collect();
     number_schema(

@@ -120,17 +120,27 @@ impl Scenario {
 
     /// The friction compensator's parameters for `scheme` (eq. 38, the
     /// in-band rule resolved for it; the band converted from pulses to
-    /// rad), or `None` with `friction.enabled = false`.
+    /// rad; the rest time from the controller's model and
+    /// `motor.counts_per_turn`, `sph_core::rest_samples_for`), or `None`
+    /// with `friction.enabled = false`.
     pub fn friction_params(&self, scheme: &str) -> Result<Option<FrictionParams>> {
         let f = &self.friction;
+        if !f.enabled {
+            return Ok(None);
+        }
         let enc = self.encoder()?;
-        Ok(f.enabled.then(|| FrictionParams {
+        let cfg = self.smith_config()?;
+        FrictionParams {
             min_v: f.min_v,
             coulomb_v: f.coulomb_v,
             band_rad: f.band_pulses * enc.rad_per_count(),
             in_band: f.in_band.resolve(scheme),
             kick_model_input: f.kick_model_input.to_core(),
-        }))
+            rest_samples: sph_core::PAPER_REST_SAMPLES,
+        }
+        .with_encoder(&cfg.model, cfg.ts_s, enc.rad_per_count())
+        .map(Some)
+        .map_err(|e| Error::core("friction", e))
     }
 
     /// One motor's drive for `scheme`: friction compensator and saturation.

@@ -35,6 +35,15 @@ fn reference_counts(reference_rad: f64, rad_per_count: f64) -> (i64, f64) {
     (whole as i64, x - whole)
 }
 
+/// The active fault of `f` as the log writes it: 0 none, else the C API's
+/// `SPH_FAULT_*` code (1 + the kind's index in [`FaultKind::ALL`]).
+fn fault_code(f: sph_core::FaultStatus) -> u8 {
+    match f.last {
+        Some(k) if f.active => 1 + FaultKind::ALL.iter().position(|x| *x == k).unwrap_or(0) as u8,
+        _ => 0,
+    }
+}
+
 /// The seed of a scenario's fault stream: FNV-1a of its TOML text (the
 /// same scenario always meets the same faults).
 fn fault_seed(s: &Scenario) -> Result<u64> {
@@ -168,7 +177,7 @@ pub(crate) fn simulate_closed_loop(
                 ctl.step_counts(ref_counts, ref_frac, counts, rad_per_count, &mut drives[i])
             };
             last_act[i] = act;
-            let fault = ctl.fault_status();
+            let fault = drives[i].fault_status(ctl.fault_status());
             if fault.active && fault.last == Some(FaultKind::NonFiniteState) {
                 return Err(Error::Simulation {
                     t_s: t,
@@ -185,6 +194,7 @@ pub(crate) fn simulate_closed_loop(
                 m.applied_v.push(act.applied_v);
                 m.disturbance_estimate_v.push(sig.disturbance_estimate_v);
                 m.stuck.push(if stuck { 1.0 } else { 0.0 });
+                m.fault.push(f64::from(fault_code(fault)));
                 continue;
             }
             series.motors[i].push(&MotorSample {
@@ -203,6 +213,7 @@ pub(crate) fn simulate_closed_loop(
                 speed_rad_s: speed[i],
                 terminal_v: terminal[i],
                 stuck,
+                fault: fault_code(fault),
             });
         }
         if !missed {

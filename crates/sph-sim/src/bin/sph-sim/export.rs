@@ -1,19 +1,16 @@
 //! `sph-sim export`: SP-H as the scenario configures it and its drive
 //! (friction compensator and saturation, as for `sp-h`), as coefficients.
-//! With `friction.in_band = "auto"` the record gets the target's default
-//! rule, `hold-load` (sph-core's `InBand::default()`, the C API's presets),
-//! not the simulator's `hold-load-pulse`: set the rule to export another.
+//! With `friction.in_band = "auto"` the record gets SP-H's rule,
+//! `hold-load-pulse`, as the simulator runs it (sph-core's
+//! `InBand::default()`, the C API's presets): set the rule to export another.
 
-use sph_sim::{Error, InBandChoice, Result};
+use sph_sim::{Error, Result};
 
 use crate::args::ExportArgs;
 
 /// Writes the exported record to `--out` or appends it to `o`.
 pub(crate) fn export(o: &mut String, a: ExportArgs) -> Result<()> {
-    let mut s = a.source.load()?;
-    if s.friction.in_band == InBandChoice::Auto {
-        s.friction.in_band = InBandChoice::HoldLoad;
-    }
+    let s = a.source.load()?;
     let drive = s.motor_drive("sp-h")?;
     let design = sph_sim::export::ExportDesign {
         smith: s.smith_config()?,
