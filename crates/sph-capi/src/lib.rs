@@ -599,12 +599,18 @@ impl Controller {
     /// applied voltage.
     #[inline]
     pub fn step_sample(&mut self, s: &SampleC) -> f32 {
+        // The input stage counts the samples since the last edge.
+        let samples_without_edge = self
+            .sph
+            .tracker()
+            .count_edge(s.measured_increment_rad != 0.0);
         let sample = Sample {
             reference_rad: s.reference_rad,
             measured_rad: s.measured_rad,
             error_rad: s.error_rad,
             reference_increment_rad: s.reference_increment_rad,
             measured_increment_rad: s.measured_increment_rad,
+            samples_without_edge,
         };
         let act: Actuation<f32> = self.sph.step_sample(&sample, &mut self.drive);
         act.applied_v

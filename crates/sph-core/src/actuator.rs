@@ -18,9 +18,12 @@ pub struct ActuatorInput<T> {
     pub error_rad: T,
     /// The scheme's estimate of the input disturbance, V (0 if it has none).
     pub disturbance_estimate_v: T,
-    /// The measured increment `θ[k] − θ[k−1]`, rad: zero when the encoder
-    /// showed no edge (the compensator's rest and stall detection).
-    pub measured_increment_rad: T,
+    /// `θ*[k] − θ*[k−1]`, rad (zero: the reference stands still).
+    pub reference_increment_rad: T,
+    /// Samples since the measurement last changed — the encoder's last
+    /// edge — 0 when it changed at this sample (the compensator's rest and
+    /// stall detection; [`Sample::samples_without_edge`](crate::Sample::samples_without_edge)).
+    pub samples_without_edge: u16,
 }
 
 /// What an [`Actuator`] did.

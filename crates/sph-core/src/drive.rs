@@ -17,14 +17,14 @@
 
 use crate::actuator::{Actuation, Actuator, ActuatorInput};
 use crate::error::{positive, rt, Error, Reason, Result};
-use crate::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams, ModelDrive};
+use crate::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams};
 use crate::input::{FaultKind, FaultStatus};
 use crate::real::Real;
 
 /// Symmetric saturation `±limit_v`.
 #[derive(Debug, Clone, Copy)]
 pub struct Saturation<T> {
-    limit_v: T,
+    pub(crate) limit_v: T,
 }
 
 impl<T: Real> Saturation<T> {
@@ -180,27 +180,11 @@ impl<T: Real> Drive<T> {
 }
 
 impl<T: Real> Actuator<T> for Drive<T> {
-    #[inline]
+    #[inline(always)]
     fn actuate(&mut self, input: ActuatorInput<T>) -> Actuation<T> {
         let sat = self.saturation;
         match &mut self.friction {
-            Some(f) => {
-                let (vc, m) = f.compensate_sample(input);
-                let vs = sat.apply(vc);
-                if vs != vc {
-                    f.strain_saturated(input.error_rad);
-                }
-                let linear_v = match m {
-                    ModelDrive::Applied => vs,
-                    ModelDrive::Held(h) => sat.apply(h),
-                    ModelDrive::Offset(o) => vs - o,
-                };
-                Actuation {
-                    applied_v: vs,
-                    linear_v,
-                    compensated_v: vc,
-                }
-            }
+            Some(f) => f.step(input, sat),
             None => {
                 let vr = input.command_v;
                 let vs = sat.apply(vr);
@@ -237,7 +221,8 @@ mod tests {
                 command_v: 9.5 * (0.05 * x).sin(),
                 error_rad: 6.0 * (0.031 * x).cos(),
                 disturbance_estimate_v: -1.3 + 0.2 * (0.2 * x).sin(),
-                measured_increment_rad: 0.5,
+                reference_increment_rad: 0.0,
+                samples_without_edge: 0,
             };
             assert_eq!(pulse.actuate(input), load.actuate(input), "{k}");
         }
@@ -250,7 +235,8 @@ mod tests {
             command_v: 3.0,
             error_rad: 100.0,
             disturbance_estimate_v: 0.0,
-            measured_increment_rad: 1.0,
+            reference_increment_rad: 0.0,
+            samples_without_edge: 0,
         });
         assert!((a.applied_v - 3.2898).abs() < 1e-15 && (a.linear_v - 3.0).abs() < 1e-15);
         assert_eq!(a.compensated_v, a.applied_v);
@@ -258,7 +244,8 @@ mod tests {
             command_v: 20.0,
             error_rad: 100.0,
             disturbance_estimate_v: 0.0,
-            measured_increment_rad: 1.0,
+            reference_increment_rad: 0.0,
+            samples_without_edge: 0,
         });
         assert_eq!(a.applied_v, 8.7);
         assert!((a.linear_v - (8.7 - 0.2898)).abs() < 1e-12);
@@ -271,7 +258,8 @@ mod tests {
             command_v: -12.0,
             error_rad: 1.0,
             disturbance_estimate_v: 3.0,
-            measured_increment_rad: 1.0,
+            reference_increment_rad: 0.0,
+            samples_without_edge: 0,
         });
         assert_eq!((a.applied_v, a.compensated_v), (-8.7, -12.0));
     }
@@ -312,7 +300,8 @@ mod tests {
                 command_v: vr,
                 error_rad: e,
                 disturbance_estimate_v: d,
-                measured_increment_rad: 1.0,
+                reference_increment_rad: 0.0,
+                samples_without_edge: 0,
             });
             assert!(
                 (a.applied_v - applied).abs() < 1e-12 && (a.linear_v - models).abs() < 1e-12,
@@ -325,7 +314,8 @@ mod tests {
                 command_v: vr,
                 error_rad: e,
                 disturbance_estimate_v: d,
-                measured_increment_rad: 1.0,
+                reference_increment_rad: 0.0,
+                samples_without_edge: 0,
             });
             assert!(
                 (a.applied_v - applied).abs() < 1e-12,
@@ -342,7 +332,8 @@ mod tests {
             command_v: 2.0,
             error_rad: 1.0,
             disturbance_estimate_v: -1.3,
-            measured_increment_rad: 1.0,
+            reference_increment_rad: 0.0,
+            samples_without_edge: 0,
         };
         let a = d.actuate(inside);
         assert_eq!((a.applied_v, a.linear_v, a.compensated_v), (1.3, 1.3, 1.3));
@@ -424,14 +415,20 @@ mod tests {
             command_v: 1.6,
             error_rad: 1.5 * PI,
             disturbance_estimate_v: -1.2,
-            measured_increment_rad: 0.0,
+            reference_increment_rad: 0.0,
+            samples_without_edge: 1,
+        };
+        // The (q)-th sample without an edge.
+        let quiet = |input: ActuatorInput<f64>, q: usize| ActuatorInput {
+            samples_without_edge: q as u16,
+            ..input
         };
         let rest = PAPER_REST_SAMPLES as usize;
         let period = PULSE_PERIOD_SAMPLES as usize;
         let mut pulses = 0;
         // Sample k is the (k+1)-th without an edge.
         for k in 0..rest - 1 + 4 * period {
-            let a = d.actuate(held);
+            let a = d.actuate(quiet(held, k + 1));
             let quiet = k + 1;
             if quiet < rest {
                 // Not yet known to be held: eq. 38's third row, V_r to the models.
@@ -456,13 +453,10 @@ mod tests {
             error_rad: -1.5 * PI,
             ..held
         };
-        let a = d.actuate(ActuatorInput {
-            measured_increment_rad: -PI / 2.0,
-            ..behind
-        });
+        let a = d.actuate(quiet(behind, 0));
         assert!((a.applied_v - 0.9).abs() < 1e-12, "{a:?}");
         for k in 1..=rest {
-            let a = d.actuate(behind);
+            let a = d.actuate(quiet(behind, k));
             if k < rest {
                 assert!((a.applied_v - 0.9).abs() < 1e-12, "k={k}: {a:?}");
             } else {
@@ -483,9 +477,19 @@ mod tests {
             disturbance_estimate_v: -8.5,
             ..held
         };
-        for _ in 0..=rest + period {
-            let a = d.actuate(steep);
+        for k in 1..=rest + period {
+            let a = d.actuate(quiet(steep, k));
             assert!(a.applied_v <= 8.7);
+        }
+        // While the reference moves the motor is not held: eq. 38.
+        let mut m =
+            Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLoadPulse)), 8.7).unwrap();
+        for k in 1..3 * rest {
+            let a = m.actuate(ActuatorInput {
+                reference_increment_rad: 0.01,
+                ..quiet(held, k)
+            });
+            assert!((a.applied_v - 1.8898).abs() < 1e-12, "k={k}: {a:?}");
         }
         // The ladder stops at 10·V_f^min (the compensator alone, no
         // saturation); after STALL_STRAIN_SAMPLES pulses there the motor is
@@ -494,7 +498,9 @@ mod tests {
             FrictionCompensator::<f64>::new(FrictionParams::paper(InBand::HoldLoadPulse)).unwrap();
         let (mut top, mut at_top, mut n): (f64, u32, u32) = (0.0, 0, 0);
         while !f.stalled() {
-            let v = f.compensate_sample(held).0;
+            let v = f
+                .compensate_sample(quiet(held, n as usize + 1))
+                .compensated_v;
             at_top += u32::from((v - (1.2 + 9.0)).abs() < 1e-9);
             top = top.max(v);
             n += 1;
@@ -502,7 +508,11 @@ mod tests {
         }
         assert!((top - (1.2 + 9.0)).abs() < 1e-9, "{top}");
         assert_eq!(at_top, u32::from(crate::STALL_STRAIN_SAMPLES));
-        assert_eq!(f.compensate_sample(held).0, 0.9);
+        assert_eq!(
+            f.compensate_sample(quiet(held, n as usize + 1))
+                .compensated_v,
+            0.9
+        );
         // Reset forgets the rest count.
         d.reset();
         let a = d.actuate(held);
@@ -523,7 +533,8 @@ mod tests {
             command_v: 1.6,
             error_rad: 3.0 * PI,
             disturbance_estimate_v: -1.2,
-            measured_increment_rad: 0.0,
+            reference_increment_rad: 0.0,
+            samples_without_edge: 0,
         };
         for rule in [InBand::HoldLoadPulse, InBand::HoldLoad, InBand::Zero] {
             let mut d = Drive::<f64>::new(Some(FrictionParams::paper(rule)), 8.7).unwrap();
@@ -534,6 +545,7 @@ mod tests {
                 if rule != InBand::HoldLoadPulse {
                     input.command_v = 1.6 + 0.05 * f64::from(k);
                 }
+                input.samples_without_edge = k as u16 + 1;
                 let a = d.actuate(input);
                 // Cut by the saturation.
                 saturated += u32::from(a.applied_v != a.compensated_v);
@@ -544,12 +556,13 @@ mod tests {
             let f = d.fault_status(FaultStatus::default());
             assert_eq!((f.active, f.last), (true, Some(FaultKind::Stall)));
             for _ in 0..100 {
+                input.samples_without_edge += 1;
                 let a = d.actuate(input);
                 assert_eq!((a.applied_v, a.linear_v), (0.9, 0.9), "{rule:?}");
             }
             // An edge: eq. 38 again (third row), the fault gone.
             let a = d.actuate(ActuatorInput {
-                measured_increment_rad: PI / 2.0,
+                samples_without_edge: 0,
                 ..input
             });
             assert!(a.applied_v > 0.9 && !d.stalled(), "{rule:?} {a:?}");
@@ -565,8 +578,11 @@ mod tests {
             Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLoadPulse)), 8.7).unwrap();
         let mut k = 0usize;
         while !d.stalled() {
-            d.actuate(blocked);
             k += 1;
+            d.actuate(ActuatorInput {
+                samples_without_edge: k as u16,
+                ..blocked
+            });
         }
         // The first pulse the saturation cuts, in the drive's arithmetic.
         let n_sat = (0..)

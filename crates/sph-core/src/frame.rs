@@ -180,7 +180,8 @@ impl<T: Real, const N: usize> SmithFrame<T, N> {
             command_v: law.command_v,
             error_rad: s.error_rad,
             disturbance_estimate_v: law.disturbance_estimate_v,
-            measured_increment_rad: s.measured_increment_rad,
+            reference_increment_rad: s.reference_increment_rad,
+            samples_without_edge: s.samples_without_edge,
         });
         self.signals = Signals {
             reference_rad: s.reference_rad,

@@ -46,7 +46,8 @@
 //! nothing ramps), and [`Drive::fault_status`](crate::Drive::fault_status)
 //! reports [`FaultKind::Stall`](crate::FaultKind::Stall).
 
-use crate::actuator::ActuatorInput;
+use crate::actuator::{Actuation, ActuatorInput};
+use crate::drive::Saturation;
 use crate::error::{non_negative, rt, Error, Reason, Result};
 use crate::plant::Plant;
 use crate::real::Real;
@@ -178,22 +179,6 @@ pub fn rest_samples_for(
     })
 }
 
-/// What drives the predictor's models for one output of the compensator
-/// (docs/model-inputs.md).
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[non_exhaustive]
-pub enum ModelDrive<T> {
-    /// The output holds the load and nothing is added to it: the models see
-    /// what reaches the plant, `sat(V_c)` (= `sat(−d̂)`).
-    Applied,
-    /// The output holds the load with a pulse on top: the models see the
-    /// held voltage `−d̂` (saturated), not the pulse.
-    Held(T),
-    /// The compensator added this offset to the command on its way to the
-    /// plant (V): the models see `sat(V_c)` minus it.
-    Offset(T),
-}
-
 /// Friction compensator parameters (eq. 38).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrictionParams {
@@ -288,9 +273,6 @@ impl<T: Real> FrictionCoeffs<T> {
 pub struct FrictionCompensator<T> {
     c: FrictionCoeffs<T>,
     last_v: T,
-    /// Samples since the last encoder edge (wrapping: after 65,536 samples
-    /// without one the rest is judged afresh).
-    quiet: u16,
     /// Pulses since the last edge ([`InBand::HoldLoadPulse`]).
     pulses: u8,
     /// Samples of strain since the last edge (saturating).
@@ -310,7 +292,6 @@ impl<T: Real> FrictionCompensator<T> {
         Ok(FrictionCompensator {
             c,
             last_v: T::ZERO,
-            quiet: 0,
             pulses: 0,
             strain: 0,
         })
@@ -346,11 +327,6 @@ impl<T: Real> FrictionCompensator<T> {
         self.strain >= STALL_STRAIN_SAMPLES
     }
 
-    /// Samples since the last encoder edge (wrapping at 65,536).
-    pub fn samples_without_edge(&self) -> u16 {
-        self.quiet
-    }
-
     /// `V_c` for command `command_v` (V), raw error `error_rad`, and the
     /// scheme's disturbance estimate `disturbance_v` (V), the motor having
     /// moved (an encoder edge this sample): eq. 38 with the in-band rule,
@@ -362,58 +338,80 @@ impl<T: Real> FrictionCompensator<T> {
             command_v,
             error_rad,
             disturbance_estimate_v: disturbance_v,
-            measured_increment_rad: T::ONE,
+            reference_increment_rad: T::ZERO,
+            samples_without_edge: 0,
         })
-        .0
+        .compensated_v
     }
 
-    /// `V_c` for one sample, and what the models must be driven by
-    /// (docs/model-inputs.md): the held `−d̂` while a load-holding rule
-    /// holds; otherwise the offset `V_c − V_r` the compensator added, so
-    /// that the models see `sat(V_c) − (V_c − V_r)`: the command, minus what
-    /// saturation removed (in the minimum-kick row too, unless
-    /// [`KickModelInput::Plant`] asks for `V_c − V_f^K·sign(V_c)`, which was
-    /// measured worse). Saturation is [`Drive`](crate::Drive)'s: here only
-    /// the ladder's top strains the motor.
+    /// One sample without saturation ([`Drive`](crate::Drive) adds it, and
+    /// counts its samples as strain; here only the ladder's top strains the
+    /// motor): `compensated_v = applied_v = V_c`, and `linear_v` what the
+    /// models must be driven by (docs/model-inputs.md) — the held `−d̂`
+    /// while a load-holding rule holds (under a pulse too); otherwise
+    /// `V_c − (V_c − V_r)`, the command (in the minimum-kick row too,
+    /// unless [`KickModelInput::Plant`] asks for `V_c − V_f^K·sign(V_c)`,
+    /// which was measured worse). With saturation the models see
+    /// `sat(V_c) − (V_c − V_r)`: the command, minus what saturation removed.
+    pub fn compensate_sample(&mut self, input: ActuatorInput<T>) -> Actuation<T> {
+        self.step(
+            input,
+            Saturation {
+                limit_v: T::INFINITY,
+            },
+        )
+    }
+
+    /// One sample through the saturation `sat`: applied, linear-equivalent
+    /// and compensated voltage. Outside the band, once the motor is held (no
+    /// edge for `rest_samples` samples), the rare arms — the pulse rule, the
+    /// strain count, the stall — run out of line
+    /// ([`held_outside`](Self::held_outside)).
     #[inline(always)]
-    pub fn compensate_sample(&mut self, input: ActuatorInput<T>) -> (T, ModelDrive<T>) {
-        if input.measured_increment_rad != T::ZERO {
-            // An edge: it moves. The rest, the ladder and the strain restart.
-            self.quiet = 0;
+    pub(crate) fn step(&mut self, input: ActuatorInput<T>, sat: Saturation<T>) -> Actuation<T> {
+        let quiet = input.samples_without_edge;
+        if quiet == 0 {
+            // An edge: it moves. The ladder and the strain restart.
             self.pulses = 0;
             self.strain = 0;
-        } else {
-            self.quiet = self.quiet.wrapping_add(1);
         }
         let held = -input.disturbance_estimate_v;
         let c = &self.c;
-        let (v, m) = if self.strain >= STALL_STRAIN_SAMPLES {
-            (self.stalled_output(held), ModelDrive::Applied)
-        } else if self.in_band(input.error_rad) {
+        // `(V_c, m)`: the models see `sat(V_c) − m`.
+        let (v, m) = if self.in_band(input.error_rad) {
             match c.in_band {
-                InBand::Zero => (T::ZERO, ModelDrive::Offset(-input.command_v)),
-                InBand::HoldLast => (
-                    self.last_v,
-                    ModelDrive::Offset(self.last_v - input.command_v),
-                ),
-                InBand::HoldLoad | InBand::HoldLoadPulse => (held, ModelDrive::Applied),
+                InBand::Zero => (T::ZERO, -input.command_v),
+                InBand::HoldLast => (self.last_v, self.last_v - input.command_v),
+                InBand::HoldLoad | InBand::HoldLoadPulse => (held, T::ZERO),
             }
-        } else if c.in_band == InBand::HoldLoadPulse && self.quiet >= c.rest_samples {
-            self.held_outside(held, input.error_rad)
+        } else if quiet >= c.rest_samples {
+            return self.held_outside(
+                input.command_v,
+                input.error_rad,
+                input.reference_increment_rad,
+                quiet,
+                held,
+                sat.limit_v,
+            );
         } else {
             self.eq38_row(input.command_v)
         };
         self.last_v = v;
-        (v, m)
+        let vs = sat.apply(v);
+        Actuation {
+            applied_v: vs,
+            linear_v: vs - m,
+            compensated_v: v,
+        }
     }
 
-    /// Eq. 38's two rows outside the band.
+    /// Eq. 38's two rows outside the band: `(V_c, V_c − model input)`.
     #[inline(always)]
-    fn eq38_row(&self, command_v: T) -> (T, ModelDrive<T>) {
+    fn eq38_row(&self, command_v: T) -> (T, T) {
         let c = &self.c;
         if command_v == T::ZERO {
             // sign(0) = 0.
-            return (T::ZERO, ModelDrive::Offset(T::ZERO));
+            return (T::ZERO, T::ZERO);
         }
         // `V_f^min·sign(V_r)` or `V_r + V_f^K·sign(V_r)`: the larger
         // magnitude, with the sign of V_r (`V_r + V_f^K·sign(V_r)` is
@@ -428,53 +426,76 @@ impl<T: Real> FrictionCompensator<T> {
         };
         if kick && c.kick_model_input == KickModelInput::Plant {
             // The models see `V_c − V_f^K·sign(V_c)`.
-            return (v, ModelDrive::Offset(c.coulomb_v * v.signum0()));
+            return (v, c.coulomb_v * v.signum0());
         }
-        (v, ModelDrive::Offset(v - command_v))
+        (v, v - command_v)
     }
 
-    /// [`InBand::HoldLoadPulse`] outside the band, held: `−d̂`, and on
-    /// schedule a pulse on top. Out of line: the common path stays short.
+    /// Outside the band, no edge for `rest_samples` samples: stalled, the
+    /// limited load; while the reference stands still under
+    /// [`InBand::HoldLoadPulse`] (held by stiction), `−d̂`, and on schedule
+    /// a pulse on top; otherwise eq. 38's rows. A sample at saturation, or
+    /// a pulse at the top of the ladder, is one more sample of strain. Out
+    /// of line: the common path stays short.
     #[inline(never)]
     #[cold]
-    fn held_outside(&mut self, held: T, error_rad: T) -> (T, ModelDrive<T>) {
-        let due = u32::from(self.c.rest_samples)
-            + u32::from(PULSE_PERIOD_SAMPLES) * u32::from(self.pulses);
-        if u32::from(self.quiet) < due {
-            return (held, ModelDrive::Applied);
+    fn held_outside(
+        &mut self,
+        command_v: T,
+        error_rad: T,
+        reference_increment_rad: T,
+        quiet: u16,
+        held: T,
+        limit_v: T,
+    ) -> Actuation<T> {
+        let sat = Saturation { limit_v };
+        let plain = |v: T, m: T| {
+            let vs = sat.apply(v);
+            Actuation {
+                applied_v: vs,
+                linear_v: vs - m,
+                compensated_v: v,
+            }
+        };
+        let a = if self.strain >= STALL_STRAIN_SAMPLES {
+            plain(held.clamp_sym(self.c.min_v), T::ZERO)
+        } else if self.c.in_band != InBand::HoldLoadPulse || reference_increment_rad != T::ZERO {
+            let (v, m) = self.eq38_row(command_v);
+            plain(v, m)
+        } else {
+            let due = u32::from(self.c.rest_samples)
+                + u32::from(PULSE_PERIOD_SAMPLES) * u32::from(self.pulses);
+            if u32::from(quiet) < due {
+                plain(held, T::ZERO)
+            } else {
+                let min_v = self.c.min_v;
+                let cap = T::of(PULSE_MAX_MIN_V) * min_v;
+                let p = min_v + T::of(PULSE_STEP_V) * T::of_i32(i32::from(self.pulses));
+                self.pulses = self.pulses.saturating_add(1);
+                let (p, top) = if p >= cap { (cap, true) } else { (p, false) };
+                let v = held + p * error_rad.signum0();
+                if top {
+                    self.strain += 1;
+                }
+                // The models see the held load, not the pulse.
+                Actuation {
+                    applied_v: sat.apply(v),
+                    linear_v: sat.apply(held),
+                    compensated_v: v,
+                }
+            }
+        };
+        if a.applied_v != a.compensated_v && self.strain < STALL_STRAIN_SAMPLES {
+            // At saturation.
+            self.strain += 1;
         }
-        let min_v = self.c.min_v;
-        let cap = T::of(PULSE_MAX_MIN_V) * min_v;
-        let mut p = min_v + T::of(PULSE_STEP_V) * T::of_i32(i32::from(self.pulses));
-        if p >= cap {
-            p = cap;
-            self.strain = self.strain.saturating_add(1);
-        }
-        self.pulses = self.pulses.saturating_add(1);
-        (held + p * error_rad.signum0(), ModelDrive::Held(held))
+        self.last_v = a.compensated_v;
+        a
     }
 
-    /// The stalled output `clamp(−d̂, ±V_f^min)`.
-    #[inline(never)]
-    #[cold]
-    fn stalled_output(&self, held: T) -> T {
-        held.clamp_sym(self.c.min_v)
-    }
-
-    /// Counts one sample at saturation with error `error_rad` as strain,
-    /// outside the band ([`Drive`](crate::Drive); inside it the motor is
-    /// where it should be, and a load beyond the limit moves it).
-    #[inline(always)]
-    pub(crate) fn strain_saturated(&mut self, error_rad: T) {
-        if !self.in_band(error_rad) {
-            self.strain = self.strain.saturating_add(1);
-        }
-    }
-
-    /// Clears the held voltage, the rest, the ladder and a stall.
+    /// Clears the held voltage, the ladder and a stall.
     pub fn reset(&mut self) {
         self.last_v = T::ZERO;
-        self.quiet = 0;
         self.pulses = 0;
         self.strain = 0;
     }

@@ -25,6 +25,9 @@ pub struct Sample<T> {
     pub reference_increment_rad: T,
     /// `θ[k] − θ[k−1]`, rad.
     pub measured_increment_rad: T,
+    /// Samples since the measurement last changed (the encoder's last
+    /// edge), 0 when it changed at this sample; saturating at 65,535.
+    pub samples_without_edge: u16,
 }
 
 registry! {
@@ -84,6 +87,8 @@ pub struct Tracker<T> {
     max_increment_rad: T,
     prev: Prev<T>,
     status: FaultStatus,
+    /// Samples since the measurement last changed.
+    quiet: u16,
 }
 
 impl<T: Real> Default for Tracker<T> {
@@ -114,6 +119,7 @@ impl<T: Real> Tracker<T> {
                 count: 0,
                 last: None,
             },
+            quiet: 0,
         }
     }
 
@@ -158,13 +164,30 @@ impl<T: Real> Tracker<T> {
     /// Starts from a known previous pair (rad), for bumpless re-initialisation.
     pub fn start_at(&mut self, reference_rad: T, measured_rad: T) {
         self.prev = Prev::Rad(reference_rad, measured_rad);
+        self.quiet = 0;
     }
 
     /// Forgets the previous sample (the next one is taken with zero
-    /// increments); the fault counter is kept.
+    /// increments) and the time since the last edge; the fault counter is
+    /// kept.
     pub fn reset(&mut self) {
         self.prev = Prev::None;
         self.status.active = false;
+        self.quiet = 0;
+    }
+
+    /// Counts one sample without an edge (`moved` false) or restarts the
+    /// count (true); returns [`Sample::samples_without_edge`]. For a caller
+    /// that forms its [`Sample`]s itself (the samples this tracker forms
+    /// count their own).
+    #[inline]
+    pub fn count_edge(&mut self, moved: bool) -> u16 {
+        self.quiet = if moved {
+            0
+        } else {
+            self.quiet.saturating_add(1)
+        };
+        self.quiet
     }
 
     /// Records a fault; the next valid sample re-synchronises.
@@ -204,12 +227,14 @@ impl<T: Real> Tracker<T> {
             _ => (T::ZERO, T::ZERO),
         };
         self.prev = Prev::Rad(reference_rad, measured_rad);
+        let samples_without_edge = self.count_edge(dy != T::ZERO);
         self.accept(Sample {
             reference_rad,
             measured_rad,
             error_rad: reference_rad - measured_rad,
             reference_increment_rad: dr,
             measured_increment_rad: dy,
+            samples_without_edge,
         })
     }
 
@@ -242,6 +267,8 @@ impl<T: Real> Tracker<T> {
         };
         let dr = (diff(rc, rc0) + (reference_frac - rf0)) * rad_per_count;
         let dy = diff(yc, yc0) * rad_per_count;
+        // An unchanged count is no edge: one integer compare.
+        let samples_without_edge = self.count_edge(yc != yc0);
         self.prev = Prev::Counts(rc, reference_frac, yc);
         let error_rad = (diff(rc, yc) + reference_frac) * rad_per_count;
         // Diagnostics: absolute angles modulo 2³² pulses (the reference as
@@ -253,6 +280,7 @@ impl<T: Real> Tracker<T> {
             error_rad,
             reference_increment_rad: dr,
             measured_increment_rad: dy,
+            samples_without_edge,
         })
     }
 }

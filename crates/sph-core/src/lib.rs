@@ -95,8 +95,7 @@ pub use error::{Error, Reason, Result};
 pub use frame::FrameCoeffs;
 pub use friction::{
     rest_samples_for, FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput,
-    ModelDrive, PAPER_REST_SAMPLES, PULSE_MAX_MIN_V, PULSE_PERIOD_SAMPLES, PULSE_STEP_V,
-    STALL_STRAIN_SAMPLES,
+    PAPER_REST_SAMPLES, PULSE_MAX_MIN_V, PULSE_PERIOD_SAMPLES, PULSE_STEP_V, STALL_STRAIN_SAMPLES,
 };
 pub use iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs, Poly, IIR_MAX_ORDER};
 pub use input::{FaultKind, FaultStatus, Sample, Tracker};

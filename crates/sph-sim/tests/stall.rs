@@ -63,6 +63,81 @@ fn a_blocked_wheel_stalls_gives_up_and_recovers_after_the_release() {
     assert!(in_band(&r, 4));
 }
 
+/// The pulse samples of one motor: the models driven by the held `sat(−d̂)`
+/// while the applied voltage differs from it.
+fn pulses(m: &sph_sim::series::MotorSeries, sat: f64) -> Vec<usize> {
+    (1..m.applied_v.len())
+        .filter(|&k| {
+            let held = (-m.disturbance_estimate_v[k]).clamp(-sat, sat);
+            m.linear_v[k] == held && m.applied_v[k] != held
+        })
+        .collect()
+}
+
+#[test]
+fn rest_detection_for_4_16_and_1024_counts() {
+    for cpt in [4u32, 16, 1024] {
+        for slope in [0, 15] {
+            let a = format!("motor.counts_per_turn = {cpt}");
+            let b = format!("terrain.slope_deg = {slope}");
+            // The band kept at 2 of the paper's pulses (π rad).
+            let c = format!("friction.band_pulses = {}", f64::from(cpt) / 2.0);
+            let r = run(&[&a, &b, &c]);
+            let sat = r.scenario.motor.saturation_v;
+            let mut n = 0;
+            let mut moving = 0;
+            for (w, m) in r.series.motors.iter().enumerate() {
+                for k in pulses(m, sat) {
+                    n += 1;
+                    moving += usize::from(m.stuck[k] != 1.0);
+                    if m.stuck[k] != 1.0 {
+                        let a: Vec<String> = (k.saturating_sub(8)..=k)
+                            .map(|j| {
+                                format!(
+                                    "{:.3}/{:.4}/{}/{}",
+                                    m.speed_rad_s[j], m.angle_rad[j], m.counts[j], m.stuck[j]
+                                )
+                            })
+                            .collect();
+                        eprintln!("  wheel {w} k {k}: {}", a.join(" "));
+                    }
+                }
+            }
+            eprintln!(
+                "{cpt} counts, {slope} deg: {n} pulses, {moving} on a wheel not stuck; in band {}; {:?}",
+                in_band(&r, cpt),
+                r.metrics
+            );
+        }
+    }
+}
+
+#[test]
+fn debug_env() {
+    let Ok(keys) = std::env::var("SPH_KEYS") else {
+        return;
+    };
+    let keys: Vec<&str> = keys.split(';').collect();
+    let r = run(&keys);
+    let t = &r.series.time_s;
+    let sat = r.scenario.motor.saturation_v;
+    for (w, m) in r.series.motors.iter().enumerate() {
+        let st = (0..t.len()).filter(|&k| m.fault[k] != 0.0).count();
+        eprintln!(
+            "wheel {w}: fault samples {st}, pulses {:?}",
+            pulses(m, sat).iter().map(|&k| t[k]).collect::<Vec<_>>()
+        );
+    }
+    let n = t.len() - 1;
+    for (w, m) in r.series.motors.iter().enumerate() {
+        eprintln!(
+            "wheel {w} final e {:.2} pulses",
+            (m.reference_rad[n] - m.measured_rad[n]) / std::f64::consts::FRAC_PI_2
+        );
+    }
+    eprintln!("{:?}", r.metrics);
+}
+
 #[test]
 fn debug_dump() {
     let r = run(&[

@@ -17,11 +17,11 @@
 //! | `Pd` | `d`, `prev`, `started` | 3 × `f32` |
 //! | `HFilter` | `h` | `f32` |
 //! | Smith frame (in `SpH`) | `model_error`, `signals` | `f32`, `Signals<f32>` |
-//! | `FrictionCompensator` | `last_v`; `quiet`; `pulses`, `strain` | `f32`; `u16`; 2 × `u8` |
+//! | `FrictionCompensator` | `last_v`; `pulses`, `strain` | `f32`; 2 × `u8` |
 //!
 //!   The production step ([`crate::controller_step`]) adds sph-core's input
-//!   stage, the whole `Tracker<f32>` (previous samples, fault status and
-//!   its jump limit).
+//!   stage, the whole `Tracker<f32>` (previous samples, fault status, its
+//!   jump limit and the samples since the last edge).
 //!
 //! The C test (`crates/sph-capi/tests/c`) checks these sums from outside:
 //! it counts the bytes of the opaque C state that its steps (through the
@@ -60,7 +60,7 @@ impl Footprint {
         let pd = 3 * f;
         let h = f;
         let sph = f + size_of::<Signals<f32>>();
-        let friction = f + size_of::<u16>() + 2 * size_of::<u8>();
+        let friction = f + 2 * size_of::<u8>();
         Footprint {
             controller_object: size_of::<Controller>(),
             drive_object: size_of::<Drive<f32>>(),

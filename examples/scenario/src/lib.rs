@@ -40,8 +40,8 @@ pub mod four_motor;
 
 use core::fmt::{self, Write};
 use sph_core::{
-    Actuation, Actuator, ActuatorInput, DelaySplit, Encoder, Drive, Interval, MotorPhysics,
-    Real, Result, Sample, Scheme, SpH, Trapezoid,
+    Actuation, Actuator, ActuatorInput, DelaySplit, Drive, Encoder, Interval, MotorPhysics, Real,
+    Result, Sample, Scheme, SpH, Trapezoid,
 };
 
 /// Delay-line capacity of the controller, samples (`⌈0.0539/0.025⌉ = 3 ≤ 4`).
@@ -483,6 +483,8 @@ pub struct Scenario {
     k: u32,
     prev_reference_rad: f64,
     prev_counts: i32,
+    /// Samples since the count last changed (what the input stage counts).
+    samples_without_edge: u16,
     digest: Fnv64,
     sum_sq_mm: f64,
     max_abs_mm: f64,
@@ -519,6 +521,7 @@ impl Scenario {
             k: 0,
             prev_reference_rad: 0.0,
             prev_counts: 0,
+            samples_without_edge: 0,
             digest: Fnv64::new(),
             sum_sq_mm: 0.0,
             max_abs_mm: 0.0,
@@ -563,6 +566,11 @@ impl Scenario {
         let act = match self.path {
             Path::Production => controller_step(&mut self.ctl, &mut self.drive, &input),
             Path::ControlLaw => {
+                self.samples_without_edge = if counts == self.prev_counts {
+                    self.samples_without_edge.saturating_add(1)
+                } else {
+                    0
+                };
                 let sample = Sample {
                     reference_rad: reference_rad as f32,
                     measured_rad: measured_rad as f32,
@@ -570,6 +578,7 @@ impl Scenario {
                     reference_increment_rad: (reference_rad - self.prev_reference_rad) as f32,
                     measured_increment_rad: (counts.wrapping_sub(self.prev_counts) as f64
                         * self.rad_per_count) as f32,
+                    samples_without_edge: self.samples_without_edge,
                 };
                 self.prev_reference_rad = reference_rad;
                 self.prev_counts = counts;
