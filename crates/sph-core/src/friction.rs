@@ -38,9 +38,10 @@
 //! time. The pulse is not fed to the models (stiction takes most of it, like
 //! the Coulomb offset of the third row). docs/in-band-rules.md.
 //!
-//! **Stall.** A motor that gets no edge through [`STALL_STRAIN_SAMPLES`]
-//! samples of strain — samples at saturation, or pulses at the top of the
-//! ladder — is blocked: the compensator gives up. Until the next edge (or a
+//! **Stall.** A motor outside the band that gets no edge through
+//! [`STALL_STRAIN_SAMPLES`] samples of strain — samples at saturation with
+//! the reference standing still, or pulses at the top of the ladder — is
+//! blocked: the compensator gives up. Until the next edge (or a
 //! reset) it outputs the held load limited to the break-away voltage,
 //! `clamp(−d̂, ±V_f^min)`, and drives the models with it (an equilibrium:
 //! nothing ramps), and [`Drive::fault_status`](crate::Drive::fault_status)
@@ -434,9 +435,10 @@ impl<T: Real> FrictionCompensator<T> {
     /// Outside the band, no edge for `rest_samples` samples: stalled, the
     /// limited load; while the reference stands still under
     /// [`InBand::HoldLoadPulse`] (held by stiction), `−d̂`, and on schedule
-    /// a pulse on top; otherwise eq. 38's rows. A sample at saturation, or
-    /// a pulse at the top of the ladder, is one more sample of strain. Out
-    /// of line: the common path stays short.
+    /// a pulse on top; otherwise eq. 38's rows. A sample at saturation with
+    /// the reference standing still, or a pulse at the top of the ladder,
+    /// is one more sample of strain. Out of line: the common path stays
+    /// short.
     #[inline(never)]
     #[cold]
     fn held_outside(
@@ -485,8 +487,12 @@ impl<T: Real> FrictionCompensator<T> {
                 }
             }
         };
-        if a.applied_v != a.compensated_v && self.strain < STALL_STRAIN_SAMPLES {
-            // At saturation.
+        if a.applied_v != a.compensated_v
+            && self.strain < STALL_STRAIN_SAMPLES
+            && reference_increment_rad == T::ZERO
+        {
+            // At saturation, the reference standing still (while it moves
+            // the loop saturates as the trajectory asks).
             self.strain += 1;
         }
         self.last_v = a.compensated_v;

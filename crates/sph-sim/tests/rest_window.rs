@@ -23,6 +23,7 @@ fn scan(s: &Scenario) -> Option<(f64, f64)> {
         band_rad: band,
         in_band: InBand::Zero,
         kick_model_input: sph_core::KickModelInput::Command,
+        rest_samples: sph_core::PAPER_REST_SAMPLES,
     })
     .unwrap();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);

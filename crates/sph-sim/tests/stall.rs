@@ -4,7 +4,7 @@
 //! release; and the rest detection with encoders of 4, 16 and 1,024 counts
 //! per motor revolution (`motor.counts_per_turn`).
 
-use sph_core::{FaultKind, STALL_STRAIN_SAMPLES};
+use sph_core::FaultKind;
 use sph_sim::{simulate, Metrics, RunResult, Scenario};
 
 /// The C API's / the log's code of a fault kind: 1 + its registry index.
@@ -47,16 +47,16 @@ fn a_blocked_wheel_stalls_gives_up_and_recovers_after_the_release() {
     let fl = &r.series.motors[0];
     let blocked = |k: usize| t[k] >= 5.0 && t[k] < 25.0;
     // At most 1 s of saturated voltage on the blocked wheel in all: the
-    // drive gives up after STALL_STRAIN_SAMPLES saturated samples.
+    // reference's last 0.3 s (the loop saturates as the trajectory asks),
+    // then STALL_STRAIN_SAMPLES saturated samples once it stands still.
+    let ts = r.scenario.controller.ts_s;
     let saturated = (0..t.len())
         .filter(|&k| blocked(k) && fl.applied_v[k].abs() >= sat)
         .count();
-    assert!(
-        saturated <= usize::from(STALL_STRAIN_SAMPLES),
-        "{saturated}"
-    );
-    // The fault is raised within 1 s of the block (here the reference is
-    // still moving: eq. 38 saturates at once), and held until the release.
+    eprintln!("saturated {saturated} samples, {} s", saturated as f64 * ts);
+    assert!(saturated as f64 * ts <= 1.0, "{saturated}");
+    // The fault is raised within 1 s of the block, and held until the
+    // release.
     let stall = code(FaultKind::Stall);
     let first = (0..t.len()).find(|&k| fl.fault[k] == stall).unwrap();
     assert!(
