@@ -6,8 +6,22 @@
 //! reports a stall, the output is within ±V_f^min; an edge ends the stall.
 #![no_main]
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use libfuzzer_sys::fuzz_target;
 use sph_core::{AnyScheme, Drive, FaultKind, FrictionParams, InBand, Scheme, SmithConfig, SCHEME_NAMES};
+
+/// Step-API calls (steps and resets) made by this process; each power of two from 2²⁰ on is
+/// reported on stderr (a campaign's size in calls, docs/testing.md).
+static CALLS: AtomicU64 = AtomicU64::new(0);
+
+fn count(n: u64) {
+    let before = CALLS.fetch_add(n, Ordering::Relaxed);
+    let after = before + n;
+    if after >= 1 << 20 && after.leading_zeros() < before.leading_zeros() {
+        eprintln!("step_api: {after} step-API calls");
+    }
+}
 
 fn f64_at(d: &[u8], i: usize) -> f64 {
     let mut b = [0u8; 8];
@@ -33,6 +47,7 @@ fuzz_target!(|data: &[u8]| {
         let op = chunk[0];
         let x = f64_at(chunk, 1);
         let y = f64_at(chunk, 9);
+        count(1);
         let out = match op % 8 {
             0 | 1 => a.step(x, y),
             2 => b.step_with(x as f32, y as f32, &mut drive).applied_v as f64,
@@ -55,7 +70,9 @@ fuzz_target!(|data: &[u8]| {
                 // measurement stuck; then, with op 7, one edge.
                 let reference = (x as i64) % 100_000;
                 let mut v = 0.0f32;
-                for _ in 0..chunk.get(9).copied().unwrap_or(0) {
+                let n = chunk.get(9).copied().unwrap_or(0);
+                count(u64::from(n) + 2);
+                for _ in 0..n {
                     v = b
                         .step_counts(reference, 0.0, counts, core::f32::consts::FRAC_PI_2, &mut drive)
                         .applied_v;

@@ -76,7 +76,8 @@ fn count_inputs() -> Vec<(i64, f32, i64)> {
 /// `sph_core`'s `step_counts` through the paper drive.
 fn expected_counts() -> Vec<f32> {
     let mut sph = SpH::<f32, 4>::new(&SmithConfig::paper_exact()).unwrap();
-    let mut drive = Drive::<f32>::new(Some(FrictionParams::paper(InBand::HoldLoad)), 8.7).unwrap();
+    let mut drive =
+        Drive::<f32>::new(Some(FrictionParams::paper(InBand::HoldLoadPulse)), 8.7).unwrap();
     let out = count_inputs()
         .iter()
         .map(|&(rc, rf, yc)| {
@@ -95,7 +96,8 @@ fn expected_counts() -> Vec<f32> {
 /// sph-core directly: `SpH<f32, 4>::step_with` through the paper drive.
 fn expected() -> (Vec<f32>, SignalsC) {
     let mut sph = SpH::<f32, 4>::new(&SmithConfig::paper_exact()).unwrap();
-    let mut drive = Drive::<f32>::new(Some(FrictionParams::paper(InBand::HoldLoad)), 8.7).unwrap();
+    let mut drive =
+        Drive::<f32>::new(Some(FrictionParams::paper(InBand::HoldLoadPulse)), 8.7).unwrap();
     let out = inputs()
         .iter()
         .map(|&(r, y)| sph.step_with(r, y, &mut drive).applied_v)
@@ -318,7 +320,7 @@ fn init_from_coefficients_is_the_same_controller() {
     let smith = SmithConfig::paper_exact();
     let core = sph_core::SpHCoeffs::<f32>::design(&smith).unwrap();
     let drive = sph_core::DriveCoeffs::<f32>::design(
-        Some(FrictionParams::paper(InBand::HoldLoad)),
+        Some(FrictionParams::paper(InBand::HoldLoadPulse)),
         smith.output_limit_v,
     )
     .unwrap();
@@ -403,7 +405,7 @@ fn errors_are_reported() {
     let c = Config::paper();
     let (smith, friction) = c.to_core().unwrap();
     assert_eq!(smith, SmithConfig::paper());
-    assert_eq!(friction, Some(FrictionParams::paper(InBand::HoldLoad)));
+    assert_eq!(friction, Some(FrictionParams::paper(InBand::HoldLoadPulse)));
 }
 
 #[test]

@@ -188,9 +188,12 @@ impl<T: Real> Actuator<T> for Drive<T> {
             None => {
                 let vr = input.command_v;
                 let vs = sat.apply(vr);
+                // `vs − (V_c − V_r)` with `V_c = V_r`: NaN for an infinite
+                // command, as every other row.
+                let offset = |vc: T| vc - vr;
                 Actuation {
                     applied_v: vs,
-                    linear_v: vs - (vr - vr),
+                    linear_v: vs - offset(vr),
                     compensated_v: vr,
                 }
             }

@@ -65,10 +65,17 @@ fn a_blocked_wheel_stalls_gives_up_and_recovers_after_the_release() {
         t[first]
     );
     let release = (0..t.len()).find(|&k| t[k] >= 25.0).unwrap();
-    for k in first + 1..release {
-        assert_eq!(fl.fault[k], stall, "t = {}", t[k]);
+    let min_v = r.scenario.friction.min_v;
+    for ((tk, f), v) in t
+        .iter()
+        .zip(&fl.fault)
+        .zip(&fl.applied_v)
+        .take(release)
+        .skip(first + 1)
+    {
+        assert_eq!(*f, stall, "t = {tk}");
         // Stalled: the load held, limited to ±V_f^min.
-        assert!(fl.applied_v[k].abs() <= r.scenario.friction.min_v + 1e-12);
+        assert!(v.abs() <= min_v + 1e-12, "t = {tk}: {v} V");
     }
     // It recovers by itself at the first edge after the release, and the
     // run ends in band.

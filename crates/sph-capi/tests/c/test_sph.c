@@ -265,7 +265,7 @@ int main(void) {
 
     check_eq_i(sph_config_paper_exact(&cfg), SPH_OK, "sph_config_paper_exact");
     check(cfg.ts_s == 0.025 && cfg.delay_s == 0.0539 && cfg.friction_enabled != 0 &&
-              cfg.friction_in_band == SPH_IN_BAND_HOLD_LOAD,
+              cfg.friction_in_band == SPH_IN_BAND_HOLD_LOAD_PULSE,
           "paper_exact defaults");
     check_eq_i(sph_sph_init(&state, &cfg), SPH_OK, "sph_sph_init");
     snapshot();

@@ -14,12 +14,12 @@
 #define SPH_RUST_OFFSETOF_CONFIG_RESERVED 108
 #define SPH_RUST_OFFSETOF_SIGNALS_D_HAT 32
 #define SPH_VEC_RAD_PER_COUNT 0x3fc90fdbu
-#define SPH_VEC_LAST_PREDICTION 0x4349b9d4u
-#define SPH_VEC_LAST_MODEL_ERROR 0x43c57073u
-#define SPH_VEC_LAST_H 0x411c8eb4u
-#define SPH_VEC_LAST_COMMAND 0xc0f61592u
-#define SPH_VEC_LAST_LINEAR 0xc0f6b90au
-#define SPH_VEC_LAST_D_HAT 0x40f6b90au
+#define SPH_VEC_LAST_PREDICTION 0x434668b1u
+#define SPH_VEC_LAST_MODEL_ERROR 0x43d98127u
+#define SPH_VEC_LAST_H 0x41297838u
+#define SPH_VEC_LAST_COMMAND 0xc104b5f7u
+#define SPH_VEC_LAST_LINEAR 0xc1058924u
+#define SPH_VEC_LAST_D_HAT 0x41058924u
 static const uint32_t sph_vec_reference[SPH_VEC_STEPS] = {
     0x00000000u, 0x3f99999au, 0x4019999au, 0x40666666u, 0x4099999au, 0x40c00000u,
     0x40e66666u, 0x41066666u, 0x4119999au, 0x412ccccdu, 0x41400000u, 0x41533333u,
@@ -55,9 +55,9 @@ static const uint32_t sph_vec_applied[SPH_VEC_STEPS] = {
     0xbff63654u, 0xc0000c83u, 0xc0082323u, 0xbff16fa4u, 0xbfe3fea8u, 0xbfe47376u,
     0xbfe99117u, 0xbfebe0feu, 0xbfeb87b9u, 0xbfea9b7cu, 0xbfea3e58u, 0xbfea57ccu,
     0xbfea8250u, 0xbfea9054u, 0xbfea8a44u, 0xbfea82bbu, 0xbfea80bbu, 0xbfea820eu,
-    0xbfea835fu, 0xbfea83a4u, 0x410b3333u, 0x410b3333u, 0x410b3333u, 0xc053301du,
-    0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc105cc6fu,
-    0xc0f221b7u, 0xc0ee8b82u, 0xc0f2d54du, 0xc0f6b90au,
+    0xbfea835fu, 0xbfea83a4u, 0x410b3333u, 0xbf6e9fe2u, 0xbf48396eu, 0xc0170e61u,
+    0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc10b3333u,
+    0xc10b3333u, 0xc1088686u, 0xc105b339u, 0xc1058924u,
 };
 static const uint32_t sph_vec_reference_frac[SPH_VEC_STEPS] = {
     0x00000000u, 0x3f4391d1u, 0x3f0723a2u, 0x3e956ae6u, 0x3d64743bu, 0x3f51d915u,
@@ -81,9 +81,9 @@ static const uint32_t sph_vec_applied_counts[SPH_VEC_STEPS] = {
     0xbff63658u, 0xc0000c85u, 0xc0082325u, 0xbff16fa7u, 0xbfe3feaau, 0xbfe47379u,
     0xbfe9911au, 0xbfebe101u, 0xbfeb87bdu, 0xbfea9b7du, 0xbfea3e5au, 0xbfea57ceu,
     0xbfea8251u, 0xbfea9054u, 0xbfea8a45u, 0xbfea82bcu, 0xbfea80bbu, 0xbfea820fu,
-    0xbfea8360u, 0xbfea83a6u, 0x410b3333u, 0x410b3333u, 0x410b3333u, 0xc053301du,
-    0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc105cc70u,
-    0xc0f221b8u, 0xc0ee8b82u, 0xc0f2d54fu, 0xc0f6b90au,
+    0xbfea8360u, 0xbfea83a6u, 0x410b3333u, 0xbf6e9fe6u, 0xbf48396eu, 0xc0170e61u,
+    0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc10b3333u, 0xc10b3333u,
+    0xc10b3333u, 0xc1088686u, 0xc105b339u, 0xc1058924u,
 };
 static const int64_t sph_vec_reference_counts[SPH_VEC_STEPS] = {
     0, 0, 1, 2, 3, 3,
