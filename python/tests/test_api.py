@@ -215,6 +215,20 @@ def test_saturation_and_friction_in_step() -> None:
         sph.SPH(P, output_limit_v=0.5, friction=fc)
 
 
+def test_a_blocked_wheel_is_a_stall_fault() -> None:
+    # Encoder stuck at 0 counts, the reference 20 counts ahead and standing
+    # still: the pulse ladder climbs to saturation, 8 saturated pulses
+    # later the drive gives up (±V_f^min) and says "stall"; an edge ends it.
+    c = sph.SPH(P, friction=sph.FrictionCompensator())
+    v = 0.0
+    for _ in range(400):
+        v = c.step_counts(20, 0)
+    assert c.fault_active and c.last_fault == "stall" and c.fault_count == 0
+    assert abs(v) <= 0.9
+    c.step_counts(20, 1)
+    assert not c.fault_active
+
+
 def test_encoder_jump_is_a_fault_not_an_error() -> None:
     c = sph.SPH(P)
     assert c.max_increment_rad == pytest.approx(3 * P.a / P.b * 8.7 * 0.025)
@@ -299,7 +313,7 @@ def test_friction_compensator_rows_of_eq_38() -> None:
     z = sph.FrictionCompensator.paper("zero")
     assert z.compensate(2.0, 1.0) == 0.0
     ld = sph.FrictionCompensator()
-    assert ld.in_band == "hold-load"
+    assert ld.in_band == "hold-load-pulse"
     assert ld.compensate(2.0, 1.0, -1.31) == 1.31
     fc.reset()
     assert fc.compensate(0.01, 1.0) == 0.0

@@ -177,9 +177,11 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
     }
 
     /// Fault status of each motor's controller (refused samples: NaN or
-    /// encoder jumps).
+    /// encoder jumps; a stalled wheel, `FaultKind::Stall`, from its drive).
     pub fn faults(&self) -> [FaultStatus; 4] {
-        self.motors.each_ref().map(|m| m.ctl.fault_status())
+        self.motors
+            .each_ref()
+            .map(|m| m.drive.fault_status(m.ctl.fault_status()))
     }
 
     /// Sets every motor to its zero output.
