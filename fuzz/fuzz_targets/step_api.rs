@@ -72,14 +72,19 @@ fuzz_target!(|data: &[u8]| {
                 let mut v = 0.0f32;
                 let n = chunk.get(9).copied().unwrap_or(0);
                 count(u64::from(n) + 2);
+                // Outside the 2-pulse band (the compensator's π rad).
+                let outside = (reference.wrapping_sub(counts) as i32).unsigned_abs() > 2;
                 for _ in 0..n {
+                    let was_stalled = drive.stalled();
                     v = b
                         .step_counts(reference, 0.0, counts, core::f32::consts::FRAC_PI_2, &mut drive)
                         .applied_v;
                     assert!(v.is_finite() && v.abs() <= 8.7, "{name}: {v}");
-                    let f = drive.fault_status(b.fault_status());
-                    if drive.stalled() {
+                    if was_stalled && outside && !b.fault_status().active {
                         assert!(v.abs() <= 0.9, "{name}: stalled at {v}");
+                    }
+                    if drive.stalled() {
+                        let f = drive.fault_status(b.fault_status());
                         assert_eq!((f.active, f.last), (true, Some(FaultKind::Stall)));
                     }
                 }

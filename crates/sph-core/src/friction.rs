@@ -42,10 +42,12 @@
 //! [`STALL_STRAIN_SAMPLES`] samples of strain — samples at saturation with
 //! the reference standing still, or pulses at the top of the ladder — is
 //! blocked: the compensator gives up. Until the next edge (or a
-//! reset) it outputs the held load limited to the break-away voltage,
-//! `clamp(−d̂, ±V_f^min)`, and drives the models with it (an equilibrium:
-//! nothing ramps), and [`Drive::fault_status`](crate::Drive::fault_status)
-//! reports [`FaultKind::Stall`](crate::FaultKind::Stall).
+//! reset) it outputs, outside the band, the held load limited to the
+//! break-away voltage, `clamp(−d̂, ±V_f^min)`, and drives the models with it
+//! (an equilibrium: nothing ramps), and
+//! [`Drive::fault_status`](crate::Drive::fault_status) reports
+//! [`FaultKind::Stall`](crate::FaultKind::Stall). Should the reference come
+//! to the blocked motor, the band's rule applies there.
 
 use crate::actuator::{Actuation, ActuatorInput};
 use crate::drive::Saturation;
