@@ -26,7 +26,9 @@ pub struct Sample<T> {
     /// `θ[k] − θ[k−1]`, rad.
     pub measured_increment_rad: T,
     /// Samples since the measurement last changed (the encoder's last
-    /// edge), 0 when it changed at this sample; saturating at 65,535.
+    /// edge), 0 when it changed at this sample or the input stage
+    /// re-synchronised (start, reset, a refused sample); saturating at
+    /// 65,535.
     pub samples_without_edge: u16,
 }
 
@@ -222,12 +224,13 @@ impl<T: Real> Tracker<T> {
         if !measured_rad.is_finite_val() {
             return Err(self.fault(FaultKind::NonFiniteMeasurement));
         }
-        let (dr, dy) = match self.prev {
-            Prev::Rad(r0, y0) => (reference_rad - r0, measured_rad - y0),
-            _ => (T::ZERO, T::ZERO),
+        let (dr, dy, fresh) = match self.prev {
+            Prev::Rad(r0, y0) => (reference_rad - r0, measured_rad - y0, false),
+            _ => (T::ZERO, T::ZERO, true),
         };
         self.prev = Prev::Rad(reference_rad, measured_rad);
-        let samples_without_edge = self.count_edge(dy != T::ZERO);
+        // A re-synchronisation restarts the count too (it may have moved).
+        let samples_without_edge = self.count_edge(fresh || dy != T::ZERO);
         self.accept(Sample {
             reference_rad,
             measured_rad,
@@ -261,14 +264,16 @@ impl<T: Real> Tracker<T> {
         let diff = |a: i32, b: i32| T::of_i32(a.wrapping_sub(b));
         // Without a previous sample, the current one stands in for it: both
         // increments are then exactly +0 (`frac` is finite).
-        let (rc0, rf0, yc0) = match self.prev {
-            Prev::Counts(rc0, rf0, yc0) => (rc0, rf0, yc0),
-            _ => (rc, reference_frac, yc),
+        let (rc0, rf0, yc0, fresh) = match self.prev {
+            Prev::Counts(rc0, rf0, yc0) => (rc0, rf0, yc0, false),
+            _ => (rc, reference_frac, yc, true),
         };
         let dr = (diff(rc, rc0) + (reference_frac - rf0)) * rad_per_count;
         let dy = diff(yc, yc0) * rad_per_count;
-        // An unchanged count is no edge: one integer compare.
-        let samples_without_edge = self.count_edge(yc != yc0);
+        // An unchanged count is no edge: one integer compare. A
+        // re-synchronisation (start, reset, refused sample) restarts the
+        // count too: it may have moved.
+        let samples_without_edge = self.count_edge(fresh || yc != yc0);
         self.prev = Prev::Counts(rc, reference_frac, yc);
         let error_rad = (diff(rc, yc) + reference_frac) * rad_per_count;
         // Diagnostics: absolute angles modulo 2³² pulses (the reference as

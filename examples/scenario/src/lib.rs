@@ -566,7 +566,7 @@ impl Scenario {
         let act = match self.path {
             Path::Production => controller_step(&mut self.ctl, &mut self.drive, &input),
             Path::ControlLaw => {
-                self.samples_without_edge = if counts == self.prev_counts {
+                self.samples_without_edge = if counts == self.prev_counts && k > 0 {
                     self.samples_without_edge.saturating_add(1)
                 } else {
                     0
