@@ -80,7 +80,9 @@ fuzz_target!(|data: &[u8]| {
                         .step_counts(reference, 0.0, counts, core::f32::consts::FRAC_PI_2, &mut drive)
                         .applied_v;
                     assert!(v.is_finite() && v.abs() <= 8.7, "{name}: {v}");
-                    if was_stalled && outside && !b.fault_status().active {
+                    // Stalled before and after (a re-synchronisation of the
+                    // input stage ends a stall: it may have moved).
+                    if was_stalled && drive.stalled() && outside && !b.fault_status().active {
                         assert!(v.abs() <= 0.9, "{name}: stalled at {v}");
                     }
                     if drive.stalled() {
