@@ -25,6 +25,11 @@ pub struct Sample<T> {
     pub reference_increment_rad: T,
     /// `θ[k] − θ[k−1]`, rad.
     pub measured_increment_rad: T,
+    /// Samples since the measurement last changed (the encoder's last
+    /// edge), 0 when it changed at this sample or the input stage
+    /// re-synchronised (start, reset, a refused sample); saturating at
+    /// 65,535.
+    pub samples_without_edge: u16,
 }
 
 registry! {
@@ -38,13 +43,19 @@ registry! {
         EncoderJump => "encoder-jump",
         /// An internal state or the output became non-finite (the scheme was re-initialised).
         NonFiniteState => "non-finite-state",
+        /// The motor got no encoder edge through a stated strain (at
+        /// saturation, or at the top of the pulse ladder): the drive limits
+        /// the voltage until the next edge ([`Drive::fault_status`](crate::Drive::fault_status)).
+        Stall => "stall",
     }
 }
 
 /// The fault state of a scheme's input stage.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct FaultStatus {
-    /// True while the last sample was refused (the output is the safe 0 V).
+    /// True while a fault is in effect: the last sample was refused (the
+    /// output is the safe 0 V), or the drive holds a stalled motor
+    /// ([`FaultKind::Stall`]: the output is limited).
     pub active: bool,
     /// Refused samples since construction (saturating).
     pub count: u32,
@@ -78,6 +89,8 @@ pub struct Tracker<T> {
     max_increment_rad: T,
     prev: Prev<T>,
     status: FaultStatus,
+    /// Samples since the measurement last changed.
+    quiet: u16,
 }
 
 impl<T: Real> Default for Tracker<T> {
@@ -108,6 +121,7 @@ impl<T: Real> Tracker<T> {
                 count: 0,
                 last: None,
             },
+            quiet: 0,
         }
     }
 
@@ -152,13 +166,30 @@ impl<T: Real> Tracker<T> {
     /// Starts from a known previous pair (rad), for bumpless re-initialisation.
     pub fn start_at(&mut self, reference_rad: T, measured_rad: T) {
         self.prev = Prev::Rad(reference_rad, measured_rad);
+        self.quiet = 0;
     }
 
     /// Forgets the previous sample (the next one is taken with zero
-    /// increments); the fault counter is kept.
+    /// increments) and the time since the last edge; the fault counter is
+    /// kept.
     pub fn reset(&mut self) {
         self.prev = Prev::None;
         self.status.active = false;
+        self.quiet = 0;
+    }
+
+    /// Counts one sample without an edge (`moved` false) or restarts the
+    /// count (true); returns [`Sample::samples_without_edge`]. For a caller
+    /// that forms its [`Sample`]s itself (the samples this tracker forms
+    /// count their own).
+    #[inline]
+    pub fn count_edge(&mut self, moved: bool) -> u16 {
+        self.quiet = if moved {
+            0
+        } else {
+            self.quiet.saturating_add(1)
+        };
+        self.quiet
     }
 
     /// Records a fault; the next valid sample re-synchronises.
@@ -193,17 +224,20 @@ impl<T: Real> Tracker<T> {
         if !measured_rad.is_finite_val() {
             return Err(self.fault(FaultKind::NonFiniteMeasurement));
         }
-        let (dr, dy) = match self.prev {
-            Prev::Rad(r0, y0) => (reference_rad - r0, measured_rad - y0),
-            _ => (T::ZERO, T::ZERO),
+        let (dr, dy, fresh) = match self.prev {
+            Prev::Rad(r0, y0) => (reference_rad - r0, measured_rad - y0, false),
+            _ => (T::ZERO, T::ZERO, true),
         };
         self.prev = Prev::Rad(reference_rad, measured_rad);
+        // A re-synchronisation restarts the count too (it may have moved).
+        let samples_without_edge = self.count_edge(fresh || dy != T::ZERO);
         self.accept(Sample {
             reference_rad,
             measured_rad,
             error_rad: reference_rad - measured_rad,
             reference_increment_rad: dr,
             measured_increment_rad: dy,
+            samples_without_edge,
         })
     }
 
@@ -230,12 +264,16 @@ impl<T: Real> Tracker<T> {
         let diff = |a: i32, b: i32| T::of_i32(a.wrapping_sub(b));
         // Without a previous sample, the current one stands in for it: both
         // increments are then exactly +0 (`frac` is finite).
-        let (rc0, rf0, yc0) = match self.prev {
-            Prev::Counts(rc0, rf0, yc0) => (rc0, rf0, yc0),
-            _ => (rc, reference_frac, yc),
+        let (rc0, rf0, yc0, fresh) = match self.prev {
+            Prev::Counts(rc0, rf0, yc0) => (rc0, rf0, yc0, false),
+            _ => (rc, reference_frac, yc, true),
         };
         let dr = (diff(rc, rc0) + (reference_frac - rf0)) * rad_per_count;
         let dy = diff(yc, yc0) * rad_per_count;
+        // An unchanged count is no edge: one integer compare. A
+        // re-synchronisation (start, reset, refused sample) restarts the
+        // count too: it may have moved.
+        let samples_without_edge = self.count_edge(fresh || yc != yc0);
         self.prev = Prev::Counts(rc, reference_frac, yc);
         let error_rad = (diff(rc, yc) + reference_frac) * rad_per_count;
         // Diagnostics: absolute angles modulo 2³² pulses (the reference as
@@ -247,6 +285,7 @@ impl<T: Real> Tracker<T> {
             error_rad,
             reference_increment_rad: dr,
             measured_increment_rad: dy,
+            samples_without_edge,
         })
     }
 }

@@ -64,7 +64,7 @@
 //! use sph_core::Scheme;
 //! fn main() -> sph_core::Result<()> {
 //!     let mut ctl = controller_sph::<8>()?;   // SpH<f32, 8, ()>
-//!     let mut drive = controller_drive()?;    // Eq38Drive<f32>: eq. 38 + ±12 V
+//!     let mut drive = controller_drive()?;    // Drive<f32>: eq. 38 + ±12 V
 //!     // Every 25 ms: reference in counts (whole + fraction), the encoder count.
 //!     let volts = ctl
 //!         .step_counts(2048, 0.5, 0, CONTROLLER_RAD_PER_COUNT, &mut drive)
@@ -158,7 +158,7 @@ pub use compensator::{HCoeffs, HDesign, HDiscretisation, HFilter};
 pub use config::{SmithConfig, PAPER_LAMBDA_S, PAPER_SATURATION_V, PAPER_TS_S};
 pub use controller::{Pd, PdCoeffs, PdGains};
 pub use delay::DelayLine;
-pub use drive::{Drive, DriveCoeffs, Eq38Drive, Saturation};
+pub use drive::{Drive, DriveCoeffs, Saturation};
 pub use dsmc_is::{
     DsmcIs, DsmcIsCoeffs, DsmcIsConfig, DSMC_MAX_SWITCHING_GAIN_V, DSMC_REACHING_POLE_PER_S,
 };
@@ -166,8 +166,8 @@ pub use encoder::{wrap_diff_u16, wrap_diff_u32, CountTracker, Encoder, PAPER_COU
 pub use error::{Capacity, Error, Reason, Result};
 pub use frame::FrameCoeffs;
 pub use friction::{
-    FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput, ModelDrive,
-    PULSE_MAX_MIN_V, PULSE_PERIOD_SAMPLES, PULSE_REST_SAMPLES, PULSE_STEP_V,
+    rest_samples_for, FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput,
+    PAPER_REST_SAMPLES, PULSE_MAX_MIN_V, PULSE_PERIOD_SAMPLES, PULSE_STEP_V, STALL_STRAIN_SAMPLES,
 };
 pub use friction_design::{
     friction_band_rad, kick_extent, kick_travel_rad, max_kick_v, KickDesign,

@@ -3,8 +3,7 @@
 //! written as Rust `const`s ([`rust_const`]) or as a C initialiser of
 //! `sph_sph_coeffs_t` ([`c_initialiser`], `crates/sph-capi/include/sph.h`).
 //! The target builds its controller from them with `SpH::from_coeffs` and
-//! `Eq38Drive::eq38_from_coeffs` (`Drive::from_coeffs` for the
-//! `hold-load-pulse` rule; `sph_sph_init_coeffs` in C): no `f64`, no
+//! `Drive::from_coeffs` (`sph_sph_init_coeffs` in C): no `f64`, no
 //! division, no libm there. Every number is written so that it reads back
 //! to the same `f32` bits; the design values it came from are listed in
 //! comments.
@@ -73,12 +72,13 @@ pub struct ExportDesign {
 
 impl ExportDesign {
     /// The paper's design: `SmithConfig::paper_exact()`, eq. 38 with the
-    /// `hold-load` rule, ±8.7 V (the firmware example's controller).
+    /// `hold-load-pulse` rule (SP-H's, everywhere), ±8.7 V (the firmware
+    /// example's controller).
     pub fn paper() -> Self {
         let smith = SmithConfig::paper_exact();
         ExportDesign {
             smith,
-            friction: Some(FrictionParams::paper(sph_core::InBand::HoldLoad)),
+            friction: Some(FrictionParams::paper(sph_core::InBand::HoldLoadPulse)),
             drive_limit_v: smith.output_limit_v,
             rad_per_count: sph_core::Encoder::paper().rad_per_count(),
         }
@@ -86,15 +86,11 @@ impl ExportDesign {
 
     /// SP-H as scenario `s` configures it and its drive (friction
     /// compensator and saturation, as for `sp-h`), with the scenario's
-    /// encoder. With `friction.in_band = "auto"` the record gets the
-    /// target's default rule, `hold-load` (sph-core's `InBand::default()`,
-    /// the C API's presets), not the simulator's `hold-load-pulse`: set the
-    /// rule to export another.
+    /// encoder. With `friction.in_band = "auto"` the record gets SP-H's
+    /// rule, `hold-load-pulse`, as the simulator runs it (sph-core's
+    /// `InBand::default()`, the C API's presets): set the rule to export
+    /// another.
     pub fn of_scenario(s: &crate::Scenario) -> crate::Result<Self> {
-        let mut s = s.clone();
-        if s.friction.in_band == crate::InBandChoice::Auto {
-            s.friction.in_band = crate::InBandChoice::HoldLoad;
-        }
         let drive = s.motor_drive("sp-h")?;
         Ok(ExportDesign {
             smith: s.smith_config()?,
@@ -102,16 +98,6 @@ impl ExportDesign {
             drive_limit_v: drive.saturation().limit_v(),
             rad_per_count: s.encoder()?.rad_per_count(),
         })
-    }
-
-    /// The drive type and constructor the target uses for this record:
-    /// `Eq38Drive` (eq. 38 without the `hold-load-pulse` rule's code, the
-    /// firmware's) unless that rule is chosen, which needs the full `Drive`.
-    fn drive_path(&self) -> (&'static str, &'static str) {
-        match self.friction {
-            Some(f) if f.in_band == InBand::HoldLoadPulse => ("Drive", "Drive::from_coeffs"),
-            _ => ("Eq38Drive", "Eq38Drive::eq38_from_coeffs"),
-        }
     }
 
     /// The two records, and the past inputs the predictor reads (the
@@ -152,8 +138,8 @@ impl ExportDesign {
         ];
         v.push(match self.friction {
             Some(f) => format!(
-                "drive: eq. 38 V_f^min = {} V, V_f^K = {} V, e_min = {} rad, in band: {}, kick models: {}; saturation ±{} V",
-                f.min_v, f.coulomb_v, f.band_rad, f.in_band, f.kick_model_input, self.drive_limit_v
+                "drive: eq. 38 V_f^min = {} V, V_f^K = {} V, e_min = {} rad, in band: {}, kick models: {}, held after {} samples without an edge; saturation ±{} V",
+                f.min_v, f.coulomb_v, f.band_rad, f.in_band, f.kick_model_input, f.rest_samples, self.drive_limit_v
             ),
             None => format!("drive: no friction compensator; saturation ±{} V", self.drive_limit_v),
         });
@@ -202,7 +188,7 @@ pub fn rust_const(design: &ExportDesign, prefix: &str) -> Result<String> {
     let (k, d, samples) = design.coeffs()?;
     let m = &k.frame.model;
     let lower = prefix.to_lowercase();
-    let (drive_ty, drive_new) = design.drive_path();
+    let (drive_ty, drive_new) = ("Drive", "Drive::from_coeffs");
     let mut s = String::new();
     let w = &mut s;
     // Writing into a String cannot fail.
@@ -321,6 +307,7 @@ pub fn rust_const(design: &ExportDesign, prefix: &str) -> Result<String> {
                 "        kick_model_input: sph_core::KickModelInput::{:?},",
                 f.kick_model_input
             );
+            let _ = writeln!(w, "        rest_samples: {},", f.rest_samples);
             let _ = writeln!(w, "    }}),");
         }
         None => {
@@ -397,7 +384,7 @@ pub fn c_initialiser(design: &ExportDesign, name: &str) -> Result<String> {
             return Err(Error::new("kick_model_input", Reason::OutOfRange, f64::NAN));
         }
     }
-    let rule = f.map_or(sph_core::InBand::HoldLoad, |f| f.in_band);
+    let rule = f.map_or(sph_core::InBand::HoldLoadPulse, |f| f.in_band);
     let rule_index = sph_core::InBand::ALL
         .iter()
         .position(|r| *r == rule)
@@ -510,7 +497,11 @@ pub fn c_initialiser(design: &ExportDesign, name: &str) -> Result<String> {
         "    .friction_in_band = {rule_index}, /* SPH_IN_BAND_{} */",
         rule.as_str().to_uppercase().replace('-', "_")
     );
-    let _ = writeln!(w, "    .reserved = 0,");
+    let _ = writeln!(
+        w,
+        "    .friction_rest_samples = {},",
+        f.map_or(sph_core::PAPER_REST_SAMPLES, |f| f.rest_samples)
+    );
     let _ = writeln!(w, "}};");
     Ok(s)
 }

@@ -170,7 +170,7 @@ fn run_and_export_accept_a_motor_only_file() {
         "whole: 4,".to_string(),
         "SP-H output limit ±11 V".to_string(),
         "limit_v: 12.0,".to_string(),
-        "pub fn controller_drive() -> sph_core::Result<sph_core::Eq38Drive<f32>>".to_string(),
+        "pub fn controller_drive() -> sph_core::Result<sph_core::Drive<f32>>".to_string(),
     ] {
         assert!(rust.contains(&want), "{want}\n{rust}");
     }
@@ -212,7 +212,7 @@ fn the_template_record_is_the_scenario_design() {
     let mut designed = sph_core::SpH::<f32, 8, ()>::from_coeffs(&design).unwrap();
     assert_eq!(from_record.coeffs(), design);
     let mut drive2 =
-        sph_core::Eq38Drive::<f32>::eq38_from_coeffs(&template_record::CONTROLLER_DRIVE).unwrap();
+        sph_core::Drive::<f32>::from_coeffs(&template_record::CONTROLLER_DRIVE).unwrap();
     let rpc = template_record::CONTROLLER_RAD_PER_COUNT;
     for k in 0..200i64 {
         let target = if k < 100 { 4096 } else { -512 };

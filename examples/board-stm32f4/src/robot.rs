@@ -15,8 +15,8 @@
 //! `faults.overrun_mode = "lost"` simulates.
 
 use sph_core::{
-    Actuation, BodyMove, BodyMoveCoeffs, Eq38Drive, Error, FaultStatus, Held, Mecanum, Reason,
-    Scheme, Shuttle, SpH, TrapezoidCoeffs,
+    Actuation, BodyMove, BodyMoveCoeffs, Drive, Error, FaultStatus, Held, Mecanum, Reason, Scheme,
+    Shuttle, SpH, TrapezoidCoeffs,
 };
 use sph_hal::{ChannelError, ChannelStep, CountSource, MotorChannel, MotorOutput};
 
@@ -65,7 +65,7 @@ pub const WHEELS: [&str; 4] = ["FL", "FR", "BL", "BR"];
 struct Motor<O, S: CountSource> {
     channel: MotorChannel<O, S>,
     ctl: Controller,
-    drive: Eq38Drive<f32>,
+    drive: Drive<f32>,
 }
 
 /// The last actuation of each motor's controller (what its bridge keeps
@@ -119,13 +119,13 @@ pub struct Robot<O, S: CountSource> {
     last: LastActuation,
 }
 
-/// SP-H and the drive of eq. 38 ([`sph_core::InBand::HoldLoad`], ±8.7 V)
+/// SP-H and the drive of eq. 38 ([`sph_core::InBand::HoldLoadPulse`], ±8.7 V)
 /// from the exported record, as the QEMU firmware builds them: no `f64`,
 /// no division, no libm.
-fn controller() -> sph_core::Result<(Controller, Eq38Drive<f32>)> {
+fn controller() -> sph_core::Result<(Controller, Drive<f32>)> {
     Ok((
         Controller::from_coeffs(&CONTROLLER_SPH)?,
-        Eq38Drive::eq38_from_coeffs(&CONTROLLER_DRIVE)?,
+        Drive::from_coeffs(&CONTROLLER_DRIVE)?,
     ))
 }
 
@@ -232,9 +232,11 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
     }
 
     /// Fault status of each motor's controller (refused samples: NaN or
-    /// encoder jumps).
+    /// encoder jumps; a stalled wheel, `FaultKind::Stall`, from its drive).
     pub fn faults(&self) -> [FaultStatus; 4] {
-        self.motors.each_ref().map(|m| m.ctl.fault_status())
+        self.motors
+            .each_ref()
+            .map(|m| m.drive.fault_status(m.ctl.fault_status()))
     }
 
     /// Sets every motor to its zero output.

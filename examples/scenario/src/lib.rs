@@ -7,7 +7,7 @@
 //!
 //! - **Controller**: sph-core's SP-H (`SpH<f32, 4, ()>`, exact 53.9 ms model
 //!   delay, paper tuning) followed by the friction compensator of eq. 38
-//!   ([`sph_core::InBand::HoldLoad`]) and ±8.7 V saturation, built from the
+//!   ([`sph_core::InBand::HoldLoadPulse`]) and ±8.7 V saturation, built from the
 //!   coefficient record the host exported ([`build_controller`]). The run is made twice,
 //!   through two entry points kept out of line so that their code, stack
 //!   and instruction count can be measured on the target:
@@ -40,8 +40,8 @@ pub mod four_motor;
 
 use core::fmt::{self, Write};
 use sph_core::{
-    Actuation, Actuator, ActuatorInput, DelaySplit, Encoder, Eq38Drive, Interval, MotorPhysics,
-    Real, Result, Sample, Scheme, SpH, Trapezoid,
+    Actuation, Actuator, ActuatorInput, DelaySplit, Drive, Encoder, Interval, MotorPhysics, Real,
+    Result, Sample, Scheme, SpH, Trapezoid,
 };
 
 /// Delay-line capacity of the controller, samples (`⌈0.0539/0.025⌉ = 3 ≤ 4`).
@@ -103,15 +103,24 @@ include!(concat!(env!("OUT_DIR"), "/controller_coeffs.rs"));
 
 /// Builds the firmware's controller from the exported record: SP-H
 /// ([`CONTROLLER_SPH`]) and the drive ([`CONTROLLER_DRIVE`]: eq. 38 with
-/// [`sph_core::InBand::HoldLoad`], ±8.7 V for the paper's record). No `f64`, no
+/// [`sph_core::InBand::HoldLoadPulse`], ±8.7 V for the paper's record). No `f64`, no
 /// division, no libm: `scripts/firmware` checks the minimal image's symbols.
 ///
 /// Out of line so a minimal firmware can measure the construction code.
 #[inline(never)]
-pub fn build_controller() -> Result<(Controller, Eq38Drive<f32>)> {
+pub fn build_controller() -> Result<(Controller, Drive<f32>)> {
     // `controller_sph::<DELAY_LINE>` fails the build if the record needs a
     // longer line than DELAY_LINE (CONTROLLER_DELAY_SAMPLES).
     Ok((controller_sph::<DELAY_LINE>()?, controller_drive()?))
+}
+
+/// The in-band rule of the exported drive ([`CONTROLLER_DRIVE`]), by its
+/// registry name (`"none"` without a compensator).
+pub fn in_band_name() -> &'static str {
+    match CONTROLLER_DRIVE.friction {
+        Some(f) => f.in_band.as_str(),
+        None => "none",
+    }
 }
 
 /// One encoder pulse of the paper's encoder, rad at the motor (π/2).
@@ -139,7 +148,7 @@ pub struct CountInput {
 #[inline(never)]
 pub fn controller_step(
     ctl: &mut Controller,
-    drive: &mut Eq38Drive<f32>,
+    drive: &mut Drive<f32>,
     input: &CountInput,
 ) -> Actuation<f32> {
     ctl.step_counts(
@@ -156,7 +165,7 @@ pub fn controller_step(
 #[inline(never)]
 pub fn control_law_step(
     ctl: &mut Controller,
-    drive: &mut Eq38Drive<f32>,
+    drive: &mut Drive<f32>,
     sample: &Sample<f32>,
 ) -> Actuation<f32> {
     ctl.step_sample(sample, &mut LawDrive(drive))
@@ -166,7 +175,7 @@ pub fn control_law_step(
 /// instance of SP-H's step, as a firmware with only that entry point would
 /// (with one shared instance the compiler keeps it out of line for both).
 /// Same arithmetic: every call is forwarded.
-struct LawDrive<'a>(&'a mut Eq38Drive<f32>);
+struct LawDrive<'a>(&'a mut Drive<f32>);
 
 impl Actuator<f32> for LawDrive<'_> {
     #[inline]
@@ -460,7 +469,7 @@ impl Summary {
 pub struct Scenario {
     path: Path,
     ctl: Controller,
-    drive: Eq38Drive<f32>,
+    drive: Drive<f32>,
     plant: PlantSim,
     trajectory: Trapezoid,
     ts_s: f64,
@@ -471,6 +480,8 @@ pub struct Scenario {
     k: u32,
     prev_reference_rad: f64,
     prev_counts: i32,
+    /// Samples since the count last changed (what the input stage counts).
+    samples_without_edge: u16,
     digest: Fnv64,
     sum_sq_mm: f64,
     max_abs_mm: f64,
@@ -507,6 +518,7 @@ impl Scenario {
             k: 0,
             prev_reference_rad: 0.0,
             prev_counts: 0,
+            samples_without_edge: 0,
             digest: Fnv64::new(),
             sum_sq_mm: 0.0,
             max_abs_mm: 0.0,
@@ -551,6 +563,11 @@ impl Scenario {
         let act = match self.path {
             Path::Production => controller_step(&mut self.ctl, &mut self.drive, &input),
             Path::ControlLaw => {
+                self.samples_without_edge = if counts == self.prev_counts && k > 0 {
+                    self.samples_without_edge.saturating_add(1)
+                } else {
+                    0
+                };
                 let sample = Sample {
                     reference_rad: reference_rad as f32,
                     measured_rad: measured_rad as f32,
@@ -558,6 +575,7 @@ impl Scenario {
                     reference_increment_rad: (reference_rad - self.prev_reference_rad) as f32,
                     measured_increment_rad: (counts.wrapping_sub(self.prev_counts) as f64
                         * self.rad_per_count) as f32,
+                    samples_without_edge: self.samples_without_edge,
                 };
                 self.prev_reference_rad = reference_rad;
                 self.prev_counts = counts;
@@ -618,10 +636,11 @@ pub fn run<W: Write>(w: &mut W, per_step: bool) -> core::result::Result<[Summary
         if i == 0 {
             writeln!(
                 w,
-                "sph-scenario v{REPORT_VERSION}: SP-H<f32,{DELAY_LINE}> + eq.38 HoldLoad, 1 m trapezoid, 7.08 kg, 15 deg, load {:.6} V",
+                "sph-scenario v{REPORT_VERSION}: SP-H<f32,{DELAY_LINE}> + eq.38, 1 m trapezoid, 7.08 kg, 15 deg, load {:.6} V",
                 sc.plant().load_v()
             )
             .map_err(|_| RunError::Write)?;
+            writeln!(w, "in_band: {}", in_band_name()).map_err(|_| RunError::Write)?;
         }
         while let Some(rec) = sc.next_step() {
             if per_step {

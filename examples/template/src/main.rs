@@ -65,7 +65,7 @@ const _: () = assert!(PERIOD_TICKS as f64 == coeffs::CONTROLLER_TS_S * TICK_CLOC
 #[rtic::app(device = stm32f4xx_hal::pac, peripherals = true)]
 mod app {
     use super::*;
-    use sph_core::{Eq38Drive, Scheme, SpH};
+    use sph_core::{Drive, Scheme, SpH};
     use sph_hal::{ChannelError, DriveError, MotorChannel, QuadratureCount, SignMagnitude};
     use stm32f4xx_hal::gpio::{AnyPin, Output};
     use stm32f4xx_hal::hal_02::Qei as _;
@@ -94,7 +94,7 @@ mod app {
     pub struct Motor {
         channel: MotorChannel<Bridge, Qei16>,
         sph: SpH<f32, DELAY_LINE, ()>,
-        drive: Eq38Drive<f32>,
+        drive: Drive<f32>,
     }
 
     #[shared]

@@ -1,6 +1,8 @@
 //! `sph-sim export`: SP-H as the scenario configures it and its drive
-//! (friction compensator and saturation, as for `sp-h`), as coefficients
-//! ([`sph_sim::export::ExportDesign::of_scenario`]).
+//! (friction compensator and saturation, as for `sp-h`), as coefficients.
+//! With `friction.in_band = "auto"` the record gets SP-H's rule,
+//! `hold-load-pulse`, as the simulator runs it (sph-core's
+//! `InBand::default()`, the C API's presets): set the rule to export another.
 
 use sph_sim::{Error, Result};
 
