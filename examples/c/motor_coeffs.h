@@ -44,6 +44,6 @@ static const sph_sph_coeffs_t sph_coeffs = {
     .friction_coulomb_v = 0.0f, /* V */
     .friction_band_rad = 0.0f, /* rad */
     .friction_enabled = 0,
-    .friction_in_band = 2, /* SPH_IN_BAND_HOLD_LOAD */
-    .reserved = 0,
+    .friction_in_band = 3, /* SPH_IN_BAND_HOLD_LOAD_PULSE */
+    .friction_rest_samples = 5,
 };

@@ -105,6 +105,8 @@ fn params(min_v: f64, coulomb_v: f64, band_rad: f64) -> FrictionParams {
         band_rad,
         in_band: InBand::HoldLoad,
         kick_model_input: KickModelInput::Command,
+        // Unused by hold-load (the pulse rule's rest time).
+        rest_samples: sph_core::PAPER_REST_SAMPLES,
     }
 }
 

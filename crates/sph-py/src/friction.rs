@@ -158,7 +158,10 @@ impl FrictionCompensator {
                 None => InBand::default(),
             },
             kick_model_input: KickModelInput::Command,
-        };
+            rest_samples: sph_core::PAPER_REST_SAMPLES,
+        }
+        .with_encoder(p, ts, p.rad_per_count().unwrap_or(f64::NAN))
+        .py_renamed(&[("ts_s", "ts")])?;
         Ok(FrictionCompensator {
             inner: sph_core::FrictionCompensator::new(params).py()?,
         })

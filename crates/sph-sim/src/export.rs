@@ -37,7 +37,7 @@
 use std::fmt::Write as _;
 
 use sph_core::{
-    DelaySplit, DriveCoeffs, Error, FrictionParams, InBand, Reason, Result, SmithConfig, SpH,
+    DelaySplit, DriveCoeffs, Error, FrictionParams, Reason, Result, SmithConfig, SpH,
     SpHCoeffs,
 };
 
