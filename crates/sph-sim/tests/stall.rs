@@ -42,7 +42,7 @@ fn a_blocked_wheel_stalls_gives_up_and_recovers_after_the_release() {
         "faults.stall_from_s = 5",
         "faults.stall_to_s = 25",
     ]);
-    let sat = r.scenario.motor.saturation_v;
+    let sat = r.scenario.motor.supply_v;
     let t = &r.series.time_s;
     let fl = &r.series.motors[0];
     let blocked = |k: usize| t[k] >= 5.0 && t[k] < 25.0;
@@ -143,7 +143,7 @@ fn rest_detection_for_4_16_and_1024_counts() {
             k.push(format!("friction.band_pulses = {}", f64::from(cpt) / 2.0));
             let k: Vec<&str> = k.iter().map(|s| s.as_str()).collect();
             let r = run(&k);
-            let sat = r.scenario.motor.saturation_v;
+            let sat = r.scenario.motor.supply_v;
             let rest = usize::from(
                 r.scenario
                     .friction_params("sp-h")
