@@ -21,7 +21,7 @@ v = c.step(math.pi, 0.0)
 assert abs(v - c.kp * math.pi) < 1e-12, v
 assert abs(sph.SPH.paper().k - 0.01529) < 1e-5
 try:
-    sph.Plant(-1.0, 1.0, 0.0)
+    sph.Plant(-1.0, b=1.0, delay_s=0.0)
 except ValueError as e:
     assert isinstance(e, sph.ParameterError) and e.param == "a", e
 else:
