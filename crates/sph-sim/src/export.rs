@@ -37,8 +37,7 @@
 use std::fmt::Write as _;
 
 use sph_core::{
-    DelaySplit, DriveCoeffs, Error, FrictionParams, Reason, Result, SmithConfig, SpH,
-    SpHCoeffs,
+    DelaySplit, DriveCoeffs, Error, FrictionParams, Reason, Result, SmithConfig, SpH, SpHCoeffs,
 };
 
 /// Delay-line capacity of the C API's controller as built by default
