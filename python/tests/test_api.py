@@ -223,10 +223,10 @@ def test_a_blocked_wheel_is_a_stall_fault() -> None:
     c = sph.SPH(P, friction=sph.FrictionCompensator())
     v = 0.0
     for _ in range(400):
-        v = c.step_counts(20, 0)
+        v = c.step_counts(20, 0.0, 0)
     assert c.fault_active and c.last_fault == "stall" and c.fault_count == 0
     assert abs(v) <= 0.9
-    c.step_counts(20, 1)
+    c.step_counts(20, 0.0, 1)
     assert not c.fault_active
 
 
