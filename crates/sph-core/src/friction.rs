@@ -106,7 +106,7 @@ registry! {
 /// counts).
 pub const PULSE_PERIOD_SAMPLES: u16 = 5;
 /// Growth of the pulse height per pulse that moved nothing, V.
-pub const PULSE_STEP_V: f64 = 0.15;
+pub const PULSE_STEP_V: f64 = 0.3;
 /// The pulse height grows to at most this many times `V_f^min` (9 V with the
 /// paper's 0.9 V: beyond the 8.7 V saturation).
 pub const PULSE_MAX_MIN_V: f64 = 10.0;
