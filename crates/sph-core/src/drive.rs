@@ -522,6 +522,26 @@ mod tests {
         assert!((a.applied_v - 1.8898).abs() < 1e-12);
     }
 
+    /// The pulse ladder against a blocked wheel holding `held_v` on the
+    /// paper's drive (V_f^min = 0.9 V, ±8.7 V), in the drive's arithmetic:
+    /// the index of the pulse at which the strain (a saturated pulse, and
+    /// once more a pulse at the ladder's top) reaches
+    /// STALL_STRAIN_SAMPLES, and the saturated pulses by then.
+    fn ladder_to_stall(held_v: f64) -> (usize, u32) {
+        let (mut strain, mut saturated) = (0u32, 0u32);
+        for n in 0.. {
+            let p = 0.9 + crate::PULSE_STEP_V * f64::from(n);
+            let top = p >= 9.0;
+            let sat = held_v + p.min(9.0) > 8.7;
+            strain += u32::from(top) + u32::from(sat);
+            saturated += u32::from(sat);
+            if strain >= u32::from(crate::STALL_STRAIN_SAMPLES) {
+                return (n as usize, saturated);
+            }
+        }
+        unreachable!()
+    }
+
     /// A blocked motor (no edge ever): under the pulse rule the ladder climbs
     /// to saturation and the drive stalls after STALL_STRAIN_SAMPLES
     /// saturated pulses; under hold-load the command ramps to saturation and
@@ -555,7 +575,13 @@ mod tests {
                 k += 1;
                 assert!(k < 2000, "{rule:?}");
             }
-            assert_eq!(saturated, u32::from(STALL_STRAIN_SAMPLES), "{rule:?}");
+            if rule == InBand::HoldLoadPulse {
+                // A pulse at the top of the ladder strains once more: at
+                // most STALL_STRAIN_SAMPLES saturated samples.
+                assert_eq!(saturated, ladder_to_stall(1.2).1, "{rule:?}");
+            } else {
+                assert_eq!(saturated, u32::from(STALL_STRAIN_SAMPLES), "{rule:?}");
+            }
             let f = d.fault_status(FaultStatus::default());
             assert_eq!((f.active, f.last), (true, Some(FaultKind::Stall)));
             for _ in 0..100 {
@@ -574,9 +600,9 @@ mod tests {
                 FaultStatus::default()
             );
         }
-        // Pulse rule: the first saturated pulse comes once the ladder's
-        // height reaches 8.7 − 1.2 V; the stall STALL_STRAIN_SAMPLES − 1
-        // pulse periods later.
+        // Pulse rule: pulse n comes `rest + period·n` samples after the
+        // last edge; the stall at the pulse whose strain reaches
+        // STALL_STRAIN_SAMPLES.
         let mut d =
             Drive::<f64>::new(Some(FrictionParams::paper(InBand::HoldLoadPulse)), 8.7).unwrap();
         let mut k = 0usize;
@@ -587,15 +613,11 @@ mod tests {
                 ..blocked
             });
         }
-        // The first pulse the saturation cuts, in the drive's arithmetic.
-        let n_sat = (0..)
-            .find(|&n| 1.2 + (0.9 + crate::PULSE_STEP_V * f64::from(n)) > 8.7)
-            .unwrap() as usize;
         let rest = crate::PAPER_REST_SAMPLES as usize;
         let period = crate::PULSE_PERIOD_SAMPLES as usize;
         assert_eq!(
             k,
-            rest + period * (n_sat + STALL_STRAIN_SAMPLES as usize - 1),
+            rest + period * ladder_to_stall(1.2).0,
             "samples to the stall"
         );
     }
@@ -653,14 +675,21 @@ mod tests {
         let new = run(InBand::HoldLoadPulse);
         let rest = PAPER_REST_SAMPLES as usize;
         let period = PULSE_PERIOD_SAMPLES as usize;
-        let hold = new[198][0];
-        let d_hat = new[198][1];
+        // Frozen by sample 40 (no pulse there); the pulse that stalls it
+        // (sample k is the (k+1)-th without an edge) ends the ladder.
+        let hold = new[40][0];
+        let d_hat = new[40][1];
         assert!(
             (hold + d_hat).abs() < 1e-9 && hold > 0.5 && hold < 2.0,
             "{:?}",
-            new[199]
+            new[40]
         );
-        for (k, [v, d]) in new.iter().copied().enumerate().skip(40) {
+        let stall = rest - 1 + period * ladder_to_stall(hold).0;
+        assert!(stall < 199, "the ladder stalls within the run: {stall}");
+        for [v, _] in &new[stall + 1..] {
+            assert!((v - hold.min(0.9)).abs() < 1e-9, "stalled: {v}");
+        }
+        for (k, [v, d]) in new.iter().copied().enumerate().take(stall + 1).skip(40) {
             assert!((d - d_hat).abs() < 1e-9, "k={k}: d̂ moved: {d}");
             // Sample k is the (k+1)-th without an edge.
             let pulse = (k + 1 - rest) % period == 0;
