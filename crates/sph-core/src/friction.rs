@@ -105,7 +105,8 @@ registry! {
 /// the hold: long enough for the pulse to pass the delay and show in the
 /// counts).
 pub const PULSE_PERIOD_SAMPLES: u16 = 5;
-/// Growth of the pulse height per pulse that moved nothing, V.
+/// Growth of the pulse height per pulse that moved nothing, V (0.15 V walks
+/// a wheel in too slowly for the envelope's 3 s hold: docs/envelope.md).
 pub const PULSE_STEP_V: f64 = 0.3;
 /// The pulse height grows to at most this many times `V_f^min` (9 V with the
 /// paper's 0.9 V: beyond the 8.7 V saturation).
