@@ -47,10 +47,15 @@ impl<T: Real> Saturation<T> {
         self.limit_v
     }
 
-    /// Clamps `v`; NaN becomes 0.
+    /// Clamps `v`; NaN becomes 0. Within the limit (the common case) one
+    /// compare.
     #[inline]
     pub fn apply(&self, v: T) -> T {
-        v.clamp_sym(self.limit_v)
+        if v.abs_val() <= self.limit_v {
+            v
+        } else {
+            v.clamp_sym(self.limit_v)
+        }
     }
 }
 

@@ -370,34 +370,36 @@ impl<T: Real> FrictionCompensator<T> {
     /// edge for `rest_samples` samples), the rare arms — the pulse rule, the
     /// strain count, the stall — run out of line
     /// ([`held_outside`](Self::held_outside)).
+    ///
+    /// The ladder and the strain count only at rest (`rest_samples` or more
+    /// samples without an edge), so they restart at every sample fewer than
+    /// `rest_samples` after the last edge: the same as restarting at the
+    /// edge, and no test on the common path.
     #[inline(always)]
     pub(crate) fn step(&mut self, input: ActuatorInput<T>, sat: Saturation<T>) -> Actuation<T> {
         let quiet = input.samples_without_edge;
-        if quiet == 0 {
-            // An edge: it moves. The ladder and the strain restart.
+        let c = &self.c;
+        let in_band = self.in_band(input.error_rad);
+        // `(V_c, m)`: the models see `sat(V_c) − m`.
+        let (v, m) = if quiet < c.rest_samples {
             self.pulses = 0;
             self.strain = 0;
-        }
-        let held = -input.disturbance_estimate_v;
-        let c = &self.c;
-        // `(V_c, m)`: the models see `sat(V_c) − m`.
-        let (v, m) = if self.in_band(input.error_rad) {
-            match c.in_band {
-                InBand::Zero => (T::ZERO, -input.command_v),
-                InBand::HoldLast => (self.last_v, self.last_v - input.command_v),
-                InBand::HoldLoad | InBand::HoldLoadPulse => (held, T::ZERO),
+            if in_band {
+                self.in_band_row(input)
+            } else {
+                self.eq38_row(input.command_v)
             }
-        } else if quiet >= c.rest_samples {
+        } else if in_band {
+            self.in_band_row(input)
+        } else {
             return self.held_outside(
                 input.command_v,
                 input.error_rad,
                 input.reference_increment_rad,
                 quiet,
-                held,
+                -input.disturbance_estimate_v,
                 sat.limit_v,
             );
-        } else {
-            self.eq38_row(input.command_v)
         };
         self.last_v = v;
         let vs = sat.apply(v);
@@ -408,26 +410,50 @@ impl<T: Real> FrictionCompensator<T> {
         }
     }
 
+    /// The in-band rule: `(V_c, V_c − model input)`.
+    #[inline(always)]
+    fn in_band_row(&self, input: ActuatorInput<T>) -> (T, T) {
+        match self.c.in_band {
+            InBand::Zero => (T::ZERO, -input.command_v),
+            InBand::HoldLast => (self.last_v, self.last_v - input.command_v),
+            InBand::HoldLoad | InBand::HoldLoadPulse => (-input.disturbance_estimate_v, T::ZERO),
+        }
+    }
+
     /// Eq. 38's two rows outside the band: `(V_c, V_c − model input)`.
+    /// `V_f^min·sign(V_r)` or `V_r + V_f^K·sign(V_r)`, the larger magnitude
+    /// with the sign of V_r (`V_r + V_f^K·sign(V_r)` is exactly
+    /// `sign(V_r)·(|V_r| + V_f^K)`); sign(0) = 0.
     #[inline(always)]
     fn eq38_row(&self, command_v: T) -> (T, T) {
         let c = &self.c;
-        if command_v == T::ZERO {
-            // sign(0) = 0.
-            return (T::ZERO, T::ZERO);
-        }
-        // `V_f^min·sign(V_r)` or `V_r + V_f^K·sign(V_r)`: the larger
-        // magnitude, with the sign of V_r (`V_r + V_f^K·sign(V_r)` is
-        // exactly `sign(V_r)·(|V_r| + V_f^K)`).
         let kicked = command_v.abs_val() + c.coulomb_v;
-        let kick = kicked <= c.min_v;
-        let magnitude = if kick { c.min_v } else { kicked };
+        if kicked <= c.min_v {
+            return self.kick_row(command_v);
+        }
+        // The Coulomb row (NaN: neither sign, it stays NaN).
         let v = if command_v < T::ZERO {
-            -magnitude
+            -kicked
+        } else if command_v == T::ZERO {
+            return (T::ZERO, T::ZERO);
         } else {
-            magnitude
+            kicked
         };
-        if kick && c.kick_model_input == KickModelInput::Plant {
+        (v, v - command_v)
+    }
+
+    /// The minimum-kick row, `|V_r| + V_f^K ≤ V_f^min`.
+    #[inline(always)]
+    fn kick_row(&self, command_v: T) -> (T, T) {
+        let c = &self.c;
+        let v = if command_v < T::ZERO {
+            -c.min_v
+        } else if command_v == T::ZERO {
+            return (T::ZERO, T::ZERO);
+        } else {
+            c.min_v
+        };
+        if c.kick_model_input == KickModelInput::Plant {
             // The models see `V_c − V_f^K·sign(V_c)`.
             return (v, c.coulomb_v * v.signum0());
         }

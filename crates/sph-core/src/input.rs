@@ -89,8 +89,11 @@ pub struct Tracker<T> {
     max_increment_rad: T,
     prev: Prev<T>,
     status: FaultStatus,
-    /// Samples since the measurement last changed.
-    quiet: u16,
+    /// What the next sample reports as its samples without an edge if its
+    /// measurement has not changed: one more than this sample's, saturating
+    /// (0 after a re-synchronisation of the count-based path, which then
+    /// reports 0 whatever the measurement).
+    next_quiet: u16,
 }
 
 impl<T: Real> Default for Tracker<T> {
@@ -121,7 +124,7 @@ impl<T: Real> Tracker<T> {
                 count: 0,
                 last: None,
             },
-            quiet: 0,
+            next_quiet: 1,
         }
     }
 
@@ -166,7 +169,7 @@ impl<T: Real> Tracker<T> {
     /// Starts from a known previous pair (rad), for bumpless re-initialisation.
     pub fn start_at(&mut self, reference_rad: T, measured_rad: T) {
         self.prev = Prev::Rad(reference_rad, measured_rad);
-        self.quiet = 0;
+        self.next_quiet = 1;
     }
 
     /// Forgets the previous sample (the next one is taken with zero
@@ -175,7 +178,7 @@ impl<T: Real> Tracker<T> {
     pub fn reset(&mut self) {
         self.prev = Prev::None;
         self.status.active = false;
-        self.quiet = 0;
+        self.next_quiet = 1;
     }
 
     /// Counts one sample without an edge (`moved` false) or restarts the
@@ -184,12 +187,9 @@ impl<T: Real> Tracker<T> {
     /// count their own).
     #[inline]
     pub fn count_edge(&mut self, moved: bool) -> u16 {
-        self.quiet = if moved {
-            0
-        } else {
-            self.quiet.saturating_add(1)
-        };
-        self.quiet
+        let quiet = if moved { 0 } else { self.next_quiet };
+        self.next_quiet = quiet.saturating_add(1);
+        quiet
     }
 
     /// Records a fault; the next valid sample re-synchronises.
@@ -262,24 +262,34 @@ impl<T: Real> Tracker<T> {
         // on the paper's robot), and cheap on a 32-bit MCU.
         let (rc, yc) = (reference_counts as i32, measured_counts as i32);
         let diff = |a: i32, b: i32| T::of_i32(a.wrapping_sub(b));
-        // Without a previous sample, the current one stands in for it: both
-        // increments are then exactly +0 (`frac` is finite).
-        let (rc0, rf0, yc0, fresh) = match self.prev {
-            Prev::Counts(rc0, rf0, yc0) => (rc0, rf0, yc0, false),
-            _ => (rc, reference_frac, yc, true),
+        // Without a previous sample (a re-synchronisation: start, reset, a
+        // refused sample), the current one stands in for it: both
+        // increments are then exactly +0 (`frac` is finite), the count of
+        // samples without an edge restarts (the motor may have moved) and
+        // the fault ends.
+        let (rc0, rf0, yc0, next_quiet) = match self.prev {
+            Prev::Counts(rc0, rf0, yc0) => (rc0, rf0, yc0, self.next_quiet),
+            _ => {
+                self.status.active = false;
+                (rc, reference_frac, yc, 0)
+            }
         };
         let dr = (diff(rc, rc0) + (reference_frac - rf0)) * rad_per_count;
         let dy = diff(yc, yc0) * rad_per_count;
-        // An unchanged count is no edge: one integer compare. A
-        // re-synchronisation (start, reset, refused sample) restarts the
-        // count too: it may have moved.
-        let samples_without_edge = self.count_edge(fresh || yc != yc0);
+        // An unchanged count is no edge: one integer compare.
+        let samples_without_edge = if yc != yc0 { 0 } else { next_quiet };
+        self.next_quiet = samples_without_edge.saturating_add(1);
         self.prev = Prev::Counts(rc, reference_frac, yc);
         let error_rad = (diff(rc, yc) + reference_frac) * rad_per_count;
         // Diagnostics: absolute angles modulo 2³² pulses (the reference as
         // the measurement plus the exact error, one addition).
         let measured_rad = T::of_i32(yc) * rad_per_count;
-        self.accept(Sample {
+        if dy.abs_val() > self.max_increment_rad {
+            return Err(self.fault(FaultKind::EncoderJump));
+        }
+        // No fault is active here: a fault forgets the previous sample, and
+        // the sample after it re-synchronises (above).
+        Ok(Sample {
             reference_rad: measured_rad + error_rad,
             measured_rad,
             error_rad,
