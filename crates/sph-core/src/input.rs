@@ -192,7 +192,10 @@ impl<T: Real> Tracker<T> {
         quiet
     }
 
-    /// Records a fault; the next valid sample re-synchronises.
+    /// Records a fault; the next valid sample re-synchronises. Out of line:
+    /// the steps keep no register for it.
+    #[cold]
+    #[inline(never)]
     pub fn fault(&mut self, kind: FaultKind) -> FaultKind {
         self.status.active = true;
         self.status.count = self.status.count.saturating_add(1);
@@ -271,6 +274,7 @@ impl<T: Real> Tracker<T> {
             Prev::Counts(rc0, rf0, yc0) => (rc0, rf0, yc0, self.next_quiet),
             _ => {
                 self.status.active = false;
+                self.prev = Prev::Counts(rc, reference_frac, yc);
                 (rc, reference_frac, yc, 0)
             }
         };
@@ -278,8 +282,10 @@ impl<T: Real> Tracker<T> {
         let dy = diff(yc, yc0) * rad_per_count;
         // An unchanged count is no edge: one integer compare.
         let samples_without_edge = if yc != yc0 { 0 } else { next_quiet };
-        self.next_quiet = samples_without_edge.saturating_add(1);
-        self.prev = Prev::Counts(rc, reference_frac, yc);
+        self.next_quiet = (u32::from(samples_without_edge) + 1).min(0xffff) as u16;
+        if let Prev::Counts(rc0, rf0, yc0) = &mut self.prev {
+            (*rc0, *rf0, *yc0) = (rc, reference_frac, yc);
+        }
         let error_rad = (diff(rc, yc) + reference_frac) * rad_per_count;
         // Diagnostics: absolute angles modulo 2³² pulses (the reference as
         // the measurement plus the exact error, one addition).
