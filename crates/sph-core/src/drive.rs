@@ -23,6 +23,7 @@ use crate::real::Real;
 
 /// Symmetric saturation `±limit_v`.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Saturation<T> {
     pub(crate) limit_v: T,
 }
@@ -74,6 +75,7 @@ impl<T: Real> Actuator<T> for Saturation<T> {
 
 /// Run-time coefficients of a [`Drive`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct DriveCoeffs<T> {
     /// The compensator, if any.
     pub friction: Option<FrictionCoeffs<T>>,
@@ -108,6 +110,7 @@ impl<T: Real> DriveCoeffs<T> {
 /// stall — out of line, so the common path costs the firmware what eq. 38
 /// alone does (docs/firmware.md).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Drive<T> {
     friction: Option<FrictionCompensator<T>>,
     saturation: Saturation<T>,

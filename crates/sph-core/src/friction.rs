@@ -185,6 +185,7 @@ pub fn rest_samples_for(
 
 /// Friction compensator parameters (eq. 38).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct FrictionParams {
     /// Minimum kick `V_f^min`, V (paper: 0.9).
     pub min_v: f64,
@@ -227,6 +228,7 @@ impl FrictionParams {
 
 /// Run-time coefficients of the friction compensator (eq. 38).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct FrictionCoeffs<T> {
     /// Minimum kick `V_f^min`, V (≥ 0).
     pub min_v: T,
@@ -274,6 +276,7 @@ impl<T: Real> FrictionCoeffs<T> {
 
 /// The friction compensator of eq. 38.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct FrictionCompensator<T> {
     c: FrictionCoeffs<T>,
     last_v: T,

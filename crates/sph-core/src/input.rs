@@ -14,6 +14,7 @@ use crate::registry::registry;
 /// however far the robot has driven; `reference_rad`/`measured_rad` are kept
 /// for diagnostics only.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Sample<T> {
     /// Reference θ*, rad (diagnostic).
     pub reference_rad: T,
@@ -52,6 +53,7 @@ registry! {
 
 /// The fault state of a scheme's input stage.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct FaultStatus {
     /// True while a fault is in effect: the last sample was refused (the
     /// output is the safe 0 V), or the drive holds a stalled motor
@@ -65,6 +67,7 @@ pub struct FaultStatus {
 
 /// The previous sample the next increments are taken from.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 enum Prev<T> {
     /// None (start, reset or a refused sample): the next sample is taken
     /// with zero increments, a re-synchronisation.
@@ -85,6 +88,7 @@ enum Prev<T> {
 /// zero increments (a re-synchronisation), so the output resumes without a
 /// bump.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Tracker<T> {
     max_increment_rad: T,
     prev: Prev<T>,
