@@ -124,7 +124,7 @@ def sph_simulate_linear(
     fn = getattr(sph, "simulate_linear", None)
     if fn is None:
         return None
-    ctl = sph.SPH(sph.Plant(p.a, p.b, p.delay_s), ts=p.ts, output_limit_v=1e9)
+    ctl = sph.SPH(sph.Plant(p.a, b=p.b, delay_s=p.delay_s), ts=p.ts, output_limit_v=1e9)
     n = p.samples - 1  # simulate_linear returns k = 0 .. round(T/Ts) − 1
 
     def run() -> Tuple[np.ndarray, np.ndarray]:
@@ -209,7 +209,7 @@ def controller_rows(p: fig5.Fig5, sph, n: int, rounds: int) -> List[Tuple[str, f
     rl, yl = r.tolist(), y.tolist()
 
     def new_sph():
-        return sph.SPH(sph.Plant(p.a, p.b, p.delay_s), ts=p.ts, output_limit_v=1e9)
+        return sph.SPH(sph.Plant(p.a, b=p.b, delay_s=p.delay_s), ts=p.ts, output_limit_v=1e9)
 
     def sph_step() -> np.ndarray:
         step = new_sph().step

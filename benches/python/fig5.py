@@ -177,7 +177,7 @@ def sph_step_loop(p: Fig5, sph) -> Tuple[np.ndarray, np.ndarray]:
     closing the loop on the same exact-ZOH plant as `numpy_loop` (scalar
     arithmetic, no numpy in the loop)."""
     _, r, d = p.inputs()
-    ctl = sph.SPH(sph.Plant(p.a, p.b, p.delay_s))
+    ctl = sph.SPH(sph.Plant(p.a, b=p.b, delay_s=p.delay_s))
     (p11, p12), (_, p22) = p.zoh()[0].tolist()
     g1, g2 = p.zoh()[1].tolist()
     n, nd = p.samples, p.delay_samples
