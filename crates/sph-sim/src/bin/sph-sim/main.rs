@@ -193,6 +193,36 @@ pub(crate) fn progress(total: usize) -> Option<ProgressBar> {
     Some(pb)
 }
 
+/// Runs each (scenario, scheme) job in turn, with a progress bar for a
+/// person watching.
+pub(crate) fn simulate_each(jobs: Vec<(Scenario, String)>) -> Result<Vec<RunResult>> {
+    let pb = progress(jobs.len());
+    let mut runs = Vec::with_capacity(jobs.len());
+    for (sc, scheme) in &jobs {
+        if let Some(pb) = &pb {
+            pb.set_message(scheme.clone());
+        }
+        runs.push(sph_sim::simulate(sc, Some(scheme))?);
+        if let Some(pb) = &pb {
+            pb.inc(1);
+        }
+    }
+    if let Some(pb) = pb {
+        pb.finish_and_clear();
+    }
+    Ok(runs)
+}
+
+/// Where a comparison writes its log: `--out`, else `NAME.mcap` of the
+/// scenario; none with `--no-log`.
+pub(crate) fn log_path(no_log: bool, out: Option<PathBuf>, s: &Scenario) -> Option<PathBuf> {
+    if no_log {
+        None
+    } else {
+        Some(out.unwrap_or_else(|| PathBuf::from(format!("{}.mcap", s.name))))
+    }
+}
+
 /// One row of `compare`: a scheme and the in-band rule it runs with
 /// (`None`: the scenario's `friction.in_band`).
 type CompareRow = (&'static str, Option<InBandChoice>);
@@ -230,33 +260,18 @@ fn compare(o: &mut String, a: CompareArgs) -> Result<()> {
     if let Some(t) = a.tuning {
         return tuned::compare_tuned(o, &s, &a, t);
     }
-    let rows = compare_rows(&s, &a.schemes);
-    let pb = progress(rows.len());
-    let mut runs: Vec<RunResult> = Vec::new();
-    for (name, rule) in &rows {
-        if let Some(pb) = &pb {
-            pb.set_message(name.clone());
-        }
-        let mut sc = s.clone();
-        if let Some(r) = rule {
-            sc.friction.in_band = *r;
-        }
-        runs.push(sph_sim::simulate(&sc, Some(name))?);
-        if let Some(pb) = &pb {
-            pb.inc(1);
-        }
-    }
-    if let Some(pb) = pb {
-        pb.finish_and_clear();
-    }
-    let out = if a.no_log {
-        None
-    } else {
-        Some(
-            a.out
-                .unwrap_or_else(|| PathBuf::from(format!("{}.mcap", s.name))),
-        )
-    };
+    let jobs = compare_rows(&s, &a.schemes)
+        .into_iter()
+        .map(|(name, rule)| {
+            let mut sc = s.clone();
+            if let Some(r) = rule {
+                sc.friction.in_band = r;
+            }
+            (sc, name)
+        })
+        .collect();
+    let runs = simulate_each(jobs)?;
+    let out = log_path(a.no_log, a.out, &s);
     // The log's topics are per scheme: the first run of each scheme is logged.
     let mut logged: Vec<&RunResult> = Vec::new();
     for r in &runs {

@@ -4,7 +4,6 @@
 //! RMS of the command's sample-to-sample change beside SSE and RMSE.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 use sph_sim::linear::PAPER_SCHEMES;
 use sph_sim::robustness::{tuned_designs, Tuning, DEFAULT_INERTIA_FACTOR};
@@ -12,7 +11,7 @@ use sph_sim::{Error, InBandChoice, Metrics, Result, RunResult, Scenario};
 
 use crate::args::{CompareArgs, TuningArg};
 use crate::present::{print_header, print_table};
-use crate::{json_out, progress};
+use crate::{json_out, log_path, simulate_each};
 
 /// The schemes `--tuning` runs without `--schemes`.
 pub(crate) const TUNED_SCHEMES: [&str; 5] = ["sp-pid", "sp-h", "sp-f", "sp-impact", "dsmc-is"];
@@ -105,13 +104,9 @@ pub(crate) fn compare_tuned(
     } else {
         s.friction.in_band
     };
-    let pb = progress(designs.len());
-    let mut runs: Vec<RunResult> = Vec::with_capacity(designs.len());
+    let mut jobs = Vec::with_capacity(designs.len());
     let mut used: Vec<Option<f64>> = Vec::with_capacity(designs.len());
     for d in &designs {
-        if let Some(pb) = &pb {
-            pb.set_message(d.scheme.clone());
-        }
         let mut sc = s.clone();
         sc.friction.in_band = rule;
         // SP-F's T_f and SP-IMPACT's T0 are the design's λ (as
@@ -129,23 +124,10 @@ pub(crate) fn compare_tuned(
             _ => None,
         };
         used.push(run_value);
-        runs.push(sph_sim::simulate(&sc, Some(&d.scheme))?);
-        if let Some(pb) = &pb {
-            pb.inc(1);
-        }
+        jobs.push((sc, d.scheme.clone()));
     }
-    if let Some(pb) = pb {
-        pb.finish_and_clear();
-    }
-    let out = if a.no_log {
-        None
-    } else {
-        Some(
-            a.out
-                .clone()
-                .unwrap_or_else(|| PathBuf::from(format!("{}.mcap", s.name))),
-        )
-    };
+    let runs = simulate_each(jobs)?;
+    let out = log_path(a.no_log, a.out.clone(), s);
     if let Some(p) = &out {
         let refs: Vec<&RunResult> = runs.iter().collect();
         sph_sim::log::write_log(p, &refs)?;
