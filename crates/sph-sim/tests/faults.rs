@@ -249,14 +249,7 @@ fn bad_fault_values_name_the_key_on_one_line_and_exit_2() {
         ("faults.extra_delay_s=0.99", "faults.extra_delay_s"),
         ("faults.jitter_s=0.001", "faults.jitter_s"),
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-            .args(["run", "paper", "--set", set])
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{set}: {err}");
-        assert_eq!(err.lines().count(), 1, "{set}: {err}");
-        assert!(err.contains(key), "{set}: {err}");
+        refused_naming(set, key);
     }
     // A stall ending before it starts names its end.
     let e = Scenario::paper()
@@ -504,14 +497,7 @@ fn bad_values_of_the_new_keys_name_the_key() {
             "faults.encoder_extra_rate",
         ),
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-            .args(["run", "paper", "--set", set])
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{set}: {err}");
-        assert_eq!(err.lines().count(), 1, "{set}: {err}");
-        assert!(err.contains(key), "{set}: {err}");
+        refused_naming(set, key);
     }
     // Lost and doubled are exclusive fates of one edge: their rates sum to
     // at most 1, and the excess is the extra rate's.
@@ -522,4 +508,16 @@ fn bad_values_of_the_new_keys_name_the_key() {
         ])
         .unwrap_err();
     assert_eq!(e.key_name(), Some("faults.encoder_extra_rate"), "{e}");
+}
+
+/// `sph-sim run paper --set SET` exits 2 with one line naming `key`.
+fn refused_naming(set: &str, key: &str) {
+    let out = Command::new(env!("CARGO_BIN_EXE_sph-sim"))
+        .args(["run", "paper", "--set", set])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{set}: {err}");
+    assert_eq!(err.lines().count(), 1, "{set}: {err}");
+    assert!(err.contains(key), "{set}: {err}");
 }
