@@ -126,7 +126,7 @@ pub mod fault {
     pub const STALL: i32 = 5;
 }
 
-// The C values are the registries' indices (see `index_of`).
+// The C values are the registries' indices (`index()`).
 const _: () = {
     use HDiscretisation as H;
     assert!(matches!(H::ALL[h_method::TUSTIN as usize], H::Tustin));
@@ -196,9 +196,7 @@ impl From<FaultStatus> for FaultC {
             active: i32::from(f.active),
             count: f.count,
             // SPH_FAULT_* = 1 + the kind's index in FaultKind::ALL.
-            last: f
-                .last
-                .map_or(fault::NONE, |k| 1 + index_of(&FaultKind::ALL, k)),
+            last: f.last.map_or(fault::NONE, |k| 1 + k.index() as i32),
             reserved: 0,
         }
     }
@@ -278,9 +276,9 @@ impl Config {
             friction_min_v: f.min_v,
             friction_coulomb_v: f.coulomb_v,
             friction_band_rad: f.band_rad,
-            h_method: index_of(&HDiscretisation::ALL, c.h_method),
+            h_method: c.h_method.index() as i32,
             friction_enabled: i32::from(friction.is_some()),
-            friction_in_band: index_of(&InBand::ALL, f.in_band),
+            friction_in_band: f.in_band.index() as i32,
             reserved: 0,
         }
     }
@@ -415,7 +413,7 @@ impl CoeffsC {
             friction_coulomb_v: f.coulomb_v,
             friction_band_rad: f.band_rad,
             friction_enabled: i32::from(drive.friction.is_some()),
-            friction_in_band: index_of(&InBand::ALL, f.in_band),
+            friction_in_band: f.in_band.index() as i32,
             friction_rest_samples: i32::from(f.rest_samples),
         }
     }
@@ -707,13 +705,6 @@ pub fn error_code(e: &Error) -> i32 {
         Reason::UnknownName => code::BAD_ENUM,
         _ => code::OUT_OF_RANGE,
     }
-}
-
-/// The C value of a registry entry: its index in the registry's `ALL`
-/// (the `SPH_H_*`, `SPH_IN_BAND_*` and, minus one, `SPH_FAULT_*` values
-/// follow that order: checked below).
-fn index_of<E: PartialEq + Copy>(all: &[E], e: E) -> i32 {
-    all.iter().position(|x| *x == e).map_or(-1, |i| i as i32)
 }
 
 /// The registry entry of C value `c`, or [`code::BAD_ENUM`].

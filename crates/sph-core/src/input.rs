@@ -315,6 +315,16 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_registry_index_is_the_position_in_all() {
+        for (i, k) in FaultKind::ALL.iter().enumerate() {
+            assert_eq!(k.index(), i, "{k}");
+        }
+        for (i, r) in crate::InBand::ALL.iter().enumerate() {
+            assert_eq!(r.index(), i, "{r}");
+        }
+    }
+
+    #[test]
     fn fault_names_round_trip() {
         for k in FaultKind::ALL {
             assert_eq!(k.as_str().parse::<FaultKind>(), Ok(k));

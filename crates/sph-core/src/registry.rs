@@ -29,6 +29,12 @@ macro_rules! registry {
             /// Every name, in the order of [`Self::ALL`].
             pub const NAMES: [&'static str; [$($text),+].len()] = [$($text),+];
 
+            /// The position in [`Self::ALL`] (the C API's and the log's
+            /// codes are built on it).
+            pub const fn index(self) -> usize {
+                self as usize
+            }
+
             /// The name, as the CLI, the logs and Python spell it.
             pub const fn as_str(self) -> &'static str {
                 match self {

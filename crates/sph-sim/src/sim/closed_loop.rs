@@ -49,7 +49,7 @@ fn reference_counts(reference_rad: f64, rad_per_count: f64) -> (i64, f64) {
 /// `SPH_FAULT_*` code (1 + the kind's index in [`FaultKind::ALL`]).
 fn fault_code(f: sph_core::FaultStatus) -> u8 {
     match f.last {
-        Some(k) if f.active => 1 + FaultKind::ALL.iter().position(|x| *x == k).unwrap_or(0) as u8,
+        Some(k) if f.active => 1 + k.index() as u8,
         _ => 0,
     }
 }
