@@ -191,6 +191,15 @@ impl From<ArgError> for PyErr {
 /// Core parameter names that Python spells differently everywhere.
 const RENAMES: [(&str, &str); 3] = [("ts_s", "ts"), ("tf_s", "tf"), ("lambda_s", "lam")];
 
+/// A core parameter's name as Python spells it ([`RENAMES`]; most are the
+/// same).
+pub(crate) fn python_name(core: &str) -> &str {
+    RENAMES
+        .iter()
+        .find(|(c, _)| *c == core)
+        .map_or(core, |(_, p)| *p)
+}
+
 /// The refusal of a core parameter, with extra `(core name, Python name)`
 /// renames before the ones every binding shares.
 pub(crate) fn core_arg_err(e: sph_core::Error, renames: &[(&str, &str)]) -> ArgError {

@@ -389,10 +389,10 @@ pub fn tuned_designs<'py>(
             robustness::tuned_designs(&refs, &cfg, tuning, inertia_factor)
         })
         .py()?;
-    // The free parameter as the constructor's keyword: SP-H's λ is `lam`.
+    // The free parameter as the constructor's keyword (SP-H's λ is `lam`).
     for d in &mut designs {
-        if d.free_parameter.as_deref() == Some("lambda_s") {
-            d.free_parameter = Some("lam".to_string());
+        if let Some(p) = &mut d.free_parameter {
+            *p = crate::error::python_name(p).to_string();
         }
     }
     crate::sim::to_py(py, &designs)
