@@ -5,7 +5,7 @@
 //! The run is timed with the default plant integrator (exponential, exact
 //! between events) and, beside it, with the RK4 reference at the step the
 //! simulator used before (`Ts/50`). Also the Fig. 5 linear loop
-//! (`sph_sim::linear::simulate_linear`, what `sph.simulate_linear` runs)
+//! (`sph_design::linear::simulate_linear`, what `sph.simulate_linear` runs)
 //! with the default metrics grid (25 points per sample) and without it.
 //! And the Monte Carlo sweep of `benches/python/bench.py` (`sph.sweep`'s
 //! engine: slope 0–15°, payload 0–3 kg, ±10 % motors, ±5 ms delays, SP-H),
@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use sph_sim::linear::{simulate_linear, LinearConfig};
+use sph_design::linear::{simulate_linear, LinearConfig};
 use sph_sim::sweep::{Range, SweepSpec};
 use sph_sim::{run, IntegratorChoice, Scenario};
 

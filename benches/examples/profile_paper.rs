@@ -12,12 +12,12 @@ fn main() {
     let n: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(10);
     let log = args.next().map(std::path::PathBuf::from);
     if log.as_deref() == Some(std::path::Path::new("linear")) {
-        let mut cfg = sph_sim::linear::LinearConfig::fig5();
+        let mut cfg = sph_design::linear::LinearConfig::fig5();
         cfg.substeps = 1;
         let t0 = Instant::now();
         let mut sse = 0.0;
         for _ in 0..n {
-            sse += sph_sim::linear::simulate_linear("sp-h", &cfg)
+            sse += sph_design::linear::simulate_linear("sp-h", &cfg)
                 .expect("fig5")
                 .metrics
                 .sse_rad;

@@ -37,15 +37,47 @@ use sph_core::{
     PdCoeffs, PdGains, Plant, Reason, Sample, Scheme, Signals, SmithConfig, SpH, SpHCoeffs,
 };
 
-/// Delay-line capacity of the C API's controller, samples
-/// (`sph_capacity()`): 16, or 32 / 64 with the `delay-line-32` /
-/// `delay-line-64` feature.
+/// One delay-line capacity the C API can be built with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DelayLineBuild {
+    /// Samples the controller's delay line holds in this build.
+    pub samples: usize,
+    /// The cargo feature that selects it (`None`: the default build).
+    pub feature: Option<&'static str>,
+}
+
+/// Every delay-line capacity the C API can be built with, smallest first:
+/// the default build, then one per `delay-line-*` feature.
+pub const DELAY_LINE_BUILDS: [DelayLineBuild; 3] = [
+    DelayLineBuild {
+        samples: 16,
+        feature: None,
+    },
+    DelayLineBuild {
+        samples: 32,
+        feature: Some("delay-line-32"),
+    },
+    DelayLineBuild {
+        samples: 64,
+        feature: Some("delay-line-64"),
+    },
+];
+
+/// Delay-line capacity of the default build (no `delay-line-*` feature), samples.
+pub const DEFAULT_DELAY_LINE: usize = DELAY_LINE_BUILDS[0].samples;
+
+/// The largest delay-line capacity any build has (`delay-line-64`), samples.
+pub const MAX_DELAY_LINE: usize = DELAY_LINE_BUILDS[DELAY_LINE_BUILDS.len() - 1].samples;
+
+/// Delay-line capacity of this build of the C API's controller, samples
+/// (`sph_capacity()`): [`DEFAULT_DELAY_LINE`], or that of the largest
+/// enabled `delay-line-*` feature ([`DELAY_LINE_BUILDS`]).
 pub const DELAY_LINE: usize = if cfg!(feature = "delay-line-64") {
-    64
+    DELAY_LINE_BUILDS[2].samples
 } else if cfg!(feature = "delay-line-32") {
-    32
+    DELAY_LINE_BUILDS[1].samples
 } else {
-    16
+    DEFAULT_DELAY_LINE
 };
 
 /// Size of the opaque C state `sph_sph_t`, bytes (`SPH_STATE_SIZE`).
@@ -474,6 +506,94 @@ impl CoeffsC {
         Ok(Self::from_core(&sph.coeffs(), &drive))
     }
 }
+
+/// The value of one field of `sph_sph_coeffs_t`, typed as the C field.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CoeffValue {
+    /// A `float` field.
+    F32(f32),
+    /// A `uint32_t` field.
+    U32(u32),
+    /// An `int32_t` field.
+    I32(i32),
+}
+
+impl From<f32> for CoeffValue {
+    fn from(x: f32) -> Self {
+        CoeffValue::F32(x)
+    }
+}
+
+impl From<u32> for CoeffValue {
+    fn from(x: u32) -> Self {
+        CoeffValue::U32(x)
+    }
+}
+
+impl From<i32> for CoeffValue {
+    fn from(x: i32) -> Self {
+        CoeffValue::I32(x)
+    }
+}
+
+/// The field list of [`CoeffsC`], written once: the names
+/// ([`COEFFS_FIELDS`]), the values by name ([`CoeffsC::fields`]), and a
+/// build-time proof that the list is the whole struct in declaration order
+/// (every field is 4 bytes: field `i` at byte `4·i`, nothing after the last).
+macro_rules! coeffs_fields {
+    ($($field:ident),* $(,)?) => {
+        /// The fields of `sph_sph_coeffs_t` ([`CoeffsC`]), in declaration
+        /// order: the designators of a C initialiser.
+        pub const COEFFS_FIELDS: [&str; COEFFS_FIELD_COUNT] = [$(stringify!($field)),*];
+
+        impl CoeffsC {
+            /// Every field with its value, in [`COEFFS_FIELDS`] order.
+            pub fn fields(&self) -> [(&'static str, CoeffValue); COEFFS_FIELD_COUNT] {
+                [$((stringify!($field), CoeffValue::from(self.$field))),*]
+            }
+        }
+
+        const _: () = {
+            let offsets = [$(core::mem::offset_of!(CoeffsC, $field)),*];
+            let mut i = 0;
+            while i < offsets.len() {
+                assert!(offsets[i] == 4 * i);
+                i += 1;
+            }
+            assert!(size_of::<CoeffsC>() == 4 * offsets.len());
+        };
+    };
+}
+
+/// Fields of `sph_sph_coeffs_t`.
+pub const COEFFS_FIELD_COUNT: usize = 24;
+
+coeffs_fields!(
+    phi12,
+    phi22,
+    g_th,
+    g_om,
+    ga_th,
+    ga_om,
+    gb_th,
+    gb_om,
+    delay_whole,
+    output_limit_v,
+    max_increment_rad,
+    kp,
+    pd_a,
+    pd_b,
+    h_a,
+    h_b,
+    d_scale,
+    drive_limit_v,
+    friction_min_v,
+    friction_coulomb_v,
+    friction_band_rad,
+    friction_enabled,
+    friction_in_band,
+    friction_rest_samples,
+);
 
 /// One sample's inputs (`sph_sample_t`), motor-shaft radians; see
 /// [`sph_core::Sample`]. Increments let firmware feed exact encoder

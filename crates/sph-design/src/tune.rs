@@ -1,6 +1,8 @@
-//! From a logged run to a tuned SP-H: identify every motor of an sph MCAP
-//! log ([`identify_run`]), then write a controller configuration
-//! ([`Identified::config_toml`]) that scenario files accept.
+//! From identified motors to a tuned SP-H: identify every motor of a
+//! record ([`identify_motors`], one thread per motor), take their mean
+//! ([`Identified::new`]), then write a controller configuration
+//! ([`Identified::config_toml`]) that scenario files accept. sph-sim reads
+//! the records from its MCAP logs (`sph_sim::design::identify_log`).
 //!
 //! The configuration is a partial scenario (TOML): a `[model]` section with
 //! `source = "identified"` and the identified A0, B0, L0 (the mean of the
@@ -15,13 +17,37 @@
 use std::fmt::Write as _;
 
 use serde::Serialize;
-use sph_core::{Encoder, Plant, SmithConfig};
+use sph_core::{Plant, SmithConfig};
 
-use crate::error::{Error, Result};
 use crate::identify::{identify, MotorIdentification};
-use crate::log::{Log, LoggedRun};
-use crate::names::WHEEL_NAMES;
-use crate::series::Series;
+
+/// What went wrong in identifying a set of motors or tuning for a model.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum TuneError {
+    /// A motor's record could not be identified.
+    #[error("identify {motor}: {reason}")]
+    Identify {
+        /// The motor's name.
+        motor: String,
+        /// Why.
+        reason: String,
+    },
+    /// sph-core refused the model or the controller built on it.
+    #[error("{context}: {source}")]
+    Core {
+        /// What was being built: `model` or `controller`.
+        context: &'static str,
+        /// The refusal, naming sph-core's parameter.
+        source: sph_core::Error,
+    },
+}
+
+/// Result alias of the tuning functions.
+pub type Result<T> = core::result::Result<T, TuneError>;
+
+fn core_err(context: &'static str) -> impl Fn(sph_core::Error) -> TuneError {
+    move |source| TuneError::Core { context, source }
+}
 
 /// Margin of the friction compensator's minimum kick `V_f^min` above the
 /// identified stiction voltage, V (the paper: 0.85 V → 0.9 V).
@@ -65,84 +91,61 @@ pub struct MeanIdentification {
     pub coulomb_v: f64,
 }
 
-/// Identifies the four motors of `series` (applied voltage and measured
-/// angle), encoder pulse `pulse_rad`, one thread per motor. An error names
-/// the (first failing) motor.
-pub fn identify_series(series: &Series, pulse_rad: f64) -> Result<Vec<NamedIdentification>> {
-    series.check()?;
+/// One motor's record: the applied voltage and the measured angle at the
+/// record's sample times.
+#[derive(Debug, Clone, Copy)]
+pub struct MotorRecord<'a> {
+    /// Motor name (`fl`, `fr`, `bl`, `br` for the robot).
+    pub motor: &'a str,
+    /// Applied voltage, V (held constant between samples).
+    pub voltage_v: &'a [f64],
+    /// Encoder angle, rad (motor shaft, quantised to the pulse).
+    pub angle_rad: &'a [f64],
+}
+
+/// Identifies every motor of `motors` over the common sample times
+/// `time_s` (s, increasing), encoder pulse `pulse_rad` (rad), one thread
+/// per motor, in order. An error names the first failing motor.
+pub fn identify_motors(
+    time_s: &[f64],
+    motors: &[MotorRecord<'_>],
+    pulse_rad: f64,
+) -> Result<Vec<NamedIdentification>> {
     let results: Vec<_> = std::thread::scope(|scope| {
-        let handles: Vec<_> = series
-            .motors
+        let handles: Vec<_> = motors
             .iter()
-            .map(|m| {
-                scope.spawn(move || {
-                    identify(&series.time_s, &m.applied_v, &m.measured_rad, pulse_rad)
-                })
-            })
+            .map(|m| scope.spawn(move || identify(time_s, m.voltage_v, m.angle_rad, pulse_rad)))
             .collect();
         handles.into_iter().map(|h| h.join()).collect()
     });
-    let mut out = Vec::with_capacity(4);
-    for (name, r) in WHEEL_NAMES.iter().zip(results) {
-        let fail = |reason: String| Error::Identify {
-            motor: name.to_string(),
+    let mut out = Vec::with_capacity(motors.len());
+    for (m, r) in motors.iter().zip(results) {
+        let fail = |reason: String| TuneError::Identify {
+            motor: m.motor.to_string(),
             reason,
         };
         let id = r
             .map_err(|_| fail("the identification thread failed".to_string()))?
             .map_err(|e| fail(e.to_string()))?;
         out.push(NamedIdentification {
-            motor: name.to_string(),
+            motor: m.motor.to_string(),
             id,
         });
     }
     Ok(out)
 }
 
-/// Identifies every motor of one logged run (its pulse from the stored
-/// scenario's `motor.counts_per_turn`).
-pub fn identify_run(run: &LoggedRun) -> Result<Identified> {
-    let enc =
-        Encoder::new(run.scenario.motor.counts_per_turn).map_err(|e| Error::core("motor", e))?;
-    let pulse_rad = enc.rad_per_count();
-    let motors = identify_series(&run.series()?, pulse_rad)?;
-    Ok(Identified {
-        run: run.scheme.clone(),
-        pulse_rad,
-        mean: mean(&motors),
-        motors,
-    })
-}
-
-/// Identifies the run `scheme` of `log` (default: its only run; with
-/// several runs, the `open-loop` one if any, else a name is required).
-pub fn identify_log(log: &Log, scheme: Option<&str>) -> Result<Identified> {
-    let names: Vec<&str> = log.runs.iter().map(|r| r.scheme.as_str()).collect();
-    let run = match scheme {
-        Some(s) => log.run(s).ok_or_else(|| Error::Identify {
-            motor: "log".to_string(),
-            reason: format!("no run `{s}` in the log (runs: {})", names.join(", ")),
-        })?,
-        None => match log.runs.as_slice() {
-            [] => {
-                return Err(Error::Identify {
-                    motor: "log".to_string(),
-                    reason: "the log holds no run".to_string(),
-                })
-            }
-            [only] => only,
-            _ => log
-                .run(crate::names::OPEN_LOOP)
-                .ok_or_else(|| Error::Identify {
-                    motor: "log".to_string(),
-                    reason: format!(
-                        "the log holds several runs ({}): choose one with --run",
-                        names.join(", ")
-                    ),
-                })?,
-        },
-    };
-    identify_run(run)
+impl Identified {
+    /// The identification of run `run` (encoder pulse `pulse_rad`, rad)
+    /// from its motors, with their mean.
+    pub fn new(run: impl Into<String>, pulse_rad: f64, motors: Vec<NamedIdentification>) -> Self {
+        Identified {
+            run: run.into(),
+            pulse_rad,
+            mean: mean(&motors),
+            motors,
+        }
+    }
 }
 
 fn mean(motors: &[NamedIdentification]) -> MeanIdentification {
@@ -183,10 +186,10 @@ pub struct Tuning {
 /// The paper's SP-H tuning for `A0 = a` rad/(V·s²), `B0 = b` 1/s, model
 /// delay `delay_s` s, sample time `ts_s` s, H time constant `lambda_s` s.
 pub fn tuning(a: f64, b: f64, delay_s: f64, ts_s: f64, lambda_s: f64) -> Result<Tuning> {
-    let plant = Plant::new(a, b, delay_s).map_err(|e| Error::core("model", e))?;
-    let mut cfg = SmithConfig::exact(plant, ts_s).map_err(|e| Error::core("controller", e))?;
+    let plant = Plant::new(a, b, delay_s).map_err(core_err("model"))?;
+    let mut cfg = SmithConfig::exact(plant, ts_s).map_err(core_err("controller"))?;
     cfg.lambda_s = lambda_s;
-    let h = cfg.h_design().map_err(|e| Error::core("controller", e))?;
+    let h = cfg.h_design().map_err(core_err("controller"))?;
     Ok(Tuning {
         ts_s,
         kp: cfg.gains.kp,

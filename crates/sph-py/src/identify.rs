@@ -1,11 +1,11 @@
-//! `sph.identify`: thin glue over `sph_sim::identify::identify` (paper
+//! `sph.identify`: thin glue over `sph_design::identify::identify` (paper
 //! Section 4.2).
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::error::param_err;
-use sph_sim::identify::IdentifyError;
+use sph_design::identify::IdentifyError;
 
 /// The Python exception for an identification refusal: the parameter is
 /// the first argument the message names (`angle_rad` for a record without
@@ -44,7 +44,7 @@ pub fn identify<'py>(
     #[pyo3(from_py_with = crate::util::arg::float::pulse_rad)] pulse_rad: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let id = py
-        .detach(move || sph_sim::identify::identify(&time_s, &voltage_v, &angle_rad, pulse_rad))
+        .detach(move || sph_design::identify::identify(&time_s, &voltage_v, &angle_rad, pulse_rad))
         .map_err(|e| identify_err(&e))?;
     let d = PyDict::new(py);
     d.set_item("a", id.a)?;

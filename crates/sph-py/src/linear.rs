@@ -1,13 +1,13 @@
-//! The nominal linear loop of the paper's Fig. 5/6 (`sph_sim::linear`,
+//! The nominal linear loop of the paper's Fig. 5/6 (`sph_design::linear`,
 //! plant integrated exactly) and the robustness functions Φ (eq. 25) and Δ
-//! (eq. 24) of `sph_sim::robustness`, vectorised over numpy arrays.
+//! (eq. 24) of `sph_design::robustness`, vectorised over numpy arrays.
 
 use numpy::{AllowTypeChange, Complex64, IntoPyArray, PyArrayDyn, PyArrayLikeDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sph_sim::linear::{simulate_scheme, Disturbance, LinearConfig};
-use sph_sim::robustness;
+use sph_design::linear::{simulate_scheme, Disturbance, LinearConfig};
+use sph_design::robustness;
 
 use crate::controllers::Controller;
 use crate::error::{core_err, param_err, IntoPy};
@@ -141,7 +141,7 @@ pub fn simulate_linear<'py>(
 /// The sampled loop's stability: `(spectral_radius, stable)`, the largest
 /// closed-loop pole |z| of `controller` (a copy, reset) at its ts on
 /// `plant` (default: its model), from the loop's 1-V pulse response
-/// (Ho–Kalman realisation; sph_sim::robustness::discrete_stability_of),
+/// (Ho–Kalman realisation; sph_design::robustness::discrete_stability_of),
 /// and `spectral_radius < 1`. The scheme's own output limit applies.
 #[pyfunction]
 #[pyo3(signature = (controller, plant = None))]
@@ -255,7 +255,7 @@ fn omegas(
     Ok(a)
 }
 
-/// Φ(ω) of eq. 25 (SP-H; each scheme's counterpart, see sph_sim::robustness)
+/// Φ(ω) of eq. 25 (SP-H; each scheme's counterpart, see sph_design::robustness)
 /// for the design of `controller`, at every frequency of `omega` (rad/s, any
 /// shape; a scalar gives a 0-d array). The loop is robustly stable against
 /// a mismatch Δ if Φ(ω) > |Δ(jω)| for every ω (eq. 23).
@@ -365,20 +365,20 @@ pub fn tuned_designs<'py>(
     let mut cfg = sph_core::SmithConfig::exact(model, ts).py()?;
     cfg.output_limit_v = sph_core::PAPER_SATURATION_V;
     let names: Vec<String> = schemes.unwrap_or_else(|| {
-        sph_sim::linear::PAPER_SCHEMES
+        sph_design::linear::PAPER_SCHEMES
             .iter()
             .map(|s| s.to_string())
             .collect()
     });
     for n in &names {
-        if !sph_sim::linear::PAPER_SCHEMES.contains(&n.as_str()) {
+        if !sph_design::linear::PAPER_SCHEMES.contains(&n.as_str()) {
             return Err(param_err(
                 "schemes",
                 "is not a scheme of the comparison",
                 f64::NAN,
                 format!(
                     "schemes: {n:?} is not one of {}",
-                    sph_sim::linear::PAPER_SCHEMES.join(", ")
+                    sph_design::linear::PAPER_SCHEMES.join(", ")
                 ),
             ));
         }

@@ -3,7 +3,9 @@
 //! The four-motor Mecanum robot of Mehallel et al. (*Actuators* 2024, 13, 46)
 //! on an inclined plane, driven by sph-core's controllers exactly as firmware
 //! would drive them; the paper's slope experiment (Section 7); MCAP logs;
-//! and the `sph-sim` command line.
+//! and the `sph-sim` command line. The linear analysis of Section 6, motor
+//! identification, tuning and coefficient export are sph-design's; this
+//! crate feeds them from its scenarios and logs ([`design`]).
 //!
 //! A library first: the `sph-sim` binary (clap, indicatif) is behind the
 //! default `cli` feature; `default-features = false` gives the library alone.
@@ -17,11 +19,10 @@
 //! | [`sim`] | the closed loop through `Scheme::step_counts`, and the open-loop step tests; [`RunResult`] |
 //! | [`metrics`], [`series`] | the figures of merit; every signal as `Vec<f64>` |
 //! | [`rest_window`] | where the earlier scheme can rest outside the band (stiction), from the scenario |
-//! | [`log`] | the one atomic MCAP writer (robot runs, linear curves) and the reader ([`read_log`]) |
+//! | [`log`] | the one atomic MCAP writer (robot runs, sph-design's linear curves) and the reader ([`read_log`]) |
 //! | [`sweep`] | Monte Carlo: spec, counter-based draws, parallel runner, columnar result |
 //! | [`envelope`] | the operating envelope: per slope heading and scheme, the in-band fraction, worst errors and runs (sweeps) |
-//! | [`linear`], [`robustness`] | the paper's Section 6 (Fig. 5–7) on the linear plant |
-//! | [`identify`], [`tune`] | Section 4.2: A, B, L and friction from a log, and the tuned configuration |
+//! | [`design`] | sph-design's inputs from a scenario (its export design) and a log (its motors, identified) |
 //!
 //! [`run`] / [`compare`] run one or several schemes, optionally logging.
 //!
@@ -45,23 +46,19 @@
 
 use std::path::Path;
 
+pub mod design;
 pub mod envelope;
 pub mod error;
-pub mod export;
-pub mod identify;
-pub mod linear;
 pub mod log;
 pub mod metrics;
 pub mod names;
 pub mod physics;
 pub mod rest_window;
 mod robot_model;
-pub mod robustness;
 pub mod scenario;
 pub mod series;
 pub mod sim;
 pub mod sweep;
-pub mod tune;
 
 pub use error::{Error, Result};
 pub use log::{read_log, Channel, Log, LoggedRun};

@@ -49,7 +49,7 @@ fn fig7_json_has_every_robust_scheme_and_fig6_text_one_line_each() {
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(
         j["curves"].as_array().unwrap().len(),
-        sph_sim::robustness::ROBUST_SCHEMES.len()
+        sph_design::robustness::ROBUST_SCHEMES.len()
     );
     let out = bin().args(["paper", "fig6"]).output().unwrap();
     assert!(out.status.success());

@@ -3,7 +3,7 @@
 //! scheme was built from, and designs `phi` cannot rebuild are refused.
 
 use sph_core::{AnyScheme, DsmcIs, DsmcIsConfig, SmithConfig, SpPid, SpPidConfig, SCHEME_NAMES};
-use sph_sim::robustness::{design_of, phi};
+use sph_design::robustness::{design_of, phi};
 
 #[test]
 fn every_default_design_is_rebuilt() {

@@ -4,7 +4,7 @@
 //! switches through the delay, velocity zero crossings), stiction at rest,
 //! Coulomb friction in motion.
 
-use sph_sim::identify::identify;
+use sph_design::identify::identify;
 
 struct Motor {
     a: f64,

@@ -5,7 +5,7 @@
 //! uses the root with the lower noise gain.
 
 use sph_core::SmithConfig;
-use sph_sim::robustness::{
+use sph_design::robustness::{
     chosen_root, inertia_mismatch, margin_curve, margin_with, match_roots, tuned_designs, Branch,
     FrequencyGrid, Tuning,
 };

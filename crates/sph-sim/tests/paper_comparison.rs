@@ -4,11 +4,11 @@
 //! output in `reference_values.txt`), and closed-form discrete poles.
 
 use sph_core::{Plant, SmithConfig, SCHEME_NAMES};
-use sph_sim::linear::{
+use sph_design::linear::{
     fig5, fig6, simulate_linear, simulate_scheme, Disturbance, LinearConfig, LinearMetrics,
     PAPER_SCHEMES,
 };
-use sph_sim::robustness::{
+use sph_design::robustness::{
     delta, discrete_stability, era_poles, fig7, inertia_mismatch, margin_curve, phi,
     smallest_lambda, FrequencyGrid, ROBUST_SCHEMES,
 };
@@ -309,7 +309,7 @@ fn a_larger_lambda_buys_margin_at_a_price() {
 
 #[test]
 fn fig5_curves_round_trip_through_mcap() {
-    let runs = sph_sim::linear::fig5_runs().unwrap();
+    let runs = sph_design::linear::fig5_runs().unwrap();
     let dir = std::env::temp_dir().join(format!("sph-sim-mcap-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("fig5.mcap");

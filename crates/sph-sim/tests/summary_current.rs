@@ -2,7 +2,7 @@
 //! tables and ranking sentences) exactly as `sph-sim paper summary`
 //! computes it now: the sentences cannot drift from the figures.
 
-use sph_sim::robustness::{comparison_summary, embedded_summary};
+use sph_design::robustness::{comparison_summary, embedded_summary};
 
 fn file(rel: &str) -> String {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use sph_sim::tune::identify_log;
+use sph_sim::design::identify_log;
 use sph_sim::{read_log, ModelSource, Scenario};
 
 fn scratch_dir(name: &str) -> PathBuf {

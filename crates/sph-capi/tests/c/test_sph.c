@@ -16,7 +16,7 @@
 
 #include "sph.h"
 #include "vectors.h"
-#include "coeffs_paper.h" /* written by `sph-sim export --c` (sph_sim::export) */
+#include "coeffs_paper.h" /* written by `sph-sim export --c` (sph_design::export) */
 
 /* Provided by the platform file. */
 void platform_write(const char *s);

@@ -36,7 +36,7 @@
 //! | `closed_loop` | one experiment and its metrics |
 //! | `tables` | the Fig. 5/6 tables of all six schemes |
 //!
-//! The curves are logged by [`crate::log::write_linear_log`].
+//! sph-sim writes the curves as MCAP (`sph_sim::log::write_linear_log`).
 
 mod closed_loop;
 mod disturbance;

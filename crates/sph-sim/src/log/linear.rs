@@ -8,7 +8,7 @@ use std::path::Path;
 use super::mcap_file::write_atomically;
 use super::schemas::LINEAR_SAMPLE_SCHEMA;
 use crate::error::Result;
-use crate::linear::LinearRun;
+use sph_design::linear::LinearRun;
 
 /// `sph.LinearSample`.
 #[derive(serde::Serialize)]

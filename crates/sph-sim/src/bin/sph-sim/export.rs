@@ -10,11 +10,11 @@ use crate::args::ExportArgs;
 
 /// Writes the exported record to `--out` or appends it to `o`.
 pub(crate) fn export(o: &mut String, a: ExportArgs) -> Result<()> {
-    let design = sph_sim::export::ExportDesign::of_scenario(&a.source.load()?)?;
+    let design = sph_sim::design::export_design(&a.source.load()?)?;
     let text = if a.rust {
-        sph_sim::export::rust_const(&design, "CONTROLLER")
+        sph_design::export::rust_const(&design, "CONTROLLER")
     } else {
-        sph_sim::export::c_initialiser(&design, "sph_coeffs")
+        sph_design::export::c_initialiser(&design, "sph_coeffs")
     }
     .map_err(|e| Error::Core {
         context: "export".to_string(),

@@ -12,7 +12,7 @@ use crate::json_out;
 /// Runs `identify`, printing into `o`.
 pub(crate) fn identify(o: &mut String, a: IdentifyArgs) -> Result<()> {
     let log = sph_sim::read_log(&a.log)?;
-    let id = sph_sim::tune::identify_log(&log, a.run.as_deref())?;
+    let id = sph_sim::design::identify_log(&log, a.run.as_deref())?;
     let config = match &a.write_config {
         Some(p) => {
             if !(a.ts.is_finite() && (1e-4..=1.0).contains(&a.ts)) {

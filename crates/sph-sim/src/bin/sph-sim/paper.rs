@@ -2,8 +2,8 @@
 //! [--inertia-factor F] [--json] [--out F.mcap]`: the paper's linear figures
 //! (Section 6) as a table or JSON.
 
-use sph_sim::linear::LinearConfig;
-use sph_sim::robustness::{comparison_summary, tuned_fig7, tuned_runs, Tuning};
+use sph_design::linear::LinearConfig;
+use sph_design::robustness::{comparison_summary, tuned_fig7, tuned_runs, Tuning};
 use sph_sim::{log, Error, Result};
 
 use crate::args::{Figure, PaperArgs, TuningArg};
@@ -11,7 +11,7 @@ use crate::present::{tuned_linear_table, tuned_margins_table};
 use crate::pretty_json;
 
 /// What `sph-sim paper` prints: the Fig. 5 or Fig. 6 table or the Fig. 7
-/// margins (`sph_sim::robustness::tuned_runs`, `tuned_fig7`) under the
+/// margins (`sph_design::robustness::tuned_runs`, `tuned_fig7`) under the
 /// tuning asked for, as text or as pretty JSON (`{"tuning",
 /// "inertia_factor", "runs": [...]}` / `{..., "curves": [...]}`, each row
 /// with `free_parameter`, `free_value` and `min_margin`), ending in a

@@ -2,8 +2,8 @@
 
 use std::fmt::Write as _;
 
+use sph_design::robustness::{chosen_root, Branch, MatchedRoot, TunedMargins, TunedTable};
 use sph_sim::metrics::paper_figure;
-use sph_sim::robustness::{chosen_root, Branch, MatchedRoot, TunedMargins, TunedTable};
 use sph_sim::{RunResult, Scenario};
 
 /// True if `s` is the paper's physical setup (whatever its controller).

@@ -5,8 +5,8 @@
 
 use std::fmt::Write as _;
 
-use sph_sim::linear::PAPER_SCHEMES;
-use sph_sim::robustness::{tuned_designs, Tuning, DEFAULT_INERTIA_FACTOR};
+use sph_design::linear::PAPER_SCHEMES;
+use sph_design::robustness::{tuned_designs, Tuning, DEFAULT_INERTIA_FACTOR};
 use sph_sim::{Error, InBandChoice, Metrics, Result, RunResult, Scenario};
 
 use crate::args::{CompareArgs, TuningArg};

@@ -1,0 +1,55 @@
+//! The committed exports (the firmware and board examples' Rust const, the
+//! C tests' initialisers) are `sph_design::export`'s output for the paper's
+//! design, and the template's and the C example's for
+//! `examples/template/motor.toml` (read by sph-sim's scenario parser);
+//! `SPH_BLESS=1 cargo test -p sph-design --test committed_exports` rewrites
+//! them.
+
+use std::path::PathBuf;
+
+use sph_design::export::{c_initialiser, rust_const, ExportDesign};
+
+fn repo(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
+}
+
+#[test]
+fn committed_exports_are_current() {
+    let d = ExportDesign::paper();
+    let motor = sph_sim::Scenario::from_path(&repo("examples/template/motor.toml")).unwrap();
+    let m = sph_sim::design::export_design(&motor).unwrap();
+    for (rel, text) in [
+        (
+            "examples/template/src/controller_coeffs.rs",
+            rust_const(&m, "CONTROLLER").unwrap(),
+        ),
+        (
+            "examples/c/motor_coeffs.h",
+            c_initialiser(&m, "sph_coeffs").unwrap(),
+        ),
+        (
+            "examples/scenario/src/controller_coeffs.rs",
+            rust_const(&d, "CONTROLLER").unwrap(),
+        ),
+        (
+            "examples/board-stm32f4/src/controller_coeffs.rs",
+            rust_const(&d, "CONTROLLER").unwrap(),
+        ),
+        (
+            "crates/sph-capi/tests/c/coeffs_paper.h",
+            c_initialiser(&d, "sph_paper_coeffs").unwrap(),
+        ),
+    ] {
+        let path = repo(rel);
+        if std::env::var_os("SPH_BLESS").is_some() {
+            std::fs::write(&path, &text).unwrap();
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == text,
+            "{rel} is stale: run `SPH_BLESS=1 cargo test -p sph-design --test committed_exports`"
+        );
+    }
+}
