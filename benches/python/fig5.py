@@ -30,7 +30,7 @@ import numpy as np
 class Fig5:
     """Parameters of the loop. Defaults: Table 1's nominal plant with a
     2-sample (0.05 s) delay, Ts = 25 ms, r = π·1(t), d = 2·1(t − 2) V,
-    20 s (as sph-sim's `LinearConfig::fig5`)."""
+    20 s (as sph-design's `LinearConfig::fig5`)."""
 
     a: float = 1631.32
     b: float = 19.97

@@ -248,7 +248,7 @@ def margin(
     (rad/s), with ``omega_at_min_rad_s``; beside it the sampled loop's
     ``spectral_radius`` and ``stable``. Φ is the continuous-time loop's and
     is evaluated past the Nyquist frequency π/Ts (``nyquist_rad_s``): trust
-    ``stable`` for the sampled loop. Computed in Rust (sph-sim's
+    ``stable`` for the sampled loop. Computed in Rust (sph-design's
     robustness module).
     """
     return Margin._from_raw(

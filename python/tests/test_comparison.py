@@ -23,7 +23,7 @@ BIG = 1e9  # no saturation: the paper's Section 6 comparison is linear
 
 def numpy_run(ctl, plant, t_end_s=20.0, kind="step", amp=2.0, through_delay=False):
     """The numpy loop; `through_delay`: the disturbance enters with the
-    control and goes through the plant's delay (eq. 15/20, as sph-sim's
+    control and goes through the plant's delay (eq. 15/20, as sph-design's
     linear loop has it), i.e. it starts L after its onset."""
     p = NumpyPlant(plant.a, plant.b, plant.delay_s, TS)
     onset = 2.0 + (plant.delay_s if through_delay else 0.0)

@@ -173,7 +173,7 @@ fn design_err(controller: &Controller, e: sph_core::Error) -> PyErr {
     };
     PyValueError::new_err(format!(
         "{}: {what} differ from the default tuning, which is the only one \
-         sph-sim's robustness functions rebuild for this scheme",
+         sph-design's robustness functions rebuild for this scheme",
         sph_core::Scheme::name(controller.scheme())
     ))
 }

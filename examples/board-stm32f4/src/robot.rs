@@ -23,7 +23,7 @@ use sph_hal::{ChannelError, ChannelStep, CountSource, MotorChannel, MotorOutput}
 /// The controllers' coefficient record, exported on the host by `sph-sim
 /// export paper --rust` (`CONTROLLER_SPH`, `CONTROLLER_DRIVE`,
 /// `CONTROLLER_DELAY_SAMPLES`, `CONTROLLER_TS_S`): the paper's Table 1
-/// design, committed in `src/controller_coeffs.rs` (sph-sim's test
+/// design, committed in `src/controller_coeffs.rs` (sph-design's test
 /// `committed_exports_are_current` fails if it differs from what `sph-sim
 /// export` writes today).
 mod coeffs {
