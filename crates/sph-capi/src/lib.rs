@@ -21,6 +21,11 @@
 //! capacity of the linked library and `sph_delay_samples()` what a delay
 //! needs. The opaque state is [`STATE_SIZE`] bytes for every capacity.
 //!
+//! **For code generators.** Host tools that write C for this API (sph-design's
+//! `export`) read its layout here, not from a copy: the builds and their
+//! capacities ([`DELAY_LINE_BUILDS`]) and the fields of `sph_sph_coeffs_t`
+//! with their values ([`COEFFS_FIELDS`], [`CoeffsC::fields`]).
+//!
 //! **Units.** Angles are motor-shaft radians, voltages volts, times seconds
 //! (sph-core's conventions: see its crate docs).
 //!
