@@ -1,18 +1,6 @@
 //! The `sph-sim` binary: contract names, exit codes, default log.
 
-use std::path::PathBuf;
-use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-}
-
-fn scratch_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sph-sim-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use sph_tests::{scratch_dir, sph_sim as bin};
 
 const KEYS: [&str; 8] = [
     "scheme",
@@ -27,7 +15,7 @@ const KEYS: [&str; 8] = [
 
 #[test]
 fn no_arguments_compares_the_paper_and_writes_paper_mcap() {
-    let dir = scratch_dir("default");
+    let dir = scratch_dir("cli-default");
     let out = bin().current_dir(&dir).output().unwrap();
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
@@ -66,7 +54,7 @@ fn no_arguments_compares_the_paper_and_writes_paper_mcap() {
 
 #[test]
 fn json_output_has_the_contract_keys() {
-    let dir = scratch_dir("json");
+    let dir = scratch_dir("cli-json");
     let out = bin()
         .current_dir(&dir)
         .args([
@@ -133,7 +121,7 @@ fn json_output_has_the_contract_keys() {
 
 #[test]
 fn bad_scenarios_fail_with_status_2_and_one_line_naming_the_key() {
-    let dir = scratch_dir("bad");
+    let dir = scratch_dir("cli-bad");
     let file = dir.join("mine.toml");
     std::fs::write(&file, "[terrain]\nslope_deg = 10\nascent = 3\n").unwrap();
     let cases: Vec<(Vec<String>, &str)> = vec![
@@ -259,7 +247,7 @@ fn random_sweep_json_rows_and_files() {
     assert_eq!(one["sse_mm"], r["sse_mm"]);
     assert_eq!(one["rmse_mm"], r["rmse_mm"]);
 
-    let dir = scratch_dir("sweep");
+    let dir = scratch_dir("cli-sweep");
     for ext in ["csv", "jsonl"] {
         let path = dir.join(format!("rows.{ext}"));
         let out = bin()

@@ -2,20 +2,7 @@
 //! comparison schemes on the robot with the free parameters `sph-sim paper`
 //! gives them, one in-band rule for all, and the command-change RMS.
 
-use std::process::Command;
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+use sph_tests::{json, refused};
 
 #[test]
 fn tuned_robot_runs_use_the_linear_tuning_and_one_rule() {
@@ -71,18 +58,15 @@ fn tuned_robot_runs_use_the_linear_tuning_and_one_rule() {
         assert_eq!(r["friction"], "hold-last");
     }
     // A scheme outside the comparison is refused by name.
-    let out = Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-        .args([
-            "compare",
-            "paper",
-            "--schemes",
-            "sp-h,nope",
-            "--tuning",
-            "matched",
-            "--no-log",
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("schemes"));
+    let (code, err) = refused(&[
+        "compare",
+        "paper",
+        "--schemes",
+        "sp-h,nope",
+        "--tuning",
+        "matched",
+        "--no-log",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("schemes"));
 }

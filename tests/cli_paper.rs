@@ -2,29 +2,13 @@
 //! [--inertia-factor F] [--json] [--out F.mcap]`: the documented JSON keys,
 //! the matched margins, the MCAP curves, and the refusals.
 
-use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-}
+use sph_tests::{json, refused, scratch_dir, stdout};
 
 #[test]
 fn fig5_json_and_mcap() {
-    let dir = std::env::temp_dir().join(format!("sph-sim-cli-paper-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("cli-paper");
     let path = dir.join("fig5.mcap");
-    let out = bin()
-        .args(["paper", "fig5", "--json", "--out"])
-        .arg(&path)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json(&["paper", "fig5", "--json", "--out", path.to_str().unwrap()]);
     let runs = v["runs"].as_array().unwrap();
     let names: Vec<&str> = runs.iter().map(|r| r["scheme"].as_str().unwrap()).collect();
     assert_eq!(
@@ -44,16 +28,12 @@ fn fig5_json_and_mcap() {
 
 #[test]
 fn fig7_json_has_every_robust_scheme_and_fig6_text_one_line_each() {
-    let out = bin().args(["paper", "fig7", "--json"]).output().unwrap();
-    assert!(out.status.success());
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let j = json(&["paper", "fig7", "--json"]);
     assert_eq!(
         j["curves"].as_array().unwrap().len(),
         sph_sim::robustness::ROBUST_SCHEMES.len()
     );
-    let out = bin().args(["paper", "fig6"]).output().unwrap();
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = stdout(&["paper", "fig6"]);
     // Two header lines and one per scheme, then the roots block: two header
     // lines and one per root (SP-F two, SP-IMPACT and DSMC-IS one each).
     let lines: Vec<&str> = text.lines().collect();
@@ -114,27 +94,10 @@ fn rows_carry_roots_noise_and_spectral_radius() {
 
 #[test]
 fn fig7_text_and_refusals() {
-    let out = bin().args(["paper", "fig7"]).output().unwrap();
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = stdout(&["paper", "fig7"]);
     assert!(text.contains("min_margin") && text.contains("sp-h"));
-    let out = bin()
-        .args(["paper", "fig7", "--out", "x.mcap"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let out = bin().args(["paper", "fig9"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = bin().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    assert_eq!(refused(&["paper", "fig7", "--out", "x.mcap"]).0, Some(2));
+    assert_eq!(refused(&["paper", "fig9"]).0, Some(2));
 }
 
 fn rows<'a>(v: &'a serde_json::Value, key: &str) -> &'a Vec<serde_json::Value> {
@@ -208,7 +171,6 @@ fn matched_and_lambda_tunings() {
         &["paper", "fig7", "--inertia-factor", "0"][..],
         &["paper", "fig5", "--inertia-factor", "nan"][..],
     ] {
-        let out = bin().args(bad).output().unwrap();
-        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        assert_eq!(refused(bad).0, Some(2), "{bad:?}");
     }
 }

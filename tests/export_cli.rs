@@ -2,31 +2,16 @@
 //! the firmware example builds from; an identified configuration changes
 //! it; a delay the C API's line cannot hold is refused.
 
-use std::process::Command;
-
-fn sph_sim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-        .args(args)
-        .output()
-        .expect("run sph-sim")
-}
+use sph_tests::{assert_success, output as sph_sim, read_repo, scratch_dir};
 
 #[test]
 fn export_writes_the_records_the_targets_build_from() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
     let rust = sph_sim(&["export", "paper", "--rust"]);
-    assert!(
-        rust.status.success(),
-        "{}",
-        String::from_utf8_lossy(&rust.stderr)
-    );
-    let committed =
-        std::fs::read_to_string(format!("{root}/examples/scenario/src/controller_coeffs.rs"))
-            .unwrap();
+    assert_success(&rust, "export paper --rust");
+    let committed = read_repo("examples/scenario/src/controller_coeffs.rs");
     assert_eq!(String::from_utf8(rust.stdout).unwrap(), committed);
 
-    let dir = std::env::temp_dir().join(format!("sph-export-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("export");
     let cfg = dir.join("ctl.toml");
     std::fs::write(
         &cfg,
@@ -41,7 +26,7 @@ fn export_writes_the_records_the_targets_build_from() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(c.status.success(), "{}", String::from_utf8_lossy(&c.stderr));
+    assert_success(&c, "export ctl.toml --c --out ctl.h");
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(
         text.contains("A0 = 1500 rad/(V·s²)")
@@ -59,7 +44,7 @@ fn export_writes_the_records_the_targets_build_from() {
     )
     .unwrap();
     let c = sph_sim(&["export", long.to_str().unwrap(), "--c"]);
-    assert!(c.status.success(), "{}", String::from_utf8_lossy(&c.stderr));
+    assert_success(&c, "export long.toml --c");
     let text = String::from_utf8(c.stdout).unwrap();
     assert!(
         text.contains("#define SPH_COEFFS_DELAY_SAMPLES 20u")

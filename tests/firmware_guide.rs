@@ -3,9 +3,9 @@
 //! `--out` writes (here into a scratch file) is the committed file it names.
 
 use std::path::PathBuf;
-use std::process::Command;
 
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+use sph_tests::{assert_success, read_repo, repo, root, scratch_dir, sph_sim};
+
 const PREFIX: &str = "cargo run --release -p sph-sim -- ";
 
 /// The lines of the guide's ```sh blocks.
@@ -25,33 +25,24 @@ fn sh_lines(text: &str) -> Vec<String> {
 
 #[test]
 fn the_guides_sph_sim_commands_run_and_write_the_committed_files() {
-    let guide = std::fs::read_to_string(format!("{ROOT}/docs/your-motor-firmware.md")).unwrap();
+    let guide = read_repo("docs/your-motor-firmware.md");
     let commands: Vec<String> = sh_lines(&guide)
         .into_iter()
         .filter_map(|l| l.strip_prefix(PREFIX).map(str::to_string))
         .collect();
     assert!(commands.len() >= 3, "{commands:?}");
-    let scratch = std::env::temp_dir().join(format!("sph-guide-{}", std::process::id()));
-    std::fs::create_dir_all(&scratch).unwrap();
+    let scratch = scratch_dir("guide");
     let mut compared = 0;
     for (i, c) in commands.iter().enumerate() {
         let mut args: Vec<String> = c.split_whitespace().map(str::to_string).collect();
         let mut committed: Option<PathBuf> = None;
         if let Some(k) = args.iter().position(|a| a == "--out") {
             let path = args[k + 1].clone();
-            committed = Some(PathBuf::from(ROOT).join(&path));
+            committed = Some(repo(&path));
             args[k + 1] = scratch.join(format!("{i}.out")).display().to_string();
         }
-        let out = Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-            .args(&args)
-            .current_dir(ROOT)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "sph-sim {c}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let out = sph_sim().args(&args).current_dir(root()).output().unwrap();
+        assert_success(&out, &format!("sph-sim {c}"));
         if let Some(path) = committed {
             let written = std::fs::read_to_string(scratch.join(format!("{i}.out"))).unwrap();
             let want = std::fs::read_to_string(&path).unwrap();

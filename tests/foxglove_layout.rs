@@ -3,21 +3,17 @@
 //! topic exists in a log the simulator writes (so a renamed field or topic
 //! cannot silently leave a panel empty).
 
-use std::path::PathBuf;
-
 use serde_json::Value;
 use sph_sim::{compare, read_log, Scenario};
+use sph_tests::{read_repo, scratch_dir};
 
 fn layout() -> Value {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/foxglove/sph-fig9.json");
-    let text = std::fs::read_to_string(&path).expect("layout file");
-    serde_json::from_str(&text).expect("layout is JSON")
+    serde_json::from_str(&read_repo("docs/foxglove/sph-fig9.json")).expect("layout is JSON")
 }
 
 #[test]
 fn every_panel_of_the_fig9_layout_finds_its_topic_and_field() {
-    let dir = std::env::temp_dir().join(format!("sph-sim-foxglove-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("foxglove");
     let path = dir.join("short.mcap");
     let s = Scenario::paper()
         .with_assignments(&["trajectory.distance_m=0.1", "trajectory.hold_s=0.5"])

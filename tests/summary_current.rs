@@ -3,13 +3,7 @@
 //! computes it now: the sentences cannot drift from the figures.
 
 use sph_sim::robustness::{comparison_summary, embedded_summary};
-
-fn file(rel: &str) -> String {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel);
-    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
+use sph_tests::read_repo as file;
 
 #[test]
 fn readme_and_comparison_doc_carry_the_current_summary() {

@@ -6,11 +6,15 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pytest
 
 import sph
+
+if TYPE_CHECKING:
+    from conftest import DrawOverrides
 
 mpl = pytest.importorskip("matplotlib")
 from sph import plot  # noqa: E402
@@ -88,7 +92,7 @@ def test_figures_cli_writes_pngs(tmp_path: Path) -> None:
     assert bad.returncode == 2 and "invalid choice" in bad.stderr
 
 
-def test_envelope_plots_a_live_sweep_and_counts_the_band_as_the_cli() -> None:
+def test_envelope_plots_a_live_sweep_and_counts_the_band_as_the_cli(draw_overrides: DrawOverrides) -> None:
     r = plot.envelope_sweep(6, seed=2, threads=2)
     assert r.schemes == ["sp-pid", "sp-h"]
     ok = plot.envelope_in_band(r, "sp-h")
@@ -103,24 +107,17 @@ def test_envelope_plots_a_live_sweep_and_counts_the_band_as_the_cli() -> None:
         one = sph.simulate(
             sph.Scenario(
                 "paper",
-                {
-                    "terrain.slope_deg": float(p["slope_deg"][i]),
-                    "robot.payload_kg": float(p["payload_kg"][i]),
-                    "terrain.ascent_heading_deg": float(p["terrain.ascent_heading_deg"][i]),
-                    "trajectory.distance_m": float(p["trajectory.distance_m"][i]),
-                    "trajectory.heading_deg": float(p["trajectory.heading_deg"][i]),
-                    "spread": {
-                        k: [float(x) for x in p[k][i]]
-                        for k in (
-                            "torque_constant_scale",
-                            "rotor_inertia_scale",
-                            "viscous_scale",
-                            "stiction_scale",
-                            "coulomb_scale",
-                            "delay_offset_s",
-                        )
-                    },
-                },
+                draw_overrides(
+                    p,
+                    i,
+                    [
+                        "slope_deg",
+                        "payload_kg",
+                        "terrain.ascent_heading_deg",
+                        "trajectory.distance_m",
+                        "trajectory.heading_deg",
+                    ],
+                ),
             ),
             "sp-h",
         )

@@ -7,6 +7,7 @@ import json
 import math
 import pickle
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pytest
@@ -14,6 +15,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import sph
+
+if TYPE_CHECKING:
+    from conftest import DrawOverrides
 
 # A short version of the paper's experiment: 10 cm up the 15° ramp.
 SHORT = {"trajectory.distance_m": 0.1, "trajectory.hold_s": 0.5}
@@ -181,7 +185,7 @@ def test_read_log_errors(tmp_path: Path) -> None:
         sph.read_log(3)  # type: ignore[arg-type]
 
 
-def test_sweep(short: sph.Scenario) -> None:
+def test_sweep(short: sph.Scenario, draw_overrides: DrawOverrides) -> None:
     kw = dict(
         seed=7,
         schemes=["sp-h", "sp-pid"],
@@ -208,26 +212,7 @@ def test_sweep(short: sph.Scenario) -> None:
     assert a.failures == []
     assert np.all(np.isfinite(a.metrics["sp-h"]["rmse_mm"]))
     # A draw is one run of that scenario: the sweep agrees with simulate.
-    one = sph.simulate(
-        short.with_overrides(
-            {
-                "terrain.slope_deg": float(p["slope_deg"][2]),
-                "robot.payload_kg": float(p["payload_kg"][2]),
-                "spread": {
-                    k: [float(x) for x in p[k][2]]
-                    for k in (
-                        "torque_constant_scale",
-                        "rotor_inertia_scale",
-                        "viscous_scale",
-                        "stiction_scale",
-                        "coulomb_scale",
-                        "delay_offset_s",
-                    )
-                },
-            }
-        ),
-        "sp-pid",
-    )
+    one = sph.simulate(short.with_overrides(draw_overrides(p, 2, ["slope_deg", "payload_kg"])), "sp-pid")
     assert a.metrics["sp-pid"]["rmse_mm"][2] == pytest.approx(one.metrics["rmse_mm"], rel=1e-12)
     # Another seed, other draws; results pickle.
     c = sph.sweep(short, 6, threads=2, **{**kw, "seed": 8})

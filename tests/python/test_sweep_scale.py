@@ -12,12 +12,15 @@ import signal
 import threading
 import time
 from pathlib import Path
-from typing import Any, Dict
+from typing import TYPE_CHECKING, Any, Dict
 
 import numpy as np
 import pytest
 
 import sph
+
+if TYPE_CHECKING:
+    from conftest import DrawOverrides
 
 # 5 cm up the 15° ramp and a short hold: a few ms per run.
 SHORT = {"trajectory.distance_m": 0.05, "trajectory.hold_s": 0.3}
@@ -50,7 +53,7 @@ def assert_same(a: sph.SweepResult, b: sph.SweepResult) -> None:
     assert a.failures == b.failures
 
 
-def test_vary_draws_any_key(short: sph.Scenario) -> None:
+def test_vary_draws_any_key(short: sph.Scenario, draw_overrides: DrawOverrides) -> None:
     r = sph.sweep(short, 12, **kw())
     p = r.parameters
     for key, (lo, hi) in VARY.items():
@@ -62,28 +65,8 @@ def test_vary_draws_any_key(short: sph.Scenario) -> None:
     assert r.failures == []
     # A run is a plain simulate of its drawn scenario.
     i = 7
-    one = sph.simulate(
-        short.with_overrides(
-            {
-                "terrain.slope_deg": float(p["slope_deg"][i]),
-                "terrain.ascent_heading_deg": float(p["terrain.ascent_heading_deg"][i]),
-                "trajectory.distance_m": float(p["trajectory.distance_m"][i]),
-                "sim.substeps": int(p["sim.substeps"][i]),
-                "spread": {
-                    k: [float(x) for x in p[k][i]]
-                    for k in (
-                        "torque_constant_scale",
-                        "rotor_inertia_scale",
-                        "viscous_scale",
-                        "stiction_scale",
-                        "coulomb_scale",
-                        "delay_offset_s",
-                    )
-                },
-            }
-        ),
-        "sp-pid",
-    )
+    keys = ["slope_deg", "terrain.ascent_heading_deg", "trajectory.distance_m", "sim.substeps"]
+    one = sph.simulate(short.with_overrides(draw_overrides(p, i, keys)), "sp-pid")
     assert p["delay_offset_s"][i][2] == p["spread.delay_offset_s[2]"][i]
     assert r.metrics["sp-pid"]["rmse_mm"][i] == one.metrics["rmse_mm"]
     # Latin hypercube: each of the n strata of every drawn key holds one run.

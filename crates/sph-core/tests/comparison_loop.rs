@@ -85,9 +85,11 @@ fn dsmc_is_offset_is_the_final_value() {
     assert!((base.step_offset_per_v() * D - 4.4030).abs() < 1e-3);
 }
 
+/// Every scheme's set-point response (no disturbance, 4 s: the step and
+/// its settling) against SP-H's on the same exact model.
 #[test]
 fn set_point_responses_equal_sph() {
-    let n = 80; // until the disturbance
+    let n = 160;
     let c = unlimited();
     let (yh, _) = run(AnyScheme::<f64, 4>::by_name("sp-h", &c).unwrap(), n, 0.0);
     for name in SCHEME_NAMES {

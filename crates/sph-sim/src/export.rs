@@ -508,7 +508,6 @@ pub fn c_initialiser(design: &ExportDesign, name: &str) -> Result<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::PathBuf;
 
     /// The `name: value` / `.name = value` pairs of an emitted text, values
     /// parsed as `f32` (the bit-exact read-back any compiler does).
@@ -622,55 +621,5 @@ mod tests {
         let mut nf = ExportDesign::paper();
         nf.friction = None;
         assert!(rust_const(&nf, "X").unwrap().contains("friction: None,"));
-    }
-
-    fn repo(rel: &str) -> PathBuf {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../..")
-            .join(rel)
-    }
-
-    /// The committed exports (the firmware and board examples' Rust const,
-    /// the C test's initialiser) are this module's output for the paper's
-    /// design, the template's and the C example's for
-    /// `examples/template/motor.toml`;
-    /// `SPH_BLESS=1 cargo test -p sph-sim --lib export` rewrites them.
-    #[test]
-    fn committed_exports_are_current() {
-        let d = ExportDesign::paper();
-        let motor = crate::Scenario::from_path(&repo("examples/template/motor.toml")).unwrap();
-        let m = ExportDesign::of_scenario(&motor).unwrap();
-        for (rel, text) in [
-            (
-                "examples/template/src/controller_coeffs.rs",
-                rust_const(&m, "CONTROLLER").unwrap(),
-            ),
-            (
-                "examples/c/motor_coeffs.h",
-                c_initialiser(&m, "sph_coeffs").unwrap(),
-            ),
-            (
-                "examples/scenario/src/controller_coeffs.rs",
-                rust_const(&d, "CONTROLLER").unwrap(),
-            ),
-            (
-                "examples/board-stm32f4/src/controller_coeffs.rs",
-                rust_const(&d, "CONTROLLER").unwrap(),
-            ),
-            (
-                "crates/sph-capi/tests/c/coeffs_paper.h",
-                c_initialiser(&d, "sph_paper_coeffs").unwrap(),
-            ),
-        ] {
-            let path = repo(rel);
-            if std::env::var_os("SPH_BLESS").is_some() {
-                std::fs::write(&path, &text).unwrap();
-            }
-            let committed = std::fs::read_to_string(&path).unwrap_or_default();
-            assert!(
-                committed == text,
-                "{rel} is stale: run `SPH_BLESS=1 cargo test -p sph-sim --lib export`"
-            );
-        }
     }
 }

@@ -3,11 +3,8 @@
 //! and Φ/|Δ| by python-control (`tests/reference/reference_values.py`, its
 //! output in `reference_values.txt`), and closed-form discrete poles.
 
-use sph_core::{Plant, SmithConfig, SCHEME_NAMES};
-use sph_sim::linear::{
-    fig5, fig6, simulate_linear, simulate_scheme, Disturbance, LinearConfig, LinearMetrics,
-    PAPER_SCHEMES,
-};
+use sph_core::{Plant, SmithConfig};
+use sph_sim::linear::{fig5, fig6, simulate_scheme, LinearConfig, LinearMetrics, PAPER_SCHEMES};
 use sph_sim::robustness::{
     delta, discrete_stability, era_poles, fig7, inertia_mismatch, margin_curve, phi,
     smallest_lambda, FrequencyGrid, ROBUST_SCHEMES,
@@ -110,30 +107,6 @@ fn ramp_offsets_tend_to_the_continuous_values() {
         let (a, b) = (off(name, 0.002), off(name, 0.001));
         let limit = 2.0 * b - a;
         assert!(rel(limit, c1) < 2e-3, "{name}: {a} {b} → {limit} vs {c1}");
-    }
-}
-
-#[test]
-fn set_point_responses_equal_sph_nominally() {
-    let mut c = LinearConfig::fig5();
-    c.disturbance = Disturbance::None;
-    c.duration_s = 4.0;
-    let base = simulate_linear("sp-h", &c).unwrap().output_rad;
-    for name in SCHEME_NAMES {
-        let y = simulate_linear(name, &c).unwrap().output_rad;
-        let worst = y
-            .iter()
-            .zip(&base)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        // Linear schemes with SP-H's C(s): rounding. SP-PID: its Tustin
-        // prefilter (2 % of π). DSMC-IS: the boundary layer's reaching pole.
-        let tol = match *name {
-            "sp-pid" => 0.1,
-            "dsmc-is" => 0.05,
-            _ => 1e-9,
-        };
-        assert!(worst <= tol, "{name}: {worst:e}");
     }
 }
 

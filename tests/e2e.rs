@@ -1,0 +1,13 @@
+//! The end-to-end tests of sph, one module per subject (harness:
+//! `sph_tests`, in `common/`). Run them with `cargo test -p sph-tests`;
+//! one subject with `cargo test -p sph-tests -- cli_paper::`.
+
+mod cli;
+mod cli_compare_tuned;
+mod cli_paper;
+mod committed_exports;
+mod cross_language;
+mod export_cli;
+mod firmware_guide;
+mod foxglove_layout;
+mod summary_current;
