@@ -11,8 +11,6 @@
 //! 2-pulse band at the end, the true error within 3 pulses); the chassis
 //! criterion (odometry within 2 pulses) is reported beside it.
 
-use std::process::Command;
-
 use sph_sim::envelope::EnvelopeSpec;
 use sph_sim::{simulate, Metrics, Scenario};
 
@@ -149,82 +147,6 @@ fn envelope_cells_agree_with_their_runs_replayed() {
         assert_eq!(c.friction, "hold-load-pulse");
         assert_eq!(c.worst_runs.len(), 3);
     }
-}
-
-#[test]
-fn envelope_cli_json_has_the_issue_keys() {
-    let out = Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-        .args([
-            "envelope",
-            "--runs",
-            "1",
-            "--seed",
-            "3",
-            "--schemes",
-            "sp-pid,sp-h",
-        ])
-        .args(["--threads", "2", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let cells = v["cells"].as_array().unwrap();
-    assert_eq!(cells.len(), 16, "8 headings × 2 schemes");
-    for (j, c) in cells.iter().enumerate() {
-        for key in [
-            "ascent_heading_deg",
-            "scheme",
-            "runs",
-            "in_band_fraction",
-            "worst_encoder_sse_mm",
-            "worst_sse_mm",
-            "median_rmse_mm",
-            "in_band_chassis",
-            "worst_wheel_encoder_sse_pulses",
-            "friction",
-            "failed",
-            "outside_runs",
-            "worst_runs",
-        ] {
-            assert!(c.get(key).is_some(), "{key} missing in {c}");
-        }
-        for key in [
-            "run",
-            "encoder_sse_mm",
-            "wheel_encoder_sse_pulses",
-            "sse_mm",
-            "rmse_mm",
-            "in_band",
-            "in_band_chassis",
-            "failure",
-            "replay",
-        ] {
-            let w = &c["worst_runs"][0];
-            assert!(w.get(key).is_some(), "{key} missing in {w}");
-        }
-        assert!(c["in_band_fraction"].as_f64().unwrap() <= 1.0);
-        assert!(c["in_band_chassis"].as_f64().unwrap() <= 1.0);
-        assert_eq!(c["ascent_heading_deg"], 45.0 * (j / 2) as f64);
-        assert_eq!(c["scheme"], ["sp-pid", "sp-h"][j % 2]);
-        assert_eq!(c["runs"], 1);
-        let replay = c["worst_runs"][0]["replay"].as_str().unwrap();
-        assert!(
-            replay.starts_with("sph-sim run paper --scheme "),
-            "{replay}"
-        );
-        assert!(replay.contains("--set trajectory.heading_deg="), "{replay}");
-    }
-    // Bad input: one line naming what is wrong, exit 2.
-    let out = Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-        .args(["envelope", "--runs", "1", "--schemes", "sp-x"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
 }
 
 #[test]

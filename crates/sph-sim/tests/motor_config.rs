@@ -2,12 +2,11 @@
 //! counts_per_turn`), not by physical constants: the simulator runs exactly
 //! that plant, the controller's model is it, the controller's limit is
 //! separate from the supply, old key names still read, contradictions are
-//! refused naming the key, and `run` / `export --rust|--c` accept the file.
+//! refused naming the key (`run` / `export --rust|--c` of the file, and
+//! the template's committed record: tests/motor_config.rs at the top).
 //! Two motors: the one of `examples/template/motor.toml` (A = 500, B = 8,
 //! L = 0.12 s, Ts = 25 ms, ±12 V, 1,024 counts) and a faster one of this
 //! test's choosing.
-
-use std::process::Command;
 
 use sph_sim::Scenario;
 
@@ -136,90 +135,4 @@ fn old_keys_read_and_contradictions_are_refused_by_name() {
         ])
         .unwrap();
     assert_eq!(again.motor.rotor_inertia_kg_m2, s.motor.rotor_inertia_kg_m2);
-}
-
-fn sph_sim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sph-sim"))
-        .args(args)
-        .output()
-        .expect("run sph-sim")
-}
-
-#[test]
-fn run_and_export_accept_a_motor_only_file() {
-    let path = format!("{ROOT}/examples/template/motor.toml");
-    let run = sph_sim(&["run", &path]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let rust = sph_sim(&["export", &path, "--rust"]);
-    assert!(
-        rust.status.success(),
-        "{}",
-        String::from_utf8_lossy(&rust.stderr)
-    );
-    let rust = String::from_utf8(rust.stdout).unwrap();
-    // 0.12 s / 25 ms = 4.8 samples: whole 4, a line of 5.
-    let rpc = (std::f64::consts::TAU / 1024.0) as f32;
-    for want in [
-        "L0 = 0.12 s = (4 + 0.800000) samples".to_string(),
-        "pub const CONTROLLER_DELAY_SAMPLES: usize = 5;".to_string(),
-        format!("pub const CONTROLLER_RAD_PER_COUNT: f32 = {rpc:?};"),
-        "whole: 4,".to_string(),
-        "SP-H output limit ±11 V".to_string(),
-        "limit_v: 12.0,".to_string(),
-        "pub fn controller_drive() -> sph_core::Result<sph_core::Drive<f32>>".to_string(),
-    ] {
-        assert!(rust.contains(&want), "{want}\n{rust}");
-    }
-    let c = sph_sim(&["export", &path, "--c"]);
-    assert!(c.status.success(), "{}", String::from_utf8_lossy(&c.stderr));
-    let c = String::from_utf8(c.stdout).unwrap();
-    for want in [
-        "#define SPH_COEFFS_DELAY_SAMPLES 5u".to_string(),
-        format!("#define SPH_COEFFS_RAD_PER_COUNT {rpc:?}f"),
-        ".delay_whole = 4u,".to_string(),
-        ".drive_limit_v = 12.0f,".to_string(),
-        ".output_limit_v = 11.0f,".to_string(),
-    ] {
-        assert!(c.contains(&want), "{want}\n{c}");
-    }
-    // The committed records of the template and the C example are these.
-    let committed =
-        std::fs::read_to_string(format!("{ROOT}/examples/template/src/controller_coeffs.rs"))
-            .unwrap();
-    assert_eq!(committed, rust);
-    let committed = std::fs::read_to_string(format!("{ROOT}/examples/c/motor_coeffs.h")).unwrap();
-    assert_eq!(committed, c);
-}
-
-// The template's record builds on the host, with sph-core as the target
-// has it, and is the controller the scenario designs (same step, bit for
-// bit, as SpH::new on the f64 design rounded to f32 coefficients).
-mod template_record {
-    include!("../../../examples/template/src/controller_coeffs.rs");
-}
-
-#[test]
-fn the_template_record_is_the_scenario_design() {
-    use sph_core::Scheme;
-    let s = template_motor();
-    let mut from_record = template_record::controller_sph::<8>().unwrap();
-    let mut drive = template_record::controller_drive().unwrap();
-    let design = sph_core::SpHCoeffs::<f32>::design(&s.smith_config().unwrap()).unwrap();
-    let mut designed = sph_core::SpH::<f32, 8, ()>::from_coeffs(&design).unwrap();
-    assert_eq!(from_record.coeffs(), design);
-    let mut drive2 =
-        sph_core::Drive::<f32>::from_coeffs(&template_record::CONTROLLER_DRIVE).unwrap();
-    let rpc = template_record::CONTROLLER_RAD_PER_COUNT;
-    for k in 0..200i64 {
-        let target = if k < 100 { 4096 } else { -512 };
-        let measured = k * 13 % 4096;
-        let a = from_record.step_counts(target, 0.0, measured, rpc, &mut drive);
-        let b = designed.step_counts(target, 0.0, measured, rpc, &mut drive2);
-        assert_eq!(a.applied_v.to_bits(), b.applied_v.to_bits(), "step {k}");
-    }
-    assert_eq!(template_record::CONTROLLER_TS_S, 0.025);
 }
