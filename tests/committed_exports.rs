@@ -1,25 +1,19 @@
-//! The committed exports (the firmware and board examples' Rust const, the
-//! C tests' initialisers) are `sph_design::export`'s output for the paper's
-//! design, and the template's and the C example's for
-//! `examples/template/motor.toml` (read by sph-sim's scenario parser);
-//! `SPH_BLESS=1 cargo test -p sph-design --test committed_exports` rewrites
-//! them.
-
-use std::path::PathBuf;
+//! The committed exports (the firmware, board and scenario examples' Rust
+//! records, the template's, the C example's and the C test's initialisers)
+//! are what `sph_design::export` writes today: the paper's design, and the
+//! template's and the C example's for `examples/template/motor.toml`.
+//! `SPH_BLESS=1 cargo test -p sph-tests -- committed_exports` rewrites them.
 
 use sph_design::export::{c_initialiser, rust_const, ExportDesign};
-
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
+use sph_sim::design::export_design;
+use sph_sim::Scenario;
+use sph_tests::repo;
 
 #[test]
 fn committed_exports_are_current() {
     let d = ExportDesign::paper();
-    let motor = sph_sim::Scenario::from_path(&repo("examples/template/motor.toml")).unwrap();
-    let m = sph_sim::design::export_design(&motor).unwrap();
+    let motor = Scenario::from_path(&repo("examples/template/motor.toml")).unwrap();
+    let m = export_design(&motor).unwrap();
     for (rel, text) in [
         (
             "examples/template/src/controller_coeffs.rs",
@@ -49,7 +43,7 @@ fn committed_exports_are_current() {
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
         assert!(
             committed == text,
-            "{rel} is stale: run `SPH_BLESS=1 cargo test -p sph-design --test committed_exports`"
+            "{rel} is stale: run `SPH_BLESS=1 cargo test -p sph-tests -- committed_exports`"
         );
     }
 }
