@@ -1,6 +1,7 @@
 //! What a scheme reports about its last step: [`Signals`], and the names of
 //! its fields ([`SignalName`]), the keys of the logs and of the Python dicts.
 
+use crate::real::Real;
 use crate::registry::registry;
 
 /// Internal signals of the last step, for logging and analysis.
@@ -72,6 +73,33 @@ impl<T: Copy> Signals<T> {
     /// Every signal, in the order of [`SignalName::ALL`].
     pub fn values(&self) -> [T; SignalName::ALL.len()] {
         SignalName::ALL.map(|n| self.get(n))
+    }
+}
+
+impl<T: Real> Signals<T> {
+    /// `0` if every signal is finite, NaN otherwise: the sum of each
+    /// signal's own probe ([`Real::probe`], `x − x`), so one compare checks
+    /// all nine and large finite signals never read as an overflow. The
+    /// fault guard does not cover the signals (the model error is a
+    /// diagnostic accumulator that can reach ±∞ for angles near the limit
+    /// of `T`); this is the check for a caller that reports them.
+    #[inline]
+    pub fn probe(&self) -> T {
+        self.reference_rad.probe()
+            + self.measured_rad.probe()
+            + self.prediction_rad.probe()
+            + self.model_error_rad.probe()
+            + self.h_v.probe()
+            + self.command_v.probe()
+            + self.applied_v.probe()
+            + self.linear_v.probe()
+            + self.disturbance_estimate_v.probe()
+    }
+
+    /// True if every signal is finite ([`Signals::probe`]).
+    #[inline]
+    pub fn is_finite(&self) -> bool {
+        self.probe() == T::ZERO
     }
 }
 

@@ -77,9 +77,8 @@ impl SpPidConfig {
     pub fn exact(model: Plant, ts_s: f64) -> Result<Self> {
         let model = model.validated()?;
         positive("ts_s", ts_s)?;
-        let b = positive("b", model.b)?;
-        let pole = -b / 2.0;
-        let gains = pid_pole_placement(&model, pole, 1.0 / b)?;
+        let (pole, tf_s) = Self::placement(&model, None, None)?;
+        let gains = pid_pole_placement(&model, pole, tf_s)?;
         Ok(SpPidConfig {
             model,
             ts_s,
@@ -88,6 +87,28 @@ impl SpPidConfig {
             tracking_time_s: Self::default_tracking_time_s(&gains, ts_s),
             command_limit_v: PAPER_SATURATION_V - 0.2898,
         })
+    }
+
+    /// The pole placement of [`exact`](Self::exact), either part given:
+    /// `(pole_rad_s, tf_s)`, the dominant pole (1/s; default `−B0/2`) and
+    /// the derivative filter time constant (s; default `1/B0`). A default
+    /// needs `B0 > 0` (refused as `b` otherwise); given values are returned
+    /// as they are ([`crate::pid_pole_placement`] checks them).
+    pub fn placement(
+        model: &Plant,
+        pole_rad_s: Option<f64>,
+        tf_s: Option<f64>,
+    ) -> Result<(f64, f64)> {
+        let b = || positive("b", model.b);
+        let pole = match pole_rad_s {
+            Some(p) => p,
+            None => -b()? / 2.0,
+        };
+        let tf_s = match tf_s {
+            Some(t) => t,
+            None => 1.0 / b()?,
+        };
+        Ok((pole, tf_s))
     }
 
     /// The back-calculation rule of [`exact`](Self::exact): `Tt = √(Ti·Td)`

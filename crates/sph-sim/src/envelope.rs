@@ -50,6 +50,9 @@ pub const BAND_ENCODER_PULSES: f64 = 2.0;
 pub const BAND_TRUE_PULSES: f64 = 3.0;
 /// Worst runs kept per cell (the runs outside the band first).
 pub const WORST_RUNS: usize = 5;
+/// The slope's direction of ascent as [`EnvelopeSpec::one_sweep`] draws it,
+/// degrees: the whole circle (0: the robot's 0° travel heading uphill).
+pub const ONE_SWEEP_ASCENT_HEADING_DEG: Range = Range { lo: 0.0, hi: 360.0 };
 
 /// What the envelope draws, and over which directions of the slope.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -126,6 +129,25 @@ impl EnvelopeSpec {
                 range: self.travel_heading_deg,
             },
         ];
+        Ok(spec)
+    }
+
+    /// The envelope as one sweep: [`sweep`](Self::sweep)'s draws, and the
+    /// slope's direction of ascent drawn too, over
+    /// [`ONE_SWEEP_ASCENT_HEADING_DEG`] (the first `vary` key), instead of
+    /// one sweep per heading of [`headings_deg`](Self::headings_deg). Every
+    /// other draw is the one the per-heading sweeps make (a drawn number
+    /// depends on its key, not on the other keys): run `i` is run `i` of
+    /// the sweep at its drawn heading.
+    pub fn one_sweep(&self) -> Result<SweepSpec> {
+        let mut spec = self.sweep(self.scenario.terrain.ascent_heading_deg)?;
+        spec.vary.insert(
+            0,
+            Vary {
+                key: "terrain.ascent_heading_deg".into(),
+                range: ONE_SWEEP_ASCENT_HEADING_DEG,
+            },
+        );
         Ok(spec)
     }
 

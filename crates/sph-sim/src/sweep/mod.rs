@@ -39,6 +39,7 @@ mod table;
 
 pub use grid::grid;
 pub use runner::{available_threads, parallel_map};
+pub(crate) use spec::SCALE_KEYS;
 pub use spec::{Range, Sampling, SweepSpec, Vary};
 pub use summary::{quantile, SchemeSummary};
 pub use table::{Column, Failure, SchemeColumns, SweepTable};

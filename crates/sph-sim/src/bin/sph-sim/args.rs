@@ -168,6 +168,15 @@ pub(crate) struct Source {
 }
 
 impl Source {
+    /// The source as a replayed run's `sph-sim run` line starts.
+    pub(crate) fn run_source(&self) -> sph_sim::replay::RunSource {
+        sph_sim::replay::RunSource {
+            scenario: self.scenario.clone(),
+            config: self.config.clone(),
+            set: self.set.clone(),
+        }
+    }
+
     pub(crate) fn load(&self) -> Result<Scenario> {
         let mut s = Scenario::load(&self.scenario)?;
         for c in &self.config {

@@ -50,18 +50,6 @@ struct Worst<'a> {
     replay: String,
 }
 
-/// A shell word: quoted unless it is plain.
-fn shell_word(s: &str) -> String {
-    let plain = s
-        .chars()
-        .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%[]".contains(c));
-    if plain && !s.is_empty() {
-        s.to_string()
-    } else {
-        format!("'{}'", s.replace('\'', "'\\''"))
-    }
-}
-
 /// The `sph-sim run ... --set` line that replays `run` of `scheme` at `heading_deg`.
 fn replay_line(
     a: &EnvelopeArgs,
@@ -70,26 +58,9 @@ fn replay_line(
     run: usize,
     scheme: &str,
 ) -> Result<String> {
-    let mut w = vec![
-        "sph-sim".to_string(),
-        "run".to_string(),
-        shell_word(&a.source.scenario),
-    ];
-    for c in &a.source.config {
-        w.push("--config".into());
-        w.push(shell_word(&c.display().to_string()));
-    }
-    for s in &a.source.set {
-        w.push("--set".into());
-        w.push(shell_word(s));
-    }
-    w.push("--scheme".into());
-    w.push(shell_word(scheme));
-    for k in spec.replay_keys(heading_deg, run)? {
-        w.push("--set".into());
-        w.push(shell_word(&k));
-    }
-    Ok(w.join(" "))
+    Ok(a.source
+        .run_source()
+        .line(scheme, &spec.replay_keys(heading_deg, run)?))
 }
 
 pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {

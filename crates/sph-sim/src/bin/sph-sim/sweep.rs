@@ -307,50 +307,11 @@ fn write_rows(path: &Path, spec: &SweepSpec, t: &SweepTable) -> Result<()> {
     Ok(())
 }
 
-/// A shell word: quoted unless it is plain.
-fn shell_word(s: &str) -> String {
-    let plain = s
-        .chars()
-        .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c));
-    if plain && !s.is_empty() {
-        s.to_string()
-    } else {
-        format!("'{}'", s.replace('\'', "'\\''"))
-    }
-}
-
 /// The `sph-sim run ... --set` line that replays run `run` of `scheme`.
 fn replay_line(src: &Source, spec: &SweepSpec, run: usize, scheme: &str) -> Result<String> {
-    let s = spec.scenario(run)?;
-    let keys = sph_sim::scenario::keys(&s)?;
-    let mut words = vec![
-        "sph-sim".to_string(),
-        "run".to_string(),
-        shell_word(&src.scenario),
-    ];
-    for c in &src.config {
-        words.push("--config".to_string());
-        words.push(shell_word(&c.display().to_string()));
-    }
-    for a in &src.set {
-        words.push("--set".to_string());
-        words.push(shell_word(a));
-    }
-    words.push("--scheme".to_string());
-    words.push(shell_word(scheme));
-    let mut done: Vec<&str> = Vec::new();
-    for v in &spec.vary {
-        let key = v.key.split('[').next().unwrap_or_default();
-        if done.contains(&key) {
-            continue;
-        }
-        done.push(key);
-        if let Some(value) = keys.get(key) {
-            words.push("--set".to_string());
-            words.push(shell_word(&format!("{key}={value}")));
-        }
-    }
-    Ok(words.join(" "))
+    Ok(src
+        .run_source()
+        .line(scheme, &sph_sim::replay::sweep_assignments(spec, run)?))
 }
 
 fn random_form(o: &mut String, a: &SweepArgs, runs: usize) -> Result<()> {
