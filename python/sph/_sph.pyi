@@ -39,6 +39,7 @@ __all__ = [
     "sweep_spec",
     "envelope_in_band",
     "envelope_draws",
+    "envelope_spec",
     "simulate_linear",
     "phi",
     "delta",
@@ -559,6 +560,7 @@ def sweep_spec(
 
 def envelope_in_band(metrics: Any, pulse_mm: float, chassis: bool = False) -> npt.NDArray[np.bool_]: ...
 def envelope_draws() -> dict[str, Any]: ...
+def envelope_spec() -> dict[str, Any]: ...
 
 def simulate_linear(
     controller: Controller,

@@ -308,26 +308,29 @@ def fig9(
 
 #: The envelope's draws as ``sph-sim envelope`` makes them
 #: (:func:`sph.envelope_draws`, from Rust): slope, payload, motor and delay
-#: spread, and the trajectory's length and heading.
+#: spread, and the trajectory's length and heading, at each of the CLI's
+#: ``headings_deg``.
 ENVELOPE_DRAWS: Dict[str, Any] = sph.envelope_draws()
 
+#: The envelope as one sweep (:func:`sph.envelope_spec`, from Rust): the
+#: draws of :data:`ENVELOPE_DRAWS` with the slope's heading drawn too, and
+#: the bands of the per-run criterion (``band``: encoder pulses).
+ENVELOPE_SPEC: Dict[str, Any] = sph.envelope_spec()
+
 #: The keys drawn besides slope and payload: the heading of the slope's
-#: ascent (continuous here, where the CLI runs 8 fixed headings) and the
+#: ascent (continuous here, where the CLI runs fixed headings) and the
 #: envelope's trajectory keys.
-ENVELOPE_VARY: Dict[str, Any] = {
-    "terrain.ascent_heading_deg": (0.0, 360.0),
-    **ENVELOPE_DRAWS["vary"],
-}
+ENVELOPE_VARY: Dict[str, Any] = ENVELOPE_SPEC["vary"]
 
 
 def envelope_sweep(
     n: int = 2000, seed: int = 0, schemes: Sequence[str] = ("sp-pid", "sp-h"), **kw: Any
 ) -> "sph.SweepResult":
-    """The envelope as one sweep of ``n`` draws: slope 0–20°, payload
-    0–3.28 kg, ±10 % motor spread, ±5 ms delay spread, the slope's heading
-    0–360°, trajectories of 0.3–2 m at any heading (:data:`ENVELOPE_DRAWS`).
-    ``kw`` goes to :func:`sph.sweep` (``threads``, ``executor``, ...)."""
-    d = ENVELOPE_DRAWS
+    """The envelope as one sweep of ``n`` draws (:data:`ENVELOPE_SPEC`):
+    slope 0–20°, payload 0–3.28 kg, ±10 % motor spread, ±5 ms delay
+    spread, the slope's heading 0–360°, trajectories of 0.3–2 m at any
+    heading. ``kw`` goes to :func:`sph.sweep` (``threads``, ``executor``, ...)."""
+    d = ENVELOPE_SPEC
     return sph.sweep(
         "paper",
         n,
@@ -344,10 +347,11 @@ def envelope_sweep(
 
 def envelope_in_band(r: "sph.SweepResult", scheme: str, chassis: bool = False) -> npt.NDArray[np.bool_]:
     """Per run: inside the band as ``sph-sim envelope`` counts it
-    (:func:`sph.envelope_in_band`, the Rust criterion): every wheel's final
-    measured error within ±2 encoder pulses and the true error within 3;
-    ``chassis=True``: the chassis criterion (odometry error ±2 pulses, true
-    error 3). A failed run is not."""
+    (:func:`sph.envelope_in_band`, the Rust criterion; its bands are
+    ``ENVELOPE_SPEC["band"]``): every wheel's final measured error within ±2
+    encoder pulses and the true error within 3; ``chassis=True``: the
+    chassis criterion (odometry error ±2 pulses, true error 3). A failed run
+    is not."""
     return np.asarray(sph.envelope_in_band(r.metrics[scheme], float(r.scenario.pulse_mm), chassis), dtype=bool)
 
 
@@ -356,16 +360,31 @@ def _binned(x: npt.NDArray[np.float64], ok: npt.NDArray[np.bool_], edges: npt.ND
     return np.array([ok[idx == b].mean() if np.any(idx == b) else np.nan for b in range(len(edges) - 1)])
 
 
+def _envelope_title(r: "sph.SweepResult") -> str:
+    """What the envelope figure shows, from the spec it was drawn with."""
+    d, band = ENVELOPE_SPEC, ENVELOPE_SPEC["band"]
+    dist = d["vary"]["trajectory.distance_m"]
+    return (
+        f"Operating envelope: {r.n} runs (seed {r.seed}), slope {d['slope_deg'][0]:g}–{d['slope_deg'][1]:g}°, "
+        f"payload {d['payload_kg'][0]:g}–{d['payload_kg'][1]:g} kg, ±{100 * d['motor_spread']:g} % motors, "
+        f"±{1000 * d['delay_spread_s']:g} ms delays, {dist[0]:g}–{dist[1]:g} m at any heading; "
+        f"in band: every wheel's measured error ±{band['wheel_pulses']:g} pulses, true error ±{band['true_pulses']:g}"
+    )
+
+
 def envelope(result: Optional["sph.SweepResult"] = None, n: int = 2000, seed: int = 0) -> "Figure":
-    """The operating envelope: in-band fraction (%) against the slope (2°
-    bins) and against the heading of the slope (eight 45° sectors centred on
-    0°, 45°, … 315°; 0° = the robot's 0° points uphill), one line per scheme.
-    Without ``result`` it runs :func:`envelope_sweep` (``n`` draws)."""
+    """The operating envelope: in-band fraction (%) against the slope (ten
+    bins over the drawn range, 2° for 0–20°) and against the heading of the
+    slope (one sector around each of the CLI's headings, 45° sectors centred
+    on 0°, 45°, … 315°; 0° = the robot's 0° points uphill), one line per
+    scheme. Without ``result`` it runs :func:`envelope_sweep` (``n`` draws)."""
     r = result if result is not None else envelope_sweep(n, seed)
+    headings = np.asarray(ENVELOPE_DRAWS["headings_deg"], dtype=float)
+    half = 180.0 / len(headings)
     slope = np.asarray(r.parameters["slope_deg"], dtype=float)
-    heading = np.mod(np.asarray(r.parameters["terrain.ascent_heading_deg"], dtype=float) + 22.5, 360.0) - 22.5
-    slope_edges = np.linspace(0.0, 20.0, 11)
-    heading_edges = np.linspace(-22.5, 337.5, 9)
+    heading = np.mod(np.asarray(r.parameters["terrain.ascent_heading_deg"], dtype=float) + half, 360.0) - half
+    slope_edges = np.linspace(*ENVELOPE_SPEC["slope_deg"], 11)
+    heading_edges = np.append(headings - half, headings[-1] + half)
     fig = _figure(figsize=(10, 4), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2, sharey=True)
     for s in r.schemes:
@@ -376,18 +395,14 @@ def envelope(result: Optional["sph.SweepResult"] = None, n: int = 2000, seed: in
         ax2.plot(0.5 * (heading_edges[1:] + heading_edges[:-1]), 100 * _binned(heading, ok, heading_edges), "s-", color=c, label=label)
     ax1.set(xlabel="slope (°)", ylabel="runs ending in band (%)", title="Against the slope")
     ax2.set(xlabel="heading of the slope's ascent (°; 0 = the robot's 0° uphill)", title="Against the heading")
-    ax2.set_xticks(np.arange(0, 360, 45))
+    ax2.set_xticks(headings)
     for a in (ax1, ax2):
         a.set_ylim(-2, 102)
         a.grid(True, alpha=0.3)
         a.legend(fontsize=8, loc="lower left")
     import textwrap
 
-    title = (
-        f"Operating envelope: {r.n} runs (seed {r.seed}), slope 0–20°, payload 0–3.28 kg, ±10 % motors, "
-        "±5 ms delays, 0.3–2 m at any heading; in band: every wheel's measured error ±2 pulses, true error ±3"
-    )
-    fig.suptitle(textwrap.fill(title, 110), fontsize=9)
+    fig.suptitle(textwrap.fill(_envelope_title(r), 110), fontsize=9)
     return fig
 
 

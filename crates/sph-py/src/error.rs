@@ -1,6 +1,6 @@
-//! The one error mapping of the bindings. Every refusal is an [`ArgError`]
-//! naming the Python argument as the user wrote it; `From<ArgError> for
-//! PyErr` is the only place that turns one into a Python exception:
+//! The one error mapping of the bindings: one Rust error type,
+//! [`BindError`], and one place, `From<BindError> for PyErr`, that turns it
+//! into a Python exception:
 //!
 //! - a refused value: `sph.ParameterError` (a `ValueError`) with `param`
 //!   (the argument or scenario key named at the start of the message),
@@ -8,16 +8,23 @@
 //!   name arguments);
 //! - a wrong type: `TypeError` naming the argument and the type expected
 //!   (its `param` attribute names the argument too);
-//! - an unknown keyword: `TypeError` listing the accepted keywords.
+//! - an unknown keyword: `TypeError` listing the accepted keywords;
+//! - a file that cannot be read or written: `OSError`
+//!   (`FileNotFoundError`, `PermissionError`);
+//! - a value that is not a parameter (a file that is not an sph log, a run
+//!   that cannot continue, a step that would overflow): `ValueError`;
+//! - a broken invariant of the bindings themselves: `RuntimeError`.
 //!
-//! sph-core's and sph-sim's errors convert into it here too ([`core_err`],
-//! [`sim_err`]), renaming core parameter names to the Python spelling.
+//! sph-core's, sph-sim's and the identification's errors convert into it
+//! here too (`From` for each), renaming core parameter names to the Python
+//! spelling ([`RENAMES`]).
 
 use pyo3::exceptions::{
-    PyFileNotFoundError, PyOSError, PyPermissionError, PyTypeError, PyValueError,
+    PyFileNotFoundError, PyOSError, PyPermissionError, PyRuntimeError, PyTypeError, PyValueError,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use sph_sim::identify::IdentifyError;
 
 pyo3::create_exception!(
     sph,
@@ -56,9 +63,10 @@ impl From<String> for Value {
     }
 }
 
-/// Everything the bindings refuse, each naming the Python argument.
+/// Every error the bindings raise: what they refuse (naming the Python
+/// argument) and what fails underneath (files, runs).
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) enum ArgError {
+pub(crate) enum BindError {
     /// A refused value (`ParameterError`).
     Param {
         /// The argument or scenario key, as the message names it.
@@ -86,9 +94,28 @@ pub(crate) enum ArgError {
         /// The keywords it takes.
         accepted: Vec<String>,
     },
+    /// A file that cannot be read or written (`OSError`).
+    Os {
+        /// What failed (`NotFound` and `PermissionDenied` have their own
+        /// exceptions).
+        kind: std::io::ErrorKind,
+        /// The message, naming the file.
+        msg: String,
+    },
+    /// A value that is not a parameter and cannot be used (`ValueError`).
+    Value {
+        /// The message.
+        msg: String,
+    },
+    /// A broken invariant of the bindings (`RuntimeError`; no public
+    /// constructor leads here).
+    Internal {
+        /// The message.
+        msg: String,
+    },
 }
 
-impl ArgError {
+impl BindError {
     /// A refused value of `param`.
     pub(crate) fn param(
         param: &str,
@@ -96,7 +123,7 @@ impl ArgError {
         value: impl Into<Value>,
         msg: impl Into<String>,
     ) -> Self {
-        ArgError::Param {
+        BindError::Param {
             param: param.to_string(),
             reason: reason.to_string(),
             value: value.into(),
@@ -118,17 +145,39 @@ impl ArgError {
         } else {
             shown
         };
-        ArgError::Type {
+        BindError::Type {
             param: param.to_string(),
             msg: format!("{param} must be {expected}, not {ty} ({shown})"),
         }
     }
 
+    /// `param` is not of the type the message `msg` names.
+    pub(crate) fn type_msg(param: &str, msg: impl Into<String>) -> Self {
+        BindError::Type {
+            param: param.to_string(),
+            msg: msg.into(),
+        }
+    }
+
+    /// A value that cannot be used (`ValueError`).
+    pub(crate) fn value(msg: impl Into<String>) -> Self {
+        BindError::Value { msg: msg.into() }
+    }
+
+    /// A broken invariant of the bindings (`RuntimeError`).
+    pub(crate) fn internal(msg: impl Into<String>) -> Self {
+        BindError::Internal { msg: msg.into() }
+    }
+
     /// The message, as the exception shows it.
     pub(crate) fn message(&self) -> String {
         match self {
-            ArgError::Param { msg, .. } | ArgError::Type { msg, .. } => msg.clone(),
-            ArgError::UnknownKeyword {
+            BindError::Param { msg, .. }
+            | BindError::Type { msg, .. }
+            | BindError::Os { msg, .. }
+            | BindError::Value { msg }
+            | BindError::Internal { msg } => msg.clone(),
+            BindError::UnknownKeyword {
                 callable,
                 given,
                 accepted,
@@ -154,14 +203,14 @@ impl ArgError {
     }
 }
 
-impl From<ArgError> for PyErr {
-    fn from(e: ArgError) -> PyErr {
+impl From<BindError> for PyErr {
+    fn from(e: BindError) -> PyErr {
         let msg = e.message();
         Python::attach(|py| {
             // Setting attributes on a fresh exception instance cannot fail
             // in practice; if it did, the message still says everything.
             match e {
-                ArgError::Param {
+                BindError::Param {
                     param,
                     reason,
                     value,
@@ -177,12 +226,19 @@ impl From<ArgError> for PyErr {
                     };
                     err
                 }
-                ArgError::Type { param, .. } => {
+                BindError::Type { param, .. } => {
                     let err = PyTypeError::new_err(msg);
                     let _ = err.value(py).setattr("param", param);
                     err
                 }
-                ArgError::UnknownKeyword { .. } => PyTypeError::new_err(msg),
+                BindError::UnknownKeyword { .. } => PyTypeError::new_err(msg),
+                BindError::Os { kind, .. } => match kind {
+                    std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(msg),
+                    std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(msg),
+                    _ => PyOSError::new_err(msg),
+                },
+                BindError::Value { .. } => PyValueError::new_err(msg),
+                BindError::Internal { .. } => PyRuntimeError::new_err(msg),
             }
         })
     }
@@ -202,7 +258,7 @@ pub(crate) fn python_name(core: &str) -> &str {
 
 /// The refusal of a core parameter, with extra `(core name, Python name)`
 /// renames before the ones every binding shares.
-pub(crate) fn core_arg_err(e: sph_core::Error, renames: &[(&str, &str)]) -> ArgError {
+pub(crate) fn core_arg_err(e: sph_core::Error, renames: &[(&str, &str)]) -> BindError {
     let param = renames
         .iter()
         .chain(RENAMES.iter())
@@ -222,41 +278,65 @@ pub(crate) fn core_arg_err(e: sph_core::Error, renames: &[(&str, &str)]) -> ArgE
             crate::controllers::CAPACITY
         ));
     }
-    ArgError::param(param, e.reason.as_str(), e.value, msg)
+    BindError::param(param, e.reason.as_str(), e.value, msg)
 }
 
 /// The Python exception for a refused core parameter.
 pub(crate) fn core_err(e: sph_core::Error) -> PyErr {
-    core_arg_err(e, &[]).into()
+    BindError::from(e).into()
 }
 
-/// `sph_sim::Error` → the Python exception: input errors (a scenario key, a
-/// TOML syntax error, an unknown scheme, a refused parameter) raise
-/// `ParameterError` naming the key as the message does; file errors raise
-/// `OSError` (`FileNotFoundError`, `PermissionError`); a file that is not
-/// an sph log, or a run that cannot continue, raises `ValueError`.
-pub(crate) fn sim_err(e: sph_sim::Error) -> PyErr {
-    use sph_sim::Error as E;
-    let msg = e.to_string();
-    match &e {
-        E::Scenario { key, reason } => ArgError::param(key, reason, f64::NAN, msg).into(),
-        E::Parse { .. } => ArgError::param("toml", "does not parse", f64::NAN, msg).into(),
-        E::UnknownScheme { name, .. } => ArgError::param(
-            e.key_name().unwrap_or("controller.scheme"),
-            "is not a known scheme",
-            name.as_str(),
-            msg,
-        )
-        .into(),
-        E::Core { source, .. } => {
-            ArgError::param(source.param, source.reason.as_str(), source.value, msg).into()
+impl From<sph_core::Error> for BindError {
+    fn from(e: sph_core::Error) -> Self {
+        core_arg_err(e, &[])
+    }
+}
+
+/// sph-sim's errors: input errors (a scenario key, a TOML syntax error, an
+/// unknown scheme, a refused parameter) are refused parameters naming the
+/// key as the message does; file errors are `Os`; a file that is not an sph
+/// log, or a run that cannot continue, is a `Value` error.
+impl From<sph_sim::Error> for BindError {
+    fn from(e: sph_sim::Error) -> Self {
+        use sph_sim::Error as E;
+        let msg = e.to_string();
+        match &e {
+            E::Scenario { key, reason } => BindError::param(key, reason, f64::NAN, msg),
+            E::Parse { .. } => BindError::param("toml", "does not parse", f64::NAN, msg),
+            E::UnknownScheme { name, .. } => BindError::param(
+                e.key_name().unwrap_or("controller.scheme"),
+                "is not a known scheme",
+                name.as_str(),
+                msg,
+            ),
+            E::Core { source, .. } => {
+                BindError::param(source.param, source.reason.as_str(), source.value, msg)
+            }
+            E::Io { source, .. } => BindError::Os {
+                kind: source.kind(),
+                msg,
+            },
+            _ => BindError::value(msg),
         }
-        E::Io { source, .. } => match source.kind() {
-            std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(msg),
-            std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(msg),
-            _ => PyOSError::new_err(msg),
-        },
-        _ => PyValueError::new_err(msg),
+    }
+}
+
+/// The identification's refusals: the parameter is the first argument the
+/// message names (`angle_rad` for a record without usable steps).
+impl From<IdentifyError> for BindError {
+    fn from(e: IdentifyError) -> Self {
+        let msg = e.to_string();
+        let param = ["pulse_rad", "time_s", "voltage_v", "angle_rad"]
+            .into_iter()
+            .filter_map(|p| msg.find(p).map(|i| (i, p)))
+            .min()
+            .map_or("angle_rad", |(_, p)| p);
+        let reason = match e {
+            IdentifyError::Shape(_) => "has the wrong shape",
+            IdentifyError::BadValue(_) => "is not valid",
+            IdentifyError::NoSteps => "holds no voltage step from rest",
+        };
+        BindError::param(param, reason, f64::NAN, msg)
     }
 }
 
@@ -267,7 +347,7 @@ pub(crate) fn param_err(
     value: impl Into<Value>,
     msg: impl Into<String>,
 ) -> PyErr {
-    ArgError::param(param, reason, value, msg).into()
+    BindError::param(param, reason, value, msg).into()
 }
 
 /// `Err(ParameterError)` unless `x` is finite.
@@ -329,7 +409,7 @@ fn refuse_keywords(callable: &Bound<'_, PyAny>, extra: &Bound<'_, PyDict>) -> Py
         .iter()
         .map(|k| k.str().map_or_else(|_| "?".to_string(), |s| s.to_string()))
         .collect();
-    Err(ArgError::UnknownKeyword {
+    Err(BindError::UnknownKeyword {
         callable: name,
         given,
         accepted: signature_names(&sig),
@@ -379,12 +459,12 @@ impl<T> IntoPy<T> for sph_core::Result<T> {
 
 impl<T> IntoPy<T> for sph_sim::Result<T> {
     fn py(self) -> PyResult<T> {
-        self.map_err(sim_err)
+        self.map_err(|e| BindError::from(e).into())
     }
     fn py_renamed(self, renames: &[(&str, &str)]) -> PyResult<T> {
         self.map_err(|e| match e {
             sph_sim::Error::Core { source, .. } => core_arg_err(source, renames).into(),
-            other => sim_err(other),
+            other => BindError::from(other).into(),
         })
     }
 }

@@ -4,26 +4,7 @@
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::error::param_err;
-use sph_sim::identify::IdentifyError;
-
-/// The Python exception for an identification refusal: the parameter is
-/// the first argument the message names (`angle_rad` for a record without
-/// usable steps).
-fn identify_err(e: &IdentifyError) -> PyErr {
-    let msg = e.to_string();
-    let param = ["pulse_rad", "time_s", "voltage_v", "angle_rad"]
-        .into_iter()
-        .filter_map(|p| msg.find(p).map(|i| (i, p)))
-        .min()
-        .map_or("angle_rad", |(_, p)| p);
-    let reason = match e {
-        IdentifyError::Shape(_) => "has the wrong shape",
-        IdentifyError::BadValue(_) => "is not valid",
-        IdentifyError::NoSteps => "holds no voltage step from rest",
-    };
-    param_err(param, reason, f64::NAN, msg)
-}
+use crate::error::BindError;
 
 /// Identifies one motor from a record: `time_s` (s, increasing), the applied
 /// `voltage_v` (V, held between samples), the encoder angle `angle_rad`
@@ -45,7 +26,7 @@ pub fn identify<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let id = py
         .detach(move || sph_sim::identify::identify(&time_s, &voltage_v, &angle_rad, pulse_rad))
-        .map_err(|e| identify_err(&e))?;
+        .map_err(|e| PyErr::from(BindError::from(e)))?;
     let d = PyDict::new(py);
     d.set_item("a", id.a)?;
     d.set_item("b", id.b)?;

@@ -3,14 +3,13 @@
 //! (eq. 24) of `sph_sim::robustness`, vectorised over numpy arrays.
 
 use numpy::{AllowTypeChange, Complex64, IntoPyArray, PyArrayDyn, PyArrayLikeDyn};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sph_sim::linear::{simulate_scheme, Disturbance, LinearConfig};
 use sph_sim::robustness;
 
 use crate::controllers::Controller;
-use crate::error::{core_err, param_err, IntoPy};
+use crate::error::{core_err, param_err, BindError, IntoPy};
 use crate::plant::Plant;
 
 /// Names of the disturbance shapes, as Python spells them.
@@ -171,11 +170,12 @@ fn design_err(controller: &Controller, e: sph_core::Error) -> PyErr {
         "compensator" => "the sliding-mode or inner-PD parameters",
         _ => return core_err(e),
     };
-    PyValueError::new_err(format!(
+    BindError::value(format!(
         "{}: {what} differ from the default tuning, which is the only one \
          sph-sim's robustness functions rebuild for this scheme",
         sph_core::Scheme::name(controller.scheme())
     ))
+    .into()
 }
 
 /// The robustness of `controller`'s design against the true plant
@@ -395,5 +395,5 @@ pub fn tuned_designs<'py>(
             *p = crate::error::python_name(p).to_string();
         }
     }
-    crate::sim::to_py(py, &designs)
+    crate::json::to_py(py, &designs)
 }

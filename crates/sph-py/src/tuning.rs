@@ -3,9 +3,9 @@
 
 use pyo3::prelude::*;
 use pyo3::types::{PyComplex, PyComplexMethods};
-use sph_core::Poles;
+use sph_core::{Poles, SpPidConfig};
 
-use crate::error::{param_err, ArgError, IntoPy};
+use crate::error::{param_err, BindError, IntoPy};
 use crate::plant::Plant;
 
 /// One pole as `(re, im)`: a real number or a complex one.
@@ -16,7 +16,7 @@ fn pole_parts(x: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
     match crate::util::float("poles", x) {
         Ok(r) => Ok((r, 0.0)),
         Err(e) if e.is_instance_of::<crate::error::ParameterError>(x.py()) => Err(e),
-        Err(_) => Err(ArgError::wrong_type("poles", "real or complex numbers", x).into()),
+        Err(_) => Err(BindError::wrong_type("poles", "real or complex numbers", x).into()),
     }
 }
 
@@ -44,7 +44,7 @@ pub(crate) fn parse_poles(
     let items: Vec<Bound<'_, PyAny>> = p
         .try_iter()
         .map_err(|_| {
-            PyErr::from(ArgError::wrong_type(
+            PyErr::from(BindError::wrong_type(
                 "poles",
                 "None, a complex number or a pair of numbers",
                 p,
@@ -155,33 +155,31 @@ pub fn pid_pole_placement(
     Ok((g.kp, g.ki, g.kd, g.tf_s))
 }
 
-/// Resolves the PID placement defaults `pole = −B/2`, `tf = 1/B` (both need
-/// `B > 0`).
+/// The PID placement with its defaults resolved by the core
+/// ([`SpPidConfig::placement`]: `pole = −B/2`, `tf = 1/B`, both needing
+/// `B > 0`), a refusal naming the default to pass instead.
 pub(crate) fn pid_defaults(
     p: &sph_core::Plant,
     pole_rad_s: Option<f64>,
     tf: Option<f64>,
 ) -> PyResult<(f64, f64)> {
-    let need_b = |what: &str| {
+    SpPidConfig::placement(p, pole_rad_s, tf).map_err(|e| {
+        if e.param != "b" {
+            return crate::error::core_err(e);
+        }
+        let what = if pole_rad_s.is_none() {
+            "pole_rad_s = -b/2"
+        } else {
+            "tf = 1/b"
+        };
         param_err(
             "b",
-            sph_core::Reason::NotPositive.as_str(),
-            p.b,
+            e.reason.as_str(),
+            e.value,
             format!(
                 "b = {} must be > 0 for the default {what}; pass it explicitly",
-                p.b
+                e.value
             ),
         )
-    };
-    let pole = match pole_rad_s {
-        Some(x) => x,
-        None if p.b > 0.0 => -p.b / 2.0,
-        None => return Err(need_b("pole_rad_s = -b/2")),
-    };
-    let tf = match tf {
-        Some(x) => x,
-        None if p.b > 0.0 => 1.0 / p.b,
-        None => return Err(need_b("tf = 1/b")),
-    };
-    Ok((pole, tf))
+    })
 }

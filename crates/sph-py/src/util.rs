@@ -4,7 +4,7 @@ use numpy::{AllowTypeChange, PyArrayLike1};
 use pyo3::prelude::*;
 use pyo3::types::PyFloat;
 
-use crate::error::{param_err, ArgError};
+use crate::error::{param_err, BindError};
 
 /// `name` as a value of one of sph-core's name sets (`FromStr`, spellings
 /// `names`), or a `ParameterError` on `param` with reason `reason` that
@@ -49,7 +49,7 @@ fn conversion_err(param: &str, expected: &str, obj: &Bound<'_, PyAny>, e: PyErr)
             format!("{param} = {shown} is too large: {expected} is needed"),
         )
     } else {
-        ArgError::wrong_type(param, expected, obj).into()
+        BindError::wrong_type(param, expected, obj).into()
     }
 }
 
@@ -161,7 +161,7 @@ pub(crate) fn array_dyn<'py>(
 /// A string argument `param`.
 pub(crate) fn text(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<String> {
     obj.extract::<String>()
-        .map_err(|_| ArgError::wrong_type(param, "a str", obj).into())
+        .map_err(|_| BindError::wrong_type(param, "a str", obj).into())
 }
 
 /// An optional string argument `param` (None stays None).
@@ -186,11 +186,11 @@ pub(crate) fn opt_names(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<
     }
     // A str is a sequence of one-letter names: refused.
     if obj.is_instance_of::<pyo3::types::PyString>() {
-        return Err(ArgError::wrong_type(param, "a list of names", obj).into());
+        return Err(BindError::wrong_type(param, "a list of names", obj).into());
     }
     obj.extract::<Vec<String>>()
         .map(Some)
-        .map_err(|_| ArgError::wrong_type(param, "a list of names", obj).into())
+        .map_err(|_| BindError::wrong_type(param, "a list of names", obj).into())
 }
 
 /// An optional `(lo, hi)` pair of floats `param` (None stays None).
@@ -200,7 +200,7 @@ pub(crate) fn opt_range(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<
     }
     obj.extract::<(f64, f64)>()
         .map(Some)
-        .map_err(|_| ArgError::wrong_type(param, "a (lo, hi) pair of numbers", obj).into())
+        .map_err(|_| BindError::wrong_type(param, "a (lo, hi) pair of numbers", obj).into())
 }
 
 /// An instance of the pyclass `T` for argument `param`, copied out.
@@ -211,7 +211,7 @@ pub(crate) fn instance<T: pyo3::PyClass + Copy>(
 ) -> PyResult<T> {
     match obj.cast::<T>() {
         Ok(b) => Ok(*b.borrow()),
-        Err(_) => Err(ArgError::wrong_type(param, expected, obj).into()),
+        Err(_) => Err(BindError::wrong_type(param, expected, obj).into()),
     }
 }
 
@@ -319,7 +319,7 @@ pub(crate) mod arg {
     ) -> PyResult<PyRef<'py, crate::controllers::Controller>> {
         match obj.cast::<crate::controllers::Controller>() {
             Ok(c) => Ok(c.borrow()),
-            Err(_) => Err(crate::error::ArgError::wrong_type(
+            Err(_) => Err(crate::error::BindError::wrong_type(
                 "controller",
                 "an sph controller (SP, SPH, SPPID, ...)",
                 obj,

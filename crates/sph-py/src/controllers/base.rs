@@ -6,7 +6,6 @@
 //! as it was and raises `ValueError`.
 
 use numpy::{IntoPyArray, PyArray1};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sph_core::{Actuator, Drive, FaultKind, FrictionParams, Saturation, Scheme, Signals};
@@ -14,7 +13,7 @@ use sph_core::{Actuator, Drive, FaultKind, FrictionParams, Saturation, Scheme, S
 use super::args::friction_obj;
 use super::rollback::{Journaled, Replay};
 use super::{each_class, Inner};
-use crate::error::{check_finite, param_err, IntoPy};
+use crate::error::{check_finite, param_err, BindError, IntoPy};
 use crate::friction::FrictionCompensator;
 use crate::plant::Plant;
 use crate::util::{finite_vec, same_len};
@@ -43,35 +42,21 @@ fn fault_name(k: FaultKind) -> &'static str {
 
 /// The error raised when a step would leave a non-finite state.
 fn overflow_err(what: &str) -> PyErr {
-    PyValueError::new_err(format!(
+    BindError::value(format!(
         "{what}: the inputs drive the controller's state out of the finite f64 range; \
          nothing was changed"
     ))
+    .into()
 }
 
 /// True if the last step overflowed the state (the core then re-initialised
-/// the scheme and output 0 V).
-///
-/// Also true if a reported signal is not finite: the model error is a
-/// diagnostic accumulator the core's finiteness check does not cover, and it
-/// can reach ±inf for angles near the f64 limit.
+/// the scheme and output 0 V), or if a reported signal is not finite (the
+/// core's [`Signals::probe`](sph_core::Signals::probe): the model error is a
+/// diagnostic accumulator the fault guard does not cover).
 #[inline(always)]
 fn overflowed<S: Scheme<f64>>(scheme: &S) -> bool {
     let f = scheme.fault_status();
-    let s = scheme.signals();
-    // `x·0` is 0 exactly when x is finite (NaN otherwise), and a sum of
-    // zeros cannot overflow: one compare checks all nine signals.
-    let z = |x: f64| x * 0.0;
-    let probe = z(s.reference_rad)
-        + z(s.measured_rad)
-        + z(s.prediction_rad)
-        + z(s.model_error_rad)
-        + z(s.h_v)
-        + z(s.command_v)
-        + z(s.applied_v)
-        + z(s.linear_v)
-        + z(s.disturbance_estimate_v);
-    (f.active && f.last == Some(FaultKind::NonFiniteState)) || probe != 0.0
+    (f.active && f.last == Some(FaultKind::NonFiniteState)) || !scheme.signals().is_finite()
 }
 
 /// `$e` with `$s` bound to the concrete sph-core scheme inside `$inner`

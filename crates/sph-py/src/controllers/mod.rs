@@ -66,7 +66,8 @@ pub(crate) use each_class;
 /// The error for a controller whose scheme is not the one its class wraps
 /// (cannot happen through the public constructors).
 pub(crate) fn wrong_scheme() -> pyo3::PyErr {
-    pyo3::exceptions::PyRuntimeError::new_err(
+    crate::error::BindError::internal(
         "internal error: controller holds another scheme than its class",
     )
+    .into()
 }

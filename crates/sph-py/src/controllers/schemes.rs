@@ -330,7 +330,10 @@ scheme_class! {
             }
         }
         check_finite("kd", g.kd)?;
-        let coulomb = friction.as_ref().map_or(0.2898, |f| f.params().coulomb_v);
+        let coulomb = friction.as_ref().map_or_else(
+            || sph_core::FrictionParams::paper(sph_core::InBand::default()).coulomb_v,
+            |f| f.params().coulomb_v,
+        );
         let cfg = SpPidConfig {
             model,
             ts_s: ts,
