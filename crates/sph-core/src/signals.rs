@@ -125,4 +125,41 @@ mod tests {
         assert_eq!("h_v".parse::<SignalName>().map(|n| s.get(n)), Ok(5.0));
         assert!("hv".parse::<SignalName>().is_err());
     }
+
+    #[test]
+    fn the_probe_is_zero_exactly_when_every_signal_is_finite() {
+        // Nine signals at the largest finite f64 (their sum overflows) are
+        // finite; one ±inf or NaN, in any field, is not.
+        let big = Signals {
+            reference_rad: f64::MAX,
+            measured_rad: f64::MAX,
+            prediction_rad: f64::MAX,
+            model_error_rad: f64::MAX,
+            h_v: f64::MAX,
+            command_v: f64::MAX,
+            applied_v: f64::MAX,
+            linear_v: f64::MAX,
+            disturbance_estimate_v: f64::MAX,
+        };
+        assert_eq!(big.probe(), 0.0);
+        assert!(big.is_finite() && Signals::<f32>::default().is_finite());
+        for name in SignalName::ALL {
+            for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+                let mut v = big.values();
+                v[name.index()] = bad;
+                let s = Signals {
+                    reference_rad: v[0],
+                    measured_rad: v[1],
+                    prediction_rad: v[2],
+                    model_error_rad: v[3],
+                    h_v: v[4],
+                    command_v: v[5],
+                    applied_v: v[6],
+                    linear_v: v[7],
+                    disturbance_estimate_v: v[8],
+                };
+                assert!(s.probe().is_nan() && !s.is_finite(), "{name:?} = {bad}");
+            }
+        }
+    }
 }

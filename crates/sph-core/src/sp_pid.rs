@@ -309,3 +309,46 @@ impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpPid<T, N, D> {
         self.frame.probe() + self.pd.probe() + self.integral.probe() + self.prefilter.probe()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::Reason;
+
+    #[test]
+    fn the_placement_defaults_are_minus_half_b_and_one_over_b() {
+        let p = Plant::paper();
+        assert_eq!(
+            SpPidConfig::placement(&p, None, None),
+            Ok((-p.b / 2.0, 1.0 / p.b))
+        );
+        assert_eq!(
+            SpPidConfig::placement(&p, Some(-3.0), None),
+            Ok((-3.0, 1.0 / p.b))
+        );
+        assert_eq!(
+            SpPidConfig::placement(&p, None, Some(0.2)),
+            Ok((-p.b / 2.0, 0.2))
+        );
+        // `exact` places the quadruple pole at −B/2 with Tf = 1/B.
+        let c = SpPidConfig::exact(p, PAPER_TS_S).unwrap();
+        assert_eq!(c.pole_rad_s, -p.b / 2.0);
+        assert_eq!(c.gains.tf_s, 1.0 / p.b);
+    }
+
+    #[test]
+    fn a_default_without_damping_is_refused_as_b() {
+        let p = Plant::new(1000.0, 0.0, 0.05).unwrap();
+        for (pole, tf) in [(None, None), (Some(-1.0), None), (None, Some(0.5))] {
+            let e = SpPidConfig::placement(&p, pole, tf).unwrap_err();
+            assert_eq!(
+                (e.param, e.reason, e.value),
+                ("b", Reason::NotPositive, 0.0)
+            );
+        }
+        assert_eq!(
+            SpPidConfig::placement(&p, Some(-1.0), Some(0.5)),
+            Ok((-1.0, 0.5))
+        );
+    }
+}
