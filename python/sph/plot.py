@@ -383,7 +383,8 @@ def envelope(result: Optional["sph.SweepResult"] = None, n: int = 2000, seed: in
     half = 180.0 / len(headings)
     slope = np.asarray(r.parameters["slope_deg"], dtype=float)
     heading = np.mod(np.asarray(r.parameters["terrain.ascent_heading_deg"], dtype=float) + half, 360.0) - half
-    slope_edges = np.linspace(*ENVELOPE_SPEC["slope_deg"], 11)
+    slope_lo, slope_hi = ENVELOPE_SPEC["slope_deg"]
+    slope_edges = np.linspace(float(slope_lo), float(slope_hi), 11)
     heading_edges = np.append(headings - half, headings[-1] + half)
     fig = _figure(figsize=(10, 4), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2, sharey=True)
