@@ -23,6 +23,7 @@
 //! | [`sweep`] | Monte Carlo: spec, counter-based draws, parallel runner, columnar result |
 //! | [`envelope`] | the operating envelope: per slope heading and scheme, the in-band fraction, worst errors and runs (sweeps) |
 //! | [`design`] | sph-design's inputs from a scenario (its export design) and a log (its motors, identified) |
+//! | [`replay`] | the `sph-sim run` line that replays one run of a sweep or of the envelope |
 //!
 //! [`run`] / [`compare`] run one or several schemes, optionally logging.
 //!
@@ -53,6 +54,7 @@ pub mod log;
 pub mod metrics;
 pub mod names;
 pub mod physics;
+pub mod replay;
 pub mod rest_window;
 mod robot_model;
 pub mod scenario;
