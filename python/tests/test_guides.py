@@ -1,7 +1,7 @@
-"""The guides run as written: every ```python block of docs/your-motor.md
-and of docs/python.md's tour, in order, in one namespace (in a scratch
-directory: the tour writes a log). The guide's steps are walked a second
-time for another motor, its first block's values replaced."""
+"""The guide runs as written: every ```python block of docs/your-motor.md,
+in order, in one namespace (in a scratch directory). The guide's steps are
+walked a second time for another motor, its first block's values replaced.
+The other docs' blocks are run by test_doc_blocks.py."""
 
 from __future__ import annotations
 
@@ -58,9 +58,3 @@ def test_your_motor_for_a_second_motor(tmp_path: Path, monkeypatch: pytest.Monke
     plant = ns["plant"]
     assert (plant.a, plant.b, plant.delay_s, plant.counts_per_turn) == (2000.0, 20.0, 0.04, 4096)
     assert ns["m"].stable and ns["nominal"].stable
-
-
-def test_python_tour_runs_as_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    code = blocks("python.md")
-    assert code
-    run_blocks(code, tmp_path, monkeypatch)
