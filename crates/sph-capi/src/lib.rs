@@ -743,3 +743,9 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
         core::hint::spin_loop();
     }
 }
+
+/// README.md's Rust example, compiled and run as a doctest (its other
+/// blocks are not Rust; the C blocks are run by `tests/c_programs.rs`).
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

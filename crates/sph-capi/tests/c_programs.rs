@@ -157,3 +157,38 @@ fn the_c_example_settles_the_templates_motor() {
         );
     }
 }
+
+/// The ```c blocks of README.md and docs/*.md, each a complete program,
+/// compile against the library (warnings are errors) and run to exit 0;
+/// `examples/c` gives them the exported record `motor_coeffs.h`.
+#[test]
+fn the_docs_c_blocks_compile_and_run() {
+    let root = manifest("../..");
+    let mut docs = vec![root.join("README.md")];
+    let mut pages: Vec<PathBuf> = std::fs::read_dir(root.join("docs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "md"))
+        .collect();
+    pages.sort();
+    docs.extend(pages);
+    let dir = std::env::temp_dir().join(format!("sph-capi-doc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut ran = 0;
+    for doc in &docs {
+        let text = std::fs::read_to_string(doc).unwrap();
+        for (i, block) in text.split("\n```c\n").skip(1).enumerate() {
+            let code = block.split("\n```").next().unwrap();
+            let name = format!(
+                "{}-{i}",
+                doc.file_stem().unwrap().to_string_lossy().to_lowercase()
+            );
+            let src = dir.join(format!("{name}.c"));
+            std::fs::write(&src, format!("{code}\n")).unwrap();
+            build_and_run(&name, &[src], &[manifest("../../examples/c")]);
+            ran += 1;
+        }
+    }
+    assert!(ran >= 2, "README.md and docs/firmware.md each show a C program");
+    let _ = std::fs::remove_dir_all(&dir);
+}
