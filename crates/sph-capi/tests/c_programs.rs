@@ -189,6 +189,9 @@ fn the_docs_c_blocks_compile_and_run() {
             ran += 1;
         }
     }
-    assert!(ran >= 2, "README.md and docs/firmware.md each show a C program");
+    assert!(
+        ran >= 2,
+        "README.md and docs/firmware.md each show a C program"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
