@@ -229,3 +229,21 @@ def test_sh_blocks_run_as_written(rel: str, tmp_path: Path, sph_sim: Path) -> No
             timeout=TIMEOUT_S,
         )
         assert run.returncode == 0, f"{rel}:{b.line}: the sh block failed:\n{run.stderr[-4000:]}"
+
+
+def test_the_readmes_main_job_output_is_what_it_prints(tmp_path: Path, sph_sim: Path) -> None:
+    # The ```text block after the set-up commands shows the main job's
+    # table: every line of it is a line `sph-sim` (no arguments) prints.
+    readme = blocks("README.md")
+    first_sh = next(i for i, b in enumerate(readme) if b.lang == "sh")
+    assert "cargo run --release -p sph-sim " in readme[first_sh].text
+    shown = next(b for b in readme[first_sh + 1 :] if b.lang == "text")
+    run = subprocess.run(
+        [str(sph_sim)], cwd=tmp_path, capture_output=True, text=True, timeout=TIMEOUT_S
+    )
+    assert run.returncode == 0, run.stderr
+    printed = set(run.stdout.splitlines())
+    lines = shown.text.splitlines()
+    assert len(lines) >= 5
+    for line in lines:
+        assert line in printed, f"README.md:{shown.line}: sph-sim does not print {line!r}"
