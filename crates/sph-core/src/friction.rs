@@ -435,13 +435,13 @@ impl<T: Real> FrictionCompensator<T> {
         if kicked <= c.min_v {
             return self.kick_row(command_v);
         }
-        // The Coulomb row (NaN: neither sign, it stays NaN).
-        let v = if command_v < T::ZERO {
-            -kicked
-        } else if command_v == T::ZERO {
-            return (T::ZERO, T::ZERO);
-        } else {
+        // The Coulomb row (NaN stays NaN: `kicked` is NaN).
+        let v = if command_v.is_positive_bits() {
             kicked
+        } else if command_v.is_negative_bits() {
+            -kicked
+        } else {
+            return (T::ZERO, T::ZERO);
         };
         (v, v - command_v)
     }

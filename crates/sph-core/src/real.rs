@@ -43,7 +43,9 @@ pub trait Real:
     /// Converts to `i32` toward zero, saturating (NaN gives 0): Rust's `as`,
     /// one instruction on an FPU.
     fn trunc_i32(self) -> i32;
-    /// True unless NaN or ±∞.
+    /// True unless NaN or ±∞. From the bits of the probe `x − x` (`+0`
+    /// exactly when `x` is finite): one subtraction, one move to an integer
+    /// register and one compare with zero.
     fn is_finite_val(self) -> bool;
     /// True if NaN.
     fn is_nan_val(self) -> bool;
@@ -74,6 +76,15 @@ pub trait Real:
             Self::ZERO
         }
     }
+    /// True if the sign bit is clear and the value is not zero: a positive
+    /// value (or a NaN with the sign bit clear). One integer compare of the
+    /// bits, where a floating-point compare needs a compare and a transfer
+    /// of its flags.
+    fn is_positive_bits(self) -> bool;
+    /// True if the sign bit is set and the value is not −0: a negative
+    /// value (or a NaN with the sign bit set). One integer compare of the
+    /// bits.
+    fn is_negative_bits(self) -> bool;
     /// Sign with `sign(0) = 0`.
     #[inline]
     fn signum0(self) -> Self {
@@ -109,7 +120,7 @@ impl Real for f64 {
     }
     #[inline]
     fn is_finite_val(self) -> bool {
-        self.is_finite()
+        self.probe().to_bits() == 0
     }
     #[inline]
     fn is_nan_val(self) -> bool {
@@ -122,6 +133,14 @@ impl Real for f64 {
     #[inline]
     fn copysign_val(self, sign: Self) -> Self {
         f64::from_bits((self.to_bits() & !(1 << 63)) | (sign.to_bits() & (1 << 63)))
+    }
+    #[inline]
+    fn is_positive_bits(self) -> bool {
+        (self.to_bits() as i64) > 0
+    }
+    #[inline]
+    fn is_negative_bits(self) -> bool {
+        self.to_bits() > 0x8000_0000_0000_0000
     }
 }
 
@@ -146,7 +165,7 @@ impl Real for f32 {
     }
     #[inline]
     fn is_finite_val(self) -> bool {
-        self.is_finite()
+        self.probe().to_bits() == 0
     }
     #[inline]
     fn is_nan_val(self) -> bool {
@@ -159,6 +178,14 @@ impl Real for f32 {
     #[inline]
     fn copysign_val(self, sign: Self) -> Self {
         f32::from_bits((self.to_bits() & !(1 << 31)) | (sign.to_bits() & (1 << 31)))
+    }
+    #[inline]
+    fn is_positive_bits(self) -> bool {
+        (self.to_bits() as i32) > 0
+    }
+    #[inline]
+    fn is_negative_bits(self) -> bool {
+        self.to_bits() > 0x8000_0000
     }
 }
 
@@ -240,6 +267,34 @@ mod tests {
         assert_eq!((-3.0f64).copysign_val(1.0), 3.0);
         assert_eq!((-3.0f64).abs_val(), 3.0);
         assert!(f32::NAN.abs_val().is_nan());
+    }
+
+    #[test]
+    fn bit_level_tests_agree_with_the_float_classification() {
+        let check = |x: f32| {
+            assert_eq!(x.is_finite_val(), x.is_finite(), "{:08x}", x.to_bits());
+            let pos = x > 0.0 || (x.is_nan() && x.is_sign_positive());
+            let neg = x < 0.0 || (x.is_nan() && x.is_sign_negative());
+            assert_eq!(x.is_positive_bits(), pos, "{:08x}", x.to_bits());
+            assert_eq!(x.is_negative_bits(), neg, "{:08x}", x.to_bits());
+            let y = f64::from(x);
+            assert_eq!(y.is_finite_val(), y.is_finite(), "{y:e}");
+            assert_eq!(y.is_positive_bits(), pos, "{y:e}");
+            assert_eq!(y.is_negative_bits(), neg, "{y:e}");
+        };
+        for x in [0.0f32, -0.0, 1.0, -1.0, f32::MAX, f32::MIN, f32::INFINITY] {
+            check(x);
+            check(-x);
+        }
+        check(f32::NAN);
+        check(-f32::NAN);
+        check(f32::from_bits(1));
+        check(f32::from_bits(0x8000_0001));
+        let mut b: u32 = 0;
+        while b < u32::MAX - 40_000 {
+            check(f32::from_bits(b));
+            b += 39_119;
+        }
     }
 
     #[test]

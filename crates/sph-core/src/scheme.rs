@@ -70,9 +70,9 @@ pub trait Scheme<T: Real> {
         match sample {
             Ok(s) => {
                 let a = self.step_sample(&s, actuator);
-                // One multiply and one compare for both voltages and the
+                // One probe and one compare for both voltages and the
                 // states a step can make non-finite (see `Real::probe`).
-                if (a.applied_v + a.linear_v + self.step_sum()).probe() == T::ZERO {
+                if (a.applied_v + a.linear_v + self.step_sum()).is_finite_val() {
                     a
                 } else {
                     self.recover(actuator)
