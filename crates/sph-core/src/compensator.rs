@@ -100,7 +100,12 @@ impl<T: Real> HFilter<T> {
     /// From run-time coefficients (checked: finite, `|a| < 1`).
     pub fn from_coeffs(c: HCoeffs<T>) -> Result<Self> {
         c.check()?;
-        Ok(HFilter { c, h: T::ZERO })
+        Ok(Self::of_checked(c))
+    }
+
+    /// From coefficients already checked, at rest.
+    pub(crate) const fn of_checked(c: HCoeffs<T>) -> Self {
+        HFilter { c, h: T::ZERO }
     }
 
     /// The run-time coefficients.

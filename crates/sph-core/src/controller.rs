@@ -94,13 +94,18 @@ impl<T: Real> Pd<T> {
     /// From run-time coefficients (checked: finite, `kp > 0`, `|a| < 1`).
     pub fn from_coeffs(c: PdCoeffs<T>) -> Result<Self> {
         c.check()?;
-        Ok(Pd {
+        Ok(Self::of_checked(c, c.b != T::ZERO))
+    }
+
+    /// From coefficients already checked, at rest; `has_d` is `b ≠ 0`.
+    pub(crate) const fn of_checked(c: PdCoeffs<T>, has_d: bool) -> Self {
+        Pd {
             c,
-            has_d: c.b != T::ZERO,
+            has_d,
             d: T::ZERO,
             prev: T::ZERO,
             started: T::ZERO,
-        })
+        }
     }
 
     /// The run-time coefficients.

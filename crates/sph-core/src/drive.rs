@@ -138,10 +138,18 @@ impl<T: Real> Drive<T> {
             }
             None => None,
         };
-        Ok(Drive {
+        Ok(Self::of_checked(friction, saturation))
+    }
+
+    /// From parts already checked.
+    pub(crate) const fn of_checked(
+        friction: Option<FrictionCompensator<T>>,
+        saturation: Saturation<T>,
+    ) -> Self {
+        Drive {
             friction,
             saturation,
-        })
+        }
     }
 
     /// The run-time coefficients.

@@ -103,13 +103,20 @@ impl<T: Real, const N: usize> SmithFrame<T, N> {
                 c.max_increment_rad.to_f64(),
             ));
         }
-        Ok(SmithFrame {
-            predictor: Predictor::from_coeffs(c.model)?,
-            tracker: Tracker::with_max_increment(c.max_increment_rad),
-            limit: Saturation::from_limit(rt::positive("limit_v", c.limit_v)?)?,
+        Predictor::<T, N>::from_coeffs(c.model)?;
+        Saturation::from_limit(rt::positive("limit_v", c.limit_v)?)?;
+        Ok(Self::of_checked(c))
+    }
+
+    /// From coefficients already checked, at rest.
+    pub(crate) const fn of_checked(c: &FrameCoeffs<T>) -> Self {
+        SmithFrame {
+            predictor: Predictor::of_checked(c.model),
+            tracker: Tracker::of_checked(c.max_increment_rad),
+            limit: Saturation { limit_v: c.limit_v },
             model_error: T::ZERO,
-            signals: Signals::default(),
-        })
+            signals: Signals::zero(),
+        }
     }
 
     /// The run-time coefficients.

@@ -296,12 +296,17 @@ impl<T: Real> FrictionCompensator<T> {
     /// ≥ 1).
     pub fn from_coeffs(c: FrictionCoeffs<T>) -> Result<Self> {
         c.check()?;
-        Ok(FrictionCompensator {
+        Ok(Self::of_checked(c))
+    }
+
+    /// From coefficients already checked, at rest.
+    pub(crate) const fn of_checked(c: FrictionCoeffs<T>) -> Self {
+        FrictionCompensator {
             c,
             last_v: T::ZERO,
             pulses: 0,
             strain: 0,
-        })
+        }
     }
 
     /// The run-time coefficients.

@@ -125,6 +125,7 @@ mod any;
 mod biquad;
 mod compensator;
 mod config;
+mod const_build;
 mod controller;
 mod delay;
 mod drive;
@@ -156,6 +157,8 @@ pub use any::{AnyScheme, SchemeName, SCHEME_NAMES};
 pub use biquad::{Biquad, BiquadCoeffs};
 pub use compensator::{HCoeffs, HDesign, HDiscretisation, HFilter};
 pub use config::{SmithConfig, PAPER_LAMBDA_S, PAPER_SATURATION_V, PAPER_TS_S};
+#[doc(hidden)]
+pub use const_build::ErrorText;
 pub use controller::{Pd, PdCoeffs, PdGains};
 pub use delay::DelayLine;
 pub use drive::{Drive, DriveCoeffs, Saturation};

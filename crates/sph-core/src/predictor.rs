@@ -133,14 +133,19 @@ impl<T: Real, const N: usize> Predictor<T, N> {
     /// From run-time coefficients (checked, see [`ModelCoeffs`]).
     pub fn from_coeffs(c: ModelCoeffs<T>) -> Result<Self> {
         c.check(N)?;
-        Ok(Predictor {
+        Ok(Self::of_checked(c))
+    }
+
+    /// From coefficients already checked for this line, at rest.
+    pub(crate) const fn of_checked(c: ModelCoeffs<T>) -> Self {
+        Predictor {
             c,
             line: DelayLine::new(),
             omega_free: T::ZERO,
             omega_delayed: T::ZERO,
             delta: T::ZERO,
             last_delayed_increment: T::ZERO,
-        })
+        }
     }
 
     /// The run-time coefficients.

@@ -190,7 +190,7 @@ impl Real for f32 {
 }
 
 /// `x as f64`, exactly, from the bits with 32-bit integer operations only.
-fn f32_to_f64(x: f32) -> f64 {
+pub(crate) const fn f32_to_f64(x: f32) -> f64 {
     let b = x.to_bits();
     let sign = b & 0x8000_0000;
     let exp = (b >> 23) & 0xff;

@@ -52,6 +52,24 @@ registry! {
     }
 }
 
+impl<T: crate::Real> Signals<T> {
+    /// Every signal zero (the signals before the first step).
+    pub(crate) const fn zero() -> Self {
+        let z = T::ZERO;
+        Signals {
+            reference_rad: z,
+            measured_rad: z,
+            prediction_rad: z,
+            model_error_rad: z,
+            h_v: z,
+            command_v: z,
+            applied_v: z,
+            linear_v: z,
+            disturbance_estimate_v: z,
+        }
+    }
+}
+
 impl<T: Copy> Signals<T> {
     /// The signal called `name`.
     #[inline]

@@ -163,13 +163,23 @@ impl<T: Real, const N: usize> SpH<T, N, ()> {
 
 impl<T: Real, const N: usize, D> SpH<T, N, D> {
     fn build(c: &SpHCoeffs<T>, design: D) -> Result<Self> {
-        Ok(SpH {
+        SmithFrame::<T, N>::from_coeffs(&c.frame)?;
+        Pd::from_coeffs(c.c)?;
+        HFilter::from_coeffs(c.h)?;
+        rt::finite("d_scale", c.d_scale)?;
+        Ok(Self::of_checked(c, design, c.c.b != T::ZERO))
+    }
+
+    /// From a record already checked, at rest; `has_d`: C has a
+    /// derivative path (`c.b ≠ 0`).
+    pub(crate) const fn of_checked(c: &SpHCoeffs<T>, design: D, has_d: bool) -> Self {
+        SpH {
             design,
-            frame: SmithFrame::from_coeffs(&c.frame)?,
-            c: Pd::from_coeffs(c.c)?,
-            h: HFilter::from_coeffs(c.h)?,
-            d_scale: rt::finite("d_scale", c.d_scale)?,
-        })
+            frame: SmithFrame::of_checked(&c.frame),
+            c: Pd::of_checked(c.c, has_d),
+            h: HFilter::of_checked(c.h),
+            d_scale: c.d_scale,
+        }
     }
 
     /// The run-time coefficients (a record [`SpH::from_coeffs`] rebuilds
