@@ -253,27 +253,6 @@ impl<T: Real> Tracker<T> {
         })
     }
 
-    /// Why [`sample_counts`](Self::sample_counts) refuses a sample whose
-    /// combined test failed, recorded as a fault: a non-finite reference
-    /// fraction (the one just stored as the previous sample), else a
-    /// measured increment `dy` beyond the jump limit; `None` for a NaN
-    /// increment (not a jump: the step goes on).
-    #[cold]
-    #[inline(never)]
-    fn refusal(&mut self, dy: T) -> Option<FaultKind> {
-        let frac = match self.prev {
-            Prev::Counts(_, frac, _) => frac,
-            _ => T::ZERO,
-        };
-        if !frac.is_finite_val() {
-            Some(self.fault(FaultKind::NonFiniteReference))
-        } else if dy.abs_val() > self.max_increment_rad {
-            Some(self.fault(FaultKind::EncoderJump))
-        } else {
-            None
-        }
-    }
-
     /// The sample for a reference of `reference_counts + reference_frac`
     /// pulses and a measurement of `measured_counts` pulses, `rad_per_count`
     /// rad each. Errors and increments are formed in integers first, so they
@@ -287,6 +266,9 @@ impl<T: Real> Tracker<T> {
         measured_counts: i64,
         rad_per_count: T,
     ) -> core::result::Result<Sample<T>, FaultKind> {
+        if !reference_frac.is_finite_val() {
+            return Err(self.fault(FaultKind::NonFiniteReference));
+        }
         // Differences modulo 2³² (two's-complement wrap of the low 32 bits):
         // exact whenever the true difference is within ±2³¹ pulses (1700 km
         // on the paper's robot), and cheap on a 32-bit MCU.
@@ -317,14 +299,8 @@ impl<T: Real> Tracker<T> {
         // Diagnostics: absolute angles modulo 2³² pulses (the reference as
         // the measurement plus the exact error, one addition).
         let measured_rad = T::of_i32(yc) * rad_per_count;
-        // One compare for both refusals: `|Δy| + probe(frac)` is `|Δy|`
-        // for a finite fraction and NaN otherwise, and fails `≤` for a
-        // jump or a non-finite fraction (and for a NaN increment, which
-        // `refusal` accepts: no jump).
-        if !(dy.abs_val() + reference_frac.probe() <= self.max_increment_rad) {
-            if let Some(kind) = self.refusal(dy) {
-                return Err(kind);
-            }
+        if dy.abs_val() > self.max_increment_rad {
+            return Err(self.fault(FaultKind::EncoderJump));
         }
         // No fault is active here: a fault forgets the previous sample, and
         // the sample after it re-synchronises (above).

@@ -35,6 +35,7 @@
 //! | `config.rs`, `tuning.rs` | [`SmithConfig`]; eq. 28 and 36 |
 //! | `plant.rs`, `encoder.rs`, `trajectory.rs`, `kinematics.rs` | physics (eq. 7–9), encoders, trajectories, Mecanum kinematics |
 //! | `real.rs`, `error.rs` | the scalar trait, the error type |
+//! | `const_build.rs` | compile-time construction from `const` records ([`const_unwrap!`]) |
 //!
 //! ```
 //! use sph_core::{Scheme, SmithConfig, SpH};
@@ -54,7 +55,12 @@
 //! no division, no libm: `scripts/firmware` scans the image). The builder
 //! `controller_sph::<N>()` fails the *build* when `N` is below the record's
 //! `CONTROLLER_DELAY_SAMPLES`; [`SpH::from_coeffs`] checks the same at run
-//! time and says the samples needed and held ([`Capacity`]).
+//! time and says the samples needed and held ([`Capacity`]). For a
+//! `static` or `const` controller, [`SpH::from_coeffs_const`] and
+//! [`Drive::from_coeffs_const`] run the same checks as `const fn`s and
+//! [`const_unwrap!`] evaluates them when the firmware is compiled (the
+//! record's `controller_sph_const::<N>()`, `controller_drive_const()`): a
+//! bad record fails the build, no `Option`, no run-time panic.
 //!
 //! ```
 //! // What `sph-sim export examples/template/motor.toml --rust` wrote:
@@ -70,6 +76,12 @@
 //!         .step_counts(2048, 0.5, 0, CONTROLLER_RAD_PER_COUNT, &mut drive)
 //!         .applied_v;
 //!     assert!(volts > 0.0 && volts <= 12.0);
+//!     // The same controller, built when this program was compiled.
+//!     const CTL: sph_core::SpH<f32, 8, ()> = controller_sph_const::<8>();
+//!     let mut c = CTL;
+//!     let mut d = controller_drive_const();
+//!     let again = c.step_counts(2048, 0.5, 0, CONTROLLER_RAD_PER_COUNT, &mut d);
+//!     assert_eq!(again.applied_v.to_bits(), volts.to_bits());
 //!     # let _ = (CONTROLLER_TS_S, CONTROLLER_DELAY_SAMPLES);
 //!     Ok(())
 //! }

@@ -78,7 +78,7 @@ pub trait Scheme<T: Real> {
                     self.recover(actuator)
                 }
             }
-            Err(_) => refused(),
+            Err(_) => Actuation::default(),
         }
     }
 
@@ -127,12 +127,4 @@ pub trait Scheme<T: Real> {
     fn step_sum(&self) -> T {
         self.probe()
     }
-}
-
-/// The safe output of a refused sample, 0 V. Out of line: the step keeps
-/// no register for its zeros.
-#[cold]
-#[inline(never)]
-fn refused<T: Real>() -> Actuation<T> {
-    Actuation::default()
 }

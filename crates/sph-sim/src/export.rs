@@ -12,7 +12,10 @@
 //! sample period and the encoder's `*_RAD_PER_COUNT`. The Rust record adds
 //! two builders, `{prefix}_sph::<N>()` and `{prefix}_drive()` (lower case):
 //! the first fails the *build* when `N` is below the samples the record
-//! needs.
+//! needs. Their compile-time forms, `{prefix}_sph_const::<N>()` and
+//! `{prefix}_drive_const()` (`const fn`s), build a `static` or `const` controller
+//! with the record checked when the firmware is compiled (no `Result`, no
+//! `Option`).
 //!
 //! ```
 //! // The committed export of the paper's design needs 3 samples.
@@ -345,6 +348,46 @@ pub fn rust_const(design: &ExportDesign, prefix: &str) -> Result<String> {
         "pub fn {lower}_drive() -> sph_core::Result<sph_core::{drive_ty}<f32>> {{"
     );
     let _ = writeln!(w, "    sph_core::{drive_new}(&{prefix}_DRIVE)");
+    let _ = writeln!(w, "}}");
+    let _ = writeln!(w);
+    let _ = writeln!(
+        w,
+        "/// [`{lower}_sph`] built when the program is compiled, for a `static` or"
+    );
+    let _ = writeln!(
+        w,
+        "/// `const` controller: an `N` below [`{prefix}_DELAY_SAMPLES`] or a bad record fails the build."
+    );
+    let _ = writeln!(w, "#[allow(dead_code)]");
+    let _ = writeln!(
+        w,
+        "pub const fn {lower}_sph_const<const N: usize>() -> sph_core::SpH<f32, N, ()> {{"
+    );
+    let _ = writeln!(w, "    const {{");
+    let _ = writeln!(
+        w,
+        "        assert!(N >= {prefix}_DELAY_SAMPLES, \"the delay line N is shorter than {prefix}_DELAY_SAMPLES\")"
+    );
+    let _ = writeln!(w, "    }};");
+    let _ = writeln!(
+        w,
+        "    sph_core::const_unwrap!(sph_core::SpH::from_coeffs_const(&{prefix}_SPH))"
+    );
+    let _ = writeln!(w, "}}");
+    let _ = writeln!(w);
+    let _ = writeln!(
+        w,
+        "/// [`{lower}_drive`] built when the program is compiled (a bad record fails the build)."
+    );
+    let _ = writeln!(w, "#[allow(dead_code)]");
+    let _ = writeln!(
+        w,
+        "pub const fn {lower}_drive_const() -> sph_core::{drive_ty}<f32> {{"
+    );
+    let _ = writeln!(
+        w,
+        "    sph_core::const_unwrap!(sph_core::{drive_ty}::from_coeffs_const(&{prefix}_DRIVE))"
+    );
     let _ = writeln!(w, "}}");
     Ok(s)
 }

@@ -119,15 +119,14 @@ pub struct Robot<O, S: CountSource> {
     last: LastActuation,
 }
 
-/// SP-H and the drive of eq. 38 ([`sph_core::InBand::HoldLoadPulse`], ±8.7 V)
-/// from the exported record, as the QEMU firmware builds them: no `f64`,
-/// no division, no libm.
-fn controller() -> sph_core::Result<(Controller, Drive<f32>)> {
-    Ok((
-        Controller::from_coeffs(&CONTROLLER_SPH)?,
-        Drive::from_coeffs(&CONTROLLER_DRIVE)?,
-    ))
-}
+/// SP-H from the exported record, built and checked when the firmware is
+/// compiled (a bad record fails the build): no `f64`, no division, no libm.
+const CONTROLLER: Controller =
+    sph_core::const_unwrap!(Controller::from_coeffs_const(&CONTROLLER_SPH));
+
+/// The drive of eq. 38 ([`sph_core::InBand::HoldLoadPulse`], ±8.7 V) from
+/// the exported record, built when the firmware is compiled.
+const DRIVE: Drive<f32> = sph_core::const_unwrap!(Drive::from_coeffs_const(&CONTROLLER_DRIVE));
 
 impl<O: MotorOutput, S: CountSource> Robot<O, S> {
     /// The robot on its four channels (FL, FR, BL, BR) with the paper's
@@ -135,7 +134,8 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
     /// channels' present counts (taken as 0).
     ///
     /// # Errors
-    /// A coefficient record sph-core refuses, or a bridge supply
+    /// A leg record sph-core refuses (the controller's records are checked
+    /// when the firmware is compiled), or a bridge supply
     /// (`supply_v`) below the controller's output limit: the bridge would
     /// saturate first and the models would be fed voltages the motor never
     /// saw.
@@ -152,11 +152,10 @@ impl<O: MotorOutput, S: CountSource> Robot<O, S> {
                     sph_core::Real::to_f64(supply_v),
                 ));
             }
-            let (ctl, drive) = controller()?;
             Ok(Motor {
                 channel,
-                ctl,
-                drive,
+                ctl: CONTROLLER,
+                drive: DRIVE,
             })
         };
         Ok(Robot {

@@ -75,3 +75,19 @@ pub fn controller_sph<const N: usize>() -> sph_core::Result<sph_core::SpH<f32, N
 pub fn controller_drive() -> sph_core::Result<sph_core::Drive<f32>> {
     sph_core::Drive::from_coeffs(&CONTROLLER_DRIVE)
 }
+
+/// [`controller_sph`] built when the program is compiled, for a `static` or
+/// `const` controller: an `N` below [`CONTROLLER_DELAY_SAMPLES`] or a bad record fails the build.
+#[allow(dead_code)]
+pub const fn controller_sph_const<const N: usize>() -> sph_core::SpH<f32, N, ()> {
+    const {
+        assert!(N >= CONTROLLER_DELAY_SAMPLES, "the delay line N is shorter than CONTROLLER_DELAY_SAMPLES")
+    };
+    sph_core::const_unwrap!(sph_core::SpH::from_coeffs_const(&CONTROLLER_SPH))
+}
+
+/// [`controller_drive`] built when the program is compiled (a bad record fails the build).
+#[allow(dead_code)]
+pub const fn controller_drive_const() -> sph_core::Drive<f32> {
+    sph_core::const_unwrap!(sph_core::Drive::from_coeffs_const(&CONTROLLER_DRIVE))
+}

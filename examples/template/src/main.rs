@@ -3,9 +3,10 @@
 //! The controller is the record `sph-sim export motor.toml --rust` wrote to
 //! `src/controller_coeffs.rs`: SP-H and its drive (eq. 38 friction
 //! compensator and the supply's saturation) as `f32` coefficients, built
-//! here with no `f64`, no division and no libm. `controller_sph::<N>()`
-//! fails the build if the delay line `N` ([`DELAY_LINE`]) is shorter than
-//! the record needs.
+//! when this firmware is compiled (`controller_sph_const::<N>()`,
+//! `controller_drive_const()`): no `f64`, no division and no libm on the
+//! target, and a delay line `N` ([`DELAY_LINE`]) shorter than the record
+//! needs, or a bad record, fails the build.
 //!
 //! One hardware task bound to TIM9's update interrupt runs every sample
 //! period of the record (`CONTROLLER_TS_S`, 25 ms for the template's motor):
@@ -31,7 +32,7 @@ use panic_probe as _;
 
 /// The exported record (`CONTROLLER_SPH`, `CONTROLLER_DRIVE`,
 /// `CONTROLLER_DELAY_SAMPLES`, `CONTROLLER_TS_S`,
-/// `CONTROLLER_RAD_PER_COUNT`, `controller_sph`, `controller_drive`).
+/// `CONTROLLER_RAD_PER_COUNT`, `controller_sph_const`, `controller_drive_const`).
 mod coeffs {
     include!("controller_coeffs.rs");
 }
@@ -102,7 +103,7 @@ mod app {
 
     #[local]
     struct Local {
-        /// `None` if the record or the bridge was refused (outputs stay at 0).
+        /// `None` if the bridge was refused (outputs stay at 0).
         motor: Option<Motor>,
         timer: Counter<TIM9, TICK_CLOCK_HZ>,
     }
@@ -132,23 +133,15 @@ mod app {
             &mut rcc,
         );
 
-        // The controller from the exported record: f32 only.
-        let motor = match (
-            coeffs::controller_sph::<DELAY_LINE>(),
-            coeffs::controller_drive(),
-            SignMagnitude::new(pwm, dir, SUPPLY_V),
-        ) {
-            (Ok(sph), Ok(drive), Ok(bridge)) => Some(Motor {
+        // The controller from the exported record, built and checked when
+        // this firmware is compiled (a bad record fails the build): f32 only.
+        let motor = match SignMagnitude::new(pwm, dir, SUPPLY_V) {
+            Ok(bridge) => Some(Motor {
                 channel: MotorChannel::new(bridge, QuadratureCount::start(Qei16(qei))),
-                sph,
-                drive,
+                sph: coeffs::controller_sph_const::<DELAY_LINE>(),
+                drive: coeffs::controller_drive_const(),
             }),
-            (Err(e), _, _) | (_, Err(e), _) => {
-                // sph-core's errors are defmt::Format (its `defmt` feature).
-                defmt::error!("controller record refused: {}", e);
-                None
-            }
-            (_, _, Err(_)) => {
+            Err(_) => {
                 defmt::error!("bridge configuration refused");
                 None
             }
