@@ -296,12 +296,17 @@ impl<T: Real> FrictionCompensator<T> {
     /// ≥ 1).
     pub fn from_coeffs(c: FrictionCoeffs<T>) -> Result<Self> {
         c.check()?;
-        Ok(FrictionCompensator {
+        Ok(Self::of_checked(c))
+    }
+
+    /// From coefficients already checked, at rest.
+    pub(crate) const fn of_checked(c: FrictionCoeffs<T>) -> Self {
+        FrictionCompensator {
             c,
             last_v: T::ZERO,
             pulses: 0,
             strain: 0,
-        })
+        }
     }
 
     /// The run-time coefficients.
@@ -435,13 +440,13 @@ impl<T: Real> FrictionCompensator<T> {
         if kicked <= c.min_v {
             return self.kick_row(command_v);
         }
-        // The Coulomb row (NaN: neither sign, it stays NaN).
-        let v = if command_v < T::ZERO {
-            -kicked
-        } else if command_v == T::ZERO {
-            return (T::ZERO, T::ZERO);
-        } else {
+        // The Coulomb row (NaN stays NaN: `kicked` is NaN).
+        let v = if command_v.is_positive_bits() {
             kicked
+        } else if command_v.is_negative_bits() {
+            -kicked
+        } else {
+            return (T::ZERO, T::ZERO);
         };
         (v, v - command_v)
     }

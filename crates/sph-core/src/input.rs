@@ -116,12 +116,17 @@ impl<T: Real> Tracker<T> {
     /// No previous sample, jump limit `max_increment_rad` (rad per sample;
     /// +∞ or NaN: no limit). No `f64`: for a controller built on the target.
     pub fn with_max_increment(max_increment_rad: T) -> Self {
+        Self::of_checked(if max_increment_rad > T::ZERO {
+            max_increment_rad
+        } else {
+            T::INFINITY
+        })
+    }
+
+    /// No previous sample, jump limit `max_increment_rad` (> 0, checked).
+    pub(crate) const fn of_checked(max_increment_rad: T) -> Self {
         Tracker {
-            max_increment_rad: if max_increment_rad > T::ZERO {
-                max_increment_rad
-            } else {
-                T::INFINITY
-            },
+            max_increment_rad,
             prev: Prev::None,
             status: FaultStatus {
                 active: false,
