@@ -7,9 +7,9 @@
 //! - [`SmithConfig::paper`]: reproduces eq. 37's printed numbers, which imply
 //!   a 2-sample (0.05 s) model delay: `C = 0.0611`, `H = 0.01529·s/(0.05s+1)`.
 
-use crate::compensator::{HDesign, HDiscretisation};
-use crate::controller::PdGains;
 use crate::error::{positive, Result};
+use crate::filters::compensator::{HDesign, HDiscretisation};
+use crate::filters::controller::PdGains;
 use crate::plant::Plant;
 use crate::tuning::{h_gain, pd_from_poles, Poles};
 
@@ -34,7 +34,7 @@ pub struct SmithConfig {
     pub lambda_s: f64,
     /// H(s) discretisation (SP-H only).
     pub h_method: HDiscretisation,
-    /// Output limit of [`crate::scheme::Scheme::step`], V.
+    /// Output limit of [`crate::Scheme::step`], V.
     pub output_limit_v: f64,
 }
 

@@ -13,27 +13,33 @@
 //! `_v`, `_s`).
 //!
 //! **Layout.** Every item is exported here, at the crate root; the modules
-//! are private, one idea each:
+//! are private, one idea each, grouped in folders:
 //!
-//! | file | idea |
+//! | module | idea |
 //! |---|---|
-//! | `sph.rs` | [`SpH`]: the SP-H step, top to bottom |
-//! | `sp.rs`, `sp_pid.rs`, `sp_impact.rs`, `sp_f.rs`, `dsmc_is.rs` | the other schemes' laws: [`Sp`], [`SpPid`], [`SpImpact`], [`SpF`], [`DsmcIs`] |
-//! | `frame.rs` | the Smith frame they share: predictor, model error, input stage, limit, signals |
-//! | `scheme.rs` | the [`Scheme`] trait (step API, fault guard) |
-//! | `any.rs` | [`SchemeName`] and [`AnyScheme`]: a scheme by name |
-//! | `input.rs` | the input stage: [`Tracker`], [`Sample`], [`FaultKind`], [`FaultStatus`] |
-//! | `actuator.rs` | [`Actuator`], [`ActuatorInput`], [`Actuation`] |
-//! | `friction.rs` | eq. 38: [`FrictionCompensator`], [`FrictionParams`], [`InBand`], [`KickModelInput`] |
-//! | `drive.rs` | [`Saturation`] and [`Drive`] (compensator + saturation) |
-//! | `signals.rs` | [`Signals`] and [`SignalName`] |
-//! | `registry.rs` | the one macro behind every name set (`as_str`, `FromStr`, `ALL`) |
-//! | `predictor.rs`, `delay.rs` | the two models in bounded form, the delay line |
-//! | `zoh.rs` | exact ZOH discretisation with fractional delay |
-//! | `compensator.rs`, `controller.rs` | H(z), C(z) |
-//! | `iir.rs`, `biquad.rs` | the fixed-order filters of the comparison schemes |
+//! | `schemes/` | the control schemes |
+//! | `schemes/scheme.rs`, `schemes/scheme_name.rs` | the [`Scheme`] trait (step API, fault guard); [`SchemeName`], the schemes' names |
+//! | `schemes/sph.rs` | [`SpH`]: the SP-H step, top to bottom |
+//! | `schemes/sp.rs`, `sp_pid.rs`, `sp_impact.rs`, `sp_f.rs`, `dsmc_is.rs` | the other schemes' laws: [`Sp`], [`SpPid`], [`SpImpact`], [`SpF`], [`DsmcIs`] |
+//! | `schemes/smith_frame.rs` | the Smith frame they share: predictor, model error, input stage, limit, signals ([`FrameCoeffs`]) |
+//! | `schemes/predictor.rs` | [`Predictor`]: the two models in bounded form |
+//! | `schemes/any.rs` | [`AnyScheme`]: a scheme chosen by name |
+//! | `filters/` | discrete-time blocks |
+//! | `filters/zoh.rs`, `filters/delay.rs` | exact ZOH discretisation with fractional delay; the delay line |
+//! | `filters/compensator.rs`, `filters/controller.rs` | H(z), C(z) |
+//! | `filters/iir.rs`, `filters/biquad.rs` | the fixed-order filters of the comparison schemes |
+//! | `actuation/` | command to motor voltage |
+//! | `actuation/actuator.rs` | [`Actuator`], [`ActuatorInput`], [`Actuation`] |
+//! | `actuation/friction.rs`, `actuation/friction_design.rs` | eq. 38: [`FrictionCompensator`], [`FrictionParams`], [`InBand`], [`KickModelInput`]; its design rules |
+//! | `actuation/drive.rs` | [`Saturation`] and [`Drive`] (compensator + saturation) |
+//! | `sensing/` | measurement to control sample |
+//! | `sensing/input.rs` | the input stage: [`Tracker`], [`Sample`], [`FaultKind`], [`FaultStatus`] |
+//! | `sensing/encoder.rs` | [`Encoder`], [`CountTracker`] |
+//! | `motion/` | trajectories ([`Trapezoid`], [`BodyMove`]) and Mecanum kinematics ([`Mecanum`]) |
 //! | `config.rs`, `tuning.rs` | [`SmithConfig`]; eq. 28 and 36 |
-//! | `plant.rs`, `encoder.rs`, `trajectory.rs`, `kinematics.rs` | physics (eq. 7–9), encoders, trajectories, Mecanum kinematics |
+//! | `plant.rs` | physics (eq. 7–9): [`Plant`], [`MotorPhysics`] |
+//! | `signals.rs` | [`Signals`] and [`SignalName`] |
+//! | `registry.rs` | `registry!`, the one macro behind every name set (`as_str`, `FromStr`, `ALL`) |
 //! | `real.rs`, `error.rs` | the scalar trait, the error type |
 //!
 //! ```
@@ -120,71 +126,55 @@
 
 mod registry;
 
-mod actuator;
-mod any;
-mod biquad;
-mod compensator;
+mod actuation;
 mod config;
-mod controller;
-mod delay;
-mod drive;
-mod dsmc_is;
-mod encoder;
 mod error;
-mod frame;
-mod friction;
-mod friction_design;
-mod iir;
-mod input;
-mod kinematics;
+mod filters;
+mod motion;
 mod plant;
-mod predictor;
 mod real;
-mod scheme;
+mod schemes;
+mod sensing;
 mod signals;
-mod sp;
-mod sp_f;
-mod sp_impact;
-mod sp_pid;
-mod sph;
-mod trajectory;
 mod tuning;
-mod zoh;
 
-pub use actuator::{Actuation, Actuator, ActuatorInput, Held};
-pub use any::{AnyScheme, SchemeName, SCHEME_NAMES};
-pub use biquad::{Biquad, BiquadCoeffs};
-pub use compensator::{HCoeffs, HDesign, HDiscretisation, HFilter};
-pub use config::{SmithConfig, PAPER_LAMBDA_S, PAPER_SATURATION_V, PAPER_TS_S};
-pub use controller::{Pd, PdCoeffs, PdGains};
-pub use delay::DelayLine;
-pub use drive::{Drive, DriveCoeffs, Saturation};
-pub use dsmc_is::{
-    DsmcIs, DsmcIsCoeffs, DsmcIsConfig, DSMC_MAX_SWITCHING_GAIN_V, DSMC_REACHING_POLE_PER_S,
-};
-pub use encoder::{wrap_diff_u16, wrap_diff_u32, CountTracker, Encoder, PAPER_COUNTS_PER_TURN};
-pub use error::{Capacity, Error, Reason, Result};
-pub use frame::FrameCoeffs;
-pub use friction::{
+pub use actuation::actuator::{Actuation, Actuator, ActuatorInput, Held};
+pub use actuation::drive::{Drive, DriveCoeffs, Saturation};
+pub use actuation::friction::{
     rest_samples_for, FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput,
     PAPER_REST_SAMPLES, PULSE_MAX_MIN_V, PULSE_PERIOD_SAMPLES, PULSE_STEP_V, STALL_STRAIN_SAMPLES,
 };
-pub use friction_design::{
+pub use actuation::friction_design::{
     friction_band_rad, kick_extent, kick_travel_rad, max_kick_v, KickDesign,
 };
-pub use iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs, Poly, IIR_MAX_ORDER};
-pub use input::{FaultKind, FaultStatus, Sample, Tracker};
-pub use kinematics::Mecanum;
+pub use config::{SmithConfig, PAPER_LAMBDA_S, PAPER_SATURATION_V, PAPER_TS_S};
+pub use error::{Capacity, Error, Reason, Result};
+pub use filters::biquad::{Biquad, BiquadCoeffs};
+pub use filters::compensator::{HCoeffs, HDesign, HDiscretisation, HFilter};
+pub use filters::controller::{Pd, PdCoeffs, PdGains};
+pub use filters::delay::DelayLine;
+pub use filters::iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs, Poly, IIR_MAX_ORDER};
+pub use filters::zoh::{DelaySplit, DiscreteModel, Interval};
+pub use motion::kinematics::Mecanum;
+pub use motion::trajectory::{BodyMove, BodyMoveCoeffs, Shuttle, Trapezoid, TrapezoidCoeffs};
 pub use plant::{MotorPhysics, Plant, GRAVITY_M_S2};
-pub use predictor::{ModelCoeffs, Predictor};
 pub use real::Real;
-pub use scheme::Scheme;
+pub use schemes::any::AnyScheme;
+pub use schemes::dsmc_is::{
+    DsmcIs, DsmcIsCoeffs, DsmcIsConfig, DSMC_MAX_SWITCHING_GAIN_V, DSMC_REACHING_POLE_PER_S,
+};
+pub use schemes::predictor::{ModelCoeffs, Predictor};
+pub use schemes::scheme::Scheme;
+pub use schemes::scheme_name::{SchemeName, SCHEME_NAMES};
+pub use schemes::smith_frame::FrameCoeffs;
+pub use schemes::sp::{Sp, SpCoeffs};
+pub use schemes::sp_f::{SpF, SpFCoeffs, SpFConfig};
+pub use schemes::sp_impact::{SpImpact, SpImpactCoeffs, SpImpactConfig, IMPACT_ORDER};
+pub use schemes::sp_pid::{SpPid, SpPidCoeffs, SpPidConfig};
+pub use schemes::sph::{SpH, SpHCoeffs};
+pub use sensing::encoder::{
+    wrap_diff_u16, wrap_diff_u32, CountTracker, Encoder, PAPER_COUNTS_PER_TURN,
+};
+pub use sensing::input::{FaultKind, FaultStatus, Sample, Tracker};
 pub use signals::{SignalName, Signals};
-pub use sp::{Sp, SpCoeffs};
-pub use sp_f::{SpF, SpFCoeffs, SpFConfig};
-pub use sp_impact::{SpImpact, SpImpactCoeffs, SpImpactConfig, IMPACT_ORDER};
-pub use sp_pid::{SpPid, SpPidCoeffs, SpPidConfig};
-pub use sph::{SpH, SpHCoeffs};
-pub use trajectory::{BodyMove, BodyMoveCoeffs, Shuttle, Trapezoid, TrapezoidCoeffs};
 pub use tuning::{disturbance_scale, h_gain, pd_from_poles, pid_pole_placement, PidGains, Poles};
-pub use zoh::{DelaySplit, DiscreteModel, Interval};

@@ -6,8 +6,8 @@
 //! frame in which Table 1's `A0 = 1631.32` is physical; see
 //! docs/frames-and-units.md). Travel is `x = R·θ/n`.
 
-use crate::encoder::Encoder;
 use crate::error::{finite, non_negative, positive, Error, Reason, Result};
+use crate::sensing::encoder::Encoder;
 
 /// Standard gravity, m/s².
 pub const GRAVITY_M_S2: f64 = 9.80665;

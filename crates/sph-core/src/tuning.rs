@@ -2,8 +2,8 @@
 //! (eq. 36), and the PID of the earlier scheme by pole placement
 //! (docs/comparison-schemes.md).
 
-use crate::controller::PdGains;
 use crate::error::{finite, positive, Error, Reason, Result};
+use crate::filters::controller::PdGains;
 use crate::plant::Plant;
 
 /// Two desired closed-loop poles, 1/s.

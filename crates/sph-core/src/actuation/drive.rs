@@ -15,11 +15,11 @@
 //! the held voltage, `d̂ = −u` is an equilibrium and everything freezes
 //! (docs/in-band-rules.md).
 
-use crate::actuator::{Actuation, Actuator, ActuatorInput};
+use crate::actuation::actuator::{Actuation, Actuator, ActuatorInput};
+use crate::actuation::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams};
 use crate::error::{positive, rt, Error, Reason, Result};
-use crate::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams};
-use crate::input::{FaultKind, FaultStatus};
 use crate::real::Real;
+use crate::sensing::input::{FaultKind, FaultStatus};
 
 /// Symmetric saturation `±limit_v`.
 #[derive(Debug, Clone, Copy)]

@@ -49,8 +49,8 @@
 //! [`FaultKind::Stall`](crate::FaultKind::Stall). Should the reference come
 //! to the blocked motor, the band's rule applies there.
 
-use crate::actuator::{Actuation, ActuatorInput};
-use crate::drive::Saturation;
+use crate::actuation::actuator::{Actuation, ActuatorInput};
+use crate::actuation::drive::Saturation;
 use crate::error::{non_negative, rt, Error, Reason, Result};
 use crate::plant::Plant;
 use crate::real::Real;

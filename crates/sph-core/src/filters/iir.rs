@@ -287,7 +287,8 @@ mod tests {
         let (b, a) = tustin(&num, &den, ts).unwrap();
         let mut f = Iir3::<f64>::new(b, a).unwrap();
         let mut g =
-            crate::biquad::Biquad::<f64>::tustin([0.0, 0.3, 1.0], [0.0025, 0.1, 1.0], ts).unwrap();
+            crate::filters::biquad::Biquad::<f64>::tustin([0.0, 0.3, 1.0], [0.0025, 0.1, 1.0], ts)
+                .unwrap();
         for k in 0..100 {
             let x = (k as f64 * 0.37).sin();
             assert!((f.update(x) - g.update(x)).abs() < 1e-12);

@@ -13,7 +13,7 @@
 //! ```
 
 use crate::error::{non_negative, positive, rt, Result};
-use crate::kinematics::Mecanum;
+use crate::motion::kinematics::Mecanum;
 use crate::real::Real;
 use core::ops::Div;
 

@@ -1,54 +1,21 @@
 //! Choosing a scheme at run time by name, without a heap or `dyn`:
-//! [`SchemeName`] is the registry of the schemes' names, [`AnyScheme`] an
-//! enum over every scheme sph-core has.
+//! [`AnyScheme`] is an enum over every scheme sph-core has, built from a
+//! [`SchemeName`].
 
-use crate::actuator::{Actuation, Actuator};
+use crate::actuation::actuator::{Actuation, Actuator};
 use crate::config::SmithConfig;
-use crate::dsmc_is::{DsmcIs, DsmcIsConfig};
 use crate::error::Result;
-use crate::input::{FaultStatus, Sample, Tracker};
 use crate::real::Real;
-use crate::registry::registry;
-use crate::scheme::Scheme;
+use crate::schemes::dsmc_is::{DsmcIs, DsmcIsConfig};
+use crate::schemes::scheme::Scheme;
+use crate::schemes::scheme_name::SchemeName;
+use crate::schemes::sp::Sp;
+use crate::schemes::sp_f::{SpF, SpFConfig};
+use crate::schemes::sp_impact::{SpImpact, SpImpactConfig};
+use crate::schemes::sp_pid::{SpPid, SpPidConfig};
+use crate::schemes::sph::SpH;
+use crate::sensing::input::{FaultStatus, Sample, Tracker};
 use crate::signals::Signals;
-use crate::sp::Sp;
-use crate::sp_f::{SpF, SpFConfig};
-use crate::sp_impact::{SpImpact, SpImpactConfig};
-use crate::sp_pid::{SpPid, SpPidConfig};
-use crate::sph::SpH;
-
-registry! {
-    /// The schemes of sph-core, by the names the simulator, the logs and
-    /// Python select them with.
-    pub enum SchemeName as "scheme" {
-        /// The standard Smith predictor ([`Sp`]).
-        Sp => "sp",
-        /// SP-H ([`SpH`]).
-        SpH => "sp-h",
-        /// The earlier PID scheme of ref. \[12\] ([`SpPid`]).
-        SpPid => "sp-pid",
-        /// SP-IMPACT, ref. \[33\] ([`SpImpact`]).
-        SpImpact => "sp-impact",
-        /// The filtered Smith predictor SP-F, ref. \[34\] ([`SpF`]).
-        SpF => "sp-f",
-        /// DSMC-IS, ref. \[28\] ([`DsmcIs`]).
-        DsmcIs => "dsmc-is",
-    }
-}
-
-impl SchemeName {
-    /// Whether the scheme estimates the input disturbance
-    /// ([`Signals::disturbance_estimate_v`]): every scheme but the standard
-    /// SP, whose signal is 0 only so that a drive's in-band rule holding
-    /// −d̂ holds 0 V. Reports (Python's signals, the robot's slope estimate)
-    /// show NaN for an estimate the scheme does not have.
-    pub const fn has_disturbance_estimate(self) -> bool {
-        !matches!(self, SchemeName::Sp)
-    }
-}
-
-/// Names accepted by [`AnyScheme::by_name`]: [`SchemeName::NAMES`].
-pub const SCHEME_NAMES: &[&str] = &SchemeName::NAMES;
 
 /// Any scheme of sph-core, with a delay line of `N` samples.
 ///
@@ -188,6 +155,7 @@ impl<T: Real, const N: usize> Scheme<T> for AnyScheme<T, N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::schemes::scheme_name::SCHEME_NAMES;
 
     #[test]
     fn every_name_builds_its_scheme() {

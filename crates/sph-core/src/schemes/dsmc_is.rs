@@ -65,19 +65,19 @@
 //! assert!(c.step(1.0, 0.0) > 0.0);
 //! ```
 
-use crate::actuator::{Actuation, Actuator};
-use crate::any::SchemeName;
+use crate::actuation::actuator::{Actuation, Actuator};
 use crate::config::SmithConfig;
-use crate::controller::{Pd, PdCoeffs, PdGains};
 use crate::error::{finite, non_negative, positive, rt, Result};
-use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
-use crate::input::Sample;
+use crate::filters::controller::{Pd, PdCoeffs, PdGains};
+use crate::filters::zoh::DiscreteModel;
 use crate::plant::Plant;
-use crate::predictor::Predictor;
 use crate::real::Real;
-use crate::scheme::Scheme;
+use crate::schemes::predictor::Predictor;
+use crate::schemes::scheme::Scheme;
+use crate::schemes::scheme_name::SchemeName;
+use crate::schemes::smith_frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
+use crate::sensing::input::Sample;
 use crate::tuning::h_gain;
-use crate::zoh::DiscreteModel;
 
 /// The largest default switching gain `K_D`, V (the output limit is used up
 /// to this, so that `δ = A0·K_D/p` stays finite for an unlimited output).

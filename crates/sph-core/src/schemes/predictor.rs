@@ -12,11 +12,11 @@
 //! The position increment of `A/(s(s+B))` depends only on the velocity state
 //! and the input (Φ₁₁ = 1), so `δ` and `Δŷ_L` are exact, not approximations.
 
-use crate::delay::DelayLine;
 use crate::error::{rt, Error, Reason, Result};
+use crate::filters::delay::DelayLine;
+use crate::filters::zoh::DiscreteModel;
 use crate::plant::Plant;
 use crate::real::Real;
-use crate::zoh::DiscreteModel;
 
 /// Run-time coefficients of the two models ([`DiscreteModel`] in `T`):
 /// `Φ`, `Γ` of a full sample, and the weights of the two delayed inputs

@@ -4,10 +4,10 @@
 //! [`Scheme::step_with`] / [`Scheme::step_counts`] through an
 //! [`Actuator`] of its own.
 
-use crate::actuator::{Actuation, Actuator};
-use crate::any::SchemeName;
-use crate::input::{FaultKind, FaultStatus, Sample, Tracker};
+use crate::actuation::actuator::{Actuation, Actuator};
 use crate::real::Real;
+use crate::schemes::scheme_name::SchemeName;
+use crate::sensing::input::{FaultKind, FaultStatus, Sample, Tracker};
 use crate::signals::Signals;
 
 /// A control scheme with the step API.

@@ -12,15 +12,15 @@
 //!    linear-equivalent voltage that really reached the plant, then the
 //!    signals recorded.
 
-use crate::actuator::{Actuation, Actuator, ActuatorInput};
-use crate::drive::Saturation;
+use crate::actuation::actuator::{Actuation, Actuator, ActuatorInput};
+use crate::actuation::drive::Saturation;
 use crate::error::{positive, rt, Error, Reason, Result};
-use crate::input::{Sample, Tracker};
+use crate::filters::zoh::DiscreteModel;
 use crate::plant::Plant;
-use crate::predictor::{ModelCoeffs, Predictor};
 use crate::real::Real;
+use crate::schemes::predictor::{ModelCoeffs, Predictor};
+use crate::sensing::input::{Sample, Tracker};
 use crate::signals::Signals;
-use crate::zoh::DiscreteModel;
 
 /// Run-time coefficients of the Smith frame every scheme shares.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -7,17 +7,17 @@
 //! parameter in the comparison (C = Kp is the paper's, shared by every
 //! scheme).
 
-use crate::actuator::{Actuation, Actuator};
-use crate::any::SchemeName;
+use crate::actuation::actuator::{Actuation, Actuator};
 use crate::config::SmithConfig;
-use crate::controller::{Pd, PdCoeffs};
 use crate::error::Result;
-use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
-use crate::input::Sample;
-use crate::predictor::Predictor;
+use crate::filters::controller::{Pd, PdCoeffs};
+use crate::filters::zoh::DiscreteModel;
 use crate::real::Real;
-use crate::scheme::Scheme;
-use crate::zoh::DiscreteModel;
+use crate::schemes::predictor::Predictor;
+use crate::schemes::scheme::Scheme;
+use crate::schemes::scheme_name::SchemeName;
+use crate::schemes::smith_frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
+use crate::sensing::input::Sample;
 
 /// The standard SP's run-time coefficients ([`Sp::from_coeffs`]).
 #[derive(Debug, Clone, Copy, PartialEq)]

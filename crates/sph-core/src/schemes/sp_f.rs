@@ -45,20 +45,20 @@
 //! assert!(c.step(1.0, 0.0) > 0.0);
 //! ```
 
-use crate::actuator::{Actuation, Actuator};
-use crate::any::SchemeName;
+use crate::actuation::actuator::{Actuation, Actuator};
 use crate::config::SmithConfig;
-use crate::controller::{Pd, PdCoeffs, PdGains};
 use crate::error::{positive, rt, Result};
-use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
-use crate::iir::{tustin_over_difference, Iir3, Iir3Coeffs};
-use crate::input::Sample;
+use crate::filters::controller::{Pd, PdCoeffs, PdGains};
+use crate::filters::iir::{tustin_over_difference, Iir3, Iir3Coeffs};
+use crate::filters::zoh::DiscreteModel;
 use crate::plant::Plant;
-use crate::predictor::Predictor;
 use crate::real::Real;
-use crate::scheme::Scheme;
+use crate::schemes::predictor::Predictor;
+use crate::schemes::scheme::Scheme;
+use crate::schemes::scheme_name::SchemeName;
+use crate::schemes::smith_frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
+use crate::sensing::input::Sample;
 use crate::tuning::disturbance_scale;
-use crate::zoh::DiscreteModel;
 
 /// Configuration of SP-F.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -285,7 +285,7 @@ impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpF<T, N, D> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::iir::at_one;
+    use crate::filters::iir::at_one;
 
     #[test]
     fn beta_and_dc_slope() {

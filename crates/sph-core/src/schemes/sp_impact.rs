@@ -54,20 +54,20 @@
 //! assert!(c.step(1.0, 0.0) > 0.0);
 //! ```
 
-use crate::actuator::{Actuation, Actuator};
-use crate::any::SchemeName;
+use crate::actuation::actuator::{Actuation, Actuator};
 use crate::config::SmithConfig;
-use crate::controller::{Pd, PdCoeffs, PdGains};
-use crate::delay::DelayLine;
 use crate::error::{positive, rt, Error, Reason, Result};
-use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
-use crate::iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs};
-use crate::input::Sample;
+use crate::filters::controller::{Pd, PdCoeffs, PdGains};
+use crate::filters::delay::DelayLine;
+use crate::filters::iir::{tustin, tustin_over_difference, Iir3, Iir3Coeffs};
+use crate::filters::zoh::DiscreteModel;
 use crate::plant::Plant;
-use crate::predictor::Predictor;
 use crate::real::Real;
-use crate::scheme::Scheme;
-use crate::zoh::DiscreteModel;
+use crate::schemes::predictor::Predictor;
+use crate::schemes::scheme::Scheme;
+use crate::schemes::scheme_name::SchemeName;
+use crate::schemes::smith_frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
+use crate::sensing::input::Sample;
 
 /// Order `n` of `W`'s denominator `(1 + T0 s)^n`.
 pub const IMPACT_ORDER: usize = 3;
@@ -373,7 +373,7 @@ impl<T: Real, const N: usize, D: Copy> Scheme<T> for SpImpact<T, N, D> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::iir::{at_one, slope_at_one};
+    use crate::filters::iir::{at_one, slope_at_one};
 
     /// The double zero of `1 − W(z)·D(z)` at `z = 1`, in the design values.
     #[test]

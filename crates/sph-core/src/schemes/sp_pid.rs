@@ -38,20 +38,20 @@
 //! anti-windup. It has no free parameter in the comparison: the pole
 //! placement fixes every gain from the model.
 
-use crate::actuator::{Actuation, Actuator};
-use crate::any::SchemeName;
-use crate::biquad::BiquadCoeffs;
+use crate::actuation::actuator::{Actuation, Actuator};
 use crate::config::{PAPER_SATURATION_V, PAPER_TS_S};
-use crate::controller::{Pd, PdCoeffs, PdGains};
 use crate::error::{positive, rt, Result};
-use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
-use crate::iir::{tustin_over_difference, Iir3, Iir3Coeffs};
-use crate::input::Sample;
+use crate::filters::biquad::BiquadCoeffs;
+use crate::filters::controller::{Pd, PdCoeffs, PdGains};
+use crate::filters::iir::{tustin_over_difference, Iir3, Iir3Coeffs};
+use crate::filters::zoh::DiscreteModel;
 use crate::plant::Plant;
 use crate::real::Real;
-use crate::scheme::Scheme;
+use crate::schemes::scheme::Scheme;
+use crate::schemes::scheme_name::SchemeName;
+use crate::schemes::smith_frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
+use crate::sensing::input::Sample;
 use crate::tuning::{pid_pole_placement, PidGains};
-use crate::zoh::DiscreteModel;
 
 /// Configuration of the earlier scheme.
 #[derive(Debug, Clone, Copy, PartialEq)]

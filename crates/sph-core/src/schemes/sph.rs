@@ -28,19 +28,19 @@
 //! assert!((t.step(3.14159, 0.0) as f64 - v).abs() < 1e-6);
 //! ```
 
-use crate::actuator::{Actuation, Actuator};
-use crate::any::SchemeName;
-use crate::compensator::{HCoeffs, HDesign, HFilter};
+use crate::actuation::actuator::{Actuation, Actuator};
 use crate::config::SmithConfig;
-use crate::controller::{Pd, PdCoeffs};
 use crate::error::{rt, Result};
-use crate::frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
-use crate::input::Sample;
-use crate::predictor::Predictor;
+use crate::filters::compensator::{HCoeffs, HDesign, HFilter};
+use crate::filters::controller::{Pd, PdCoeffs};
+use crate::filters::zoh::DiscreteModel;
 use crate::real::Real;
-use crate::scheme::Scheme;
+use crate::schemes::predictor::Predictor;
+use crate::schemes::scheme::Scheme;
+use crate::schemes::scheme_name::SchemeName;
+use crate::schemes::smith_frame::{frame_accessors, FrameCoeffs, LawOutput, SmithFrame};
+use crate::sensing::input::Sample;
 use crate::tuning::{disturbance_scale, h_gain};
-use crate::zoh::DiscreteModel;
 
 /// SP-H's run-time coefficients: everything [`SpH::from_coeffs`] needs.
 /// Plain data: a `const` of this type is a complete controller design.
