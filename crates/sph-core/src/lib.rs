@@ -31,7 +31,7 @@
 //! | `actuation/` | command to motor voltage |
 //! | `actuation/actuator.rs` | [`Actuator`], [`ActuatorInput`], [`Actuation`] |
 //! | `actuation/friction.rs`, `actuation/friction_design.rs` | eq. 38: [`FrictionCompensator`], [`FrictionParams`], [`InBand`], [`KickModelInput`]; its design rules |
-//! | `actuation/drive.rs` | [`Saturation`] and [`Drive`] (compensator + saturation) |
+//! | `actuation/saturation.rs`, `actuation/drive.rs` | [`Saturation`]; [`Drive`] (compensator + saturation) |
 //! | `sensing/` | measurement to control sample |
 //! | `sensing/input.rs` | the input stage: [`Tracker`], [`Sample`], [`FaultKind`], [`FaultStatus`] |
 //! | `sensing/encoder.rs` | [`Encoder`], [`CountTracker`] |
@@ -139,7 +139,7 @@ mod signals;
 mod tuning;
 
 pub use actuation::actuator::{Actuation, Actuator, ActuatorInput, Held};
-pub use actuation::drive::{Drive, DriveCoeffs, Saturation};
+pub use actuation::drive::{Drive, DriveCoeffs};
 pub use actuation::friction::{
     rest_samples_for, FrictionCoeffs, FrictionCompensator, FrictionParams, InBand, KickModelInput,
     PAPER_REST_SAMPLES, PULSE_MAX_MIN_V, PULSE_PERIOD_SAMPLES, PULSE_STEP_V, STALL_STRAIN_SAMPLES,
@@ -147,6 +147,7 @@ pub use actuation::friction::{
 pub use actuation::friction_design::{
     friction_band_rad, kick_extent, kick_travel_rad, max_kick_v, KickDesign,
 };
+pub use actuation::saturation::Saturation;
 pub use config::{SmithConfig, PAPER_LAMBDA_S, PAPER_SATURATION_V, PAPER_TS_S};
 pub use error::{Capacity, Error, Reason, Result};
 pub use filters::biquad::{Biquad, BiquadCoeffs};

@@ -1,5 +1,5 @@
-//! From command to motor voltage: symmetric [`Saturation`], and the
-//! [`Drive`] that composes the friction compensator of eq. 38 with it.
+//! From command to motor voltage: the [`Drive`] that composes the friction
+//! compensator of eq. 38 with symmetric [`Saturation`].
 //!
 //! The applied voltage is `sat(V_c)`; the linear-equivalent voltage that
 //! drives the models is `sat(V_c) − (V_c − V_r)`: the command, minus whatever
@@ -17,61 +17,10 @@
 
 use crate::actuation::actuator::{Actuation, Actuator, ActuatorInput};
 use crate::actuation::friction::{FrictionCoeffs, FrictionCompensator, FrictionParams};
-use crate::error::{positive, rt, Error, Reason, Result};
+use crate::actuation::saturation::Saturation;
+use crate::error::{positive, Error, Reason, Result};
 use crate::real::Real;
 use crate::sensing::input::{FaultKind, FaultStatus};
-
-/// Symmetric saturation `±limit_v`.
-#[derive(Debug, Clone, Copy)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct Saturation<T> {
-    pub(crate) limit_v: T,
-}
-
-impl<T: Real> Saturation<T> {
-    /// `limit_v > 0` (the paper measured 8.7 V); host.
-    pub fn new(limit_v: f64) -> Result<Self> {
-        Ok(Saturation {
-            limit_v: T::of(positive("limit_v", limit_v)?),
-        })
-    }
-
-    /// `limit_v > 0`, in the run-time type.
-    pub fn from_limit(limit_v: T) -> Result<Self> {
-        Ok(Saturation {
-            limit_v: rt::positive("limit_v", limit_v)?,
-        })
-    }
-
-    /// The limit, V.
-    pub fn limit_v(&self) -> T {
-        self.limit_v
-    }
-
-    /// Clamps `v`; NaN becomes 0. Within the limit (the common case) one
-    /// compare.
-    #[inline]
-    pub fn apply(&self, v: T) -> T {
-        if v.abs_val() <= self.limit_v {
-            v
-        } else {
-            v.clamp_sym(self.limit_v)
-        }
-    }
-}
-
-impl<T: Real> Actuator<T> for Saturation<T> {
-    #[inline]
-    fn actuate(&mut self, input: ActuatorInput<T>) -> Actuation<T> {
-        let v = self.apply(input.command_v);
-        Actuation {
-            applied_v: v,
-            linear_v: v,
-            compensated_v: input.command_v,
-        }
-    }
-    fn reset(&mut self) {}
-}
 
 /// Run-time coefficients of a [`Drive`].
 #[derive(Debug, Clone, Copy, PartialEq)]

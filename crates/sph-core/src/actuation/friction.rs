@@ -50,7 +50,7 @@
 //! to the blocked motor, the band's rule applies there.
 
 use crate::actuation::actuator::{Actuation, ActuatorInput};
-use crate::actuation::drive::Saturation;
+use crate::actuation::saturation::Saturation;
 use crate::error::{non_negative, rt, Error, Reason, Result};
 use crate::plant::Plant;
 use crate::real::Real;

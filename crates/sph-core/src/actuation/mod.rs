@@ -7,3 +7,4 @@ pub(crate) mod actuator;
 pub(crate) mod drive;
 pub(crate) mod friction;
 pub(crate) mod friction_design;
+pub(crate) mod saturation;

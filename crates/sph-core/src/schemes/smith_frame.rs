@@ -13,7 +13,7 @@
 //!    signals recorded.
 
 use crate::actuation::actuator::{Actuation, Actuator, ActuatorInput};
-use crate::actuation::drive::Saturation;
+use crate::actuation::saturation::Saturation;
 use crate::error::{positive, rt, Error, Reason, Result};
 use crate::filters::zoh::DiscreteModel;
 use crate::plant::Plant;
