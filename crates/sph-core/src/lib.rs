@@ -39,7 +39,7 @@
 //! | `config.rs`, `tuning.rs` | [`SmithConfig`]; eq. 28 and 36 |
 //! | `plant.rs` | physics (eq. 7–9): [`Plant`], [`MotorPhysics`] |
 //! | `signals.rs` | [`Signals`] and [`SignalName`] |
-//! | `registry.rs` | `registry!`, the one macro behind every name set (`as_str`, `FromStr`, `ALL`) |
+//! | `registry.rs` | [`registry!`], the one macro behind every name set of sph-core and its host crates (`as_str`, `FromStr`, `ALL`) |
 //! | `real.rs`, `error.rs` | the scalar trait, the error type |
 //!
 //! ```

@@ -1,7 +1,7 @@
 //! What a scheme reports about its last step: [`Signals`], and the names of
 //! its fields ([`SignalName`]), the keys of the logs and of the Python dicts.
 
-use crate::registry::registry;
+use crate::registry;
 
 /// Internal signals of the last step, for logging and analysis.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -1,8 +1,9 @@
 //! The name sets sph-sim uses, each defined once: wheels, the control
 //! schemes and the friction compensator's in-band rules (sph-core's), the
-//! open-loop run's scheme name, and the `name_set!` macro that gives the
-//! scenario's own choices (`friction.in_band`, `controller.model`,
-//! `model.source`) their `as_str`, `FromStr` and `ALL`.
+//! open-loop run's scheme name, and the error of an unknown spelling of
+//! the scenario's own choices (`friction.in_band`, `controller.model`,
+//! `model.source`, ...), whose `as_str`, `FromStr` and `ALL` come from
+//! `sph_core::registry!`.
 //!
 //! The CLI, the logs, the series, the sweep and the Python bindings spell
 //! these names through this module only.
@@ -42,52 +43,12 @@ pub fn in_band_str(rule: InBand) -> &'static str {
     rule.as_str()
 }
 
-/// Gives a fieldless enum whose values are spelled in a scenario (under the
-/// dotted `key`) its registry: `ALL`, `NAMES`, `KEY`, `as_str`, `Display`
-/// and a `FromStr` whose error names the key and the accepted spellings.
-macro_rules! name_set {
-    ($ty:ident, $key:literal, { $($variant:ident => $name:literal),+ $(,)? }) => {
-        impl $ty {
-            /// Every value, in declaration order.
-            pub const ALL: &'static [$ty] = &[$($ty::$variant),+];
-            /// The spellings of [`Self::ALL`], in the same order.
-            pub const NAMES: &'static [&'static str] = &[$($name),+];
-            /// The scenario key these values are given under.
-            pub const KEY: &'static str = $key;
-
-            /// The spelling of this value.
-            pub const fn as_str(self) -> &'static str {
-                match self {
-                    $($ty::$variant => $name),+
-                }
-            }
-        }
-
-        impl core::fmt::Display for $ty {
-            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                f.write_str(self.as_str())
-            }
-        }
-
-        impl core::str::FromStr for $ty {
-            type Err = $crate::error::Error;
-
-            fn from_str(s: &str) -> $crate::error::Result<Self> {
-                $ty::ALL
-                    .iter()
-                    .copied()
-                    .find(|v| v.as_str() == s)
-                    .ok_or_else(|| {
-                        $crate::error::Error::key(
-                            $key,
-                            format!("`{s}` is not one of {}", $ty::NAMES.join(", ")),
-                        )
-                    })
-            }
-        }
-    };
+/// The error of an unknown spelling `s` of a scenario value given under
+/// the dotted `key`: names the key and the accepted spellings. The
+/// scenario's name sets (`sph_core::registry!`) build their `FromStr` on it.
+pub(crate) fn unknown_name(key: &'static str, s: &str, names: &'static [&'static str]) -> Error {
+    Error::key(key, format!("`{s}` is not one of {}", names.join(", ")))
 }
-pub(crate) use name_set;
 
 #[cfg(test)]
 mod tests {

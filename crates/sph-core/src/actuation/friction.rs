@@ -54,7 +54,7 @@ use crate::actuation::saturation::Saturation;
 use crate::error::{non_negative, rt, Error, Reason, Result};
 use crate::plant::Plant;
 use crate::real::Real;
-use crate::registry::registry;
+use crate::registry;
 
 registry! {
     /// What the compensator outputs inside the error band `|e| ≤ e_min`

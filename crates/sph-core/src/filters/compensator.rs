@@ -13,7 +13,7 @@
 
 use crate::error::{positive, rt, Result};
 use crate::real::Real;
-use crate::registry::registry;
+use crate::registry;
 
 registry! {
     /// How `H(s)` is mapped to `H(z)` (docs/h-discretisation.md).

@@ -2,7 +2,7 @@
 //! reports itself by ([`Scheme::scheme_name`](crate::Scheme::scheme_name))
 //! and [`AnyScheme`](crate::AnyScheme) builds from.
 
-use crate::registry::registry;
+use crate::registry;
 
 registry! {
     /// The schemes of sph-core, by the names the simulator, the logs and

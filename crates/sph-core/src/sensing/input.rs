@@ -5,7 +5,7 @@
 
 use crate::plant::Plant;
 use crate::real::Real;
-use crate::registry::registry;
+use crate::registry;
 
 /// One sample's inputs. Positions are motor-shaft angles, rad.
 ///

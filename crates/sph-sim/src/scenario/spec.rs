@@ -6,8 +6,6 @@
 use serde::{Deserialize, Serialize};
 use sph_core::{InBand, KickModelInput, MotorPhysics};
 
-use crate::names::name_set;
-
 /// The terrain: an inclined plane.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -135,10 +133,13 @@ pub enum ModelPreset {
     Paper,
 }
 
-name_set!(ModelPreset, "controller.model", {
-    Exact => "exact",
-    Paper => "paper",
-});
+sph_core::registry! {
+    impl ModelPreset as "controller.model" {
+        Exact => "exact",
+        Paper => "paper",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// The controller each motor runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -192,13 +193,16 @@ impl InBandChoice {
     }
 }
 
-name_set!(InBandChoice, "friction.in_band", {
-    Auto => "auto",
-    HoldLoad => "hold-load",
-    HoldLoadPulse => "hold-load-pulse",
-    HoldLast => "hold-last",
-    Zero => "zero",
-});
+sph_core::registry! {
+    impl InBandChoice as "friction.in_band" {
+        Auto => "auto",
+        HoldLoad => "hold-load",
+        HoldLoadPulse => "hold-load-pulse",
+        HoldLast => "hold-last",
+        Zero => "zero",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// What drives the predictor's models in eq. 38's minimum-kick row
 /// (`sph_core::KickModelInput`, docs/model-inputs.md).
@@ -222,10 +226,13 @@ impl KickModelChoice {
     }
 }
 
-name_set!(KickModelChoice, "friction.kick_model_input", {
-    Command => "command",
-    Plant => "plant",
-});
+sph_core::registry! {
+    impl KickModelChoice as "friction.kick_model_input" {
+        Command => "command",
+        Plant => "plant",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// The friction compensator of eq. 38 in front of each motor.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -257,10 +264,13 @@ pub enum ModelSource {
     Identified,
 }
 
-name_set!(ModelSource, "model.source", {
-    Physics => "physics",
-    Identified => "identified",
-});
+sph_core::registry! {
+    impl ModelSource as "model.source" {
+        Physics => "physics",
+        Identified => "identified",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// The model inside each motor's predictor, and the tuning built on it.
 /// The gains follow the paper's rules from whichever model is used: P
@@ -328,10 +338,13 @@ pub enum IntegratorChoice {
     Rk4,
 }
 
-name_set!(IntegratorChoice, "sim.integrator", {
-    Exponential => "exponential",
-    Rk4 => "rk4",
-});
+sph_core::registry! {
+    impl IntegratorChoice as "sim.integrator" {
+        Exponential => "exponential",
+        Rk4 => "rk4",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// Integration settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -363,8 +376,8 @@ pub enum StallWheel {
 }
 
 impl StallWheel {
-    /// The wheel's index (FL, FR, BL, BR), or `None`.
-    pub fn index(self) -> Option<usize> {
+    /// The index of the stalled wheel (FL, FR, BL, BR: 0 to 3), or `None`.
+    pub fn wheel_index(self) -> Option<usize> {
         match self {
             StallWheel::None => None,
             StallWheel::Fl => Some(0),
@@ -375,13 +388,16 @@ impl StallWheel {
     }
 }
 
-name_set!(StallWheel, "faults.stall_wheel", {
-    None => "none",
-    Fl => "fl",
-    Fr => "fr",
-    Bl => "bl",
-    Br => "br",
-});
+sph_core::registry! {
+    impl StallWheel as "faults.stall_wheel" {
+        None => "none",
+        Fl => "fl",
+        Fr => "fr",
+        Bl => "bl",
+        Br => "br",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// What a missed control tick (`faults.missed_sample_rate`) does: how an
 /// overrun of the control task meets the controller.
@@ -406,11 +422,14 @@ pub enum OverrunMode {
     Lost,
 }
 
-name_set!(OverrunMode, "faults.overrun_mode", {
-    Told => "told",
-    Late => "late",
-    Lost => "lost",
-});
+sph_core::registry! {
+    impl OverrunMode as "faults.overrun_mode" {
+        Told => "told",
+        Late => "late",
+        Lost => "lost",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// Real-world faults (docs/envelope.md), all off by default. The random
 /// ones are drawn from the run's own stream: a function of the whole

@@ -14,13 +14,13 @@ use crate::error::{Error, Result};
 
 /// String-valued keys with a fixed set of values.
 const ENUM_KEYS: &[(&str, &[&str])] = &[
-    (ModelPreset::KEY, ModelPreset::NAMES),
-    (ModelSource::KEY, ModelSource::NAMES),
-    (InBandChoice::KEY, InBandChoice::NAMES),
-    (KickModelChoice::KEY, KickModelChoice::NAMES),
-    (IntegratorChoice::KEY, IntegratorChoice::NAMES),
-    (StallWheel::KEY, StallWheel::NAMES),
-    (OverrunMode::KEY, OverrunMode::NAMES),
+    (ModelPreset::KEY, &ModelPreset::NAMES),
+    (ModelSource::KEY, &ModelSource::NAMES),
+    (InBandChoice::KEY, &InBandChoice::NAMES),
+    (KickModelChoice::KEY, &KickModelChoice::NAMES),
+    (IntegratorChoice::KEY, &IntegratorChoice::NAMES),
+    (StallWheel::KEY, &StallWheel::NAMES),
+    (OverrunMode::KEY, &OverrunMode::NAMES),
 ];
 
 impl Scenario {

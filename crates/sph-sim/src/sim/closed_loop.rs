@@ -116,7 +116,7 @@ pub(crate) fn simulate_closed_loop(
     let draw = |k: usize, dim: u64| unit(seed, k as u64, dim);
     let stall = faults
         .stall_wheel
-        .index()
+        .wheel_index()
         .filter(|_| faults.stall_to_s > faults.stall_from_s);
     let (mut stall_on, mut stall_done) = (false, false);
     let mut misses = MissChain::new(faults.missed_sample_rate, faults.missed_sample_burst);

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use super::stream::{unit, Permutation};
 use crate::error::{Error, Result};
-use crate::names::{check_scheme, name_set};
+use crate::names::check_scheme;
 use crate::scenario::{NumberKey, Scenario};
 
 /// A closed range `[lo, hi]` (`lo <= hi`, both finite).
@@ -72,10 +72,13 @@ pub enum Sampling {
     LatinHypercube,
 }
 
-name_set!(Sampling, "sampling", {
-    Uniform => "uniform",
-    LatinHypercube => "latin-hypercube",
-});
+sph_core::registry! {
+    impl Sampling as "sampling" {
+        Uniform => "uniform",
+        LatinHypercube => "latin-hypercube",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// A Monte Carlo sweep: `runs` random variations of `scenario`, each run
 /// by every scheme of `schemes`. Serialises to JSON (this is what a
