@@ -59,12 +59,13 @@
 //! const CTL: SpH<f32, 4, ()> = sph_core::const_unwrap!(SpH::from_coeffs_const(&REC));
 //! ```
 
-use crate::drive::{Drive, DriveCoeffs, Saturation};
+use crate::actuation::drive::{Drive, DriveCoeffs};
+use crate::actuation::friction::{FrictionCoeffs, FrictionCompensator};
+use crate::actuation::saturation::Saturation;
 use crate::error::{Error, Reason, Result};
-use crate::friction::{FrictionCoeffs, FrictionCompensator};
-use crate::predictor::ModelCoeffs;
 use crate::real::f32_to_f64;
-use crate::sph::{SpH, SpHCoeffs};
+use crate::schemes::predictor::ModelCoeffs;
+use crate::schemes::sph::{SpH, SpHCoeffs};
 
 /// `?` for a `const fn` (the operator is not available there).
 macro_rules! tri {

@@ -2,7 +2,7 @@
 //! its fields ([`SignalName`]), the keys of the logs and of the Python dicts.
 
 use crate::real::Real;
-use crate::registry::registry;
+use crate::registry;
 
 /// Internal signals of the last step, for logging and analysis.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -49,12 +49,12 @@
 //! [`FaultKind::Stall`](crate::FaultKind::Stall). Should the reference come
 //! to the blocked motor, the band's rule applies there.
 
-use crate::actuator::{Actuation, ActuatorInput};
-use crate::drive::Saturation;
+use crate::actuation::actuator::{Actuation, ActuatorInput};
+use crate::actuation::saturation::Saturation;
 use crate::error::{non_negative, rt, Error, Reason, Result};
 use crate::plant::Plant;
 use crate::real::Real;
-use crate::registry::registry;
+use crate::registry;
 
 registry! {
     /// What the compensator outputs inside the error band `|e| ≤ e_min`
