@@ -6,55 +6,12 @@
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use super::friction::WheelMode;
 use super::linalg::{inf_norm, mat_mul, mat_vec, solve, M3, V3};
 use super::model::RobotModel;
 use super::robot::Robot;
+use super::state::{stuck_mask, State, WheelMode};
 use super::trig;
 use sph_core::GRAVITY_M_S2;
-
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub(super) struct State {
-    /// World pose x (m), y (m), yaw (rad).
-    pub(super) pose: [f64; 3],
-    /// Body velocity u (m/s), w (m/s), r (rad/s).
-    pub(super) vel: [f64; 3],
-    /// Motor-shaft angles, rad.
-    pub(super) theta: [f64; 4],
-}
-
-impl State {
-    pub(super) fn add_scaled(&self, d: &State, h: f64) -> State {
-        let mut s = *self;
-        for i in 0..3 {
-            s.pose[i] += h * d.pose[i];
-            s.vel[i] += h * d.vel[i];
-        }
-        for i in 0..4 {
-            s.theta[i] += h * d.theta[i];
-        }
-        s
-    }
-
-    pub(super) fn is_finite(&self) -> bool {
-        self.pose
-            .iter()
-            .chain(&self.vel)
-            .chain(&self.theta)
-            .all(|x| x.is_finite())
-    }
-}
-
-/// The bit mask of the stuck wheels (bit `i` for wheel `i`).
-pub(super) fn stuck_mask(modes: &[WheelMode; 4]) -> usize {
-    let mut m = 0;
-    for (i, w) in modes.iter().enumerate() {
-        if *w == WheelMode::Stuck {
-            m |= 1 << i;
-        }
-    }
-    m
-}
 
 /// The constrained dynamics of one set of stuck wheels (at most two: three
 /// stuck wheels fix the chassis).

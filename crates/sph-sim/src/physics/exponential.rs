@@ -25,7 +25,7 @@
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use super::dynamics::{stuck_mask, State};
+use super::state::{stuck_mask, State};
 use super::linalg::{mat_vec, phi, Phi, M3, V3};
 use super::robot::Robot;
 use super::trig;

@@ -7,6 +7,7 @@
 
 use super::linalg::solve;
 use super::robot::Robot;
+use super::state::{indices, WheelMode};
 use super::{AT_REST_RAD_S, NULL_TWIST};
 
 /// The holding torque of a wheel blocked by an obstacle, N·m at the motor
@@ -21,40 +22,6 @@ pub(super) const BLOCKED_NM: f64 = 1e9;
 /// the limit: the wheel stays stuck, the next step finds it past the limit
 /// again at the same instant, and the integration stalls.
 const BREAK_MARGIN: f64 = 1e-7;
-
-/// What a wheel's friction is doing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum WheelMode {
-    /// At rest, held by stiction.
-    Stuck,
-    /// Turning (or just released) forward: kinetic friction `+F_k`.
-    Forward,
-    /// Turning (or just released) backward: kinetic friction `−F_k`.
-    Backward,
-}
-
-impl WheelMode {
-    pub(super) fn sign(self) -> f64 {
-        match self {
-            WheelMode::Stuck => 0.0,
-            WheelMode::Forward => 1.0,
-            WheelMode::Backward => -1.0,
-        }
-    }
-}
-
-/// The indices `i` with `mask[i]`, in order, and how many there are.
-pub(super) fn indices(mask: &[bool; 4]) -> ([usize; 4], usize) {
-    let mut out = [0; 4];
-    let mut n = 0;
-    for i in 0..4 {
-        if mask[i] {
-            out[n] = i;
-            n += 1;
-        }
-    }
-    (out, n)
-}
 
 impl Robot {
     /// The friction limit a stuck wheel may use (with a relative tolerance

@@ -6,8 +6,7 @@
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use super::dynamics::State;
-use super::friction::WheelMode;
+use super::state::{State, WheelMode};
 use super::robot::Robot;
 use super::EVENT_RESOLUTION_S;
 use crate::error::{Error, Result};

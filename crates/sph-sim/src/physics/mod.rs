@@ -8,7 +8,8 @@
 //! |---|---|
 //! | `model.rs` | the parameters ([`RobotModel`], [`MotorModel`]), the wheel matrix `K`, gravity |
 //! | `dynamics.rs` | the forces and the constrained acceleration in given wheel modes |
-//! | `friction.rs` | the wheel modes ([`WheelMode`]): which wheels stick or slip, rest friction |
+//! | `state.rs` | the physics state and the wheel modes ([`WheelMode`]: stuck, slipping forward or backward) |
+//! | `friction.rs` | which wheels stick or slip, rest friction |
 //! | `integrate.rs` | the choice of integrator ([`Integrator`]), the events of a state, the RK4 reference |
 //! | `exponential.rs` | the default integrator: exact exponential steps, Lawson RK4 while turning |
 //! | `robot.rs` | the simulated robot ([`Robot`]): delayed commands, `advance_to` |
@@ -97,9 +98,10 @@ mod integrate;
 mod linalg;
 mod model;
 mod robot;
+mod state;
 mod trig;
 
-pub use friction::WheelMode;
+pub use state::WheelMode;
 pub use integrate::Integrator;
 pub use model::{MotorModel, RobotModel};
 pub use robot::Robot;

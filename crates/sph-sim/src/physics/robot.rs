@@ -4,9 +4,9 @@
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use super::dynamics::{Dynamics, Gravity, State};
+use super::dynamics::{Dynamics, Gravity};
 use super::exponential::PhiCache;
-use super::friction::WheelMode;
+use super::state::{State, WheelMode};
 use super::integrate::Integrator;
 use super::model::RobotModel;
 use super::MAX_EVENTS_PER_CALL;
