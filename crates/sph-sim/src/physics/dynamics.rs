@@ -8,10 +8,25 @@
 
 use super::linalg::{inf_norm, mat_mul, mat_vec, solve, M3, V3};
 use super::model::RobotModel;
-use super::robot::Robot;
 use super::state::{stuck_mask, State, WheelMode};
 use super::trig;
 use sph_core::GRAVITY_M_S2;
+
+/// The holding torque of a wheel blocked by an obstacle, N·m at the motor
+/// shaft: finite (the mode rules divide by it), and far beyond anything a
+/// motor or the chassis' weight can exert.
+pub(super) const BLOCKED_NM: f64 = 1e9;
+
+/// Share of its stiction a stuck wheel loses while the event that found it
+/// past its limit is resolved. The event is located where the load crosses
+/// the limit; removing the wheel's residual speed there (`project`) moves
+/// the load by rounding, and without a margin it can fall back just under
+/// the limit: the wheel stays stuck, the next step finds it past the limit
+/// again at the same instant, and the integration stalls.
+const BREAK_MARGIN: f64 = 1e-7;
+
+/// Null vector of `Kᵀ`: the internal "twist" of the four wheels.
+pub(super) const NULL_TWIST: [f64; 4] = [1.0, 1.0, -1.0, -1.0];
 
 /// The constrained dynamics of one set of stuck wheels (at most two: three
 /// stuck wheels fix the chassis).
@@ -208,7 +223,55 @@ impl Gravity {
     }
 }
 
-impl Robot {
+/// The plant in its present inputs: the parameters, their factorisation,
+/// the state, the voltages at the terminals, the blocked wheels; and the
+/// forces, accelerations and static friction in given wheel modes. The
+/// integrators and the mode resolution are functions of it.
+#[derive(Debug, Clone)]
+pub(super) struct Plant {
+    pub(super) model: RobotModel,
+    pub(super) dynamics: Dynamics,
+    /// Gravity and the yaw's sine and cosine at the current yaw.
+    pub(super) gravity: Gravity,
+    pub(super) x: State,
+    pub(super) modes: [WheelMode; 4],
+    /// Simulated time, s.
+    pub(super) t_s: f64,
+    /// Voltages at the terminals, V.
+    pub(super) volts: [f64; 4],
+    /// Stick/slip events so far.
+    pub(super) events: u64,
+    /// Mode resolutions without a consistent assignment so far.
+    pub(super) fallbacks: u64,
+    /// Wheels blocked by an obstacle: stuck, held whatever the torque.
+    pub(super) blocked: [bool; 4],
+    /// Stuck wheels found past their limit at the event being resolved
+    /// (`integrate::take_event`): while it is resolved they keep only
+    /// `1 − BREAK_MARGIN` of their stiction.
+    pub(super) breaking: [bool; 4],
+}
+
+impl Plant {
+    /// At rest at the origin, all voltages zero, every wheel stuck (the
+    /// modes not yet resolved); `None` if the mass matrix is singular.
+    pub(super) fn new(model: RobotModel) -> Option<Self> {
+        let dynamics = Dynamics::new(&model)?;
+        let gravity = Gravity::at(&model, dynamics.slope_n, 0.0);
+        Some(Plant {
+            model,
+            dynamics,
+            gravity,
+            x: State::default(),
+            modes: [WheelMode::Stuck; 4],
+            t_s: 0.0,
+            volts: [0.0; 4],
+            events: 0,
+            fallbacks: 0,
+            blocked: [false; 4],
+            breaking: [false; 4],
+        })
+    }
+
     pub(super) fn wheel_speeds(&self, v: &V3) -> [f64; 4] {
         self.dynamics.wheel_speeds(v)
     }
@@ -267,7 +330,7 @@ impl Robot {
         self.accel_under(&q, modes)
     }
 
-    /// [`accel`](Robot::accel) for a given free force `q`.
+    /// [`accel`](Plant::accel) for a given free force `q`.
     pub(super) fn accel_under(&self, q: &V3, modes: &[WheelMode; 4]) -> (V3, [f64; 4]) {
         let mask = stuck_mask(modes);
         if mask.count_ones() >= 3 {
@@ -305,6 +368,52 @@ impl Robot {
             vel: acc,
             theta,
         }
+    }
+
+    /// The friction limit a stuck wheel may use (with a relative tolerance
+    /// so that a just-accepted mode is not rejected by rounding).
+    pub(super) fn stiction_bound(&self, i: usize) -> f64 {
+        if self.blocked[i] {
+            return BLOCKED_NM;
+        }
+        if self.breaking[i] {
+            return self.model.motors[i].stiction_nm * (1.0 - BREAK_MARGIN);
+        }
+        self.model.motors[i].stiction_nm * (1.0 + 1e-9) + 1e-15
+    }
+
+    /// Static friction holding the chassis at rest under `q`, and whether it
+    /// is admissible: `Kᵀf = q`, `f = f_p + t·(1,1,−1,−1)`, choosing the
+    /// admissible `t` nearest the minimum-norm solution.
+    pub(super) fn rest_friction(&self, q: &[f64; 3]) -> ([f64; 4], bool) {
+        if !self.dynamics.rest_ok {
+            return ([f64::NAN; 4], false);
+        }
+        let mut fp = [0.0; 4];
+        for (fi, p) in fp.iter_mut().zip(&self.dynamics.rest_pinv) {
+            *fi = p[0] * q[0] + p[1] * q[1] + p[2] * q[2];
+        }
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for i in 0..4 {
+            let s = self.stiction_bound(i);
+            let (mut t0, mut t1) = ((-s - fp[i]) / NULL_TWIST[i], (s - fp[i]) / NULL_TWIST[i]);
+            if t0 > t1 {
+                std::mem::swap(&mut t0, &mut t1);
+            }
+            lo = lo.max(t0);
+            hi = hi.min(t1);
+        }
+        let ok = lo <= hi;
+        let t = if ok {
+            0.0f64.clamp(lo, hi)
+        } else {
+            0.5 * (lo + hi)
+        };
+        let mut f = fp;
+        for i in 0..4 {
+            f[i] += t * NULL_TWIST[i];
+        }
+        (f, ok)
     }
 }
 

@@ -5,373 +5,314 @@
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
+use super::dynamics::{Plant, NULL_TWIST};
 use super::linalg::solve;
-use super::robot::Robot;
 use super::state::{indices, WheelMode};
-use super::{AT_REST_RAD_S, NULL_TWIST};
 
-/// The holding torque of a wheel blocked by an obstacle, N·m at the motor
-/// shaft: finite (the mode rules divide by it), and far beyond anything a
-/// motor or the chassis' weight can exert.
-pub(super) const BLOCKED_NM: f64 = 1e9;
+/// Speed below which a wheel counts as at rest for mode resolution, rad/s.
+const AT_REST_RAD_S: f64 = 1e-9;
 
-/// Share of its stiction a stuck wheel loses while the event that found it
-/// past its limit is resolved. The event is located where the load crosses
-/// the limit; removing the wheel's residual speed there (`project`) moves
-/// the load by rounding, and without a margin it can fall back just under
-/// the limit: the wheel stays stuck, the next step finds it past the limit
-/// again at the same instant, and the integration stalls.
-const BREAK_MARGIN: f64 = 1e-7;
-
-impl Robot {
-    /// The friction limit a stuck wheel may use (with a relative tolerance
-    /// so that a just-accepted mode is not rejected by rounding).
-    pub(super) fn stiction_bound(&self, i: usize) -> f64 {
-        if self.blocked[i] {
-            return BLOCKED_NM;
-        }
-        if self.breaking[i] {
-            return self.model.motors[i].stiction_nm * (1.0 - BREAK_MARGIN);
-        }
-        self.model.motors[i].stiction_nm * (1.0 + 1e-9) + 1e-15
+/// Removes the velocity components that turn the wheels in `mask`,
+/// in the kinetic-energy metric (an inelastic impulse, negligible after
+/// event location).
+pub(super) fn project(p: &mut Plant, mask: [bool; 4]) {
+    let (rows, m) = indices(&mask);
+    let rows = &rows[..m];
+    if m == 0 {
+        return;
     }
-
-    /// Static friction holding the chassis at rest under `q`, and whether it
-    /// is admissible: `Kᵀf = q`, `f = f_p + t·(1,1,−1,−1)`, choosing the
-    /// admissible `t` nearest the minimum-norm solution.
-    pub(super) fn rest_friction(&self, q: &[f64; 3]) -> ([f64; 4], bool) {
-        if !self.dynamics.rest_ok {
-            return ([f64::NAN; 4], false);
-        }
-        let mut fp = [0.0; 4];
-        for (fi, p) in fp.iter_mut().zip(&self.dynamics.rest_pinv) {
-            *fi = p[0] * q[0] + p[1] * q[1] + p[2] * q[2];
-        }
-        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-        for i in 0..4 {
-            let s = self.stiction_bound(i);
-            let (mut t0, mut t1) = ((-s - fp[i]) / NULL_TWIST[i], (s - fp[i]) / NULL_TWIST[i]);
-            if t0 > t1 {
-                std::mem::swap(&mut t0, &mut t1);
-            }
-            lo = lo.max(t0);
-            hi = hi.min(t1);
-        }
-        let ok = lo <= hi;
-        let t = if ok {
-            0.0f64.clamp(lo, hi)
-        } else {
-            0.5 * (lo + hi)
-        };
-        let mut f = fp;
-        for i in 0..4 {
-            f[i] += t * NULL_TWIST[i];
-        }
-        (f, ok)
+    if m >= 3 {
+        p.x.vel = [0.0; 3];
+        return;
     }
-
-    /// Removes the velocity components that turn the wheels in `mask`,
-    /// in the kinetic-energy metric (an inelastic impulse, negligible after
-    /// event location).
-    pub(super) fn project(&mut self, mask: [bool; 4]) {
-        let (rows, m) = indices(&mask);
-        let rows = &rows[..m];
-        if m == 0 {
-            return;
-        }
-        if m >= 3 {
-            self.x.vel = [0.0; 3];
-            return;
-        }
-        // y = M⁻¹ K_zᵀ (3×m); S = K_z y (m×m); λ = S⁻¹ K_z v; v −= y λ.
-        let mut y = [[0.0; 2]; 3];
-        for (c, &i) in rows.iter().enumerate() {
-            for (r, yr) in y.iter_mut().enumerate() {
-                yr[c] = (0..3)
-                    .map(|k| self.dynamics.mb_inv[r][k] * self.dynamics.k[i][k])
-                    .sum();
-            }
-        }
-        let w = self.wheel_speeds(&self.x.vel);
-        let mut a = [[0.0; 5]; 5];
-        let mut b = [0.0; 5];
-        for (r, &i) in rows.iter().enumerate() {
-            for c in 0..m {
-                a[r][c] = (0..3).map(|k| self.dynamics.k[i][k] * y[k][c]).sum();
-            }
-            b[r] = w[i];
-        }
-        if solve(&mut a, &mut b, m) {
-            for (r, yr) in y.iter().enumerate() {
-                self.x.vel[r] -= (0..m).map(|c| yr[c] * b[c]).sum::<f64>();
-            }
+    // y = M⁻¹ K_zᵀ (3×m); S = K_z y (m×m); λ = S⁻¹ K_z v; v −= y λ.
+    let mut y = [[0.0; 2]; 3];
+    for (c, &i) in rows.iter().enumerate() {
+        for (r, yr) in y.iter_mut().enumerate() {
+            yr[c] = (0..3)
+                .map(|k| p.dynamics.mb_inv[r][k] * p.dynamics.k[i][k])
+                .sum();
         }
     }
-
-    /// Chooses the wheels' modes (model docs): every wheel at rest (stuck,
-    /// within `AT_REST_RAD_S`, or flagged in `at_rest`) is assigned stuck,
-    /// forward or backward; the first self-consistent assignment with the
-    /// most stuck wheels wins.
-    pub(super) fn resolve(&mut self, at_rest: [bool; 4]) {
-        let w = self.wheel_speeds(&self.x.vel);
-        let mut z = [false; 4];
-        for i in 0..4 {
-            // `|`, not `||`: no branches.
-            z[i] = at_rest[i] | (self.modes[i] == WheelMode::Stuck) | (w[i].abs() <= AT_REST_RAD_S);
+    let w = p.wheel_speeds(&p.x.vel);
+    let mut a = [[0.0; 5]; 5];
+    let mut b = [0.0; 5];
+    for (r, &i) in rows.iter().enumerate() {
+        for c in 0..m {
+            a[r][c] = (0..3).map(|k| p.dynamics.k[i][k] * y[k][c]).sum();
         }
-        if !z.iter().any(|&b| b) {
-            return;
-        }
-        self.project(z);
-        let w = self.wheel_speeds(&self.x.vel);
-        let (zi, n) = indices(&z);
-        let zi = &zi[..n];
-        let mut base = self.modes;
-        for i in 0..4 {
-            if !z[i] {
-                base[i] = if w[i] > 0.0 {
-                    WheelMode::Forward
-                } else {
-                    WheelMode::Backward
-                };
-            }
-        }
-        if let Some(modes) = self.release_most_violated(base, &z) {
-            self.set_modes(modes);
-            return;
-        }
-        let total = 3usize.pow(n as u32);
-        let mut best: Option<(f64, [WheelMode; 4])> = None;
-        let mut chosen = None;
-        'levels: for n_stuck in (0..=n).rev() {
-            for code in 0..total {
-                let mut modes = base;
-                let mut c = code;
-                let mut stuck_here = 0;
-                for &i in zi {
-                    modes[i] = match c % 3 {
-                        0 => {
-                            stuck_here += 1;
-                            WheelMode::Stuck
-                        }
-                        1 => WheelMode::Forward,
-                        _ => WheelMode::Backward,
-                    };
-                    c /= 3;
-                }
-                if stuck_here != n_stuck {
-                    continue;
-                }
-                let violation = self.violation(&modes, &z);
-                if violation <= 0.0 {
-                    chosen = Some(modes);
-                    break 'levels;
-                }
-                if best.is_none_or(|(v, _)| violation < v) {
-                    best = Some((violation, modes));
-                }
-            }
-        }
-        let modes = match (chosen, best) {
-            (Some(m), _) => m,
-            (None, Some((_, m))) => {
-                self.fallbacks += 1;
-                m
-            }
-            (None, None) => base,
-        };
-        self.set_modes(modes);
+        b[r] = w[i];
     }
-
-    pub(super) fn set_modes(&mut self, modes: [WheelMode; 4]) {
-        self.modes = modes;
-        let mut stuck = [false; 4];
-        for i in 0..4 {
-            stuck[i] = modes[i] == WheelMode::Stuck;
+    if solve(&mut a, &mut b, m) {
+        for (r, yr) in y.iter().enumerate() {
+            p.x.vel[r] -= (0..m).map(|c| yr[c] * b[c]).sum::<f64>();
         }
-        self.project(stuck);
     }
+}
 
-    /// The compliant-limit choice: start with every wheel at rest stuck;
-    /// while some stuck wheel needs more friction than it has, release the
-    /// most overloaded ones (ties together, so symmetric loads break away
-    /// symmetrically), each slipping the way its friction was pushing.
-    /// With all four stuck the static friction is spread as evenly as the
-    /// kinematics allow (the Chebyshev point of the one-parameter family),
-    /// and at least two wheels go (three stuck wheels fix the chassis).
-    /// `None` if the result is not self-consistent.
-    pub(super) fn release_most_violated(
-        &self,
-        base: [WheelMode; 4],
-        z: &[bool; 4],
-    ) -> Option<[WheelMode; 4]> {
-        let mut modes = base;
-        for i in 0..4 {
-            if z[i] {
-                modes[i] = WheelMode::Stuck;
-            }
-        }
-        for _ in 0..4 {
-            let mut is_stuck = [false; 4];
-            for i in 0..4 {
-                is_stuck[i] = modes[i] == WheelMode::Stuck;
-            }
-            let (stuck, ns) = indices(&is_stuck);
-            let stuck = &stuck[..ns];
-            if ns == 0 {
-                break;
-            }
-            let (f, ok) = if ns == 4 {
-                let q = self.free_force(&self.x, &modes);
-                if self.rest_friction(&q).1 {
-                    // Rest holds: all four stay stuck, and `violation` of
-                    // these modes is −1 (the same test).
-                    return Some(modes);
-                }
-                (self.even_rest_friction(&q), false)
+/// Chooses the wheels' modes (model docs): every wheel at rest (stuck,
+/// within `AT_REST_RAD_S`, or flagged in `at_rest`) is assigned stuck,
+/// forward or backward; the first self-consistent assignment with the
+/// most stuck wheels wins.
+pub(super) fn resolve(p: &mut Plant, at_rest: [bool; 4]) {
+    let w = p.wheel_speeds(&p.x.vel);
+    let mut z = [false; 4];
+    for i in 0..4 {
+        // `|`, not `||`: no branches.
+        z[i] = at_rest[i] | (p.modes[i] == WheelMode::Stuck) | (w[i].abs() <= AT_REST_RAD_S);
+    }
+    if !z.iter().any(|&b| b) {
+        return;
+    }
+    project(p, z);
+    let w = p.wheel_speeds(&p.x.vel);
+    let (zi, n) = indices(&z);
+    let zi = &zi[..n];
+    let mut base = p.modes;
+    for i in 0..4 {
+        if !z[i] {
+            base[i] = if w[i] > 0.0 {
+                WheelMode::Forward
             } else {
-                let (acc, f) = self.accel(&self.x, &modes);
-                if !acc.iter().all(|a| a.is_finite()) {
-                    return None;
-                }
-                let ok = stuck.iter().all(|&i| f[i].abs() <= self.stiction_bound(i));
-                (f, ok)
+                WheelMode::Backward
             };
-            if ok {
-                break;
-            }
-            let ratio = |i: usize| f[i].abs() / self.stiction_bound(i);
-            // Stable insertion sort, most overloaded first.
-            let mut order = [0usize; 4];
-            order[..ns].copy_from_slice(stuck);
-            for a in 1..ns {
-                let mut b = a;
-                while b > 0 && ratio(order[b]).total_cmp(&ratio(order[b - 1])).is_gt() {
-                    order.swap(b, b - 1);
-                    b -= 1;
-                }
-            }
-            let top = ratio(order[0]);
-            let mut release = [false; 4];
-            let mut n_release = 0;
-            for &i in &order[..ns] {
-                if ratio(i) >= top * (1.0 - 1e-9) {
-                    release[i] = true;
-                    n_release += 1;
-                }
-            }
-            if ns == 4 && n_release < 2 {
-                release[order[1]] = true;
-            }
-            for i in (0..4).filter(|&i| release[i]) {
-                modes[i] = if f[i] >= 0.0 {
-                    WheelMode::Forward
-                } else {
-                    WheelMode::Backward
+        }
+    }
+    if let Some(modes) = release_most_violated(p, base, &z) {
+        set_modes(p, modes);
+        return;
+    }
+    let total = 3usize.pow(n as u32);
+    let mut best: Option<(f64, [WheelMode; 4])> = None;
+    let mut chosen = None;
+    'levels: for n_stuck in (0..=n).rev() {
+        for code in 0..total {
+            let mut modes = base;
+            let mut c = code;
+            let mut stuck_here = 0;
+            for &i in zi {
+                modes[i] = match c % 3 {
+                    0 => {
+                        stuck_here += 1;
+                        WheelMode::Stuck
+                    }
+                    1 => WheelMode::Forward,
+                    _ => WheelMode::Backward,
                 };
+                c /= 3;
+            }
+            if stuck_here != n_stuck {
+                continue;
+            }
+            let violation = violation(p, &modes, &z);
+            if violation <= 0.0 {
+                chosen = Some(modes);
+                break 'levels;
+            }
+            if best.is_none_or(|(v, _)| violation < v) {
+                best = Some((violation, modes));
             }
         }
-        (self.violation(&modes, z) <= 0.0).then_some(modes)
     }
+    let modes = match (chosen, best) {
+        (Some(m), _) => m,
+        (None, Some((_, m))) => {
+            p.fallbacks += 1;
+            m
+        }
+        (None, None) => base,
+    };
+    set_modes(p, modes);
+}
 
-    /// Static friction holding the chassis at rest under `q` with the
-    /// largest load ratio `|f_i|/F_s,i` as small as possible.
-    pub(super) fn even_rest_friction(&self, q: &[f64; 3]) -> [f64; 4] {
-        let (f0, _) = self.rest_friction(q);
-        // f(t) = f0 + t·w; minimise max |f_i(t)|/s_i over the breakpoints.
-        let mut s = [0.0; 4];
-        for (i, si) in s.iter_mut().enumerate() {
-            *si = self.stiction_bound(i);
-        }
-        let worst = |t: f64| {
-            (0..4)
-                .map(|i| (f0[i] + t * NULL_TWIST[i]).abs() / s[i])
-                .fold(0.0, f64::max)
-        };
-        // 0, the four zeros, and the 32 pairwise crossings.
-        let mut cands = [f64::NAN; 37];
-        let mut n = 0;
-        let mut push = |t: f64| {
-            cands[n] = t;
-            n += 1;
-        };
-        push(0.0);
-        for i in 0..4 {
-            push(-f0[i] / NULL_TWIST[i]);
-            for j in 0..4 {
-                // (f0_i + t w_i)/s_i = ±(f0_j + t w_j)/s_j
-                for sign in [1.0, -1.0] {
-                    let den = NULL_TWIST[i] / s[i] - sign * NULL_TWIST[j] / s[j];
-                    if den != 0.0 {
-                        push((sign * f0[j] / s[j] - f0[i] / s[i]) / den);
-                    }
-                }
-            }
-        }
-        let t = cands[..n]
-            .iter()
-            .copied()
-            .filter(|t| t.is_finite())
-            .min_by(|a, b| worst(*a).total_cmp(&worst(*b)))
-            .unwrap_or(0.0);
-        let mut f = f0;
-        for i in 0..4 {
-            f[i] += t * NULL_TWIST[i];
-        }
-        f
+pub(super) fn set_modes(p: &mut Plant, modes: [WheelMode; 4]) {
+    p.modes = modes;
+    let mut stuck = [false; 4];
+    for i in 0..4 {
+        stuck[i] = modes[i] == WheelMode::Stuck;
     }
+    project(p, stuck);
+}
 
-    /// How far `modes` is from consistent (≤ 0: consistent).
-    pub(super) fn violation(&self, modes: &[WheelMode; 4], z: &[bool; 4]) -> f64 {
-        let stuck = modes.iter().filter(|m| **m == WheelMode::Stuck).count();
-        if stuck == 3 {
-            // Three stuck wheels fix the chassis, so the fourth is at rest
-            // too: that case is "all four stuck".
-            return f64::INFINITY;
+/// The compliant-limit choice: start with every wheel at rest stuck;
+/// while some stuck wheel needs more friction than it has, release the
+/// most overloaded ones (ties together, so symmetric loads break away
+/// symmetrically), each slipping the way its friction was pushing.
+/// With all four stuck the static friction is spread as evenly as the
+/// kinematics allow (the Chebyshev point of the one-parameter family),
+/// and at least two wheels go (three stuck wheels fix the chassis).
+/// `None` if the result is not self-consistent.
+pub(super) fn release_most_violated(
+    p: &Plant,
+    base: [WheelMode; 4],
+    z: &[bool; 4],
+) -> Option<[WheelMode; 4]> {
+    let mut modes = base;
+    for i in 0..4 {
+        if z[i] {
+            modes[i] = WheelMode::Stuck;
         }
-        if stuck == 4 {
-            let q = self.free_force(&self.x, modes);
-            let (f, ok) = self.rest_friction(&q);
-            if ok {
-                return -1.0;
-            }
-            return (0..4)
-                .map(|i| (f[i].abs() - self.stiction_bound(i)) / self.stiction_bound(i))
-                .fold(f64::NEG_INFINITY, f64::max)
-                .max(1e-300);
-        }
-        let (acc, f) = self.accel(&self.x, modes);
-        if !acc.iter().all(|a| a.is_finite()) {
-            return f64::INFINITY;
-        }
-        let wdot = self.wheel_speeds(&acc);
-        let mut worst = f64::NEG_INFINITY;
+    }
+    for _ in 0..4 {
+        let mut is_stuck = [false; 4];
         for i in 0..4 {
-            let v = match modes[i] {
-                WheelMode::Stuck => (f[i].abs() - self.stiction_bound(i)) / self.stiction_bound(i),
-                m if z[i] => {
-                    // Released from rest: must accelerate the way it is assumed to slip.
-                    let a = m.sign() * wdot[i];
-                    if a > 0.0 {
-                        -1.0
-                    } else {
-                        1.0 - a
-                    }
-                }
-                _ => -1.0,
+            is_stuck[i] = modes[i] == WheelMode::Stuck;
+        }
+        let (stuck, ns) = indices(&is_stuck);
+        let stuck = &stuck[..ns];
+        if ns == 0 {
+            break;
+        }
+        let (f, ok) = if ns == 4 {
+            let q = p.free_force(&p.x, &modes);
+            if p.rest_friction(&q).1 {
+                // Rest holds: all four stay stuck, and `violation` of
+                // these modes is −1 (the same test).
+                return Some(modes);
+            }
+            (even_rest_friction(p, &q), false)
+        } else {
+            let (acc, f) = p.accel(&p.x, &modes);
+            if !acc.iter().all(|a| a.is_finite()) {
+                return None;
+            }
+            let ok = stuck.iter().all(|&i| f[i].abs() <= p.stiction_bound(i));
+            (f, ok)
+        };
+        if ok {
+            break;
+        }
+        let ratio = |i: usize| f[i].abs() / p.stiction_bound(i);
+        // Stable insertion sort, most overloaded first.
+        let mut order = [0usize; 4];
+        order[..ns].copy_from_slice(stuck);
+        for a in 1..ns {
+            let mut b = a;
+            while b > 0 && ratio(order[b]).total_cmp(&ratio(order[b - 1])).is_gt() {
+                order.swap(b, b - 1);
+                b -= 1;
+            }
+        }
+        let top = ratio(order[0]);
+        let mut release = [false; 4];
+        let mut n_release = 0;
+        for &i in &order[..ns] {
+            if ratio(i) >= top * (1.0 - 1e-9) {
+                release[i] = true;
+                n_release += 1;
+            }
+        }
+        if ns == 4 && n_release < 2 {
+            release[order[1]] = true;
+        }
+        for i in (0..4).filter(|&i| release[i]) {
+            modes[i] = if f[i] >= 0.0 {
+                WheelMode::Forward
+            } else {
+                WheelMode::Backward
             };
-            worst = worst.max(v);
         }
-        worst
     }
+    (violation(p, &modes, z) <= 0.0).then_some(modes)
+}
+
+/// Static friction holding the chassis at rest under `q` with the
+/// largest load ratio `|f_i|/F_s,i` as small as possible.
+pub(super) fn even_rest_friction(p: &Plant, q: &[f64; 3]) -> [f64; 4] {
+    let (f0, _) = p.rest_friction(q);
+    // f(t) = f0 + t·w; minimise max |f_i(t)|/s_i over the breakpoints.
+    let mut s = [0.0; 4];
+    for (i, si) in s.iter_mut().enumerate() {
+        *si = p.stiction_bound(i);
+    }
+    let worst = |t: f64| {
+        (0..4)
+            .map(|i| (f0[i] + t * NULL_TWIST[i]).abs() / s[i])
+            .fold(0.0, f64::max)
+    };
+    // 0, the four zeros, and the 32 pairwise crossings.
+    let mut cands = [f64::NAN; 37];
+    let mut n = 0;
+    let mut push = |t: f64| {
+        cands[n] = t;
+        n += 1;
+    };
+    push(0.0);
+    for i in 0..4 {
+        push(-f0[i] / NULL_TWIST[i]);
+        for j in 0..4 {
+            // (f0_i + t w_i)/s_i = ±(f0_j + t w_j)/s_j
+            for sign in [1.0, -1.0] {
+                let den = NULL_TWIST[i] / s[i] - sign * NULL_TWIST[j] / s[j];
+                if den != 0.0 {
+                    push((sign * f0[j] / s[j] - f0[i] / s[i]) / den);
+                }
+            }
+        }
+    }
+    let t = cands[..n]
+        .iter()
+        .copied()
+        .filter(|t| t.is_finite())
+        .min_by(|a, b| worst(*a).total_cmp(&worst(*b)))
+        .unwrap_or(0.0);
+    let mut f = f0;
+    for i in 0..4 {
+        f[i] += t * NULL_TWIST[i];
+    }
+    f
+}
+
+/// How far `modes` is from consistent (≤ 0: consistent).
+pub(super) fn violation(p: &Plant, modes: &[WheelMode; 4], z: &[bool; 4]) -> f64 {
+    let stuck = modes.iter().filter(|m| **m == WheelMode::Stuck).count();
+    if stuck == 3 {
+        // Three stuck wheels fix the chassis, so the fourth is at rest
+        // too: that case is "all four stuck".
+        return f64::INFINITY;
+    }
+    if stuck == 4 {
+        let q = p.free_force(&p.x, modes);
+        let (f, ok) = p.rest_friction(&q);
+        if ok {
+            return -1.0;
+        }
+        return (0..4)
+            .map(|i| (f[i].abs() - p.stiction_bound(i)) / p.stiction_bound(i))
+            .fold(f64::NEG_INFINITY, f64::max)
+            .max(1e-300);
+    }
+    let (acc, f) = p.accel(&p.x, modes);
+    if !acc.iter().all(|a| a.is_finite()) {
+        return f64::INFINITY;
+    }
+    let wdot = p.wheel_speeds(&acc);
+    let mut worst = f64::NEG_INFINITY;
+    for i in 0..4 {
+        let v = match modes[i] {
+            WheelMode::Stuck => (f[i].abs() - p.stiction_bound(i)) / p.stiction_bound(i),
+            m if z[i] => {
+                // Released from rest: must accelerate the way it is assumed to slip.
+                let a = m.sign() * wdot[i];
+                if a > 0.0 {
+                    -1.0
+                } else {
+                    1.0 - a
+                }
+            }
+            _ => -1.0,
+        };
+        worst = worst.max(v);
+    }
+    worst
 }
 
 #[cfg(test)]
 mod tests {
     use sph_core::Mecanum;
 
+    use super::super::dynamics::NULL_TWIST;
     use super::super::model::{MotorModel, RobotModel};
-    use super::NULL_TWIST;
 
     #[test]
     fn null_twist_is_in_the_null_space_of_k_transpose() {

@@ -7,12 +7,12 @@
 //! | file | idea |
 //! |---|---|
 //! | `model.rs` | the parameters ([`RobotModel`], [`MotorModel`]), the wheel matrix `K`, gravity |
-//! | `dynamics.rs` | the forces and the constrained acceleration in given wheel modes |
+//! | `dynamics.rs` | the plant in its present inputs (`Plant`): the forces, the constrained acceleration and the static friction in given wheel modes |
 //! | `state.rs` | the physics state and the wheel modes ([`WheelMode`]: stuck, slipping forward or backward) |
-//! | `friction.rs` | which wheels stick or slip, rest friction |
-//! | `integrate.rs` | the choice of integrator ([`Integrator`]), the events of a state, the RK4 reference |
+//! | `friction.rs` | the choice of wheel modes at an event: which wheels stick or slip |
+//! | `integrate.rs` | the choice of integrator ([`Integrator`]), the events of a state and their hand-over to `friction`, the RK4 reference |
 //! | `exponential.rs` | the default integrator: exact exponential steps, Lawson RK4 while turning |
-//! | `robot.rs` | the simulated robot ([`Robot`]): delayed commands, `advance_to` |
+//! | `robot.rs` | the simulated robot ([`Robot`], all of its methods): delayed commands, `advance_to` |
 //! | `linalg.rs` | small dense linear algebra: the solve, 3×3 products, the step matrices `e^{Ah}`, `φ₁`, `φ₂` |
 //! | `trig.rs` | sine and cosine of small angles |
 //!
@@ -101,16 +101,7 @@ mod robot;
 mod state;
 mod trig;
 
-pub use state::WheelMode;
 pub use integrate::Integrator;
 pub use model::{MotorModel, RobotModel};
 pub use robot::Robot;
-
-/// Speed below which a wheel counts as at rest for mode resolution, rad/s.
-const AT_REST_RAD_S: f64 = 1e-9;
-/// Time resolution of event location, s.
-const EVENT_RESOLUTION_S: f64 = 1e-12;
-/// Upper bound on events in one [`Robot::advance_to`] call.
-const MAX_EVENTS_PER_CALL: u64 = 100_000;
-/// Null vector of `Kᵀ`: the internal "twist" of the four wheels.
-const NULL_TWIST: [f64; 4] = [1.0, 1.0, -1.0, -1.0];
+pub use state::WheelMode;

@@ -4,41 +4,30 @@
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use super::dynamics::{Dynamics, Gravity};
-use super::exponential::PhiCache;
-use super::state::{State, WheelMode};
-use super::integrate::Integrator;
+use super::dynamics::Plant;
+use super::exponential::{self, PhiCache};
+use super::friction;
+use super::integrate::{self, Integrator};
 use super::model::RobotModel;
-use super::MAX_EVENTS_PER_CALL;
+use super::state::WheelMode;
 use crate::error::{Error, Result};
+
+/// Upper bound on events in one [`Robot::advance_to`] call.
+const MAX_EVENTS_PER_CALL: u64 = 100_000;
 
 /// The simulated robot. Drive it with [`command`](Robot::command) once per
 /// controller sample and [`advance_to`](Robot::advance_to) in between.
 #[derive(Debug, Clone)]
 pub struct Robot {
-    pub(super) model: RobotModel,
-    pub(super) dynamics: Dynamics,
-    /// Gravity and the yaw's sine and cosine at the current yaw.
-    pub(super) gravity: Gravity,
+    /// The plant: parameters, state, the voltages at the terminals now.
+    plant: Plant,
     /// Step matrices of the exponential integrator.
-    pub(super) cache: Box<PhiCache>,
-    pub(super) integrator: Integrator,
-    pub(super) x: State,
-    pub(super) modes: [WheelMode; 4],
-    pub(super) t_s: f64,
-    pub(super) volts: [f64; 4],
+    cache: Box<PhiCache>,
+    integrator: Integrator,
     /// Per motor, the commands on their way: (switch instant s, volts V).
-    pub(super) pending: [Pending; 4],
+    pending: [Pending; 4],
     /// The earliest switch instant in `pending` (∞ if none), s.
-    pub(super) next_switch_s: f64,
-    pub(super) events: u64,
-    pub(super) fallbacks: u64,
-    /// Wheels blocked by an obstacle: stuck, held whatever the torque.
-    pub(super) blocked: [bool; 4],
-    /// Stuck wheels found past their limit at the event being resolved
-    /// (`take_event`): while it is resolved they keep only
-    /// `1 − BREAK_MARGIN` of their stiction.
-    pub(super) breaking: [bool; 4],
+    next_switch_s: f64,
 }
 
 impl Robot {
@@ -50,28 +39,16 @@ impl Robot {
                 return Err(Error::key("sim.substeps", "gives a non-positive step"));
             }
         }
-        let dynamics =
-            Dynamics::new(&model).ok_or_else(|| Error::key("robot", "singular mass matrix"))?;
-        let gravity = Gravity::at(&model, dynamics.slope_n, 0.0);
-        let mut robot = Robot {
-            model,
-            dynamics,
-            gravity,
+        let mut plant =
+            Plant::new(model).ok_or_else(|| Error::key("robot", "singular mass matrix"))?;
+        friction::resolve(&mut plant, [true; 4]);
+        Ok(Robot {
+            plant,
             cache: Box::new(PhiCache::new()),
             integrator,
-            x: State::default(),
-            modes: [WheelMode::Stuck; 4],
-            t_s: 0.0,
-            volts: [0.0; 4],
             pending: std::array::from_fn(|_| Pending::new()),
             next_switch_s: f64::INFINITY,
-            events: 0,
-            fallbacks: 0,
-            blocked: [false; 4],
-            breaking: [false; 4],
-        };
-        robot.resolve([true; 4]);
-        Ok(robot)
+        })
     }
 
     /// The integrator.
@@ -81,33 +58,33 @@ impl Robot {
 
     /// The parameters.
     pub fn model(&self) -> &RobotModel {
-        &self.model
+        &self.plant.model
     }
 
     /// Simulated time, s.
     pub fn time_s(&self) -> f64 {
-        self.t_s
+        self.plant.t_s
     }
 
     /// World (plane) pose: x (m), y (m), yaw (rad).
     pub fn pose(&self) -> [f64; 3] {
-        self.x.pose
+        self.plant.x.pose
     }
 
     /// Body-frame velocity: forward (m/s), left (m/s), yaw rate (rad/s).
     pub fn body_velocity(&self) -> [f64; 3] {
-        self.x.vel
+        self.plant.x.vel
     }
 
     /// True motor-shaft angles, rad.
     pub fn motor_angles_rad(&self) -> [f64; 4] {
-        self.x.theta
+        self.plant.x.theta
     }
 
     /// True motor-shaft speeds, rad/s.
     pub fn motor_speeds_rad_s(&self) -> [f64; 4] {
-        let mut w = self.wheel_speeds(&self.x.vel);
-        for (wi, m) in w.iter_mut().zip(&self.modes) {
+        let mut w = self.plant.wheel_speeds(&self.plant.x.vel);
+        for (wi, m) in w.iter_mut().zip(&self.plant.modes) {
             if *m == WheelMode::Stuck {
                 *wi = 0.0;
             }
@@ -117,23 +94,23 @@ impl Robot {
 
     /// Voltages at the motor terminals now (delayed, saturated), V.
     pub fn terminal_voltages_v(&self) -> [f64; 4] {
-        self.volts
+        self.plant.volts
     }
 
     /// What each wheel's friction is doing.
     pub fn wheel_modes(&self) -> [WheelMode; 4] {
-        self.modes
+        self.plant.modes
     }
 
     /// Stick/slip events so far.
     pub fn event_count(&self) -> u64 {
-        self.events
+        self.plant.events
     }
 
     /// Mode resolutions that found no fully consistent assignment (the least
     /// inconsistent was used); 0 in every case tried.
     pub fn fallback_count(&self) -> u64 {
-        self.fallbacks
+        self.plant.fallbacks
     }
 
     /// Commands `volts_v` (V, FL, FR, BL, BR) now: each reaches its motor
@@ -156,8 +133,8 @@ impl Robot {
         };
         for (i, v) in volts_v.iter().enumerate() {
             let v = if v.is_finite() { *v } else { 0.0 };
-            let sat = self.model.motors[i].saturation_v;
-            let t = self.t_s + latency_s + self.model.motors[i].delay_s;
+            let sat = self.plant.model.motors[i].saturation_v;
+            let t = self.plant.t_s + latency_s + self.plant.model.motors[i].delay_s;
             self.pending[i].push((t, v.clamp(-sat, sat)));
             self.next_switch_s = self.next_switch_s.min(t);
         }
@@ -170,48 +147,55 @@ impl Robot {
     /// torque; or frees it (`false`): its own stiction holds it again, and
     /// it breaks away when that is exceeded. An index above 3 is ignored.
     pub fn set_blocked(&mut self, wheel: usize, blocked: bool) {
-        if wheel >= 4 || self.blocked[wheel] == blocked {
+        if wheel >= 4 || self.plant.blocked[wheel] == blocked {
             return;
         }
-        self.blocked[wheel] = blocked;
+        self.plant.blocked[wheel] = blocked;
         let mut at_rest = [false; 4];
         at_rest[wheel] = blocked;
-        self.resolve(at_rest);
+        friction::resolve(&mut self.plant, at_rest);
     }
 
     /// The blocked wheels (see [`set_blocked`](Robot::set_blocked)).
     pub fn blocked(&self) -> [bool; 4] {
-        self.blocked
+        self.plant.blocked
     }
 
     /// Integrates to `t_end_s` (≥ the current time).
     pub fn advance_to(&mut self, t_end_s: f64) -> Result<()> {
-        if !(t_end_s.is_finite() && t_end_s >= self.t_s) {
+        if !(t_end_s.is_finite() && t_end_s >= self.plant.t_s) {
             return Err(Error::Simulation {
-                t_s: self.t_s,
+                t_s: self.plant.t_s,
                 reason: format!("cannot advance to {t_end_s} s"),
             });
         }
         let mut budget = MAX_EVENTS_PER_CALL;
         loop {
             self.apply_due();
-            if self.t_s >= t_end_s {
+            if self.plant.t_s >= t_end_s {
                 return Ok(());
             }
             let next = self.next_switch_s.min(t_end_s);
-            self.integrate_until(next, &mut budget)?;
+            match self.integrator {
+                Integrator::Exponential => {
+                    exponential::until(&mut self.plant, &mut self.cache, next, &mut budget)?
+                }
+                Integrator::Rk4 { h_max_s } => {
+                    integrate::rk4_until(&mut self.plant, next, h_max_s, &mut budget)?
+                }
+            }
         }
     }
 
     fn apply_due(&mut self) {
-        if self.next_switch_s > self.t_s {
+        if self.next_switch_s > self.plant.t_s {
             return;
         }
         let mut changed = false;
         let mut next = f64::INFINITY;
-        for (q, volts) in self.pending.iter_mut().zip(&mut self.volts) {
+        for (q, volts) in self.pending.iter_mut().zip(&mut self.plant.volts) {
             while let Some((t, v)) = q.front() {
-                if t > self.t_s {
+                if t > self.plant.t_s {
                     next = next.min(t);
                     break;
                 }
@@ -222,7 +206,7 @@ impl Robot {
         }
         self.next_switch_s = next;
         if changed {
-            self.resolve([false; 4]);
+            friction::resolve(&mut self.plant, [false; 4]);
         }
     }
 }
@@ -231,7 +215,7 @@ impl Robot {
 /// two, doubled when full (so it reaches its size within the first delay,
 /// and stays there).
 #[derive(Debug, Clone)]
-pub(super) struct Pending {
+struct Pending {
     buf: Vec<(f64, f64)>,
     head: usize,
     len: usize,
