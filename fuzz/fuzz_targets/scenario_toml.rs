@@ -20,7 +20,7 @@ const NUMBERS: [&str; 16] = [
 
 /// Every `[faults]` key, and whether it holds a name (`Some(names)`) or a
 /// number.
-const FAULT_KEYS: [(&str, Option<&[&str]>); 12] = [
+const FAULT_KEYS: [(&str, Option<&[&str]>); 13] = [
     ("faults.sample_jitter_s", None),
     ("faults.missed_sample_rate", None),
     ("faults.missed_sample_burst", None),
@@ -33,6 +33,7 @@ const FAULT_KEYS: [(&str, Option<&[&str]>); 12] = [
     ("faults.stall_from_s", None),
     ("faults.stall_to_s", None),
     ("faults.extra_delay_s", None),
+    ("faults.backlash_rad", None),
 ];
 
 fn check_text(text: &str) {

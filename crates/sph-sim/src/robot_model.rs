@@ -27,6 +27,7 @@ impl Scenario {
                 coulomb_nm: km * m.coulomb_v * sp.coulomb_scale[i],
                 saturation_v: m.supply_v,
                 delay_s: m.delay_s + sp.delay_offset_s[i],
+                backlash_rad: s.faults.backlash_rad,
             }
         };
         RobotModel::new(

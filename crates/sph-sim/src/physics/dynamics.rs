@@ -11,6 +11,7 @@ use super::model::RobotModel;
 use super::state::{stuck_mask, State, WheelMode};
 use super::trig;
 use sph_core::GRAVITY_M_S2;
+use std::sync::Arc;
 
 /// The holding torque of a wheel blocked by an obstacle, N·m at the motor
 /// shaft: finite (the mode rules divide by it), and far beyond anything a
@@ -46,12 +47,15 @@ pub(super) struct StuckSet {
     pub(super) ok: bool,
 }
 
-/// What the robot's parameters fix once: `K`, the mass matrix, one
+/// What the robot's parameters fix once for one set of motors engaged with
+/// their wheels (all four without backlash): `K`, the mass matrix, one
 /// [`StuckSet`] per set of stuck wheels, the rest-friction map.
 #[derive(Debug, Clone)]
 pub(super) struct Dynamics {
     /// The wheel matrix `K`.
     pub(super) k: [[f64; 3]; 4],
+    /// `M_b = M_rb + Σ_engaged K_iᵀ·J_m,i·K_i`.
+    pub(super) mb: M3,
     /// `M_b⁻¹`.
     pub(super) mb_inv: M3,
     /// Indexed by [`stuck_mask`]; sets of three or four are unused.
@@ -83,9 +87,11 @@ fn unit_solves(a: &[[f64; 5]; 5], n: usize) -> Option<[[f64; 3]; 5]> {
 }
 
 impl Dynamics {
-    /// Factorises everything for `model`; `None` if the mass matrix is
-    /// singular.
-    pub(super) fn new(model: &RobotModel) -> Option<Self> {
+    /// Factorises everything for `model` with the motors in the bit mask
+    /// `engaged` in contact with their wheels (the others add neither
+    /// inertia nor viscous loss to the chassis); `None` if the mass matrix
+    /// is singular.
+    pub(super) fn new(model: &RobotModel, engaged: usize) -> Option<Self> {
         let k = model.wheel_matrix();
         let mut mb = [[0.0; 3]; 3];
         mb[0][0] = model.mass_kg;
@@ -93,6 +99,9 @@ impl Dynamics {
         mb[2][2] = model.yaw_inertia_kg_m2;
         let mut d = [[0.0; 3]; 3];
         for (i, row) in k.iter().enumerate() {
+            if engaged & (1 << i) == 0 {
+                continue;
+            }
             let j_m = model.motors[i].rotor_inertia_kg_m2;
             let nu = model.motors[i].viscous_nm_s_per_rad;
             for a in 0..3 {
@@ -161,6 +170,7 @@ impl Dynamics {
         };
         Some(Dynamics {
             k,
+            mb,
             mb_inv,
             sets,
             rest_pinv,
@@ -249,15 +259,32 @@ pub(super) struct Plant {
     /// (`integrate::take_event`): while it is resolved they keep only
     /// `1 − BREAK_MARGIN` of their stiction.
     pub(super) breaking: [bool; 4],
+    /// Half of each motor's backlash, rad (0: rigidly geared).
+    pub(super) half_gap: [f64; 4],
+    /// The motors in contact with their wheels (all, without backlash).
+    pub(super) engaged: [bool; 4],
+    /// With backlash, the dynamics of each set of engaged motors (indexed
+    /// by its bit mask), shared by copies of the plant; `None` without.
+    pub(super) by_engaged: Option<Arc<[Dynamics]>>,
 }
 
 impl Plant {
     /// At rest at the origin, all voltages zero, every wheel stuck (the
     /// modes not yet resolved); `None` if the mass matrix is singular.
     pub(super) fn new(model: RobotModel) -> Option<Self> {
-        let dynamics = Dynamics::new(&model)?;
+        let dynamics = Dynamics::new(&model, 0b1111)?;
         let gravity = Gravity::at(&model, dynamics.slope_n, 0.0);
-        Some(Plant {
+        let half_gap = model.motors.map(|m| 0.5 * m.backlash_rad);
+        let by_engaged = if half_gap.iter().any(|&h| h > 0.0) {
+            let mut sets = Vec::with_capacity(16);
+            for mask in 0..16 {
+                sets.push(Dynamics::new(&model, mask)?);
+            }
+            Some(Arc::from(sets))
+        } else {
+            None
+        };
+        let mut plant = Plant {
             model,
             dynamics,
             gravity,
@@ -269,7 +296,40 @@ impl Plant {
             fallbacks: 0,
             blocked: [false; 4],
             breaking: [false; 4],
-        })
+            half_gap,
+            engaged: [true; 4],
+            by_engaged,
+        };
+        // Each rotor with backlash starts in the middle of its gap.
+        let rigid = (0..4)
+            .filter(|&i| half_gap[i] == 0.0)
+            .fold(0, |m, i| m | (1 << i));
+        plant.set_engaged(rigid);
+        Some(plant)
+    }
+
+    /// True if some motor has backlash.
+    pub(super) fn has_backlash(&self) -> bool {
+        self.by_engaged.is_some()
+    }
+
+    /// The bit mask of the engaged motors.
+    pub(super) fn engaged_mask(&self) -> usize {
+        (0..4)
+            .filter(|&i| self.engaged[i])
+            .fold(0, |m, i| m | (1 << i))
+    }
+
+    /// Puts the motors of the bit mask `mask` in contact with their wheels,
+    /// the others out, and takes that set's dynamics (with backlash; without,
+    /// every motor is always engaged).
+    pub(super) fn set_engaged(&mut self, mask: usize) {
+        if let Some(sets) = &self.by_engaged {
+            for i in 0..4 {
+                self.engaged[i] = mask & (1 << i) != 0;
+            }
+            self.dynamics = sets[mask].clone();
+        }
     }
 
     pub(super) fn wheel_speeds(&self, v: &V3) -> [f64; 4] {
@@ -293,12 +353,16 @@ impl Plant {
     }
 
     /// The part of each wheel's torque that does not depend on the motion
-    /// (drive and kinetic friction), N·m.
+    /// (drive, if its motor is engaged, and kinetic friction), N·m.
     pub(super) fn wheel_drive(&self, modes: &[WheelMode; 4]) -> [f64; 4] {
         let mut tau = [0.0; 4];
         for i in 0..4 {
             let m = &self.model.motors[i];
-            tau[i] = m.torque_constant_nm_per_v * self.volts[i] - m.coulomb_nm * modes[i].sign();
+            tau[i] = if self.engaged[i] {
+                m.torque_constant_nm_per_v * self.volts[i] - m.coulomb_nm * modes[i].sign()
+            } else {
+                -m.coulomb_nm * modes[i].sign()
+            };
         }
         tau
     }
@@ -310,9 +374,13 @@ impl Plant {
         let mut q = self.gravity(x.pose[2]).body_n;
         for i in 0..4 {
             let m = &self.model.motors[i];
-            let tau = m.torque_constant_nm_per_v * self.volts[i]
-                - m.viscous_nm_s_per_rad * w[i]
-                - m.coulomb_nm * modes[i].sign();
+            let tau = if self.engaged[i] {
+                m.torque_constant_nm_per_v * self.volts[i]
+                    - m.viscous_nm_s_per_rad * w[i]
+                    - m.coulomb_nm * modes[i].sign()
+            } else {
+                -m.coulomb_nm * modes[i].sign()
+            };
             for (j, qj) in q.iter_mut().enumerate() {
                 *qj += self.dynamics.k[i][j] * tau;
             }
@@ -363,10 +431,26 @@ impl Plant {
                 *t = 0.0;
             }
         }
+        let mut rotor = [0.0; 4];
+        let mut gap = [0.0; 4];
+        for i in 0..4 {
+            if !self.engaged[i] {
+                // Out of contact: the rotor turns on its own, the encoder
+                // with it, and the gap takes the difference.
+                let m = &self.model.motors[i];
+                rotor[i] = (m.torque_constant_nm_per_v * self.volts[i]
+                    - m.viscous_nm_s_per_rad * x.rotor[i])
+                    / m.rotor_inertia_kg_m2;
+                gap[i] = x.rotor[i] - theta[i];
+                theta[i] = x.rotor[i];
+            }
+        }
         State {
             pose: [u * c - w * s, u * s + w * c, r],
             vel: acc,
             theta,
+            rotor,
+            gap,
         }
     }
 
@@ -434,6 +518,7 @@ mod tests {
             coulomb_nm: 5e-4,
             saturation_v: 8.7,
             delay_s: 0.05,
+            backlash_rad: 0.0,
         };
         let kin = Mecanum::new(0.1, 0.1, 0.038, 75.0).unwrap();
         for (slope, beta) in [
@@ -444,7 +529,7 @@ mod tests {
             (0.2, -2.0),
         ] {
             let model = RobotModel::new(7.08, 0.05, kin, [motor; 4], slope, beta).unwrap();
-            let d = Dynamics::new(&model).unwrap();
+            let d = Dynamics::new(&model, 0b1111).unwrap();
             // Yaws of every size and sign, and the zeros.
             let mut yaws = vec![0.0, -0.0, 1e-300, -1e-12, 3.0, -3.0, 100.0];
             let mut y = 1e-9f64;

@@ -25,6 +25,7 @@
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
+use super::backlash;
 use super::dynamics::Plant;
 use super::integrate::{check_finite, event_margin, events_at, take_event, EVENT_RESOLUTION_S};
 use super::linalg::{mat_vec, phi, Phi, M3, V3};
@@ -35,7 +36,7 @@ use crate::error::Result;
 /// The most the yaw may move in one Lawson step, rad.
 pub(super) const YAW_PER_STEP_RAD: f64 = 1e-3;
 
-/// Cached step matrices per stuck set.
+/// Cached step matrices per key (stuck set, and set of engaged motors).
 const SLOTS: usize = 16;
 
 /// Two step lengths within this relative difference share their matrices
@@ -43,20 +44,21 @@ const SLOTS: usize = 16;
 /// `t`): a time error below 1e-10 of the step.
 const SAME_STEP: f64 = 1e-10;
 
-/// [`Phi`] per stuck set and step length, a few of each, replaced in turn;
-/// and the two computed afresh for the last step of event location.
+/// [`Phi`] per key (the stuck set; with backlash `engaged << 4 | stuck`)
+/// and step length, a few of each, replaced in turn; and the two computed
+/// afresh for the last step of event location.
 ///
 /// The matrices live in one pool, filled as steps are met (a run meets a
 /// few dozen: building a robot does not write all 256 slots), reserved
 /// whole up front so that it never reallocates while the robot runs.
 #[derive(Debug)]
 pub(super) struct PhiCache {
-    /// The step lengths of the slots (NaN: empty), s.
-    steps: [[f64; SLOTS]; 16],
+    /// The step lengths of the slots (NaN: empty), s, per key.
+    steps: Vec<[f64; SLOTS]>,
     /// Each slot's place in `pool`.
-    at: [[u16; SLOTS]; 16],
-    /// The slot each stuck set replaces next.
-    next: [usize; 16],
+    at: Vec<[u16; SLOTS]>,
+    /// The slot each key replaces next.
+    next: Vec<usize>,
     /// `pool[0]`, `pool[1]`: computed afresh, over a step and over its
     /// half; then the slots' matrices in the order they were first filled.
     pool: Vec<Phi>,
@@ -67,20 +69,19 @@ pub(super) struct PhiCache {
 struct PhiAt(usize);
 
 impl PhiCache {
-    const POOL: usize = 2 + 16 * SLOTS;
-
-    pub(super) fn new() -> Self {
-        let mut pool = Vec::with_capacity(Self::POOL);
+    /// A cache for `keys` keys (16; 256 with backlash).
+    pub(super) fn new(keys: usize) -> Self {
+        let mut pool = Vec::with_capacity(2 + keys * SLOTS);
         pool.extend([Phi::default(); 2]);
         PhiCache {
-            steps: [[f64::NAN; SLOTS]; 16],
-            at: [[0; SLOTS]; 16],
-            next: [0; 16],
+            steps: vec![[f64::NAN; SLOTS]; keys],
+            at: vec![[0; SLOTS]; keys],
+            next: vec![0; keys],
             pool,
         }
     }
 
-    /// The matrices of `a` (the stuck set `mask`'s) over `h`: the first
+    /// The matrices of `a` (the key `mask`'s) over `h`: the first
     /// slot whose step is within [`SAME_STEP`], else computed into the
     /// next slot.
     fn get(&mut self, mask: usize, a: &M3, h: f64) -> PhiAt {
@@ -120,12 +121,12 @@ impl Clone for PhiCache {
     /// A copy with the whole pool reserved again (`Vec::clone` would
     /// reserve only what is filled).
     fn clone(&self) -> Self {
-        let mut pool = Vec::with_capacity(Self::POOL);
+        let mut pool = Vec::with_capacity(2 + self.steps.len() * SLOTS);
         pool.extend_from_slice(&self.pool);
         PhiCache {
-            steps: self.steps,
-            at: self.at,
-            next: self.next,
+            steps: self.steps.clone(),
+            at: self.at.clone(),
+            next: self.next.clone(),
             pool,
         }
     }
@@ -253,15 +254,17 @@ fn exp_step(p: &Plant, cache: &PhiCache, st: &Step) -> (State, f64) {
             .max(v3[2].abs())
             .max(v4[2].abs())
             .max(vn[2].abs());
-        return (moved(p, x0, vn, &d_, corr, st.mask), r_max);
+        return (moved(p, x0, vn, &d_, corr, st), r_max);
     }
     // Exact path: v and d as they are.
-    (moved(p, x0, v, &d, corr, st.mask), r_max)
+    (moved(p, x0, v, &d, corr, st), r_max)
 }
 
 /// `x0` moved by the body displacement `d` (and the world correction
-/// `corr`, in the frame of `x0`'s yaw), ending at velocity `v`.
-fn moved(p: &Plant, x0: &State, v: V3, d: &V3, corr: [f64; 2], mask: usize) -> State {
+/// `corr`, in the frame of `x0`'s yaw), ending at velocity `v`, over the
+/// step `st`; the rotors out of contact by their own exact flow.
+fn moved(p: &Plant, x0: &State, v: V3, d: &V3, corr: [f64; 2], st: &Step) -> State {
+    let mask = st.mask;
     let (s, c) = p.gravity.sin_cos;
     let mut x = *x0;
     let (dx, dy) = (d[0] + corr[0], d[1] + corr[1]);
@@ -274,6 +277,18 @@ fn moved(p: &Plant, x0: &State, v: V3, d: &V3, corr: [f64; 2], mask: usize) -> S
         // A stuck wheel's angle is exactly constant.
         if mask & (1 << i) == 0 {
             x.theta[i] += dth[i];
+        }
+    }
+    if p.has_backlash() {
+        for i in 0..4 {
+            if !p.engaged[i] {
+                let (w, turned) = backlash::rotor_flow(p, i, x0.rotor[i], st.h);
+                let wheel = if mask & (1 << i) == 0 { dth[i] } else { 0.0 };
+                // The encoder follows the rotor, not the wheel.
+                x.theta[i] = x0.theta[i] + turned;
+                x.rotor[i] = w;
+                x.gap[i] = x0.gap[i] + (turned - wheel);
+            }
         }
     }
     x
@@ -292,11 +307,16 @@ fn step_of(
     fresh: bool,
 ) -> Step {
     let a = &p.dynamics.sets[mask].a;
+    let key = if p.has_backlash() {
+        p.engaged_mask() << 4 | mask
+    } else {
+        mask
+    };
     let mut get = |i: usize, h: f64| {
         if fresh {
             cache.compute(i, a, h)
         } else {
-            cache.get(mask, a, h)
+            cache.get(key, a, h)
         }
     };
     let full = get(0, h);
@@ -317,9 +337,10 @@ pub(super) fn until(p: &mut Plant, cache: &mut PhiCache, t_b: f64, budget: &mut 
         p.refresh_gravity();
         let len = t_b - p.t_s;
         let mask = stuck_mask(&p.modes);
-        if len <= 0.0 || mask.count_ones() >= 3 {
-            // Three or four stuck wheels: nothing moves, and the net
-            // force is constant until the next switch.
+        if len <= 0.0 || (mask.count_ones() >= 3 && !backlash::rotors_active(p)) {
+            // Three or four stuck wheels (and no rotor turning in its
+            // gap): nothing moves, and the net force is constant until the
+            // next switch.
             p.t_s = p.t_s.max(t_b);
             return Ok(());
         }

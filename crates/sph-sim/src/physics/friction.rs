@@ -10,7 +10,7 @@ use super::linalg::solve;
 use super::state::{indices, WheelMode};
 
 /// Speed below which a wheel counts as at rest for mode resolution, rad/s.
-const AT_REST_RAD_S: f64 = 1e-9;
+pub(super) const AT_REST_RAD_S: f64 = 1e-9;
 
 /// Removes the velocity components that turn the wheels in `mask`,
 /// in the kinetic-energy metric (an inelastic impulse, negligible after
@@ -324,6 +324,7 @@ mod tests {
             coulomb_nm: 5e-4,
             saturation_v: 10.0,
             delay_s: 0.05,
+            backlash_rad: 0.0,
         };
         for (lx, ly) in [(0.1, 0.1), (0.12, 0.07)] {
             let kin = Mecanum::new(lx, ly, 0.038, 75.0).unwrap();

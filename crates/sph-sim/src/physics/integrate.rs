@@ -6,8 +6,8 @@
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
+use super::backlash;
 use super::dynamics::Plant;
-use super::friction;
 use super::state::{State, WheelMode};
 use crate::error::{Error, Result};
 
@@ -53,6 +53,13 @@ pub(super) fn rk4(p: &Plant, x: &State, h: f64) -> State {
         out.theta[i] +=
             h / 6.0 * (k1.theta[i] + 2.0 * k2.theta[i] + 2.0 * k3.theta[i] + k4.theta[i]);
     }
+    if p.has_backlash() {
+        for i in 0..4 {
+            out.rotor[i] +=
+                h / 6.0 * (k1.rotor[i] + 2.0 * k2.rotor[i] + 2.0 * k3.rotor[i] + k4.rotor[i]);
+            out.gap[i] += h / 6.0 * (k1.gap[i] + 2.0 * k2.gap[i] + 2.0 * k3.gap[i] + k4.gap[i]);
+        }
+    }
     out
 }
 
@@ -76,11 +83,34 @@ pub(super) fn events_at(p: &Plant, x: &State) -> [bool; 4] {
     e
 }
 
-/// The smallest margin to an event at `x` in the current modes: a
+/// True if `x` has an event: a wheel's ([`events_at`]) or a motor's
+/// contact with its wheel (`backlash::contact_margin`).
+pub(super) fn any_event(p: &Plant, x: &State) -> bool {
+    events_at(p, x).iter().any(|&e| e) || !backlash::contact_margin(p, x).ge(&0.0)
+}
+
+/// The smallest margin to an event at `x` in the current modes: the
+/// wheels' ([`friction_margin`]) and the contacts'
+/// (`backlash::contact_margin`); negative exactly where [`any_event`] is
+/// true.
+pub(super) fn event_margin(p: &Plant, x: &State) -> f64 {
+    let g = friction_margin(p, x);
+    if p.has_backlash() {
+        let c = backlash::contact_margin(p, x);
+        if c.is_nan() {
+            return -1.0;
+        }
+        g.min(c)
+    } else {
+        g
+    }
+}
+
+/// The smallest margin to a wheel's event at `x` in the current modes: a
 /// slipping wheel's speed in its direction (rad/s), a stuck wheel's
 /// unused share of its stiction; negative (or NaN, returned as −1)
 /// exactly where [`events_at`](events_at) flags a wheel.
-pub(super) fn event_margin(p: &Plant, x: &State) -> f64 {
+fn friction_margin(p: &Plant, x: &State) -> f64 {
     let w = p.wheel_speeds(&x.vel);
     if p.modes.iter().all(|m| *m != WheelMode::Stuck) {
         // Every wheel slipping (the common case): their speeds only.
@@ -124,7 +154,8 @@ pub(super) fn all_stuck(p: &Plant) -> bool {
 
 /// Takes the state `xe` at time `t_e`, where the wheels `flagged` have
 /// an event: slipping wheels that reached zero are candidates to stick;
-/// a stuck wheel past its limit is released by `resolve`.
+/// a stuck wheel past its limit is released; contacts are made or lost
+/// (backlash), all chosen together by `backlash::resolve`.
 pub(super) fn take_event(
     p: &mut Plant,
     xe: State,
@@ -140,7 +171,8 @@ pub(super) fn take_event(
         at_rest[i] = flagged[i] && p.modes[i] != WheelMode::Stuck;
         p.breaking[i] = flagged[i] && p.modes[i] == WheelMode::Stuck;
     }
-    friction::resolve(p, at_rest);
+    let pulling = backlash::pulling(p);
+    backlash::resolve(p, at_rest, pulling);
     p.breaking = [false; 4];
     p.events += 1;
     *budget = budget.saturating_sub(1);
@@ -175,7 +207,7 @@ pub(super) fn rk4_until(p: &mut Plant, t_b: f64, h_max_s: f64, budget: &mut u64)
     let n = ((len / h_max_s).ceil() as u64).max(1);
     let mut j = 1;
     while j <= n {
-        if all_stuck(p) {
+        if all_stuck(p) && !backlash::rotors_active(p) {
             // Nothing moves, and the net force is constant until the next
             // voltage switch: rest stays admissible.
             p.t_s = t_b;
@@ -192,8 +224,7 @@ pub(super) fn rk4_until(p: &mut Plant, t_b: f64, h_max_s: f64, budget: &mut u64)
             continue;
         }
         let x1 = rk4(p, &p.x, h);
-        let e1 = events_at(p, &x1);
-        if !e1.iter().any(|&e| e) {
+        if !any_event(p, &x1) {
             p.x = x1;
             p.t_s = t_j;
             p.refresh_gravity();
@@ -202,7 +233,7 @@ pub(super) fn rk4_until(p: &mut Plant, t_b: f64, h_max_s: f64, budget: &mut u64)
             let (mut lo, mut hi) = (0.0, h);
             while hi - lo > EVENT_RESOLUTION_S {
                 let mid = 0.5 * (lo + hi);
-                if events_at(p, &rk4(p, &p.x, mid)).iter().any(|&e| e) {
+                if any_event(p, &rk4(p, &p.x, mid)) {
                     hi = mid;
                 } else {
                     lo = mid;

@@ -10,6 +10,7 @@
 //! | `dynamics.rs` | the plant in its present inputs (`Plant`): the forces, the constrained acceleration and the static friction in given wheel modes |
 //! | `state.rs` | the physics state and the wheel modes ([`WheelMode`]: stuck, slipping forward or backward) |
 //! | `friction.rs` | the choice of wheel modes at an event: which wheels stick or slip |
+//! | `backlash.rs` | the dead zone between each motor and its wheel: rotors out of contact, impacts, separation; contacts and wheel modes chosen together |
 //! | `integrate.rs` | the choice of integrator ([`Integrator`]), the events of a state and their hand-over to `friction`, the RK4 reference |
 //! | `exponential.rs` | the default integrator: exact exponential steps, Lawson RK4 while turning |
 //! | `robot.rs` | the simulated robot ([`Robot`], all of its methods): delayed commands, `advance_to` |
@@ -72,6 +73,15 @@
 //! the most stuck wheels is used. No `sign(ω)` chatter, no regularisation
 //! band.
 //!
+//! **Backlash** (`backlash.rs`, off when every `backlash_rad` is 0, and
+//! then the rigid physics bit for bit): a motor out of contact with its
+//! wheel turns its rotor alone (and the encoder with it), engages at the
+//! gap's edge in a plastic impact conserving momentum, and separates when
+//! its contact torque would pull. Coulomb friction and stiction are the
+//! wheel's, the viscous loss the rotor's. At an event the contacts and the
+//! wheel modes are chosen together, in one enumeration of the combinations
+//! consistent with both complementarity conditions.
+//!
 //! **Delay.** The voltage commanded at `t_k` reaches motor `i` at
 //! `t_k + L_i` exactly: integration segments end at every switch instant
 //! (the input switches mid-sample).
@@ -91,6 +101,7 @@
 //! (`tests/accuracy.rs`). While the chassis is stuck nothing moves and no
 //! step is taken. Nothing allocates once the robot runs.
 
+mod backlash;
 mod dynamics;
 mod exponential;
 mod friction;

@@ -24,6 +24,10 @@ pub struct MotorModel {
     pub saturation_v: f64,
     /// Input delay, s.
     pub delay_s: f64,
+    /// Backlash: the total width of the dead zone between the motor shaft
+    /// (where the encoder is) and its wheel, motor-shaft rad (≥ 0; 0:
+    /// rigidly geared).
+    pub backlash_rad: f64,
 }
 
 /// The whole plant's parameters.
@@ -58,7 +62,8 @@ impl RobotModel {
     /// motors (FL, FR, BL, BR), the slope `slope_rad` (in `[0, π/2)`, rad)
     /// and its ascent heading `ascent_heading_rad` (finite, rad). Each
     /// motor needs `K_m > 0`, `J_m > 0`, `ν ≥ 0`, `0 ≤ F_k ≤ F_s`, a
-    /// saturation > 0 and a delay in `[0, 1]` s; anything else is a typed
+    /// saturation > 0, a delay in `[0, 1]` s and a backlash in `[0, 2π]`
+    /// rad; anything else is a typed
     /// error naming the parameter (`motors[fl].delay_s`, ...).
     pub fn new(
         mass_kg: f64,
@@ -102,6 +107,12 @@ impl RobotModel {
             check(&key("coulomb_nm"), m.coulomb_nm, 0.0, m.stiction_nm)?;
             check(&key("saturation_v"), m.saturation_v, pos, f64::MAX)?;
             check(&key("delay_s"), m.delay_s, 0.0, 1.0)?;
+            check(
+                &key("backlash_rad"),
+                m.backlash_rad,
+                0.0,
+                std::f64::consts::TAU,
+            )?;
         }
         Ok(RobotModel {
             mass_kg,
@@ -150,6 +161,7 @@ mod tests {
             coulomb_nm: 5e-4,
             saturation_v: 8.7,
             delay_s: 0.0539,
+            backlash_rad: 0.0,
         }
     }
 

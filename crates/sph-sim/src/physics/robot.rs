@@ -4,9 +4,9 @@
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
+use super::backlash;
 use super::dynamics::Plant;
 use super::exponential::{self, PhiCache};
-use super::friction;
 use super::integrate::{self, Integrator};
 use super::model::RobotModel;
 use super::state::WheelMode;
@@ -41,10 +41,11 @@ impl Robot {
         }
         let mut plant =
             Plant::new(model).ok_or_else(|| Error::key("robot", "singular mass matrix"))?;
-        friction::resolve(&mut plant, [true; 4]);
+        backlash::resolve(&mut plant, [true; 4], [false; 4]);
+        let keys = if plant.has_backlash() { 256 } else { 16 };
         Ok(Robot {
             plant,
-            cache: Box::new(PhiCache::new()),
+            cache: Box::new(PhiCache::new(keys)),
             integrator,
             pending: std::array::from_fn(|_| Pending::new()),
             next_switch_s: f64::INFINITY,
@@ -76,12 +77,12 @@ impl Robot {
         self.plant.x.vel
     }
 
-    /// True motor-shaft angles, rad.
+    /// True motor-shaft (rotor, encoder) angles, rad.
     pub fn motor_angles_rad(&self) -> [f64; 4] {
         self.plant.x.theta
     }
 
-    /// True motor-shaft speeds, rad/s.
+    /// True motor-shaft (rotor) speeds, rad/s.
     pub fn motor_speeds_rad_s(&self) -> [f64; 4] {
         let mut w = self.plant.wheel_speeds(&self.plant.x.vel);
         for (wi, m) in w.iter_mut().zip(&self.plant.modes) {
@@ -89,7 +90,24 @@ impl Robot {
                 *wi = 0.0;
             }
         }
+        for i in 0..4 {
+            if !self.plant.engaged[i] {
+                w[i] = self.plant.x.rotor[i];
+            }
+        }
         w
+    }
+
+    /// Each rotor's place in its backlash gap: rotor angle minus wheel
+    /// angle, motor-shaft rad, in `[−b/2, b/2]` (0 without backlash).
+    pub fn gap_rad(&self) -> [f64; 4] {
+        self.plant.x.gap
+    }
+
+    /// The motors in contact with their wheels (all four without
+    /// backlash): a motor out of contact turns its rotor only.
+    pub fn engaged(&self) -> [bool; 4] {
+        self.plant.engaged
     }
 
     /// Voltages at the motor terminals now (delayed, saturated), V.
@@ -153,7 +171,7 @@ impl Robot {
         self.plant.blocked[wheel] = blocked;
         let mut at_rest = [false; 4];
         at_rest[wheel] = blocked;
-        friction::resolve(&mut self.plant, at_rest);
+        backlash::resolve(&mut self.plant, at_rest, [false; 4]);
     }
 
     /// The blocked wheels (see [`set_blocked`](Robot::set_blocked)).
@@ -206,7 +224,7 @@ impl Robot {
         }
         self.next_switch_s = next;
         if changed {
-            friction::resolve(&mut self.plant, [false; 4]);
+            backlash::resolve(&mut self.plant, [false; 4], [false; 4]);
         }
     }
 }

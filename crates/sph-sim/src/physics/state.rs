@@ -9,8 +9,14 @@ pub(super) struct State {
     pub(super) pose: [f64; 3],
     /// Body velocity u (m/s), w (m/s), r (rad/s).
     pub(super) vel: [f64; 3],
-    /// Motor-shaft angles, rad.
+    /// Motor-shaft (rotor, encoder) angles, rad.
     pub(super) theta: [f64; 4],
+    /// The speeds of the rotors out of contact with their wheels (backlash),
+    /// rad/s; unused while a motor is engaged.
+    pub(super) rotor: [f64; 4],
+    /// Each rotor's place in its backlash gap: rotor angle minus wheel
+    /// angle (both motor-shaft rad), in `[−b/2, b/2]`; 0 without backlash.
+    pub(super) gap: [f64; 4],
 }
 
 impl State {
@@ -23,6 +29,8 @@ impl State {
         }
         for i in 0..4 {
             s.theta[i] += h * d.theta[i];
+            s.rotor[i] += h * d.rotor[i];
+            s.gap[i] += h * d.gap[i];
         }
         s
     }
@@ -33,6 +41,8 @@ impl State {
             .iter()
             .chain(&self.vel)
             .chain(&self.theta)
+            .chain(&self.rotor)
+            .chain(&self.gap)
             .all(|x| x.is_finite())
     }
 }

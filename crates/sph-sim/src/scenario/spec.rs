@@ -459,6 +459,11 @@ pub struct FaultSpec {
     /// The true delay of every motor exceeds the model's by this much, s
     /// (`[0, 1]`).
     pub extra_delay_s: f64,
+    /// Backlash of every motor's gear: the total width of the dead zone
+    /// between the motor shaft (where the encoder is) and its wheel,
+    /// motor-shaft rad (`[0, 2π]`; 0: rigid). Each rotor starts in the
+    /// middle of its gap.
+    pub backlash_rad: f64,
 }
 
 impl FaultSpec {
@@ -488,6 +493,7 @@ impl Default for FaultSpec {
             stall_from_s: 0.0,
             stall_to_s: 0.0,
             extra_delay_s: 0.0,
+            backlash_rad: 0.0,
         }
     }
 }

@@ -190,6 +190,12 @@ impl Scenario {
             ));
         }
         range("faults.extra_delay_s", fa.extra_delay_s, 0.0, 1.0)?;
+        range(
+            "faults.backlash_rad",
+            fa.backlash_rad,
+            0.0,
+            std::f64::consts::TAU,
+        )?;
         for (i, wheel) in WHEEL_NAMES.iter().enumerate() {
             let d = m.delay_s + sp.delay_offset_s[i] + fa.extra_delay_s;
             if d > 1.0 {
