@@ -361,3 +361,31 @@ fn two_motors_driving_one_diagonal_share_their_contacts_without_chatter() {
         }
     }
 }
+
+#[test]
+fn a_rotor_tipping_the_stuck_chassis_past_its_stiction_is_let_go_without_chatter() {
+    // An envelope draw (315°, seed 0, run 0) in its hold: the chassis stuck
+    // on a 19.7° slope, BL's rotor at its edge pressing with 0.2 V. Engaged,
+    // it tips the rest past stiction (FL and BL break away) and its contact
+    // then pulls on its faster wheel; let go, the friction rule alone finds
+    // the chassis at rest and the rotor pressing again. The consistent
+    // answer is the break-away with BL let go: found, the run completes
+    // with every contact and mode consistent (no fallback).
+    let keys = [
+        "faults.backlash_rad=0.785398",
+        "terrain.ascent_heading_deg=315.0",
+        "terrain.slope_deg=19.68064332088423",
+        "robot.payload_kg=2.9539391138955495",
+        "spread.torque_constant_scale=[0.9647583990814583,1.0014674994036918,0.9532285438736626,1.0919193204788094]",
+        "spread.rotor_inertia_scale=[0.9051235692779789,0.9521648591241665,0.9266278382372481,0.9466146198760309]",
+        "spread.viscous_scale=[1.0646138191128272,0.9546741008665581,1.0040604964477045,1.0440561215724289]",
+        "spread.stiction_scale=[0.9403281159121367,0.9819401132983211,1.0021456139672618,1.0842231146197698]",
+        "spread.coulomb_scale=[1.0812120846992954,0.9804890886362483,1.0937866200713893,0.9676987078834893]",
+        "spread.delay_offset_s=[-0.001715589503971633,-0.002027260049564895,0.00235111821612908,-0.00047621739612905157]",
+        "trajectory.distance_m=0.736855512849969",
+        "trajectory.heading_deg=148.40249484569696",
+    ];
+    let s = Scenario::paper().with_assignments(&keys).unwrap();
+    let r = simulate(&s, Some("sp-h")).unwrap();
+    assert_eq!(r.mode_fallbacks, 0);
+}

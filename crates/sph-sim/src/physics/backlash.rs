@@ -38,8 +38,15 @@
 //! for each set of contacts kept (the most first), the wheel modes in
 //! those contacts by the friction rule (`friction::resolve`), and the first
 //! combination whose contacts all satisfy their complementarity conditions
-//! wins; if none does, the least violating one is taken (and counted, as
-//! the friction fallbacks are). Resolving the two separately (contacts in
+//! wins. If none does, every set of contacts is tried with the modes the
+//! rule chose for the others, kept where they are consistent for the wheels
+//! too. (A rotor meeting a stuck wheel can tip the chassis past its
+//! stiction: kept, its contact would pull on the break-away's faster
+//! wheel; let go, the rule finds the chassis at rest again with the rotor
+//! pressing. The consistent answer is the break-away with that rotor let
+//! go, which only the second pass finds.) If nothing is consistent, the
+//! least violating combination is taken (and counted, as the friction
+//! fallbacks are). Resolving the two separately (contacts in
 //! the old modes, then modes in the new contacts) lets each undo the other
 //! at the same instant.
 
@@ -263,6 +270,19 @@ fn contact_violation(p: &Plant, cand: usize, off: usize, pulling: &[bool; 4]) ->
     worst
 }
 
+/// `p` with the motors of `off` (engaged, of `full`) let go, each leaving
+/// its edge at its wheel's speed (`speeds`).
+fn released(p: &Plant, full: usize, off: usize, speeds: &[f64; 4]) -> Plant {
+    let mut t = p.clone();
+    if off != 0 {
+        t.set_engaged(full & !off);
+        for i in (0..4).filter(|&i| off & (1 << i) != 0) {
+            t.x.rotor[i] = speeds[i];
+        }
+    }
+    t
+}
+
 /// Chooses the contacts and the wheel modes together (module docs): the
 /// rotors that reached their edges engage (an impact), then for each set
 /// of engaged motors with backlash let go (the fewest first) the wheel
@@ -291,28 +311,52 @@ pub(super) fn resolve(p: &mut Plant, at_rest: [bool; 4], pulling: [bool; 4]) {
         }
         w
     };
-    let mut best: Option<(f64, Plant)> = None;
+    // First the wheel modes the friction rule chooses in each set of
+    // contacts; then every combination of a set of contacts with any of
+    // those modes that is consistent for the wheels too.
+    let mut trials: [Option<Plant>; 16] = Default::default();
+    let mut order = [0usize; 16];
+    let mut n = 0;
     for n_off in 0..=cand.count_ones() {
         for off in 0..16usize {
-            if off & !cand != 0 || off.count_ones() != n_off {
+            if off & !cand == 0 && off.count_ones() == n_off {
+                order[n] = off;
+                n += 1;
+            }
+        }
+    }
+    let mut best: Option<(f64, Plant)> = None;
+    for &off in &order[..n] {
+        let mut t = released(p, full, off, &speeds);
+        friction::resolve(&mut t, at_rest);
+        let v = contact_violation(&t, cand, off, &pulling);
+        if v <= 0.0 {
+            *p = t;
+            return;
+        }
+        if best.as_ref().is_none_or(|(bv, _)| v < *bv) {
+            best = Some((v, t.clone()));
+        }
+        trials[off] = Some(t);
+    }
+    for &off in &order[..n] {
+        for other in order[..n].iter().filter(|&&o| o != off) {
+            let Some(modes) = trials[*other].as_ref().map(|t| t.modes) else {
+                continue;
+            };
+            if trials[off].as_ref().is_some_and(|t| t.modes == modes) {
                 continue;
             }
-            let mut t = p.clone();
-            if off != 0 {
-                t.set_engaged(full & !off);
-                for i in (0..4).filter(|&i| off & (1 << i) != 0) {
-                    // It leaves its edge at its wheel's speed.
-                    t.x.rotor[i] = speeds[i];
-                }
+            let mut t = released(p, full, off, &speeds);
+            let z = friction::at_rest_set(&t, at_rest);
+            friction::project(&mut t, z);
+            if friction::violation(&t, &modes, &z) > 0.0 {
+                continue;
             }
-            friction::resolve(&mut t, at_rest);
-            let v = contact_violation(&t, cand, off, &pulling);
-            if v <= 0.0 {
+            friction::set_modes(&mut t, modes);
+            if contact_violation(&t, cand, off, &pulling) <= 0.0 {
                 *p = t;
                 return;
-            }
-            if best.as_ref().is_none_or(|(bv, _)| v < *bv) {
-                best = Some((v, t));
             }
         }
     }

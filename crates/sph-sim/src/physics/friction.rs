@@ -50,17 +50,24 @@ pub(super) fn project(p: &mut Plant, mask: [bool; 4]) {
     }
 }
 
-/// Chooses the wheels' modes (model docs): every wheel at rest (stuck,
-/// within `AT_REST_RAD_S`, or flagged in `at_rest`) is assigned stuck,
-/// forward or backward; the first self-consistent assignment with the
-/// most stuck wheels wins.
-pub(super) fn resolve(p: &mut Plant, at_rest: [bool; 4]) {
+/// The wheels whose modes are to be chosen: those stuck, within
+/// `AT_REST_RAD_S` of rest, or flagged in `at_rest`.
+pub(super) fn at_rest_set(p: &Plant, at_rest: [bool; 4]) -> [bool; 4] {
     let w = p.wheel_speeds(&p.x.vel);
     let mut z = [false; 4];
     for i in 0..4 {
         // `|`, not `||`: no branches.
         z[i] = at_rest[i] | (p.modes[i] == WheelMode::Stuck) | (w[i].abs() <= AT_REST_RAD_S);
     }
+    z
+}
+
+/// Chooses the wheels' modes (model docs): every wheel at rest (stuck,
+/// within `AT_REST_RAD_S`, or flagged in `at_rest`) is assigned stuck,
+/// forward or backward; the first self-consistent assignment with the
+/// most stuck wheels wins.
+pub(super) fn resolve(p: &mut Plant, at_rest: [bool; 4]) {
+    let z = at_rest_set(p, at_rest);
     if !z.iter().any(|&b| b) {
         return;
     }
