@@ -7,11 +7,13 @@
 //! | file | idea |
 //! |---|---|
 //! | `model.rs` | the parameters ([`RobotModel`], [`MotorModel`]), the wheel matrix `K`, gravity |
-//! | `dynamics.rs` | the forces and the constrained acceleration in given wheel modes |
-//! | `friction.rs` | the wheel modes ([`WheelMode`]): which wheels stick or slip, rest friction |
-//! | `integrate.rs` | the choice of integrator ([`Integrator`]), the events of a state, the RK4 reference |
+//! | `dynamics.rs` | the plant in its present inputs (`Plant`): the forces, the constrained acceleration and the static friction in given wheel modes |
+//! | `state.rs` | the physics state and the wheel modes ([`WheelMode`]: stuck, slipping forward or backward) |
+//! | `friction.rs` | the choice of wheel modes at an event: which wheels stick or slip |
+//! | `backlash.rs` | the dead zone between each motor and its wheel: rotors out of contact, impacts, separation; contacts and wheel modes chosen together |
+//! | `integrate.rs` | the choice of integrator ([`Integrator`]), the events of a state and their hand-over to `friction`, the RK4 reference |
 //! | `exponential.rs` | the default integrator: exact exponential steps, Lawson RK4 while turning |
-//! | `robot.rs` | the simulated robot ([`Robot`]): delayed commands, `advance_to` |
+//! | `robot.rs` | the simulated robot ([`Robot`], all of its methods): delayed commands, `advance_to` |
 //! | `linalg.rs` | small dense linear algebra: the solve, 3×3 products, the step matrices `e^{Ah}`, `φ₁`, `φ₂` |
 //! | `trig.rs` | sine and cosine of small angles |
 //!
@@ -71,6 +73,15 @@
 //! the most stuck wheels is used. No `sign(ω)` chatter, no regularisation
 //! band.
 //!
+//! **Backlash** (`backlash.rs`, off when every `backlash_rad` is 0, and
+//! then the rigid physics bit for bit): a motor out of contact with its
+//! wheel turns its rotor alone (and the encoder with it), engages at the
+//! gap's edge in a plastic impact conserving momentum, and separates when
+//! its contact torque would pull. Coulomb friction and stiction are the
+//! wheel's, the viscous loss the rotor's. At an event the contacts and the
+//! wheel modes are chosen together, in one enumeration of the combinations
+//! consistent with both complementarity conditions.
+//!
 //! **Delay.** The voltage commanded at `t_k` reaches motor `i` at
 //! `t_k + L_i` exactly: integration segments end at every switch instant
 //! (the input switches mid-sample).
@@ -90,6 +101,7 @@
 //! (`tests/accuracy.rs`). While the chassis is stuck nothing moves and no
 //! step is taken. Nothing allocates once the robot runs.
 
+mod backlash;
 mod dynamics;
 mod exponential;
 mod friction;
@@ -97,18 +109,10 @@ mod integrate;
 mod linalg;
 mod model;
 mod robot;
+mod state;
 mod trig;
 
-pub use friction::WheelMode;
 pub use integrate::Integrator;
 pub use model::{MotorModel, RobotModel};
 pub use robot::Robot;
-
-/// Speed below which a wheel counts as at rest for mode resolution, rad/s.
-const AT_REST_RAD_S: f64 = 1e-9;
-/// Time resolution of event location, s.
-const EVENT_RESOLUTION_S: f64 = 1e-12;
-/// Upper bound on events in one [`Robot::advance_to`] call.
-const MAX_EVENTS_PER_CALL: u64 = 100_000;
-/// Null vector of `Kᵀ`: the internal "twist" of the four wheels.
-const NULL_TWIST: [f64; 4] = [1.0, 1.0, -1.0, -1.0];
+pub use state::WheelMode;
