@@ -18,7 +18,8 @@
 //! | [`metrics`], [`series`] | the figures of merit; every signal as `Vec<f64>` |
 //! | [`rest_window`] | where the earlier scheme can rest outside the band (stiction), from the scenario |
 //! | [`log`] | the one atomic MCAP writer (robot runs, linear curves) and the reader ([`read_log`]) |
-//! | [`sweep`] | Monte Carlo: spec, counter-based draws, parallel runner, columnar result |
+//! | [`random`] | counter-based random streams and keyed permutations: the faults of a run, the draws of a sweep |
+//! | [`sweep`] | Monte Carlo: spec, draws, parallel runner, columnar result |
 //! | [`envelope`] | the operating envelope: per slope heading and scheme, the in-band fraction, worst errors and runs (sweeps) |
 //! | [`linear`], [`robustness`] | the paper's Section 6 (Fig. 5–7) on the linear plant |
 //! | [`identify`], [`tune`] | Section 4.2: A, B, L and friction from a log, and the tuned configuration |
@@ -54,6 +55,7 @@ pub mod log;
 pub mod metrics;
 pub mod names;
 pub mod physics;
+pub mod random;
 pub mod rest_window;
 mod robot_model;
 pub mod robustness;

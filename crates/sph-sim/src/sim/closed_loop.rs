@@ -35,7 +35,7 @@ use crate::names::WHEEL_NAMES;
 use crate::physics::{Robot, WheelMode};
 use crate::scenario::{OverrunMode, Scenario};
 use crate::series::{MotorSample, Series};
-use crate::sweep::stream::unit;
+use crate::random::unit;
 
 /// A reference angle as firmware holds it: whole pulses (toward −∞) and
 /// the fraction of a pulse in `[0, 1)`.

@@ -3,7 +3,7 @@
 //! misses come in bursts of a given mean length) and what the decoder makes
 //! of the edges it sees (lost or doubled for good).
 
-use crate::sweep::stream::unit;
+use crate::random::unit;
 
 /// Which control ticks are missed: a two-state (Gilbert) chain with
 /// stationary miss rate `p` and mean run length `B` of missed ticks.

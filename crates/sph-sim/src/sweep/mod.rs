@@ -1,7 +1,7 @@
 //! Monte Carlo sweeps, one engine for the CLI and the Python bindings:
 //! [`SweepSpec`] says what is drawn (slope, payload, motor spread, delay
 //! spread, any numeric scenario key; uniform or Latin hypercube), every
-//! draw a function of (seed, run index) alone; [`SweepSpec::run_chunk`]
+//! draw a function of (seed, run index) alone ([`crate::random`]); [`SweepSpec::run_chunk`]
 //! runs any contiguous chunk of runs on the threads of this process; the
 //! [`SweepTable`]s of a sweep's chunks concatenate in run order into the
 //! same table, bit for bit, however the runs were split.
@@ -33,7 +33,6 @@
 mod grid;
 mod runner;
 mod spec;
-pub mod stream;
 mod summary;
 mod table;
 

@@ -12,7 +12,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::stream::{unit, Permutation};
+use crate::random::{unit, Permutation};
 use crate::error::{Error, Result};
 use crate::names::{check_scheme, name_set};
 use crate::scenario::{NumberKey, Scenario};
