@@ -1,6 +1,8 @@
 //! Counter-based random numbers: every value is a pure function of
-//! (seed, run index, dimension), so a sweep's draws do not depend on how
-//! its runs are split over threads, chunks or machines.
+//! (seed, index, dimension). A sweep's draws are keyed by its seed and run
+//! index, so they do not depend on how its runs are split over threads,
+//! chunks or machines; a run's faults by the scenario's seed and the sample
+//! index, so the same scenario always meets the same faults.
 //!
 //! The mixing function is SplitMix64's finaliser, a bijection of `u64` with
 //! full avalanche; three rounds fold in the seed, the run and the dimension.
