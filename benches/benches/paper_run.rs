@@ -23,9 +23,9 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, criterion_main, Criterion};
 use sph_sim::linear::{simulate_linear, LinearConfig};
 use sph_sim::sweep::{Range, SweepSpec};
-use sph_sim::{run, IntegratorChoice, Scenario};
+use sph_sim::{run, IntegratorChoice, Scenario, SchemeName};
 
-const SCHEME: &str = "sp-h";
+const SCHEME: SchemeName = SchemeName::SpH;
 
 /// A log file for this process in the system's temporary directory.
 fn log_path() -> PathBuf {
@@ -120,7 +120,7 @@ fn fig5_linear(c: &mut Criterion) {
 fn sweep_spec(runs: usize) -> SweepSpec {
     let mut spec = SweepSpec::new(Scenario::paper(), runs);
     spec.seed = 7;
-    spec.schemes = vec![SCHEME.into()];
+    spec.schemes = vec![SCHEME];
     spec.slope_deg = Some(Range::new(0.0, 15.0));
     spec.payload_kg = Some(Range::new(0.0, 3.0));
     spec.motor_spread = 0.1;

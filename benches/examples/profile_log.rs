@@ -37,12 +37,12 @@ fn main() {
     // written as the run goes) instead of the log of a finished run.
     let live = args.next().as_deref() == Some("run");
     let paper = sph_sim::Scenario::paper();
-    let r = sph_sim::run(&paper, Some("sp-h"), None).expect("run");
+    let r = sph_sim::run(&paper, Some(sph_sim::SchemeName::SpH), None).expect("run");
     let (mut wall, mut cpu) = (Vec::with_capacity(n), Vec::with_capacity(n));
     for _ in 0..n {
         let (t0, c0) = (Instant::now(), thread_cpu_s());
         if live {
-            sph_sim::run(&paper, Some("sp-h"), Some(&path)).expect("logged run");
+            sph_sim::run(&paper, Some(sph_sim::SchemeName::SpH), Some(&path)).expect("logged run");
         } else {
             sph_sim::log::write_log(&path, &[&r]).expect("log");
         }

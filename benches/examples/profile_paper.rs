@@ -33,7 +33,7 @@ fn main() {
     let t0 = Instant::now();
     let mut rmse = 0.0;
     for _ in 0..n {
-        rmse += sph_sim::run(&s, Some("sp-h"), log.as_deref())
+        rmse += sph_sim::run(&s, Some(sph_sim::SchemeName::SpH), log.as_deref())
             .expect("run")
             .metrics
             .rmse_mm;

@@ -21,7 +21,7 @@ fn main() {
     let threads: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(1);
     let mut spec = SweepSpec::new(sph_sim::Scenario::paper(), runs);
     spec.seed = 7;
-    spec.schemes = vec!["sp-h".into()];
+    spec.schemes = vec![sph_sim::SchemeName::SpH];
     spec.slope_deg = Some(Range::new(0.0, 15.0));
     spec.payload_kg = Some(Range::new(0.0, 3.0));
     spec.motor_spread = 0.1;

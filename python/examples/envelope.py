@@ -1,4 +1,4 @@
-"""The operating envelope of SP-H against the earlier scheme
+"""The operating envelope of SP-H against sp-pid
 (docs/envelope.md), drawn by :func:`sph.plot.envelope` from a live sweep:
 slope 0–20° at any heading of its ascent, payload 0–3.28 kg, ±10 %
 motor-to-motor spread, ±5 ms delay spread, trajectories of 0.3–2 m at any

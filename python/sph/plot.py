@@ -9,7 +9,7 @@ state, so it works headless (no display needed) and in notebooks.
   SP, SP-IMPACT, SP-F, DSMC-IS and SP-H, the plant integrated exactly.
 - :func:`fig7`: the robustness functions Φ(ω) (eq. 25) of SP + P, SP + PID
   and SP-H against |Δ(jω)| (eq. 24) for a rotational inertia 4·J0.
-- :func:`fig9`: the slope experiment of Section 7, the earlier scheme
+- :func:`fig9`: the slope experiment of Section 7, sp-pid
   (SP-PID, zero in the band) against SP-H on the 15° ramp with 7.08 kg.
 - :func:`envelope`: the operating envelope (docs/envelope.md), the fraction
   of runs ending inside the band against the slope and against its heading,
@@ -251,7 +251,7 @@ def fig9(
     scenario: Any = "paper",
     schemes: Sequence[str] = ("sp-pid", "sp-h"),
 ) -> "Figure":
-    """Fig. 9: position along the ramp and control voltage, earlier scheme
+    """Fig. 9: position along the ramp and control voltage, sp-pid
     against SP-H, with a detail of the end of the move.
 
     ``results`` are :func:`sph.simulate` runs (default: ``schemes`` on

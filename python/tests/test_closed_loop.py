@@ -5,7 +5,7 @@ Nominal loop of the paper's Fig. 5: π rad reference at t = 0, a 2 V input
 step disturbance at t = 2 s (docs/comparison-schemes.md#steady-state-offsets):
 - SP-H: zero steady-state error;
 - SP: offset d·(1/Kp + A·L/B) = 41.5 rad;
-- SP-PID (the earlier scheme): offset d·A·L/B = 8.81 rad, whatever the gains.
+- SP-PID: offset d·A·L/B = 8.81 rad, whatever the gains.
 """
 
 from __future__ import annotations

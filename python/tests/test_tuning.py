@@ -1,5 +1,5 @@
 """The tuning rules (eq. 28, 36), the paper's printed numbers (eq. 37), and
-the earlier scheme's pole placement."""
+sp-pid's pole placement."""
 
 from __future__ import annotations
 

@@ -98,7 +98,7 @@ pub mod h_method {
 
 /// `friction_in_band` values (`SPH_IN_BAND_*`).
 pub mod in_band {
-    /// Zero inside the band (the earlier scheme).
+    /// Zero inside the band (sp-pid).
     pub const ZERO: i32 = 0;
     /// Hold the last output (eq. 38 as printed).
     pub const HOLD_LAST: i32 = 1;

@@ -25,7 +25,7 @@ registry! {
         Sp => "sp",
         /// SP-H ([`SpH`]).
         SpH => "sp-h",
-        /// The earlier PID scheme of ref. \[12\] ([`SpPid`]).
+        /// sp-pid, the PID scheme of ref. \[12\] ([`SpPid`]).
         SpPid => "sp-pid",
         /// SP-IMPACT, ref. \[33\] ([`SpImpact`]).
         SpImpact => "sp-impact",
@@ -61,7 +61,7 @@ pub enum AnyScheme<T, const N: usize> {
     Sp(Sp<T, N>),
     /// SP-H.
     SpH(SpH<T, N>),
-    /// The earlier PID scheme of ref. \[12\].
+    /// sp-pid, the PID scheme of ref. \[12\].
     SpPid(SpPid<T, N>),
     /// SP-IMPACT (ref. \[33\]).
     SpImpact(SpImpact<T, N>),

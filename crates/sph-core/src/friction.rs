@@ -61,7 +61,7 @@ registry! {
     /// (docs/in-band-rules.md).
     #[derive(Default)]
     pub enum InBand as "in_band" {
-        /// Zero: the earlier scheme of ref. \[12\].
+        /// Zero: sp-pid (ref. \[12\]).
         Zero => "zero",
         /// Hold the last output `V_c(t − Ts)`: eq. 38 as printed (the new
         /// scheme). Hunts with stiction on the net voltage.

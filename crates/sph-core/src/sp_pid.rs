@@ -1,4 +1,4 @@
-//! The earlier scheme of the paper's ref. \[12\] (Mérida-Calvo et al., Machines
+//! sp-pid, the scheme of the paper's ref. \[12\] (Mérida-Calvo et al., Machines
 //! 2023), for comparison: **PID + prefilter + standard Smith predictor +
 //! antiwindup** (Section 7.3). Its internals are not printed in the paper
 //! paper; this follows the reconstruction in docs/comparison-schemes.md:
@@ -53,7 +53,7 @@ use crate::scheme::Scheme;
 use crate::tuning::{pid_pole_placement, PidGains};
 use crate::zoh::DiscreteModel;
 
-/// Configuration of the earlier scheme.
+/// Configuration of sp-pid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpPidConfig {
@@ -121,7 +121,7 @@ impl SpPidConfig {
     }
 }
 
-/// The earlier scheme's run-time coefficients ([`SpPid::from_coeffs`]).
+/// sp-pid's run-time coefficients ([`SpPid::from_coeffs`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SpPidCoeffs<T> {
@@ -173,7 +173,7 @@ impl<T: Real> SpPidCoeffs<T> {
     }
 }
 
-/// The earlier scheme with a delay line of `N` samples; `D` the design
+/// sp-pid with a delay line of `N` samples; `D` the design
 /// record kept (see [`SpH`](crate::SpH)).
 #[derive(Debug, Clone, Copy)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]

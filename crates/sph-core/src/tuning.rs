@@ -1,5 +1,5 @@
 //! Tuning rules: C(s) from two closed-loop poles (eq. 27–28), `k` of H(s)
-//! (eq. 36), and the PID of the earlier scheme by pole placement
+//! (eq. 36), and the PID of sp-pid by pole placement
 //! (docs/comparison-schemes.md).
 
 use crate::controller::PdGains;
@@ -84,7 +84,7 @@ pub fn disturbance_scale(model: &Plant, kp: f64, model_delay_s: f64) -> f64 {
     }
 }
 
-/// Gains of the earlier scheme's PID `C = Kp + Ki/s + Kd·s/(1 + Tf·s)`.
+/// Gains of sp-pid's PID `C = Kp + Ki/s + Kd·s/(1 + Tf·s)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct PidGains {

@@ -110,7 +110,7 @@ fn set_point_responses_equal_sph() {
     }
 }
 
-/// The earlier scheme re-initialised (as the guard does after a
+/// sp-pid re-initialised (as the guard does after a
 /// non-finite state) while holding at a reference far from zero: the
 /// output continues from the error the robot has, with no bump (its law
 /// uses no absolute angle). The plant is at rest at the target, so after

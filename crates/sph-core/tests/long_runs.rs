@@ -1,4 +1,4 @@
-//! Long runs of the f32 SP-H and of the earlier scheme (SP-PID) on encoder
+//! Long runs of the f32 SP-H and of sp-pid on encoder
 //! counts (docs/model-inputs.md): 24 h of back-and-forth moves, and 10 km
 //! driven one way. At every rest SP-H's error stays within ±2 pulses and
 //! SP-PID's at its linear offset `(A0/B0)·L0·d` (zero on flat ground), and
@@ -48,7 +48,7 @@ fn drive(legs: &[f64], v_max: f64, duration_s: f64, load_v: f64) -> Bounds {
     drive_with(c, legs, v_max, duration_s, load_v, 0.0)
 }
 
-/// As [`drive`] for the earlier scheme: its rest error is its linear offset
+/// As [`drive`] for sp-pid: its rest error is its linear offset
 /// `(A0/B0)·L0·d`, in pulses `offset_pulses`, which the bounds subtract.
 fn drive_pid(legs: &[f64], v_max: f64, duration_s: f64, load_v: f64) -> Bounds {
     let p = Plant::paper();
@@ -180,7 +180,7 @@ fn sp_pid_back_and_forth_for_24_hours() {
 #[test]
 #[ignore = "millions of samples: run in release (scripts/test does)"]
 fn sp_pid_ten_km_one_way_uphill() {
-    // At 0.25 m/s: the earlier scheme's command is limited to 8.7 − 0.29 V,
+    // At 0.25 m/s: sp-pid's command is limited to 8.7 − 0.29 V,
     // which against the 1.31-V load cannot hold 0.3 m/s (it would fall
     // behind on every leg, a speed limit, not an arithmetic one).
     let b = drive_pid(&[100.0], 0.25, 100.0 * (100.0 / 0.25 + 4.0), -1.31);

@@ -30,7 +30,7 @@ pub(crate) fn in_band_name(r: InBand) -> &'static str {
 
 /// The friction compensator of eq. 38 (`V_r` the command, `e = θ* − θ`):
 ///
-/// - `|e| <= band_rad`: the in-band rule: "zero" (the earlier scheme),
+/// - `|e| <= band_rad`: the in-band rule: "zero" (sp-pid),
 ///   "hold-last" (hold the last output: eq. 38 as printed) or "hold-load"
 ///   (hold the load-equivalent voltage −d̂ from the scheme's disturbance
 ///   estimate, which stops cleanly under stiction) or "hold-load-pulse"

@@ -280,8 +280,8 @@ impl Scenario {
 
     /// The scheme it runs by default (`controller.scheme`).
     #[getter]
-    fn scheme(&self) -> &str {
-        &self.inner.controller.scheme
+    fn scheme(&self) -> &'static str {
+        self.inner.controller.scheme.as_str()
     }
 
     /// Robot plus payload, kg.
@@ -336,7 +336,7 @@ fn series_dict<'py>(py: Python<'py>, s: &Series) -> PyResult<Bound<'py, PyDict>>
 /// A run as the raw dict `sph.SimResult` is built from.
 fn run_dict<'py>(py: Python<'py>, r: &RunResult) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("scheme", &r.metrics.scheme)?;
+    d.set_item("scheme", r.metrics.scheme.as_str())?;
     d.set_item(
         "scenario",
         Scenario {
@@ -368,18 +368,21 @@ pub fn simulate<'py>(
     scheme: Option<String>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    if let Some(name) = scheme.as_deref() {
-        crate::util::parse_name::<sph_core::SchemeName>(
-            "scheme",
-            "is not a known scheme",
-            sph_core::SCHEME_NAMES,
-            name,
-        )?;
-    }
+    let scheme = scheme
+        .as_deref()
+        .map(|name| {
+            crate::util::parse_name::<sph_core::SchemeName>(
+                "scheme",
+                "is not a known scheme",
+                sph_core::SCHEME_NAMES,
+                name,
+            )
+        })
+        .transpose()?;
     let s = Scenario::from_any(scenario)?;
     let out = out.map(path_arg).transpose()?;
     let r = py
-        .detach(move || sph_sim::run(&s, scheme.as_deref(), out.as_deref()))
+        .detach(move || sph_sim::run(&s, scheme, out.as_deref()))
         .sim()?;
     run_dict(py, &r)
 }
@@ -408,7 +411,7 @@ pub fn read_log<'py>(py: Python<'py>, path: &Bound<'py, PyAny>) -> PyResult<Boun
     let runs = PyDict::new(py);
     for r in &log.runs {
         let d = PyDict::new(py);
-        d.set_item("scheme", &r.scheme)?;
+        d.set_item("scheme", r.scheme.as_str())?;
         d.set_item(
             "scenario",
             Scenario {
@@ -418,7 +421,7 @@ pub fn read_log<'py>(py: Python<'py>, path: &Bound<'py, PyAny>) -> PyResult<Boun
         d.set_item("metrics", to_py(py, &r.stored_metrics)?)?;
         d.set_item("signals", series_dict(py, &r.series().sim()?)?)?;
         d.set_item("channels", channels(&r.channels)?)?;
-        runs.set_item(&r.scheme, d)?;
+        runs.set_item(r.scheme.as_str(), d)?;
     }
     let out = PyDict::new(py);
     out.set_item("runs", runs)?;
@@ -452,11 +455,11 @@ fn table_dict<'py>(py: Python<'py>, t: &SweepTable) -> PyResult<Bound<'py, PyDic
         for (name, col) in Metrics::NUMERIC.iter().zip(&m.columns) {
             d.set_item(name, PyArray1::from_slice(py, col))?;
         }
-        metrics.set_item(&m.scheme, d)?;
+        metrics.set_item(m.scheme.as_str(), d)?;
     }
     let failures = PyList::empty(py);
     for f in &t.failures {
-        failures.append((f.run, &f.scheme, &f.reason))?;
+        failures.append((f.run, f.scheme.as_str(), &f.reason))?;
     }
     let out = PyDict::new(py);
     out.set_item("first_run", t.first_run)?;
@@ -513,8 +516,8 @@ impl PySweepSpec {
 
     /// The schemes run on every draw.
     #[getter]
-    fn schemes(&self) -> Vec<String> {
-        self.inner.schemes.clone()
+    fn schemes(&self) -> Vec<&'static str> {
+        self.inner.schemes.iter().map(|s| s.as_str()).collect()
     }
 
     /// The scenario every run starts from.
@@ -560,7 +563,10 @@ impl PySweepSpec {
     fn __repr__(&self) -> String {
         format!(
             "<SweepSpec {:?}: {} runs, seed {}, schemes {:?}>",
-            self.inner.scenario.name, self.inner.runs, self.inner.seed, self.inner.schemes
+            self.inner.scenario.name,
+            self.inner.runs,
+            self.inner.seed,
+            self.schemes()
         )
     }
 
@@ -625,7 +631,11 @@ pub fn sweep_spec(
     let mut spec = SweepSpec::new(Scenario::from_any(scenario)?, n);
     spec.seed = seed;
     if let Some(s) = schemes {
-        spec.schemes = s;
+        spec.schemes = s
+            .iter()
+            .map(|n| sph_sim::names::parse_scheme(n))
+            .collect::<sph_sim::Result<_>>()
+            .sim()?;
     }
     spec.slope_deg = slope_deg.map(|(lo, hi)| Range::new(lo, hi));
     spec.payload_kg = payload_kg.map(|(lo, hi)| Range::new(lo, hi));
@@ -673,7 +683,7 @@ pub fn envelope_in_band<'py>(
     #[pyo3(from_py_with = crate::util::arg::float::pulse_mm)] pulse_mm: f64,
     chassis: bool,
 ) -> PyResult<Bound<'py, numpy::PyArrayDyn<bool>>> {
-    use sph_sim::envelope::{chassis_in_band, wheels_in_band};
+    use sph_sim::envelope::{band_criterion, chassis_criterion};
     if !(pulse_mm.is_finite() && pulse_mm > 0.0) {
         return Err(param_err(
             "pulse_mm",
@@ -704,9 +714,9 @@ pub fn envelope_in_band<'py>(
         ));
     }
     let test = if chassis {
-        chassis_in_band
+        chassis_criterion
     } else {
-        wheels_in_band
+        band_criterion
     };
     let mut out = numpy::ndarray::ArrayD::from_elem(a.raw_dim(), false);
     for ((o, x), s) in out.iter_mut().zip(a.iter()).zip(sse.iter()) {

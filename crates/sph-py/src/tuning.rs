@@ -1,5 +1,5 @@
 //! The tuning rules: eq. 28 (PD from two poles), eq. 36 (k of H), the
-//! disturbance-estimate scale, and the earlier scheme's PID pole placement.
+//! disturbance-estimate scale, and sp-pid's PID pole placement.
 
 use pyo3::prelude::*;
 use pyo3::types::{PyComplex, PyComplexMethods};
@@ -137,7 +137,7 @@ pub fn disturbance_scale(
     Ok(sph_core::disturbance_scale(&plant.inner, kp, l))
 }
 
-/// The earlier scheme's PID `C = Kp + Ki/s + Kd·s/(1 + Tf·s)` by pole
+/// sp-pid's PID `C = Kp + Ki/s + Kd·s/(1 + Tf·s)` by pole
 /// placement on `A/(s(s+B))`: closed loop `(s+a)²(s+b)²` with
 /// `a = −pole_rad_s` and `b = 1/(2·tf)`. Defaults: `pole_rad_s = −B/2`
 /// (1/s), `tf = 1/B` (s), the quadruple pole at −B/2.

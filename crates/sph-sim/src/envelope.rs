@@ -2,15 +2,17 @@
 //! scenario over slope, payload, motor and delay spread and the trajectory
 //! (length and travel heading), one sweep per direction of the slope, run by
 //! the [`sweep`](crate::sweep) engine; per (heading, scheme) the fraction of
-//! runs ending inside the band, the worst final errors, the median RMSE and
+//! runs meeting the band criterion, the worst final errors, the median RMSE and
 //! the worst runs with the keys that replay each.
 //!
-//! "In band" ([`in_band`], [`wheels_in_band`]): at the last sample every wheel's measured error
+//! The envelope's **band criterion** ([`meets_band_criterion`],
+//! [`band_criterion`]; "in band" in the CLI's output and JSON keys): at the
+//! last sample every wheel's measured error
 //! (its reference minus its encoder reading, what its own friction
 //! compensator sees: [`Metrics::wheel_encoder_sse_pulses`]) within
 //! ±[`BAND_WHEEL_PULSES`] pulses, and the true chassis error within
-//! [`BAND_TRUE_PULSES`] pulses of travel. The chassis criterion
-//! ([`in_band_chassis`], [`chassis_in_band`]) judges the chassis instead: its odometry error
+//! [`BAND_TRUE_PULSES`] pulses of travel. The **chassis criterion**
+//! ([`meets_chassis_criterion`], [`chassis_criterion`]) judges the chassis instead: its odometry error
 //! (from the four encoders) within ±[`BAND_ENCODER_PULSES`] pulses and the
 //! true error within [`BAND_TRUE_PULSES`]; it passes a run with one wheel
 //! outside its band when the other three pull the odometry back in.
@@ -26,7 +28,7 @@
 //!     .unwrap();
 //! let mut spec = EnvelopeSpec::new(base, 2);
 //! spec.headings_deg = vec![0.0, 180.0];
-//! spec.schemes = vec!["sp-h".into()];
+//! spec.schemes = vec![sph_sim::SchemeName::SpH];
 //! spec.distance_m = sph_sim::sweep::Range::new(0.05, 0.1);
 //! let e = spec.run(1, None).unwrap();
 //! assert_eq!(e.cells.len(), 2);
@@ -34,6 +36,7 @@
 //! ```
 
 use serde::{Deserialize, Serialize};
+use sph_core::SchemeName;
 
 use crate::error::{Error, Result};
 use crate::metrics::Metrics;
@@ -48,7 +51,7 @@ pub const BAND_WHEEL_PULSES: f64 = 2.0;
 pub const BAND_ENCODER_PULSES: f64 = 2.0;
 /// True chassis error band at the end, pulses of travel (both criteria).
 pub const BAND_TRUE_PULSES: f64 = 3.0;
-/// Worst runs kept per cell (the runs outside the band first).
+/// Worst runs kept per cell (the runs failing the band criterion first).
 pub const WORST_RUNS: usize = 5;
 
 /// What the envelope draws, and over which directions of the slope.
@@ -61,8 +64,9 @@ pub struct EnvelopeSpec {
     pub runs: usize,
     /// Seed of the draws (the same draws at every heading).
     pub seed: u64,
-    /// Schemes run on every draw.
-    pub schemes: Vec<String>,
+    /// Schemes run on every draw (serialised as their names).
+    #[serde(with = "crate::names::schemes_text")]
+    pub schemes: Vec<SchemeName>,
     /// Directions of steepest ascent, degrees (0: the robot's 0° travel
     /// heading points uphill).
     pub headings_deg: Vec<f64>,
@@ -81,14 +85,14 @@ pub struct EnvelopeSpec {
 }
 
 impl EnvelopeSpec {
-    /// Issue 16's envelope: `runs` draws at each of the 8 headings 0°, 45°,
+    /// The shipped envelope: `runs` draws at each of the 8 headings 0°, 45°,
     /// … 315°, schemes `sp-pid` and `sp-h`, seed 0.
     pub fn new(scenario: Scenario, runs: usize) -> Self {
         EnvelopeSpec {
             scenario,
             runs,
             seed: 0,
-            schemes: vec!["sp-pid".into(), "sp-h".into()],
+            schemes: vec![SchemeName::SpPid, SchemeName::SpH],
             headings_deg: (0..8).map(|k| 45.0 * f64::from(k)).collect(),
             slope_deg: Range::new(0.0, 20.0),
             payload_kg: Range::new(0.0, 3.28),
@@ -192,7 +196,7 @@ impl EnvelopeSpec {
             };
             let t = spec.run(threads, Some(&tick))?;
             for scheme in &self.schemes {
-                cells.push(cell(&t, *h, scheme, pulse_mm));
+                cells.push(cell(&t, *h, *scheme, pulse_mm));
             }
         }
         Ok(Envelope { pulse_mm, cells })
@@ -213,10 +217,14 @@ pub struct EnvelopeRun {
     pub sse_mm: f64,
     /// RMSE, mm.
     pub rmse_mm: f64,
-    /// Inside the band ([`in_band`]: every wheel, and the true error).
-    pub in_band: bool,
-    /// Inside the chassis criterion's band ([`in_band_chassis`]).
-    pub in_band_chassis: bool,
+    /// Meets the band criterion ([`meets_band_criterion`]: every wheel,
+    /// and the true error); JSON key `in_band`.
+    #[serde(rename = "in_band")]
+    pub meets_band_criterion: bool,
+    /// Meets the chassis criterion ([`meets_chassis_criterion`]); JSON key
+    /// `in_band_chassis`.
+    #[serde(rename = "in_band_chassis")]
+    pub meets_chassis_criterion: bool,
     /// Why the run failed (no metrics), or `None`.
     pub failure: Option<String>,
 }
@@ -226,16 +234,21 @@ pub struct EnvelopeRun {
 pub struct EnvelopeCell {
     /// Direction of steepest ascent, degrees.
     pub ascent_heading_deg: f64,
-    /// Scheme.
-    pub scheme: String,
+    /// The scheme (serialised as its name).
+    #[serde(with = "crate::names::scheme_text")]
+    pub scheme: SchemeName,
     /// In-band rule the scheme ran with.
     pub friction: String,
     /// Runs.
     pub runs: usize,
-    /// Runs inside the band ([`in_band`]) / runs (a failed run is outside).
-    pub in_band_fraction: f64,
-    /// Runs inside the chassis criterion's band ([`in_band_chassis`]) / runs.
-    pub in_band_chassis: f64,
+    /// Runs meeting the band criterion ([`meets_band_criterion`]) / runs
+    /// (a failed run does not); JSON key `in_band_fraction`.
+    #[serde(rename = "in_band_fraction")]
+    pub band_criterion_fraction: f64,
+    /// Runs meeting the chassis criterion ([`meets_chassis_criterion`]) /
+    /// runs; JSON key `in_band_chassis`.
+    #[serde(rename = "in_band_chassis")]
+    pub chassis_criterion_fraction: f64,
     /// Largest measured final error (chassis odometry), mm.
     pub worst_encoder_sse_mm: f64,
     /// Largest final measured error of any wheel, pulses.
@@ -246,10 +259,10 @@ pub struct EnvelopeCell {
     pub median_rmse_mm: f64,
     /// Runs that failed (no metrics).
     pub failed: usize,
-    /// Up to [`WORST_RUNS`] runs: every one outside the band first (largest
+    /// Up to [`WORST_RUNS`] runs: every one failing the band criterion first (largest
     /// wheel error first), then the worst inside.
     pub worst_runs: Vec<EnvelopeRun>,
-    /// Every run outside the band (indices).
+    /// Every run failing the band criterion (indices).
     pub outside_runs: Vec<usize>,
 }
 
@@ -262,36 +275,36 @@ pub struct Envelope {
     pub cells: Vec<EnvelopeCell>,
 }
 
-/// True if a run ended inside the envelope's band: every wheel's final
+/// The band criterion: true if a run ended with every wheel's final
 /// measured error within ±[`BAND_WHEEL_PULSES`] pulses
 /// (`wheel_encoder_sse_pulses`, pulses) and the true chassis error within
 /// [`BAND_TRUE_PULSES`] pulses (`sse_mm`, mm; `pulse_mm` a pulse of travel).
 /// NaN (a failed run) is outside.
-pub fn wheels_in_band(wheel_encoder_sse_pulses: f64, sse_mm: f64, pulse_mm: f64) -> bool {
+pub fn band_criterion(wheel_encoder_sse_pulses: f64, sse_mm: f64, pulse_mm: f64) -> bool {
     wheel_encoder_sse_pulses <= BAND_WHEEL_PULSES && sse_mm <= BAND_TRUE_PULSES * pulse_mm
 }
 
-/// True if a run ended inside the chassis criterion's band: the chassis
+/// The chassis criterion: true if a run ended with the chassis
 /// odometry error within ±[`BAND_ENCODER_PULSES`] pulses (`encoder_sse_mm`,
 /// mm) and the true error within [`BAND_TRUE_PULSES`] (`sse_mm`, mm),
 /// `pulse_mm` a pulse of travel. NaN (a failed run) is outside.
-pub fn chassis_in_band(encoder_sse_mm: f64, sse_mm: f64, pulse_mm: f64) -> bool {
+pub fn chassis_criterion(encoder_sse_mm: f64, sse_mm: f64, pulse_mm: f64) -> bool {
     encoder_sse_mm <= BAND_ENCODER_PULSES * pulse_mm && sse_mm <= BAND_TRUE_PULSES * pulse_mm
 }
 
-/// The envelope's criterion on a run's metrics ([`wheels_in_band`]: every
+/// The band criterion on a run's metrics ([`band_criterion`]: every
 /// wheel within its band, and the true error), `pulse_mm` a pulse of travel
 /// ([`Scenario::pulse_mm`]).
-pub fn in_band(m: &Metrics, pulse_mm: f64) -> bool {
-    wheels_in_band(m.wheel_encoder_sse_pulses, m.sse_mm, pulse_mm)
+pub fn meets_band_criterion(m: &Metrics, pulse_mm: f64) -> bool {
+    band_criterion(m.wheel_encoder_sse_pulses, m.sse_mm, pulse_mm)
 }
 
-/// The chassis criterion on a run's metrics ([`chassis_in_band`]).
-pub fn in_band_chassis(m: &Metrics, pulse_mm: f64) -> bool {
-    chassis_in_band(m.encoder_sse_mm, m.sse_mm, pulse_mm)
+/// The chassis criterion on a run's metrics ([`chassis_criterion`]).
+pub fn meets_chassis_criterion(m: &Metrics, pulse_mm: f64) -> bool {
+    chassis_criterion(m.encoder_sse_mm, m.sse_mm, pulse_mm)
 }
 
-fn cell(t: &SweepTable, heading_deg: f64, scheme: &str, pulse_mm: f64) -> EnvelopeCell {
+fn cell(t: &SweepTable, heading_deg: f64, scheme: SchemeName, pulse_mm: f64) -> EnvelopeCell {
     let col = |name: &str| t.metric(scheme, name).unwrap_or_default().to_vec();
     let (enc, wheel, sse, rmse) = (
         col("encoder_sse_mm"),
@@ -308,8 +321,8 @@ fn cell(t: &SweepTable, heading_deg: f64, scheme: &str, pulse_mm: f64) -> Envelo
             wheel_encoder_sse_pulses: get(&wheel, k),
             sse_mm: get(&sse, k),
             rmse_mm: get(&rmse, k),
-            in_band: wheels_in_band(get(&wheel, k), get(&sse, k), pulse_mm),
-            in_band_chassis: chassis_in_band(get(&enc, k), get(&sse, k), pulse_mm),
+            meets_band_criterion: band_criterion(get(&wheel, k), get(&sse, k), pulse_mm),
+            meets_chassis_criterion: chassis_criterion(get(&enc, k), get(&sse, k), pulse_mm),
             failure: t
                 .failures
                 .iter()
@@ -317,8 +330,8 @@ fn cell(t: &SweepTable, heading_deg: f64, scheme: &str, pulse_mm: f64) -> Envelo
                 .map(|f| f.reason.clone()),
         })
         .collect();
-    let inside = runs.iter().filter(|r| r.in_band).count();
-    let inside_chassis = runs.iter().filter(|r| r.in_band_chassis).count();
+    let inside = runs.iter().filter(|r| r.meets_band_criterion).count();
+    let inside_chassis = runs.iter().filter(|r| r.meets_chassis_criterion).count();
     let fraction = |k: usize| {
         if n == 0 {
             f64::NAN
@@ -337,23 +350,27 @@ fn cell(t: &SweepTable, heading_deg: f64, scheme: &str, pulse_mm: f64) -> Envelo
     // Outside first, then by the largest wheel error, then the true error
     // (a failed run, NaN, first).
     runs.sort_by(|a, b| {
-        a.in_band.cmp(&b.in_band).then(
+        a.meets_band_criterion.cmp(&b.meets_band_criterion).then(
             b.wheel_encoder_sse_pulses
                 .total_cmp(&a.wheel_encoder_sse_pulses)
                 .then(b.sse_mm.total_cmp(&a.sse_mm)),
         )
     });
-    let outside_runs = runs.iter().filter(|r| !r.in_band).map(|r| r.run).collect();
+    let outside_runs = runs
+        .iter()
+        .filter(|r| !r.meets_band_criterion)
+        .map(|r| r.run)
+        .collect();
     runs.truncate(WORST_RUNS);
     EnvelopeCell {
         ascent_heading_deg: heading_deg,
-        scheme: scheme.to_string(),
+        scheme,
         friction: t
             .scheme(scheme)
             .map_or_else(String::new, |m| m.friction.clone()),
         runs: n,
-        in_band_fraction: fraction(inside),
-        in_band_chassis: fraction(inside_chassis),
+        band_criterion_fraction: fraction(inside),
+        chassis_criterion_fraction: fraction(inside_chassis),
         worst_encoder_sse_mm: max(&enc),
         worst_wheel_encoder_sse_pulses: max(&wheel),
         worst_sse_mm: max(&sse),
@@ -371,19 +388,19 @@ mod tests {
     #[test]
     fn the_band_is_two_pulses_a_wheel_and_three_true_pulses() {
         // Per wheel: pulses of the wheel; true error: mm, 0.5 mm a pulse.
-        assert!(wheels_in_band(2.0, 1.5, 0.5));
-        assert!(!wheels_in_band(2.01, 0.0, 0.5));
-        assert!(!wheels_in_band(0.0, 1.51, 0.5));
-        assert!(!wheels_in_band(f64::NAN, 0.0, 0.5));
-        assert!(!wheels_in_band(0.0, f64::NAN, 0.5));
+        assert!(band_criterion(2.0, 1.5, 0.5));
+        assert!(!band_criterion(2.01, 0.0, 0.5));
+        assert!(!band_criterion(0.0, 1.51, 0.5));
+        assert!(!band_criterion(f64::NAN, 0.0, 0.5));
+        assert!(!band_criterion(0.0, f64::NAN, 0.5));
     }
 
     #[test]
     fn the_chassis_band_is_two_measured_and_three_true_pulses() {
-        assert!(chassis_in_band(2.0, 3.0, 1.0));
-        assert!(!chassis_in_band(2.01, 0.0, 1.0));
-        assert!(!chassis_in_band(0.0, 3.01, 1.0));
-        assert!(!chassis_in_band(f64::NAN, 0.0, 1.0));
+        assert!(chassis_criterion(2.0, 3.0, 1.0));
+        assert!(!chassis_criterion(2.01, 0.0, 1.0));
+        assert!(!chassis_criterion(0.0, 3.01, 1.0));
+        assert!(!chassis_criterion(f64::NAN, 0.0, 1.0));
     }
 
     #[test]

@@ -90,7 +90,7 @@ impl ExportDesign {
     /// `InBand::default()`, the C API's presets): set the rule to export
     /// another.
     pub fn of_scenario(s: &crate::Scenario) -> crate::Result<Self> {
-        let drive = s.motor_drive("sp-h")?;
+        let drive = s.motor_drive(sph_core::SchemeName::SpH)?;
         Ok(ExportDesign {
             smith: s.smith_config()?,
             friction: drive.friction().map(|f| f.params()),

@@ -11,20 +11,22 @@
 //! | module | idea |
 //! |---|---|
 //! | [`scenario`] | robot, motors, terrain, trajectory, controller, friction compensator — TOML in and out, partial files over the `paper` defaults; what a scenario implies (move, duration, controller, drive) |
-//! | [`names`] | the name sets: wheels, schemes, in-band rules, `open-loop` |
+//! | [`names`] | the name sets: wheels, what drove a run ([`Run`]: a [`SchemeName`] or `open-loop`), reading a scheme's name |
 //! | [`physics`] | the plant (rigid chassis, perfect grip, per-wheel stick/slip, exact continuous delays, RK4 with event location) |
 //! | `robot_model` | the plant's parameters from a scenario ([`Scenario::robot_model`]) |
 //! | [`sim`] | the closed loop through `Scheme::step_counts`, and the open-loop step tests; [`RunResult`] |
 //! | [`metrics`], [`series`] | the figures of merit; every signal as `Vec<f64>` |
-//! | [`rest_window`] | where the earlier scheme can rest outside the band (stiction), from the scenario |
+//! | [`rest_window`] | where sp-pid can rest outside the band (stiction), from the scenario |
 //! | [`log`] | the one atomic MCAP writer (robot runs, linear curves) and the reader ([`read_log`]) |
 //! | [`random`] | counter-based random streams and keyed permutations: the faults of a run, the draws of a sweep |
 //! | [`sweep`] | Monte Carlo: spec, draws, parallel runner, columnar result |
-//! | [`envelope`] | the operating envelope: per slope heading and scheme, the in-band fraction, worst errors and runs (sweeps) |
+//! | [`envelope`] | the operating envelope: per slope heading and scheme, the share of runs meeting its band criterion, worst errors and runs (sweeps) |
 //! | [`linear`], [`robustness`] | the paper's Section 6 (Fig. 5–7) on the linear plant |
 //! | [`identify`], [`tune`] | Section 4.2: A, B, L and friction from a log, and the tuned configuration |
 //!
 //! [`run`] / [`compare`] run one or several schemes, optionally logging.
+//! Schemes are sph-core's [`SchemeName`]s; their names are read once, where
+//! text comes in (scenario TOML, the CLI, Python: [`names::parse_scheme`]).
 //!
 //! **Units and frames.** Motor angles are motor-shaft radians (`x = R·θ/n`,
 //! docs/frames-and-units.md); voltages in V at the servo-amplifier input;
@@ -32,13 +34,13 @@
 //! BR ([`WHEEL_NAMES`]).
 //!
 //! ```
-//! use sph_sim::{run, Scenario};
+//! use sph_sim::{run, Run, Scenario, SchemeName};
 //! // A short run: 10 cm up the paper's ramp, half a second of hold.
 //! let s = Scenario::paper()
 //!     .with_assignments(&["trajectory.distance_m = 0.1", "trajectory.hold_s = 0.5"])
 //!     .unwrap();
-//! let r = run(&s, Some("sp-h"), None).unwrap();
-//! assert_eq!(r.metrics.scheme, "sp-h");
+//! let r = run(&s, Some(SchemeName::SpH), None).unwrap();
+//! assert_eq!(r.metrics.scheme, Run::Scheme(SchemeName::SpH));
 //! assert!(r.metrics.rmse_mm > 0.0 && r.metrics.rmse_mm < 100.0);
 //! ```
 #![forbid(unsafe_code)]
@@ -68,17 +70,22 @@ pub mod tune;
 pub use error::{Error, Result};
 pub use log::{read_log, Channel, Log, LoggedRun};
 pub use metrics::{Metrics, PaperFigure, PAPER_FIGURES};
-pub use names::{OPEN_LOOP, WHEEL_NAMES};
+pub use names::{Run, OPEN_LOOP, WHEEL_NAMES};
 pub use scenario::{
     ExcitationSpec, InBandChoice, IntegratorChoice, KickModelChoice, ModelPreset, ModelSource,
     ModelSpec, Scenario, BUILTIN_NAMES,
 };
 pub use series::{ChassisSeries, MotorSeries, Series};
 pub use sim::{simulate, RunResult};
+pub use sph_core::SchemeName;
 
 /// Runs `scheme` (default: the scenario's `controller.scheme`) on
 /// `scenario`; with `log`, writes the run to that MCAP file.
-pub fn run(scenario: &Scenario, scheme: Option<&str>, log: Option<&Path>) -> Result<RunResult> {
+pub fn run(
+    scenario: &Scenario,
+    scheme: Option<SchemeName>,
+    log: Option<&Path>,
+) -> Result<RunResult> {
     match log {
         // The log written while the run goes on.
         Some(path) => log::run_logged(scenario, scheme, path),
@@ -90,12 +97,12 @@ pub fn run(scenario: &Scenario, scheme: Option<&str>, log: Option<&Path>) -> Res
 /// runs to one MCAP file (each under its `/<scheme>/` topics).
 pub fn compare(
     scenario: &Scenario,
-    schemes: &[&str],
+    schemes: &[SchemeName],
     log: Option<&Path>,
 ) -> Result<Vec<RunResult>> {
     let mut out = Vec::with_capacity(schemes.len());
     for s in schemes {
-        out.push(simulate(scenario, Some(s))?);
+        out.push(simulate(scenario, Some(*s))?);
     }
     if let Some(path) = log {
         let refs: Vec<&RunResult> = out.iter().collect();
@@ -104,6 +111,6 @@ pub fn compare(
     Ok(out)
 }
 
-/// The schemes `sph-sim` compares by default: the earlier scheme and SP-H,
-/// as in the paper's Section 7.
-pub const DEFAULT_COMPARE: [&str; 2] = ["sp-pid", "sp-h"];
+/// The schemes `sph-sim` compares by default: sp-pid and SP-H, as in the
+/// paper's Section 7.
+pub const DEFAULT_COMPARE: [SchemeName; 2] = [SchemeName::SpPid, SchemeName::SpH];

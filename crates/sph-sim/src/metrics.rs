@@ -20,10 +20,10 @@
 
 use serde::{Deserialize, Serialize};
 use sph_core::Mecanum;
-use sph_core::GRAVITY_M_S2;
+use sph_core::{SchemeName, GRAVITY_M_S2};
 
 use crate::error::Result;
-use crate::names::{in_band_str, OPEN_LOOP};
+use crate::names::Run;
 use crate::scenario::Scenario;
 use crate::series::Series;
 
@@ -38,38 +38,39 @@ pub const FINAL_SAMPLES: usize = 3;
 /// The paper's reported figures (Section 7.3), mm.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperFigure {
-    /// Scheme name in sph.
-    pub scheme: &'static str,
+    /// The scheme.
+    pub scheme: SchemeName,
     /// Steady-state error, mm.
     pub sse_mm: f64,
     /// RMSE between reference and position, mm.
     pub rmse_mm: f64,
 }
 
-/// Earlier scheme: SSE 7.18 mm, RMSE 27.54 mm; SP-H: 0 mm, 23.09 mm.
+/// sp-pid: SSE 7.18 mm, RMSE 27.54 mm; SP-H: 0 mm, 23.09 mm.
 pub const PAPER_FIGURES: [PaperFigure; 2] = [
     PaperFigure {
-        scheme: "sp-pid",
+        scheme: SchemeName::SpPid,
         sse_mm: 7.18,
         rmse_mm: 27.54,
     },
     PaperFigure {
-        scheme: "sp-h",
+        scheme: SchemeName::SpH,
         sse_mm: 0.0,
         rmse_mm: 23.09,
     },
 ];
 
 /// The paper's figure for `scheme`, if it reported one.
-pub fn paper_figure(scheme: &str) -> Option<PaperFigure> {
+pub fn paper_figure(scheme: SchemeName) -> Option<PaperFigure> {
     PAPER_FIGURES.iter().copied().find(|f| f.scheme == scheme)
 }
 
 /// Metrics of one run; serialises to the JSON object `sph-sim run --json` prints.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
-    /// Scheme name.
-    pub scheme: String,
+    /// What drove the run (serialised as its name: the scheme's, or
+    /// `open-loop`).
+    pub scheme: Run,
     /// Scenario name.
     pub scenario: String,
     /// Friction compensator's in-band rule used (`zero`, `hold-last`,
@@ -157,13 +158,13 @@ impl Metrics {
     /// in-band rule `friction`, from their [`Metrics::numeric`] values
     /// (the inverse of `numeric`).
     pub fn from_numeric(
-        scheme: &str,
+        scheme: Run,
         scenario: &str,
         friction: &str,
         v: [f64; Metrics::NUMERIC.len()],
     ) -> Metrics {
         Metrics {
-            scheme: scheme.to_string(),
+            scheme,
             scenario: scenario.to_string(),
             friction: friction.to_string(),
             sse_mm: v[0],
@@ -183,23 +184,25 @@ impl Metrics {
     }
 }
 
-/// The in-band rule `scheme` runs with on `scenario` (`zero`, `hold-last`,
-/// `hold-load`), or `none` without a compensator (an open-loop run has none).
-pub fn friction_rule(scenario: &Scenario, scheme: &str) -> &'static str {
-    if scenario.friction.enabled && scheme != OPEN_LOOP {
-        in_band_str(scenario.friction.in_band.resolve(scheme))
-    } else {
-        "none"
+/// The in-band rule `run` runs with on `scenario` (`zero`, `hold-last`,
+/// `hold-load`, `hold-load-pulse`), or `none` without a compensator (an
+/// open-loop run has none).
+pub fn friction_rule(scenario: &Scenario, run: Run) -> &'static str {
+    match run.scheme() {
+        Some(scheme) if scenario.friction.enabled => {
+            scenario.friction.in_band.resolve(scheme).as_str()
+        }
+        _ => "none",
     }
 }
 
-/// Computes the metrics of `series`, a run of `scheme` on `scenario`.
+/// Computes the metrics of `series`, a run `scheme` drove on `scenario`.
 /// An empty series gives zeros; signals of unequal lengths are an error.
-pub fn compute(scenario: &Scenario, scheme: &str, series: &Series) -> Result<Metrics> {
+pub fn compute(scenario: &Scenario, scheme: Run, series: &Series) -> Result<Metrics> {
     series.check()?;
     let n = series.len();
     let mut m = Metrics {
-        scheme: scheme.to_string(),
+        scheme,
         scenario: scenario.name.clone(),
         friction: friction_rule(scenario, scheme).to_string(),
         sse_mm: 0.0,
@@ -341,8 +344,8 @@ pub fn compute(scenario: &Scenario, scheme: &str, series: &Series) -> Result<Met
         // A scheme without a disturbance estimate (SP) has no slope
         // estimate either: null, not a flat 0°.
         let estimates = scheme
-            .parse::<sph_core::SchemeName>()
-            .map_or(true, |n| n.has_disturbance_estimate());
+            .scheme()
+            .is_none_or(|n| n.has_disturbance_estimate());
         if s <= 1.0 && estimates {
             m.slope_estimate_deg = Some(s.asin().to_degrees());
         }
@@ -354,6 +357,8 @@ pub fn compute(scenario: &Scenario, scheme: &str, series: &Series) -> Result<Met
 mod tests {
     use super::*;
     use sph_core::MotorPhysics;
+
+    const SPH: Run = Run::Scheme(SchemeName::SpH);
 
     /// A synthetic 2 s run along x: the chassis trails the reference by
     /// `lag_m`, one motor saturates for its first `sat` samples, and every
@@ -391,7 +396,7 @@ mod tests {
     #[test]
     fn metrics_of_a_known_series() {
         let sc = Scenario::paper();
-        let m = compute(&sc, "sp-h", &synthetic(0.002, 27, [0.0; 4])).unwrap();
+        let m = compute(&sc, SPH, &synthetic(0.002, 27, [0.0; 4])).unwrap();
         assert!((m.sse_mm - 2.0).abs() < 1e-9);
         assert!((m.rmse_mm - 2.0).abs() < 1e-9);
         assert!((m.max_error_mm - 2.0).abs() < 1e-9);
@@ -414,13 +419,17 @@ mod tests {
         for k in [0, 1, 2, 77, 78, 80] {
             s.motors[1].stuck[k] = 1.0;
         }
-        let m = compute(&sc, "sp-h", &s).unwrap();
+        let m = compute(&sc, SPH, &s).unwrap();
         assert_eq!(m.hold_breakaways, 1);
-        // The earlier scheme runs with the compensator's zero-in-band rule.
+        // sp-pid runs with the compensator's zero-in-band rule.
         assert_eq!(
-            compute(&sc, "sp-pid", &synthetic(0.0, 0, [0.0; 4]))
-                .unwrap()
-                .friction,
+            compute(
+                &sc,
+                Run::Scheme(SchemeName::SpPid),
+                &synthetic(0.0, 0, [0.0; 4])
+            )
+            .unwrap()
+            .friction,
             "zero"
         );
     }
@@ -473,7 +482,7 @@ mod tests {
         // Exactly at the band (2 pulses, a reading of 0 counts so that the
         // difference is exact) is inside, as the compensator's `|e| ≤ band_rad`.
         s.motors[1].reference_rad[70] = -std::f64::consts::PI;
-        let m = compute(&sc, "sp-h", &s).unwrap();
+        let m = compute(&sc, SPH, &s).unwrap();
         assert!((m.wheel_encoder_sse_pulses - 2.9).abs() < 1e-12, "{m:?}");
         assert!(
             (m.wheel_in_band_fraction - 14.0 / 21.0).abs() < 1e-15,
@@ -486,7 +495,7 @@ mod tests {
         sc16.motor.counts_per_turn = 16;
         let mut s = stretched();
         set_final_error(&mut s, 2, 0.75, 4.0);
-        let m = compute(&sc16, "sp-h", &s).unwrap();
+        let m = compute(&sc16, SPH, &s).unwrap();
         assert!((m.wheel_encoder_sse_pulses - 3.0).abs() < 1e-12, "{m:?}");
         // ... and the band, 2 of those pulses, is a quarter as wide: the
         // last three samples are outside (3 > 2), the other 18 inside.
@@ -496,7 +505,7 @@ mod tests {
         );
         // A wider compensator band takes them in.
         sc16.friction.band_pulses = 3.0;
-        let m = compute(&sc16, "sp-h", &s).unwrap();
+        let m = compute(&sc16, SPH, &s).unwrap();
         assert_eq!(m.wheel_in_band_fraction, 1.0);
     }
 
@@ -510,7 +519,7 @@ mod tests {
         set_error(&mut s, 2, 80, 2.45, 4.0);
         set_final_error(&mut s, 1, -1.3, 4.0);
         set_error(&mut s, 1, 79, -2.3, 4.0);
-        let m = compute(&sc, "sp-h", &s).unwrap();
+        let m = compute(&sc, SPH, &s).unwrap();
         assert!((m.wheel_encoder_sse_pulses - 1.45).abs() < 1e-12, "{m:?}");
         // The compensator saw both samples outside its band: 19 of 21.
         assert!(
@@ -521,7 +530,7 @@ mod tests {
         for (k, e) in [(78, 2.2), (79, 1.9), (80, 1.6)] {
             set_error(&mut s, 3, k, e, 4.0);
         }
-        let m = compute(&sc, "sp-h", &s).unwrap();
+        let m = compute(&sc, SPH, &s).unwrap();
         assert!((m.wheel_encoder_sse_pulses - 1.9).abs() < 1e-12, "{m:?}");
     }
 
@@ -537,7 +546,7 @@ mod tests {
         for (i, e) in [1.45, 2.9, 1.45, 1.45].into_iter().enumerate() {
             set_final_error(&mut s, i, e, 4.0);
         }
-        let m = compute(&sc, "sp-h", &s).unwrap();
+        let m = compute(&sc, SPH, &s).unwrap();
         let odometry_pulses = 7.25f64.hypot(1.45) / 4.0;
         assert!(
             (m.encoder_sse_mm - odometry_pulses * pulse_mm).abs() < 1e-9,
@@ -546,13 +555,22 @@ mod tests {
             odometry_pulses * pulse_mm
         );
         assert!((m.wheel_encoder_sse_pulses - 2.9).abs() < 1e-12);
-        assert!(crate::envelope::in_band_chassis(&m, pulse_mm), "{m:?}");
-        assert!(!crate::envelope::in_band(&m, pulse_mm), "{m:?}");
+        assert!(
+            crate::envelope::meets_chassis_criterion(&m, pulse_mm),
+            "{m:?}"
+        );
+        assert!(
+            !crate::envelope::meets_band_criterion(&m, pulse_mm),
+            "{m:?}"
+        );
         // With FR at 1.45 too, both pass.
         set_final_error(&mut s, 1, 1.45, 4.0);
-        let m = compute(&sc, "sp-h", &s).unwrap();
-        assert!(crate::envelope::in_band(&m, pulse_mm), "{m:?}");
-        assert!(crate::envelope::in_band_chassis(&m, pulse_mm), "{m:?}");
+        let m = compute(&sc, SPH, &s).unwrap();
+        assert!(crate::envelope::meets_band_criterion(&m, pulse_mm), "{m:?}");
+        assert!(
+            crate::envelope::meets_chassis_criterion(&m, pulse_mm),
+            "{m:?}"
+        );
     }
 
     #[test]
@@ -565,18 +583,18 @@ mod tests {
             .slope_load_v(7.08, 15f64.to_radians())
             .unwrap();
         for d in [[-v; 4], [v, -v, -v, v]] {
-            let m = compute(&sc, "sp-h", &synthetic(0.0, 0, d)).unwrap();
+            let m = compute(&sc, SPH, &synthetic(0.0, 0, d)).unwrap();
             let a = m.slope_estimate_deg.unwrap();
             assert!((a - 15.0).abs() < 1e-9, "{d:?}: {a}");
         }
         // An estimate beyond any slope gives null.
-        let m = compute(&sc, "sp-h", &synthetic(0.0, 0, [-100.0; 4])).unwrap();
+        let m = compute(&sc, SPH, &synthetic(0.0, 0, [-100.0; 4])).unwrap();
         assert_eq!(m.slope_estimate_deg, None);
     }
 
     #[test]
     fn numeric_names_are_the_json_keys_in_order() {
-        let m = compute(&Scenario::paper(), "sp-h", &synthetic(0.002, 27, [0.0; 4])).unwrap();
+        let m = compute(&Scenario::paper(), SPH, &synthetic(0.002, 27, [0.0; 4])).unwrap();
         let j = serde_json::to_value(&m).unwrap();
         for (name, x) in Metrics::NUMERIC.iter().zip(m.numeric()) {
             assert_eq!(j[name].as_f64(), Some(x), "{name}");
@@ -584,7 +602,7 @@ mod tests {
         // Every JSON key is a numeric metric, or one of the three names.
         let n = j.as_object().unwrap().len();
         assert_eq!(n, Metrics::NUMERIC.len() + 3);
-        let back = Metrics::from_numeric(&m.scheme, &m.scenario, &m.friction, m.numeric());
+        let back = Metrics::from_numeric(m.scheme, &m.scenario, &m.friction, m.numeric());
         assert_eq!(back, m);
     }
 
@@ -592,7 +610,7 @@ mod tests {
     fn ragged_series_are_refused() {
         let mut s = synthetic(0.0, 0, [0.0; 4]);
         s.motors[3].counts.pop();
-        let e = compute(&Scenario::paper(), "sp-h", &s).unwrap_err();
+        let e = compute(&Scenario::paper(), SPH, &s).unwrap_err();
         assert!(e.to_string().contains("motor.br.counts"), "{e}");
     }
 }

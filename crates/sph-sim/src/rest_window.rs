@@ -1,7 +1,7 @@
-//! The rest-state window of the earlier scheme (`sp-pid`, zero inside the
+//! The rest-state window of sp-pid (zero inside the
 //! band): where on the scenario's slope it can stop for good.
 //!
-//! The earlier scheme can rest outside the friction compensator's band
+//! sp-pid can rest outside the friction compensator's band
 //! because the wheels stay stuck while the net voltage is under the stiction
 //! break-away. At rest (wheel stopped, every state constant) with a PID
 //! command `V_r`:
@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::{Error, Result, Scenario};
 
-/// The earlier scheme's rest states outside the band.
+/// sp-pid's rest states outside the band.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RestWindow {
     /// Slope load along the direction of travel at each motor, V (> 0:
@@ -53,7 +53,7 @@ fn clip(lo: f64, hi: f64, a: f64, b: f64) -> Option<(f64, f64)> {
 }
 
 impl Scenario {
-    /// The earlier scheme's rest-state window on this scenario (see the
+    /// sp-pid's rest-state window on this scenario (see the
     /// module docs), or `None` without a friction compensator or when no
     /// rest state lies outside the band (e.g. on flat ground with
     /// `V_f^K + V_s` under the band's PID command).

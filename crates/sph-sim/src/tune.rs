@@ -107,7 +107,7 @@ pub fn identify_run(run: &LoggedRun) -> Result<Identified> {
     let pulse_rad = enc.rad_per_count();
     let motors = identify_series(&run.series()?, pulse_rad)?;
     Ok(Identified {
-        run: run.scheme.clone(),
+        run: run.scheme.to_string(),
         pulse_rad,
         mean: mean(&motors),
         motors,
@@ -119,10 +119,14 @@ pub fn identify_run(run: &LoggedRun) -> Result<Identified> {
 pub fn identify_log(log: &Log, scheme: Option<&str>) -> Result<Identified> {
     let names: Vec<&str> = log.runs.iter().map(|r| r.scheme.as_str()).collect();
     let run = match scheme {
-        Some(s) => log.run(s).ok_or_else(|| Error::Identify {
-            motor: "log".to_string(),
-            reason: format!("no run `{s}` in the log (runs: {})", names.join(", ")),
-        })?,
+        Some(s) => s
+            .parse()
+            .ok()
+            .and_then(|r| log.run(r))
+            .ok_or_else(|| Error::Identify {
+                motor: "log".to_string(),
+                reason: format!("no run `{s}` in the log (runs: {})", names.join(", ")),
+            })?,
         None => match log.runs.as_slice() {
             [] => {
                 return Err(Error::Identify {
@@ -132,7 +136,7 @@ pub fn identify_log(log: &Log, scheme: Option<&str>) -> Result<Identified> {
             }
             [only] => only,
             _ => log
-                .run(crate::names::OPEN_LOOP)
+                .run(crate::names::Run::OpenLoop)
                 .ok_or_else(|| Error::Identify {
                     motor: "log".to_string(),
                     reason: format!(

@@ -10,6 +10,7 @@
 //! 0.01 mm, and every stick/slip transition at the same control sample.
 
 use sph_sim::sim::simulate;
+use sph_sim::SchemeName;
 use sph_sim::{IntegratorChoice, RunResult, Scenario};
 
 /// The reference: RK4 at `Ts/1000` (the most `sim.substeps` allows).
@@ -106,9 +107,9 @@ fn every_builtin_scenario_is_listed_here() {
 #[test]
 fn paper() {
     builtin("paper");
-    // And the earlier scheme, whose slow break-aways stick and slip more.
+    // And sp-pid, whose slow break-aways stick and slip more.
     let mut s = Scenario::paper();
-    s.controller.scheme = "sp-pid".to_string();
+    s.controller.scheme = SchemeName::SpPid;
     compare(&s);
 }
 
@@ -192,6 +193,6 @@ fn a_stuck_wheel_whose_load_reaches_its_stiction_at_an_event_breaks_away() {
     let spec = sph_sim::envelope::EnvelopeSpec::new(Scenario::paper(), 1000);
     let mut s = spec.scenario(45.0, 267).unwrap();
     s.name = "envelope 45° run 267".into();
-    s.controller.scheme = "sp-h".into();
+    s.controller.scheme = SchemeName::SpH;
     compare(&s);
 }

@@ -9,6 +9,7 @@
 use sph_core::Scheme;
 use sph_sim::physics::{Integrator, Robot};
 use sph_sim::Scenario;
+use sph_sim::SchemeName;
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
 #[global_allocator]
@@ -33,9 +34,9 @@ fn a_running_sample_allocates_nothing() {
         let model = s.robot_model().unwrap();
         let kin = model.kinematics;
         let mut robot = Robot::new(model, integrator).unwrap();
-        let scheme = s.motor_scheme("sp-h").unwrap();
+        let scheme = s.motor_scheme(SchemeName::SpH).unwrap();
         let mut schemes = [scheme; 4];
-        let mut drives = [s.motor_drive("sp-h").unwrap(); 4];
+        let mut drives = [s.motor_drive(SchemeName::SpH).unwrap(); 4];
         let enc = s.encoder().unwrap();
         let rad_per_count = enc.rad_per_count();
         let mv = s.body_move().unwrap();

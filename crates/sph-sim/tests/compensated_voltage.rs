@@ -3,6 +3,7 @@
 //! `hold-load` rule, `V_c = −d̂` (before saturation), and it differs from the
 //! linear command `V_r` there; in the log read back too.
 
+use sph_sim::SchemeName;
 use sph_sim::{read_log, run, Scenario};
 
 #[test]
@@ -13,7 +14,7 @@ fn inside_the_band_under_hold_load_the_logged_vc_is_minus_d_hat() {
     let dir = std::env::temp_dir().join(format!("sph-sim-vc-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("vc.mcap");
-    let r = run(&s, Some("sp-h"), Some(&path)).unwrap();
+    let r = run(&s, Some(SchemeName::SpH), Some(&path)).unwrap();
     let band_rad = std::f64::consts::PI; // e_min: 2 pulses of π/2 rad
     let mut inside = 0;
     let mut differs = 0;
@@ -38,7 +39,7 @@ fn inside_the_band_under_hold_load_the_logged_vc_is_minus_d_hat() {
     assert!(differs > 4 * 20, "{differs} in-band samples with V_c ≠ V_r");
 
     let log = read_log(&path).unwrap();
-    let fl = &log.run("sp-h").unwrap().channels["/sp-h/motor/fl"];
+    let fl = &log.run(SchemeName::SpH.into()).unwrap().channels["/sp-h/motor/fl"];
     assert_eq!(fl.fields["compensated_v"], r.series.motors[0].compensated_v);
     std::fs::remove_dir_all(&dir).ok();
 }

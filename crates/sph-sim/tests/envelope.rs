@@ -14,20 +14,21 @@
 use std::process::Command;
 
 use sph_sim::envelope::EnvelopeSpec;
+use sph_sim::SchemeName;
 use sph_sim::{simulate, Metrics, Scenario};
 
 /// One encoder pulse of travel, mm: (π/2 rad)·R/n.
 const PULSE_MM: f64 = std::f64::consts::FRAC_PI_2 * 38.0 / 75.0;
 
-/// The envelope's "in band": every wheel's measured error at the end within
+/// The envelope's band criterion ("in band"): every wheel's measured error at the end within
 /// ±2 pulses, the true error within 3 pulses of travel.
-fn in_band(m: &Metrics) -> bool {
+fn meets_band_criterion(m: &Metrics) -> bool {
     m.wheel_encoder_sse_pulses <= 2.0 && m.sse_mm <= 3.0 * PULSE_MM
 }
 
 /// The chassis criterion: the measured (encoder odometry) error at the end
 /// within ±2 pulses, the true error within 3.
-fn in_band_chassis(m: &Metrics) -> bool {
+fn meets_chassis_criterion(m: &Metrics) -> bool {
     m.encoder_sse_mm <= 2.0 * PULSE_MM && m.sse_mm <= 3.0 * PULSE_MM
 }
 
@@ -35,7 +36,7 @@ fn replay(keys: &[&str], rule: &str) -> Metrics {
     let mut k: Vec<String> = keys.iter().map(|s| s.to_string()).collect();
     k.push(format!("friction.in_band={rule}"));
     let s = Scenario::paper().with_assignments(&k).unwrap();
-    simulate(&s, Some("sp-h")).unwrap().metrics
+    simulate(&s, Some(SchemeName::SpH)).unwrap().metrics
 }
 
 /// Uphill line (ascent heading 0°), 1.38 m sideways-left (travel heading 102°).
@@ -71,16 +72,20 @@ fn runs_that_hunted_with_hold_load_end_in_band_with_hold_load_pulse() {
     for keys in [UPHILL_SIDEWAYS, PAPER_DOWNHILL] {
         let old = replay(keys, "hold-load");
         assert!(
-            !in_band_chassis(&old),
+            !meets_chassis_criterion(&old),
             "{} no longer fails: {old:?}",
             keys[0]
         );
-        assert!(!in_band(&old), "{} no longer fails: {old:?}", keys[0]);
+        assert!(
+            !meets_band_criterion(&old),
+            "{} no longer fails: {old:?}",
+            keys[0]
+        );
         assert!(old.hold_breakaways >= 4, "{old:?}");
         let new = replay(keys, "hold-load-pulse");
         assert_eq!(new.friction, "hold-load-pulse");
-        assert!(in_band_chassis(&new), "{}: {new:?}", keys[0]);
-        assert!(in_band(&new), "{}: {new:?}", keys[0]);
+        assert!(meets_chassis_criterion(&new), "{}: {new:?}", keys[0]);
+        assert!(meets_band_criterion(&new), "{}: {new:?}", keys[0]);
         // Tracking is the same rule outside the stops: RMSE within 1 %.
         assert!(
             (new.rmse_mm - old.rmse_mm).abs() < 0.01 * old.rmse_mm,
@@ -95,11 +100,17 @@ fn runs_that_hunted_with_hold_load_end_in_band_with_hold_load_pulse() {
 fn sph_defaults_to_the_pulse_rule_the_earlier_scheme_to_zero() {
     let s = Scenario::paper();
     assert_eq!(
-        simulate(&s, Some("sp-h")).unwrap().metrics.friction,
+        simulate(&s, Some(SchemeName::SpH))
+            .unwrap()
+            .metrics
+            .friction,
         "hold-load-pulse"
     );
     assert_eq!(
-        simulate(&s, Some("sp-pid")).unwrap().metrics.friction,
+        simulate(&s, Some(SchemeName::SpPid))
+            .unwrap()
+            .metrics
+            .friction,
         "zero"
     );
 }
@@ -110,7 +121,7 @@ fn envelope_cells_agree_with_their_runs_replayed() {
     // each rebuilt from its replay keys and simulated on its own.
     let mut spec = EnvelopeSpec::new(Scenario::paper(), 3);
     spec.headings_deg = vec![90.0, 225.0];
-    spec.schemes = vec!["sp-h".into()];
+    spec.schemes = vec![SchemeName::SpH];
     spec.seed = 7;
     let e = spec.run(2, None).unwrap();
     assert_eq!(e.cells.len(), 2);
@@ -119,13 +130,13 @@ fn envelope_cells_agree_with_their_runs_replayed() {
             .map(|k| {
                 let keys = spec.replay_keys(c.ascent_heading_deg, k).unwrap();
                 let s = Scenario::paper().with_assignments(&keys).unwrap();
-                simulate(&s, Some("sp-h")).unwrap().metrics
+                simulate(&s, Some(SchemeName::SpH)).unwrap().metrics
             })
             .collect();
-        let inside = runs.iter().filter(|m| in_band(m)).count();
-        assert_eq!(c.in_band_fraction, inside as f64 / 3.0);
-        let inside = runs.iter().filter(|m| in_band_chassis(m)).count();
-        assert_eq!(c.in_band_chassis, inside as f64 / 3.0);
+        let inside = runs.iter().filter(|m| meets_band_criterion(m)).count();
+        assert_eq!(c.band_criterion_fraction, inside as f64 / 3.0);
+        let inside = runs.iter().filter(|m| meets_chassis_criterion(m)).count();
+        assert_eq!(c.chassis_criterion_fraction, inside as f64 / 3.0);
         let worst = runs.iter().map(|m| m.encoder_sse_mm).fold(0.0, f64::max);
         assert_eq!(c.worst_encoder_sse_mm, worst);
         let worst = runs
@@ -136,8 +147,8 @@ fn envelope_cells_agree_with_their_runs_replayed() {
         for w in &c.worst_runs {
             let m = &runs[w.run];
             assert_eq!(
-                (w.in_band, w.in_band_chassis),
-                (in_band(m), in_band_chassis(m))
+                (w.meets_band_criterion, w.meets_chassis_criterion),
+                (meets_band_criterion(m), meets_chassis_criterion(m))
             );
             assert_eq!(w.wheel_encoder_sse_pulses, m.wheel_encoder_sse_pulses);
         }
@@ -254,7 +265,7 @@ fn wheel_metrics_are_each_wheels_error_in_pulses_of_the_scenario_encoder() {
                 format!("motor.counts_per_turn={counts}"),
             ])
             .unwrap();
-        let r = simulate(&s, Some("sp-h")).unwrap();
+        let r = simulate(&s, Some(SchemeName::SpH)).unwrap();
         let (m, se) = (&r.metrics, &r.series);
         let rad_per_count = std::f64::consts::TAU / f64::from(counts);
         let n = se.len();

@@ -5,18 +5,21 @@
 use std::process::Command;
 
 use sph_sim::envelope::EnvelopeSpec;
+use sph_sim::SchemeName;
 use sph_sim::{simulate, Metrics, RunResult, Scenario};
 
 /// One encoder pulse of travel, mm: (π/2 rad)·R/n.
 const PULSE_MM: f64 = std::f64::consts::FRAC_PI_2 * 38.0 / 75.0;
 
-fn in_band(m: &Metrics) -> bool {
+/// The envelope's chassis criterion: the measured (encoder odometry) error
+/// at the end within ±2 pulses, the true error within 3.
+fn meets_chassis_criterion(m: &Metrics) -> bool {
     m.encoder_sse_mm <= 2.0 * PULSE_MM && m.sse_mm <= 3.0 * PULSE_MM
 }
 
 fn paper_with(keys: &[&str]) -> RunResult {
     let s = Scenario::paper().with_assignments(keys).unwrap();
-    simulate(&s, Some("sp-h")).unwrap()
+    simulate(&s, Some(SchemeName::SpH)).unwrap()
 }
 
 /// Samples of the motion phase (before the hold), where every voltage
@@ -78,7 +81,7 @@ fn glitches_move_one_reading_by_one_count_at_the_rate_asked() {
         }
     }
     assert!(binomial_ok(off, n, 0.05), "{off} glitches in {n} readings");
-    assert!(in_band(&r.metrics), "{:?}", r.metrics);
+    assert!(meets_chassis_criterion(&r.metrics), "{:?}", r.metrics);
 }
 
 #[test]
@@ -111,7 +114,7 @@ fn a_missed_sample_keeps_the_voltage_and_the_models_in_step() {
         worst(&r),
         worst(&clean)
     );
-    assert!(in_band(&r.metrics), "{:?}", r.metrics);
+    assert!(meets_chassis_criterion(&r.metrics), "{:?}", r.metrics);
 }
 
 #[test]
@@ -121,7 +124,7 @@ fn jitter_changes_the_run_within_its_bound_and_stays_in_band() {
     assert_ne!(r.metrics.rmse_mm, clean.metrics.rmse_mm);
     // 2 ms at 0.1 m/s is 0.2 mm of reference: the tracking hardly moves.
     assert!((r.metrics.rmse_mm - clean.metrics.rmse_mm).abs() < 0.5);
-    assert!(in_band(&r.metrics), "{:?}", r.metrics);
+    assert!(meets_chassis_criterion(&r.metrics), "{:?}", r.metrics);
 }
 
 #[test]
@@ -135,7 +138,7 @@ fn the_envelope_under_jitter_missed_samples_and_glitches_stays_in_band() {
     ];
     let base = Scenario::paper().with_assignments(&faults).unwrap();
     let mut spec = EnvelopeSpec::new(base, 6);
-    spec.schemes = vec!["sp-h".into()];
+    spec.schemes = vec![SchemeName::SpH];
     spec.seed = 16;
     let e = spec.run(2, None).unwrap();
     // The chassis criterion (odometry ±2 pulses, true error ±3). Judged per
@@ -143,7 +146,7 @@ fn the_envelope_under_jitter_missed_samples_and_glitches_stays_in_band() {
     // 0.5 s before the end of the hold (docs/envelope.md).
     for c in &e.cells {
         assert_eq!(
-            c.in_band_chassis, 1.0,
+            c.chassis_criterion_fraction, 1.0,
             "{}°: runs {:?}",
             c.ascent_heading_deg, c.outside_runs
         );
@@ -223,7 +226,11 @@ fn extra_delay_is_absorbed_by_the_disturbance_estimate_and_stays_in_band() {
         .iter()
         .map(|d| {
             let r = paper_with(&[&format!("faults.extra_delay_s = {d}")]);
-            assert!(in_band(&r.metrics), "{d} s: {:?}", r.metrics);
+            assert!(
+                meets_chassis_criterion(&r.metrics),
+                "{d} s: {:?}",
+                r.metrics
+            );
             r.metrics.max_error_mm
         })
         .collect();
@@ -360,7 +367,7 @@ fn a_late_task_samples_and_actuates_later_and_the_controller_never_holds() {
     assert!(binomial_ok(held_repeats(&told).0, n, 0.1));
     // Later readings and switches: another run than `told`'s.
     assert_ne!(late.metrics.rmse_mm, told.metrics.rmse_mm);
-    assert!(in_band(&late.metrics), "{:?}", late.metrics);
+    assert!(meets_chassis_criterion(&late.metrics), "{:?}", late.metrics);
 }
 
 #[test]
@@ -386,7 +393,7 @@ fn a_lost_tick_keeps_the_reference_and_the_models_on_the_clock() {
     // And the reference kept the clock: the wheels end where the trajectory
     // ends (a reference advanced only per run tick would end ~10 % short,
     // ~100 mm).
-    assert!(in_band(&lost.metrics), "{:?}", lost.metrics);
+    assert!(meets_chassis_criterion(&lost.metrics), "{:?}", lost.metrics);
     let end = lost.series.len() - 1;
     for m in &lost.series.motors {
         let e = (m.reference_rad[end] - m.measured_rad[end]) / q;
@@ -403,7 +410,11 @@ fn a_compute_latency_is_the_same_plant_as_that_much_more_delay() {
         let latency = paper_with(&[&format!("faults.compute_latency_s = {c}")]);
         let delay = paper_with(&[&format!("faults.extra_delay_s = {c}")]);
         assert_eq!(latency.series, delay.series, "{c} s");
-        assert!(in_band(&latency.metrics), "{c} s: {:?}", latency.metrics);
+        assert!(
+            meets_chassis_criterion(&latency.metrics),
+            "{c} s: {:?}",
+            latency.metrics
+        );
     }
     let clean = paper_with(&[]);
     let r = paper_with(&["faults.compute_latency_s = 0.005"]);

@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 
 use serde_json::Value;
+use sph_sim::SchemeName;
 use sph_sim::{compare, read_log, Scenario};
 
 fn layout() -> Value {
@@ -22,7 +23,7 @@ fn every_panel_of_the_fig9_layout_finds_its_topic_and_field() {
     let s = Scenario::paper()
         .with_assignments(&["trajectory.distance_m=0.1", "trajectory.hold_s=0.5"])
         .unwrap();
-    compare(&s, &["sp-pid", "sp-h"], Some(&path)).unwrap();
+    compare(&s, &[SchemeName::SpPid, SchemeName::SpH], Some(&path)).unwrap();
     let log = read_log(&path).unwrap();
     let channel = |topic: &str| {
         log.runs

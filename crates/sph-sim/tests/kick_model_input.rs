@@ -12,14 +12,15 @@
 //! outside its band. `V_r` is what the loop's linear design assumed, and
 //! the scheme drives it toward zero as the error closes.
 
-use sph_sim::envelope::{in_band_chassis, EnvelopeSpec};
+use sph_sim::envelope::{meets_chassis_criterion, EnvelopeSpec};
+use sph_sim::SchemeName;
 use sph_sim::{simulate, KickModelChoice, Metrics, Scenario};
 
 fn replay(
     spec: &EnvelopeSpec,
     heading_deg: f64,
     run: usize,
-    scheme: &str,
+    scheme: SchemeName,
     input: KickModelChoice,
 ) -> Metrics {
     let mut s = spec.scenario(heading_deg, run).unwrap();
@@ -32,11 +33,11 @@ fn the_key_reaches_the_drive_and_bad_values_are_refused() {
     let s = Scenario::paper()
         .with_assignments(&["friction.kick_model_input=plant".to_string()])
         .unwrap();
-    let f = s.friction_params("sp-h").unwrap().unwrap();
+    let f = s.friction_params(SchemeName::SpH).unwrap().unwrap();
     assert_eq!(f.kick_model_input, sph_core::KickModelInput::Plant);
     assert_eq!(
         Scenario::paper()
-            .friction_params("sp-h")
+            .friction_params(SchemeName::SpH)
             .unwrap()
             .unwrap()
             .kick_model_input,
@@ -60,17 +61,26 @@ fn sp_h_ends_in_band_with_the_command_where_the_plant_input_misses() {
     let spec = EnvelopeSpec::new(Scenario::paper(), 1000);
     let pulse_mm = Scenario::paper().pulse_mm().unwrap();
     for (heading, run) in [(0.0, 13), (0.0, 39), (0.0, 49)] {
-        let cmd = replay(&spec, heading, run, "sp-h", KickModelChoice::Command);
-        let plant = replay(&spec, heading, run, "sp-h", KickModelChoice::Plant);
-        assert!(in_band_chassis(&cmd, pulse_mm), "{heading}° {run}: {cmd:?}");
+        let cmd = replay(
+            &spec,
+            heading,
+            run,
+            SchemeName::SpH,
+            KickModelChoice::Command,
+        );
+        let plant = replay(&spec, heading, run, SchemeName::SpH, KickModelChoice::Plant);
         assert!(
-            !in_band_chassis(&plant, pulse_mm),
+            meets_chassis_criterion(&cmd, pulse_mm),
+            "{heading}° {run}: {cmd:?}"
+        );
+        assert!(
+            !meets_chassis_criterion(&plant, pulse_mm),
             "{heading}° {run}: {plant:?}"
         );
     }
 }
 
-/// The earlier scheme's worst stops with the plant input lie far outside
+/// sp-pid's worst stops with the plant input lie far outside
 /// the rest-state window (`Scenario::rest_window`) that bounds its stops
 /// with the command.
 #[test]
@@ -79,8 +89,20 @@ fn sp_pid_stops_inside_its_rest_window_only_with_the_command() {
     for (heading, run) in [(90.0, 308), (180.0, 172), (270.0, 358)] {
         let s = spec.scenario(heading, run).unwrap();
         let w = s.rest_window().unwrap().unwrap();
-        let cmd = replay(&spec, heading, run, "sp-pid", KickModelChoice::Command);
-        let plant = replay(&spec, heading, run, "sp-pid", KickModelChoice::Plant);
+        let cmd = replay(
+            &spec,
+            heading,
+            run,
+            SchemeName::SpPid,
+            KickModelChoice::Command,
+        );
+        let plant = replay(
+            &spec,
+            heading,
+            run,
+            SchemeName::SpPid,
+            KickModelChoice::Plant,
+        );
         // The chassis' measured error is bounded by its wheels' rest errors.
         let bound_mm = w.position_min_mm.abs().max(w.position_max_mm.abs());
         assert!(
@@ -97,7 +119,7 @@ fn sp_pid_stops_inside_its_rest_window_only_with_the_command() {
 /// The envelope (8 headings × 250 draws, both schemes) run both ways: the
 /// command input keeps every SP-H run in the chassis criterion's band (per
 /// wheel, run 178 at 180° ends 2.5 pulses out, not yet walked in at the end
-/// of the hold), and at every heading the earlier scheme's worst stop with
+/// of the hold), and at every heading sp-pid's worst stop with
 /// it is under half the plant input's. Release only (`scripts/test` runs
 /// it): 8,000 runs.
 #[test]
@@ -109,21 +131,21 @@ fn the_envelope_favours_the_command_input() {
         EnvelopeSpec::new(s, 250).run(2, None).unwrap()
     };
     let (cmd, plant) = (run(KickModelChoice::Command), run(KickModelChoice::Plant));
-    let in_band = |e: &sph_sim::envelope::Envelope, scheme: &str| -> f64 {
+    let in_band = |e: &sph_sim::envelope::Envelope, scheme: SchemeName| -> f64 {
         e.cells
             .iter()
             .filter(|c| c.scheme == scheme)
-            .map(|c| c.in_band_chassis)
+            .map(|c| c.chassis_criterion_fraction)
             .sum::<f64>()
     };
-    assert_eq!(in_band(&cmd, "sp-h"), 8.0, "{cmd:?}");
-    assert!(in_band(&plant, "sp-h") < 8.0);
+    assert_eq!(in_band(&cmd, SchemeName::SpH), 8.0, "{cmd:?}");
+    assert!(in_band(&plant, SchemeName::SpH) < 8.0);
     for (c, p) in cmd.cells.iter().zip(&plant.cells) {
         assert_eq!(
             (c.scheme.as_str(), c.ascent_heading_deg),
             (p.scheme.as_str(), p.ascent_heading_deg)
         );
-        if c.scheme == "sp-pid" {
+        if c.scheme == SchemeName::SpPid {
             assert!(
                 2.0 * c.worst_encoder_sse_mm < p.worst_encoder_sse_mm,
                 "{}°: {} vs {}",

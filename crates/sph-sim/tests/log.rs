@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use sph_sim::log::{read_log, run_topics};
+use sph_sim::SchemeName;
 use sph_sim::{compare, run, Scenario};
 
 fn scratch_dir(name: &str) -> PathBuf {
@@ -24,7 +25,7 @@ fn a_compare_log_holds_every_sample_and_reads_back_to_the_same_metrics() {
     let dir = scratch_dir("compare");
     let path = dir.join("short.mcap");
     let s = short();
-    let runs = compare(&s, &["sp-pid", "sp-h"], Some(&path)).unwrap();
+    let runs = compare(&s, &[SchemeName::SpPid, SchemeName::SpH], Some(&path)).unwrap();
     // Only the final file: the temporary one was renamed.
     let names: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
@@ -41,7 +42,7 @@ fn a_compare_log_holds_every_sample_and_reads_back_to_the_same_metrics() {
         // 0.15 m: 0.5 s up to 0.1 m/s, 1 s cruise, 0.5 s down, 1 s hold;
         // at 25 ms that is samples k = 0..=120.
         assert_eq!(n, 121);
-        let lr = log.run(&r.metrics.scheme).unwrap();
+        let lr = log.run(r.metrics.scheme).unwrap();
         assert_eq!(lr.channels.len(), run_topics().len());
         for t in run_topics() {
             let ch = lr.channel(&t).unwrap();
@@ -76,11 +77,13 @@ fn a_compare_log_holds_every_sample_and_reads_back_to_the_same_metrics() {
 fn a_failed_write_leaves_no_file() {
     let dir = scratch_dir("fail");
     let path = dir.join("missing-dir").join("x.mcap");
-    assert!(run(&short(), Some("sp-h"), Some(&path)).is_err());
+    assert!(run(&short(), Some(SchemeName::SpH), Some(&path)).is_err());
     assert!(!path.exists());
     // A run refused before it starts writes nothing either.
     let bad = dir.join("bad.mcap");
-    assert!(run(&short(), Some("no-such-scheme"), Some(&bad)).is_err());
+    let mut refused = short();
+    refused.controller.ts_s = -1.0;
+    assert!(run(&refused, Some(SchemeName::SpH), Some(&bad)).is_err());
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -89,7 +92,7 @@ fn a_failed_write_leaves_no_file() {
 fn a_truncated_log_is_refused() {
     let dir = scratch_dir("trunc");
     let path = dir.join("t.mcap");
-    run(&short(), Some("sp-h"), Some(&path)).unwrap();
+    run(&short(), Some(SchemeName::SpH), Some(&path)).unwrap();
     let bytes = std::fs::read(&path).unwrap();
     std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
     assert!(read_log(&path).is_err());

@@ -10,6 +10,7 @@
 use std::process::Command;
 
 use sph_sim::Scenario;
+use sph_sim::SchemeName;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
@@ -69,7 +70,7 @@ fn the_simulated_plant_and_the_model_are_the_given_motor() {
         let cfg = s.smith_config().unwrap();
         assert_eq!((cfg.model.a, cfg.model.b, cfg.model.delay_s), (a, b, l));
         assert_eq!(cfg.output_limit_v, limit);
-        let drive = s.motor_drive("sp-h").unwrap();
+        let drive = s.motor_drive(SchemeName::SpH).unwrap();
         assert_eq!(drive.saturation().limit_v(), supply);
         // One delay key: model.delay_s holds motor.delay_s.
         assert_eq!(s.model.delay_s, l);

@@ -1,6 +1,7 @@
 //! The paper's experiment (Section 7) on the simulated robot: what the issue
 //! says it must show, against the ±2-pulse band (2 × 0.796 mm).
 
+use sph_sim::SchemeName;
 use sph_sim::{simulate, InBandChoice, Scenario};
 
 /// ±2 encoder pulses of travel, mm: 2·(π/2 rad)·R/n.
@@ -10,8 +11,8 @@ const BAND_MM: f64 = 2.0 * std::f64::consts::FRAC_PI_2 * 38.0 / 75.0;
 fn sph_ends_inside_the_band_the_earlier_scheme_outside_and_sph_tracks_better() {
     assert!((BAND_MM - 1.59).abs() < 0.01);
     let s = Scenario::paper();
-    let sph = simulate(&s, Some("sp-h")).unwrap().metrics;
-    let pid = simulate(&s, Some("sp-pid")).unwrap().metrics;
+    let sph = simulate(&s, Some(SchemeName::SpH)).unwrap().metrics;
+    let pid = simulate(&s, Some(SchemeName::SpPid)).unwrap().metrics;
     // sph's default for SP-H (docs/in-band-rules.md): hold the load, and
     // pulse out of stiction just outside the band.
     assert_eq!(sph.friction, "hold-load-pulse");
@@ -23,8 +24,8 @@ fn sph_ends_inside_the_band_the_earlier_scheme_outside_and_sph_tracks_better() {
         sph.hold_band_mm
     );
     assert_eq!(sph.hold_breakaways, 0, "SP-H hunts");
-    assert!(pid.sse_mm > BAND_MM, "earlier scheme SSE {} mm", pid.sse_mm);
-    // The earlier scheme stops short of the target (uphill).
+    assert!(pid.sse_mm > BAND_MM, "sp-pid SSE {} mm", pid.sse_mm);
+    // sp-pid stops short of the target (uphill).
     assert!(pid.along_track_sse_mm > BAND_MM);
     assert!(
         sph.rmse_mm < pid.rmse_mm,
@@ -50,9 +51,9 @@ fn the_printed_compensator_hunts_and_hold_load_stops() {
     let mut s = Scenario::paper();
     s.trajectory.hold_s = 8.0;
     s.friction.in_band = InBandChoice::HoldLast;
-    let printed = simulate(&s, Some("sp-h")).unwrap();
+    let printed = simulate(&s, Some(SchemeName::SpH)).unwrap();
     s.friction.in_band = InBandChoice::HoldLoad;
-    let load = simulate(&s, Some("sp-h")).unwrap();
+    let load = simulate(&s, Some(SchemeName::SpH)).unwrap();
     assert!(
         printed.metrics.hold_band_mm > BAND_MM,
         "{}",
@@ -90,10 +91,10 @@ fn closed_loop_converges_far_below_a_pulse() {
     let mut s = Scenario::paper();
     s.trajectory.distance_m = 0.3;
     s.trajectory.hold_s = 1.0;
-    let a = simulate(&s, Some("sp-h")).unwrap();
+    let a = simulate(&s, Some(SchemeName::SpH)).unwrap();
     s.sim.integrator = sph_sim::IntegratorChoice::Rk4;
     s.sim.substeps = 100;
-    let b = simulate(&s, Some("sp-h")).unwrap();
+    let b = simulate(&s, Some(SchemeName::SpH)).unwrap();
     let n = a.series.len();
     let d = (a.series.chassis.x_m[n - 1] - b.series.chassis.x_m[n - 1])
         .hypot(a.series.chassis.y_m[n - 1] - b.series.chassis.y_m[n - 1]);
@@ -105,9 +106,9 @@ fn closed_loop_converges_far_below_a_pulse() {
 fn straight_runs_keep_the_four_motors_identical_and_the_chassis_straight() {
     // Identical motors, straight along x: every wheel sees the same thing,
     // and the robot neither drifts sideways nor turns (also through the
-    // slow break-aways of the earlier scheme, where a pivot about one side
+    // slow break-aways of sp-pid, where a pivot about one side
     // would be a self-consistent but unphysical friction mode).
-    for scheme in ["sp-h", "sp-pid"] {
+    for scheme in [SchemeName::SpH, SchemeName::SpPid] {
         let r = simulate(&Scenario::paper(), Some(scheme)).unwrap();
         let m = &r.series.motors;
         for i in 1..4 {
@@ -132,7 +133,7 @@ fn diagonal_travel_leaves_the_idle_wheels_at_rest() {
     s.terrain.slope_deg = 0.0;
     s.trajectory.distance_m = 0.2;
     s.trajectory.hold_s = 0.5;
-    let r = simulate(&s, Some("sp-h")).unwrap();
+    let r = simulate(&s, Some(SchemeName::SpH)).unwrap();
     for i in [0, 3] {
         assert!(r.series.motors[i]
             .reference_rad

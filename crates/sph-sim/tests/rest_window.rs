@@ -1,4 +1,4 @@
-//! The earlier scheme's rest-state window (`Scenario::rest_window`) against
+//! sp-pid's rest-state window (`Scenario::rest_window`) against
 //! an independent computation: a scan of the PID command `V_r` through
 //! sph-core's own friction compensator (eq. 38) and the stiction test on the
 //! net voltage, with the rest error `e = (A0/B0)·L0·V_r` from the model
@@ -6,6 +6,7 @@
 
 use sph_core::{FrictionCompensator, FrictionParams, InBand};
 use sph_sim::Scenario;
+use sph_sim::SchemeName;
 
 /// (min, max) of the rest errors outside the band found by scanning `V_r`.
 fn scan(s: &Scenario) -> Option<(f64, f64)> {
@@ -73,7 +74,7 @@ fn paper_window_matches_the_scan_and_the_run() {
     // The run stops inside the window.
     let mut sc = s.clone();
     sc.friction.in_band = sph_sim::InBandChoice::Zero;
-    let r = sph_sim::simulate(&sc, Some("sp-pid")).unwrap();
+    let r = sph_sim::simulate(&sc, Some(SchemeName::SpPid)).unwrap();
     let a = r.metrics.along_track_sse_mm;
     assert!(
         a > w.position_min_mm && a <= w.position_max_mm + 1e-9,

@@ -5,6 +5,7 @@
 //! per motor revolution (`motor.counts_per_turn`).
 
 use sph_core::FaultKind;
+use sph_sim::SchemeName;
 use sph_sim::{simulate, Metrics, RunResult, Scenario};
 
 /// The C API's / the log's code of a fault kind: 1 + its registry index.
@@ -28,7 +29,7 @@ fn in_band(r: &RunResult, band_rad: f64) -> bool {
 
 fn run(keys: &[&str]) -> RunResult {
     let s = Scenario::paper().with_assignments(keys).unwrap();
-    simulate(&s, Some("sp-h")).unwrap()
+    simulate(&s, Some(SchemeName::SpH)).unwrap()
 }
 
 #[test]
@@ -146,7 +147,7 @@ fn rest_detection_for_4_16_and_1024_counts() {
             let sat = r.scenario.motor.supply_v;
             let rest = usize::from(
                 r.scenario
-                    .friction_params("sp-h")
+                    .friction_params(SchemeName::SpH)
                     .unwrap()
                     .unwrap()
                     .rest_samples,

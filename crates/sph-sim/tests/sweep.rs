@@ -4,6 +4,7 @@
 
 use sph_sim::sweep::{grid, Range, Sampling, SweepSpec, SweepTable, Vary};
 use sph_sim::{simulate, Metrics, Scenario};
+use sph_sim::{Run, SchemeName};
 
 /// 5 cm up the ramp and a short hold: a few ms per run.
 fn short() -> Scenario {
@@ -15,7 +16,7 @@ fn short() -> Scenario {
 fn spec(runs: usize) -> SweepSpec {
     let mut s = SweepSpec::new(short(), runs);
     s.seed = 11;
-    s.schemes = vec!["sp-h".into(), "sp-pid".into()];
+    s.schemes = vec![SchemeName::SpH, SchemeName::SpPid];
     s.slope_deg = Some(Range::new(0.0, 20.0));
     s.motor_spread = 0.1;
     s.delay_spread_s = 0.003;
@@ -119,7 +120,7 @@ fn every_run_is_a_simulate_of_its_drawn_scenario() {
         }
         assert_eq!(sc.spread.stiction_scale[..], stiction[4 * run..4 * run + 4]);
         assert_eq!(s.scenario(run).unwrap(), sc);
-        for scheme in ["sp-h", "sp-pid"] {
+        for scheme in [SchemeName::SpH, SchemeName::SpPid] {
             let want = simulate(&sc, Some(scheme)).unwrap().metrics;
             let got = t.run_metrics(run, scheme).unwrap();
             assert_eq!(got, want, "run {run} {scheme}");
@@ -146,11 +147,11 @@ fn failed_runs_are_reported_with_their_reason() {
     }];
     let t = s.run(2, None).unwrap();
     let ts = &t.parameter("controller.ts_s").unwrap().values;
-    let sse = t.metric("sp-h", "sse_mm").unwrap();
+    let sse = t.metric(SchemeName::SpH, "sse_mm").unwrap();
     let mut failed = 0;
     for run in 0..12 {
         let too_fast = ts[run] < 0.0539 / 8.0;
-        match t.failure(run, "sp-h") {
+        match t.failure(run, SchemeName::SpH) {
             Some(f) => {
                 failed += 1;
                 assert!(
@@ -175,16 +176,16 @@ fn failed_runs_are_reported_with_their_reason() {
 #[test]
 fn the_grid_form_runs_every_value_and_scheme_in_order() {
     let values: Vec<String> = ["0", "5", "10"].iter().map(|s| s.to_string()).collect();
-    let schemes = vec!["sp-h".to_string(), "sp".to_string()];
+    let schemes = vec![SchemeName::SpH, SchemeName::Sp];
     let rows = grid(&short(), "terrain.slope_deg", &values, &schemes, 3, None).unwrap();
     assert_eq!(rows.len(), 6);
     for (j, (v, m)) in rows.iter().enumerate() {
         assert_eq!(v, &values[j / 2]);
-        assert_eq!(m.scheme, schemes[j % 2]);
+        assert_eq!(m.scheme, Run::Scheme(schemes[j % 2]));
         let s = short()
             .with_assignments(&[format!("terrain.slope_deg={v}")])
             .unwrap();
-        let want: Metrics = simulate(&s, Some(&schemes[j % 2])).unwrap().metrics;
+        let want: Metrics = simulate(&s, Some(schemes[j % 2])).unwrap().metrics;
         assert_eq!(m, &want);
     }
     let e = grid(

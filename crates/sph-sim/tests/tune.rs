@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use sph_sim::tune::identify_log;
+use sph_sim::SchemeName;
 use sph_sim::{read_log, ModelSource, Scenario};
 
 fn scratch_dir(name: &str) -> PathBuf {
@@ -128,7 +129,7 @@ fn identify_scenario_log_recovers_the_robot_and_its_config_tunes_sp_h() {
     let kp = mean("b") * mean("b") / (4.0 * mean("a"));
     assert!((cfg.gains.kp - kp).abs() < 1e-12 * kp);
     // ... and SP-H on the paper's ramp ends inside the ±2-pulse band.
-    let r = sph_sim::simulate(&tuned, Some("sp-h")).unwrap();
+    let r = sph_sim::simulate(&tuned, Some(SchemeName::SpH)).unwrap();
     assert!(r.metrics.sse_mm <= BAND_MM, "SSE {} mm", r.metrics.sse_mm);
     assert!(
         r.metrics.hold_band_mm <= BAND_MM,
@@ -146,7 +147,7 @@ fn unsuitable_logs_and_bad_keys_are_errors() {
     let s = Scenario::paper()
         .with_assignments(&["trajectory.distance_m = 0.05", "trajectory.hold_s = 0.2"])
         .unwrap();
-    sph_sim::run(&s, Some("sp-h"), Some(&p)).unwrap();
+    sph_sim::run(&s, Some(SchemeName::SpH), Some(&p)).unwrap();
     let log = read_log(&p).unwrap();
     let e = identify_log(&log, None).unwrap_err();
     assert!(e.is_input_error(), "{e}");
@@ -174,7 +175,11 @@ fn unsuitable_logs_and_bad_keys_are_errors() {
         assert!(e.to_string().starts_with(want), "{text:?}: {e}");
     }
     // An open-loop scenario runs no scheme.
-    let e = sph_sim::simulate(&Scenario::builtin("identify").unwrap(), Some("sp-h")).unwrap_err();
+    let e = sph_sim::simulate(
+        &Scenario::builtin("identify").unwrap(),
+        Some(SchemeName::SpH),
+    )
+    .unwrap_err();
     assert_eq!(e.key_name(), Some("excitation.enabled"));
     // A --config file may not name a base.
     let c = dir.join("based.toml");

@@ -265,7 +265,7 @@ scheme_class! {
 }
 
 scheme_class! {
-    /// The earlier scheme of the paper's reference 12, for comparison: PID +
+    /// sp-pid, the scheme of the paper's reference 12, for comparison: PID +
     /// prefilter + standard Smith predictor + back-calculation antiwindup.
     ///
     /// `C = Kp + Ki/s + Kd·s/(1 + Tf·s)` by pole placement (closed loop

@@ -9,7 +9,7 @@ use serde_json::Value;
 use super::run::RUN_METADATA;
 use crate::error::{Error, Result};
 use crate::metrics::{self, Metrics};
-use crate::names::WHEEL_NAMES;
+use crate::names::{Run, WHEEL_NAMES};
 use crate::scenario::Scenario;
 use crate::series::{Series, CHASSIS_FIELDS, MOTOR_FIELDS};
 
@@ -58,8 +58,9 @@ impl Channel {
 /// One run in a log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoggedRun {
-    /// Scheme name.
-    pub scheme: String,
+    /// What drove the run (its name, the scheme's or `open-loop`, is the
+    /// metadata's `scheme`).
+    pub scheme: Run,
     /// Topic prefix (`/<scheme>`).
     pub prefix: String,
     /// The scenario as run.
@@ -109,7 +110,7 @@ impl LoggedRun {
 
     /// The metrics recomputed from the logged signals and the stored scenario.
     pub fn metrics(&self) -> Result<Metrics> {
-        metrics::compute(&self.scenario, &self.scheme, &self.series()?)
+        metrics::compute(&self.scenario, self.scheme, &self.series()?)
     }
 }
 
@@ -124,7 +125,7 @@ pub struct Log {
 
 impl Log {
     /// The run of `scheme`.
-    pub fn run(&self, scheme: &str) -> Option<&LoggedRun> {
+    pub fn run(&self, scheme: Run) -> Option<&LoggedRun> {
         self.runs.iter().find(|r| r.scheme == scheme)
     }
 }
@@ -178,7 +179,9 @@ pub fn read_log(path: &Path) -> Result<Log> {
         let stored_metrics: Metrics = serde_json::from_str(&get("metrics_json")?)
             .map_err(|e| bad(format!("metrics_json: {e}")))?;
         runs.push(LoggedRun {
-            scheme: get("scheme")?,
+            scheme: get("scheme")?
+                .parse()
+                .map_err(|e: Error| bad(format!("metadata `{RUN_METADATA}`: {e}")))?,
             prefix: get("prefix")?,
             scenario,
             scenario_toml: toml_text,

@@ -12,7 +12,7 @@ use super::json::{Obj, WriteJson};
 use super::mcap_file::{ns, write_atomically, Batch, McapFile};
 use super::schemas;
 use crate::error::{Error, Result};
-use crate::names::WHEEL_NAMES;
+use crate::names::{Run, WHEEL_NAMES};
 use crate::scenario::{Scenario, Terrain};
 use crate::series::{Series, MOTOR_FIELDS};
 use crate::sim::{simulate, simulate_observed, RunResult};
@@ -253,7 +253,7 @@ pub fn write_log(path: &Path, runs: &[&RunResult]) -> Result<()> {
         }
         for run in runs {
             write_metadata(f, run)?;
-            let ch = add_channels(f, &ids, &run.metrics.scheme)?;
+            let ch = add_channels(f, &ids, run.metrics.scheme)?;
             let s = &run.series;
             f.write_items(s.len(), |k, b| encode_sample(b, &ch, s, k))?;
         }
@@ -271,7 +271,7 @@ pub fn write_log(path: &Path, runs: &[&RunResult]) -> Result<()> {
 /// `path` — no file is left.
 pub(crate) fn run_logged(
     scenario: &Scenario,
-    scheme: Option<&str>,
+    scheme: Option<sph_core::SchemeName>,
     path: &Path,
 ) -> Result<RunResult> {
     if scenario.excitation.enabled {
@@ -279,7 +279,7 @@ pub(crate) fn run_logged(
         write_log(path, &[&r])?;
         return Ok(r);
     }
-    let name = scheme.unwrap_or(&scenario.controller.scheme);
+    let name = Run::Scheme(scheme.unwrap_or(scenario.controller.scheme));
     let mut done = None;
     write_atomically(path, |f| {
         let ids = add_schemas(f)?;
@@ -317,9 +317,9 @@ pub(crate) fn run_logged(
 
 /// The run's `sph-sim.run` metadata record.
 fn write_metadata(f: &mut McapFile, run: &RunResult) -> Result<()> {
-    let scheme = &run.metrics.scheme;
+    let scheme = run.metrics.scheme;
     let mut meta = BTreeMap::new();
-    meta.insert("scheme".to_string(), scheme.clone());
+    meta.insert("scheme".to_string(), scheme.to_string());
     meta.insert("scenario".to_string(), run.scenario.name.clone());
     meta.insert("prefix".to_string(), format!("/{scheme}"));
     meta.insert("scenario_toml".to_string(), run.scenario.to_toml()?);
@@ -341,7 +341,7 @@ struct RunChannels {
 }
 
 /// Adds the channels of the run of `scheme` (under `/<scheme>/`).
-fn add_channels(f: &mut McapFile, ids: &Schemas, scheme: &str) -> Result<RunChannels> {
+fn add_channels(f: &mut McapFile, ids: &Schemas, scheme: Run) -> Result<RunChannels> {
     let prefix = format!("/{scheme}");
     let mut motor = [0u16; 4];
     for (i, wname) in WHEEL_NAMES.iter().enumerate() {
@@ -465,8 +465,9 @@ mod tests {
         let dir = scratch_dir("streamed");
         let (p1, p2) = (dir.join("live.mcap"), dir.join("after.mcap"));
         let s = short();
-        let r = run_logged(&s, Some("sp-h"), &p1).unwrap();
-        assert_eq!(r, simulate(&s, Some("sp-h")).unwrap());
+        let sph = Some(sph_core::SchemeName::SpH);
+        let r = run_logged(&s, sph, &p1).unwrap();
+        assert_eq!(r, simulate(&s, sph).unwrap());
         write_log(&p2, &[&r]).unwrap();
         let (b1, b2) = (std::fs::read(&p1).unwrap(), std::fs::read(&p2).unwrap());
         let m1 = messages(&b1);
@@ -478,7 +479,7 @@ mod tests {
         assert_eq!(md, metadata(&b2));
         // The default scheme (the scenario's own) names the topics too.
         let r = run_logged(&s, None, &p1).unwrap();
-        assert_eq!(r.metrics.scheme, s.controller.scheme);
+        assert_eq!(r.metrics.scheme, Run::Scheme(s.controller.scheme));
         let topic = format!("/{}/chassis/state", s.controller.scheme);
         let m1 = messages(&std::fs::read(&p1).unwrap());
         assert_eq!(m1.iter().filter(|m| m.0 == topic).count(), r.series.len());
@@ -497,7 +498,7 @@ mod tests {
         let path = dir.join("run.mcap");
         let tmp = temp_path(&path).unwrap();
         std::os::unix::fs::symlink("/dev/full", &tmp).unwrap();
-        match run_logged(&short(), Some("sp-h"), &path).unwrap_err() {
+        match run_logged(&short(), Some(sph_core::SchemeName::SpH), &path).unwrap_err() {
             Error::Io { path: p, source } => {
                 assert_eq!(p, path);
                 assert_eq!(source.raw_os_error(), Some(28), "{source}"); // ENOSPC

@@ -3,12 +3,13 @@
 //! and drive exactly as firmware builds them from the same numbers.
 
 use sph_core::Mecanum;
-use sph_core::{AnyScheme, Drive, Encoder, FrictionParams, MotorPhysics, Plant, SmithConfig};
+use sph_core::{
+    AnyScheme, Drive, Encoder, FrictionParams, MotorPhysics, Plant, SchemeName, SmithConfig,
+};
 use sph_core::{BodyMove, Trapezoid};
 
 use super::{ModelPreset, ModelSource, Scenario};
 use crate::error::{Error, Result};
-use crate::names::check_scheme;
 
 /// Capacity of each controller's delay line, samples (`⌈L0/Ts⌉ ≤ 8`: down
 /// to `Ts = 6.8 ms` with the paper's delay).
@@ -147,7 +148,7 @@ impl Scenario {
             ModelSource::Physics => {
                 let delay = match c.model {
                     ModelPreset::Exact => m.delay_s,
-                    ModelPreset::Paper => 2.0 * c.ts_s,
+                    ModelPreset::TwoSampleDelay => 2.0 * c.ts_s,
                 };
                 if m.a > 0.0 {
                     Plant::new(m.a, m.b, delay).map_err(|e| Error::core("motor", e))?
@@ -160,7 +161,7 @@ impl Scenario {
             ModelSource::Identified => {
                 let delay = match c.model {
                     ModelPreset::Exact => self.model.delay_s,
-                    ModelPreset::Paper => 2.0 * c.ts_s,
+                    ModelPreset::TwoSampleDelay => 2.0 * c.ts_s,
                 };
                 Plant::new(self.model.a, self.model.b, delay)
                     .map_err(|e| Error::core("model", e))?
@@ -174,10 +175,8 @@ impl Scenario {
     }
 
     /// One motor's controller running `scheme`, as firmware builds it.
-    pub fn motor_scheme(&self, scheme: &str) -> Result<MotorScheme> {
-        check_scheme(scheme)?;
-        MotorScheme::by_name(scheme, &self.smith_config()?)
-            .map_err(|e| Error::core("controller", e))
+    pub fn motor_scheme(&self, scheme: SchemeName) -> Result<MotorScheme> {
+        MotorScheme::new(scheme, &self.smith_config()?).map_err(|e| Error::core("controller", e))
     }
 
     /// The friction compensator's parameters for `scheme` (eq. 38, the
@@ -185,7 +184,7 @@ impl Scenario {
     /// rad; the rest time from the controller's model and
     /// `motor.counts_per_turn`, `sph_core::rest_samples_for`), or `None`
     /// with `friction.enabled = false`.
-    pub fn friction_params(&self, scheme: &str) -> Result<Option<FrictionParams>> {
+    pub fn friction_params(&self, scheme: SchemeName) -> Result<Option<FrictionParams>> {
         let f = &self.friction;
         if !f.enabled {
             return Ok(None);
@@ -206,7 +205,7 @@ impl Scenario {
     }
 
     /// One motor's drive for `scheme`: friction compensator and saturation.
-    pub fn motor_drive(&self, scheme: &str) -> Result<Drive<f64>> {
+    pub fn motor_drive(&self, scheme: SchemeName) -> Result<Drive<f64>> {
         Drive::new(self.friction_params(scheme)?, self.motor.supply_v)
             .map_err(|e| Error::core("friction", e))
     }
@@ -215,6 +214,7 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use sph_core::Scheme;
 
     #[test]
     fn the_paper_run_lasts_its_motion_and_hold() {
@@ -232,10 +232,11 @@ mod tests {
         let cfg = s.smith_config().unwrap();
         assert_eq!(cfg.output_limit_v, 8.7);
         assert_eq!(cfg.model.delay_s, s.motor.delay_s);
-        let p = s.friction_params("sp-pid").unwrap().unwrap();
+        let p = s.friction_params(SchemeName::SpPid).unwrap().unwrap();
         assert_eq!(p.in_band, sph_core::InBand::Zero);
         assert!((p.band_rad - std::f64::consts::PI).abs() < 1e-15);
-        assert!(s.motor_scheme("nope").is_err());
-        assert!(s.motor_scheme("sp-h").is_ok());
+        for n in SchemeName::ALL {
+            assert_eq!(s.motor_scheme(n).unwrap().scheme_name(), n);
+        }
     }
 }

@@ -214,7 +214,7 @@ mod tests {
                 "robot.payload_kg=0",
             ])
             .unwrap();
-        assert_eq!(s.controller.scheme, "sp-pid");
+        assert_eq!(s.controller.scheme, sph_core::SchemeName::SpPid);
         assert_eq!(s.friction.in_band, InBandChoice::HoldLast);
         assert_eq!(s.robot.payload_kg, 0.0);
         let e = Scenario::paper()

@@ -4,7 +4,7 @@
 //! `derived`).
 
 use serde::{Deserialize, Serialize};
-use sph_core::{InBand, KickModelInput, MotorPhysics};
+use sph_core::{InBand, KickModelInput, MotorPhysics, SchemeName};
 
 use crate::names::name_set;
 
@@ -131,21 +131,24 @@ pub enum ModelPreset {
     /// The model delay is the motor's `delay_s` exactly (fractional part by
     /// the modified z-transform): sph's default.
     Exact,
-    /// A 2-sample model delay, as eq. 37's printed H implies.
-    Paper,
+    /// A 2-sample model delay, as eq. 37's printed H implies (spelled
+    /// `paper`: the paper's printed design).
+    #[serde(rename = "paper")]
+    TwoSampleDelay,
 }
 
 name_set!(ModelPreset, "controller.model", {
     Exact => "exact",
-    Paper => "paper",
+    TwoSampleDelay => "paper",
 });
 
 /// The controller each motor runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerSpec {
-    /// Scheme name, one of `sph_core::SCHEME_NAMES` (`sp`, `sp-h`, `sp-pid`, ...).
-    pub scheme: String,
+    /// The scheme (`sp`, `sp-h`, `sp-pid`, ...: [`SchemeName::NAMES`]).
+    #[serde(with = "crate::names::scheme_text")]
+    pub scheme: SchemeName,
     /// Sample time, s (25 ms).
     pub ts_s: f64,
     /// Model delay preset.
@@ -161,7 +164,7 @@ pub struct ControllerSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum InBandChoice {
-    /// Per scheme: `zero` for the earlier scheme `sp-pid` (as the paper ran
+    /// Per scheme: `zero` for sp-pid (as the paper ran
     /// it), `hold-load-pulse` for SP-H (`sp-h`: inside its band over the
     /// whole operating envelope, docs/envelope.md), `hold-load` for every
     /// other.
@@ -174,16 +177,16 @@ pub enum InBandChoice {
     HoldLoadPulse,
     /// Hold the last voltage: eq. 38 as printed (hunts, docs/in-band-rules.md).
     HoldLast,
-    /// Zero inside the band: the earlier scheme's compensator.
+    /// Zero inside the band: sp-pid's compensator.
     Zero,
 }
 
 impl InBandChoice {
     /// The rule used for `scheme`.
-    pub fn resolve(self, scheme: &str) -> InBand {
+    pub fn resolve(self, scheme: SchemeName) -> InBand {
         match self {
-            InBandChoice::Auto if scheme == "sp-pid" => InBand::Zero,
-            InBandChoice::Auto if scheme == "sp-h" => InBand::HoldLoadPulse,
+            InBandChoice::Auto if scheme == SchemeName::SpPid => InBand::Zero,
+            InBandChoice::Auto if scheme == SchemeName::SpH => InBand::HoldLoadPulse,
             InBandChoice::Auto | InBandChoice::HoldLoad => InBand::HoldLoad,
             InBandChoice::HoldLoadPulse => InBand::HoldLoadPulse,
             InBandChoice::HoldLast => InBand::HoldLast,
@@ -598,7 +601,7 @@ impl Default for TrajectorySpec {
 impl Default for ControllerSpec {
     fn default() -> Self {
         ControllerSpec {
-            scheme: "sp-h".to_string(),
+            scheme: SchemeName::SpH,
             ts_s: 0.025,
             model: ModelPreset::Exact,
             model_mass_kg: MotorPhysics::PAPER_ROBOT_MASS_KG,

@@ -11,6 +11,7 @@ use super::{
     Scenario, StallWheel,
 };
 use crate::error::{Error, Result};
+use crate::names::parse_scheme;
 
 /// String-valued keys with a fixed set of values.
 const ENUM_KEYS: &[(&str, &[&str])] = &[
@@ -84,6 +85,9 @@ impl Scenario {
                     ));
                 }
             }
+        }
+        if let Some(toml::Value::String(v)) = lookup(&base, "controller.scheme") {
+            parse_scheme(v)?;
         }
         let s = Scenario::from_table(base)?;
         // A key given by the user that another key implies must agree with it.

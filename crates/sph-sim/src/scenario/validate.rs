@@ -3,7 +3,7 @@
 
 use super::{ModelSource, Scenario};
 use crate::error::{Error, Result};
-use crate::names::{check_scheme, WHEEL_NAMES};
+use crate::names::WHEEL_NAMES;
 
 /// Most controller samples a run may take.
 pub const MAX_SAMPLES: f64 = 1e6;
@@ -95,7 +95,6 @@ impl Scenario {
         positive("trajectory.yaw_accel_max_deg_s2", tr.yaw_accel_max_deg_s2)?;
         non_negative("trajectory.hold_s", tr.hold_s)?;
         let c = &self.controller;
-        check_scheme(&c.scheme)?;
         range("controller.ts_s", c.ts_s, 1e-4, 1.0)?;
         positive("controller.model_mass_kg", c.model_mass_kg)?;
         let f = &self.friction;

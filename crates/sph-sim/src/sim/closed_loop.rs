@@ -31,11 +31,11 @@ use super::reference::ReferencePose;
 use super::RunResult;
 use crate::error::{Error, Result};
 use crate::metrics;
-use crate::names::WHEEL_NAMES;
+use crate::names::{Run, WHEEL_NAMES};
 use crate::physics::{Robot, WheelMode};
+use crate::random::unit;
 use crate::scenario::{OverrunMode, Scenario};
 use crate::series::{MotorSample, Series};
-use crate::random::unit;
 
 /// A reference angle as firmware holds it: whole pulses (toward −∞) and
 /// the fraction of a pulse in `[0, 1)`.
@@ -95,7 +95,7 @@ pub(crate) fn simulate_closed_loop(
 ) -> Result<RunResult> {
     scenario.validate()?;
     let s = &scenario;
-    let scheme = s.controller.scheme.as_str();
+    let scheme = s.controller.scheme;
     let mv = s.body_move()?;
     let kin = s.kinematics()?;
     let enc = s.encoder()?;
@@ -287,7 +287,7 @@ pub(crate) fn simulate_closed_loop(
             f.resize(n, f64::NAN);
         }
     }
-    let metrics = metrics::compute(s, scheme, &series)?;
+    let metrics = metrics::compute(s, Run::Scheme(scheme), &series)?;
     Ok(RunResult {
         stick_slip_events: robot.event_count(),
         encoder_edges_lost: edges.dropped,

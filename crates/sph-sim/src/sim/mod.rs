@@ -18,9 +18,10 @@ mod reference;
 use closed_loop::{simulate_closed_loop, Record};
 pub use open_loop::simulate_open_loop;
 
+use sph_core::SchemeName;
+
 use crate::error::{Error, Result};
 use crate::metrics::Metrics;
-use crate::names::OPEN_LOOP;
 use crate::scenario::Scenario;
 use crate::series::Series;
 
@@ -49,8 +50,8 @@ pub struct RunResult {
 
 /// Runs `scheme` (default: `controller.scheme`) on `scenario`, without a log.
 /// With `excitation.enabled` it runs the open-loop step tests instead (see
-/// [`simulate_open_loop`]; `scheme` must then be `None` or [`OPEN_LOOP`]).
-pub fn simulate(scenario: &Scenario, scheme: Option<&str>) -> Result<RunResult> {
+/// [`simulate_open_loop`]; `scheme` must then be `None`: no scheme runs).
+pub fn simulate(scenario: &Scenario, scheme: Option<SchemeName>) -> Result<RunResult> {
     simulate_observed(scenario, scheme, &mut |_| {})
 }
 
@@ -59,12 +60,12 @@ pub fn simulate(scenario: &Scenario, scheme: Option<&str>) -> Result<RunResult> 
 /// tests): how a run's log is written while the run goes on.
 pub(crate) fn simulate_observed(
     scenario: &Scenario,
-    scheme: Option<&str>,
+    scheme: Option<SchemeName>,
     on_sample: &mut dyn FnMut(&Series),
 ) -> Result<RunResult> {
     if scenario.excitation.enabled {
         return match scheme {
-            None | Some(OPEN_LOOP) => simulate_open_loop(scenario),
+            None => simulate_open_loop(scenario),
             Some(other) => Err(Error::key(
                 "excitation.enabled",
                 format!(
@@ -76,37 +77,37 @@ pub(crate) fn simulate_observed(
     }
     let mut s = scenario.clone();
     if let Some(name) = scheme {
-        s.controller.scheme = name.to_string();
+        s.controller.scheme = name;
     }
     simulate_closed_loop(s, Record::All, on_sample)
 }
 
 /// The metrics of [`simulate`]'s run, without recording the signals the
 /// metrics do not read (what a sweep keeps of a run).
-pub(crate) fn simulate_metrics(scenario: &Scenario, scheme: Option<&str>) -> Result<Metrics> {
+pub(crate) fn simulate_metrics(scenario: &Scenario, scheme: Option<SchemeName>) -> Result<Metrics> {
     if scenario.excitation.enabled {
         return simulate(scenario, scheme).map(|r| r.metrics);
     }
     let mut s = scenario.clone();
     if let Some(name) = scheme {
-        s.controller.scheme = name.to_string();
+        s.controller.scheme = name;
     }
     simulate_closed_loop(s, Record::Metrics, &mut |_| {}).map(|r| r.metrics)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{simulate, simulate_metrics};
+    use super::{simulate, simulate_metrics, SchemeName};
     use crate::scenario::Scenario;
 
     #[test]
     fn a_metrics_only_run_gives_the_same_metrics() {
-        let mut cases: Vec<(Scenario, &str)> = sph_core::SCHEME_NAMES
+        let mut cases: Vec<(Scenario, SchemeName)> = SchemeName::ALL
             .iter()
             .map(|n| (Scenario::paper(), *n))
             .collect();
         for name in crate::BUILTIN_NAMES {
-            cases.push((Scenario::builtin(name).unwrap(), "sp-h"));
+            cases.push((Scenario::builtin(name).unwrap(), SchemeName::SpH));
         }
         // Every fault at once: jitter, missed samples, glitches, a stall.
         let faulty = Scenario::paper()
@@ -119,7 +120,7 @@ mod tests {
                 "faults.stall_to_s = 2.5",
             ])
             .unwrap();
-        cases.push((faulty, "sp-h"));
+        cases.push((faulty, SchemeName::SpH));
         // Overruns in bursts, each way, with a compute latency and lost and
         // extra edges.
         for mode in ["told", "late", "lost"] {
@@ -133,7 +134,7 @@ mod tests {
                     "faults.encoder_extra_rate = 0.01",
                 ])
                 .unwrap();
-            cases.push((s, "sp-h"));
+            cases.push((s, SchemeName::SpH));
         }
         for (s, scheme) in cases {
             let scheme = (!s.excitation.enabled).then_some(scheme);

@@ -7,7 +7,7 @@
 use super::RunResult;
 use crate::error::Result;
 use crate::metrics;
-use crate::names::OPEN_LOOP;
+use crate::names::Run;
 use crate::physics::{Robot, WheelMode};
 use crate::scenario::Scenario;
 use crate::series::{MotorSample, Series};
@@ -15,8 +15,8 @@ use crate::series::{MotorSample, Series};
 /// Runs the open-loop protocol of `scenario`. No controller or friction
 /// compensator runs: `applied_v`, `command_v`, `compensated_v` and
 /// `linear_v` are the commanded voltage, the reference is 0, the predictor
-/// signals are 0. The metrics are reported under the scheme name
-/// [`OPEN_LOOP`] (position errors against a zero reference: not meaningful).
+/// signals are 0. The metrics are reported under [`Run::OpenLoop`]
+/// (`open-loop`; position errors against a zero reference: not meaningful).
 pub fn simulate_open_loop(scenario: &Scenario) -> Result<RunResult> {
     scenario.validate()?;
     let s = scenario;
@@ -56,7 +56,7 @@ pub fn simulate_open_loop(scenario: &Scenario) -> Result<RunResult> {
             .push(robot.pose(), robot.body_velocity(), [0.0; 3]);
         series.time_s.push(t);
     }
-    let metrics = metrics::compute(s, OPEN_LOOP, &series)?;
+    let metrics = metrics::compute(s, Run::OpenLoop, &series)?;
     Ok(RunResult {
         encoder_edges_lost: [0; 4],
         encoder_edges_added: [0; 4],

@@ -1,6 +1,8 @@
 //! The grid form of a sweep: one scenario key over a list of values, every
 //! scheme on every value, on the same parallel runner.
 
+use sph_core::SchemeName;
+
 use super::runner::parallel_map;
 use crate::error::Result;
 use crate::metrics::Metrics;
@@ -16,7 +18,7 @@ pub fn grid(
     base: &Scenario,
     key: &str,
     values: &[String],
-    schemes: &[String],
+    schemes: &[SchemeName],
     threads: usize,
     progress: Option<&(dyn Fn(usize) + Sync)>,
 ) -> Result<Vec<(String, Metrics)>> {
@@ -26,12 +28,12 @@ pub fn grid(
         .collect::<Result<_>>()?;
     for s in &scenarios {
         for name in schemes {
-            s.motor_scheme(name)?;
+            s.motor_scheme(*name)?;
         }
     }
     let m = schemes.len();
     parallel_map(scenarios.len() * m, threads, progress, |j| {
-        simulate_metrics(&scenarios[j / m], Some(&schemes[j % m]))
+        simulate_metrics(&scenarios[j / m], Some(schemes[j % m]))
     })
     .into_iter()
     .enumerate()

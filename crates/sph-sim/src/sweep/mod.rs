@@ -27,7 +27,7 @@
 //! | `spec` | what is drawn, its checks, one run's draw |
 //! | `runner` | the runs of a chunk on threads |
 //! | `table` | the columnar result; chunks concatenated |
-//! | `summary` | per scheme: in-band fraction, median and p95, worst run |
+//! | `summary` | per scheme: share of runs with the true error within a band, median and p95, worst run |
 //! | `grid` | one key over a list of values |
 
 mod grid;

@@ -9,6 +9,7 @@ use super::spec::{Prepared, SweepSpec, SCALE_KEYS};
 use super::table::{Column, Failure, SchemeColumns, SweepTable};
 use crate::error::{Error, Result};
 use crate::metrics::{friction_rule, Metrics};
+use crate::names::Run;
 use crate::sim::simulate_metrics;
 
 /// Every core of this machine (1 if unknown).
@@ -133,7 +134,7 @@ impl SweepSpec {
                     .schemes
                     .iter()
                     .map(|name| {
-                        simulate_metrics(&s, Some(name))
+                        simulate_metrics(&s, Some(*name))
                             .map(|m| m.numeric())
                             .map_err(|e| e.to_string())
                     })
@@ -207,15 +208,15 @@ impl SweepSpec {
                             }
                             failures.push(Failure {
                                 run: first + k,
-                                scheme: name.clone(),
+                                scheme: *name,
                                 reason: reason.clone(),
                             });
                         }
                     }
                 }
                 SchemeColumns {
-                    scheme: name.clone(),
-                    friction: friction_rule(&self.scenario, name).to_string(),
+                    scheme: *name,
+                    friction: friction_rule(&self.scenario, Run::Scheme(*name)).to_string(),
                     columns,
                 }
             })

@@ -11,10 +11,11 @@
 //! the keys nor adding one changes the others' draws.
 
 use serde::{Deserialize, Serialize};
+use sph_core::SchemeName;
 
-use crate::random::{unit, Permutation};
 use crate::error::{Error, Result};
-use crate::names::{check_scheme, name_set};
+use crate::names::name_set;
+use crate::random::{unit, Permutation};
 use crate::scenario::{NumberKey, Scenario};
 
 /// A closed range `[lo, hi]` (`lo <= hi`, both finite).
@@ -85,8 +86,9 @@ name_set!(Sampling, "sampling", {
 pub struct SweepSpec {
     /// The scenario every run starts from.
     pub scenario: Scenario,
-    /// The schemes run on every draw, in order.
-    pub schemes: Vec<String>,
+    /// The schemes run on every draw, in order (serialised as their names).
+    #[serde(with = "crate::names::schemes_text")]
+    pub schemes: Vec<SchemeName>,
     /// Number of runs (draws).
     pub runs: usize,
     /// Seed of the draws.
@@ -135,7 +137,7 @@ impl SweepSpec {
     /// drawn yet.
     pub fn new(scenario: Scenario, runs: usize) -> Self {
         SweepSpec {
-            schemes: vec![scenario.controller.scheme.clone()],
+            schemes: vec![scenario.controller.scheme],
             scenario,
             runs,
             seed: 0,
@@ -173,9 +175,6 @@ impl SweepSpec {
     pub(crate) fn prepare(&self) -> Result<Prepared<'_>> {
         if self.schemes.is_empty() {
             return Err(Error::key("schemes", "must not be empty"));
-        }
-        for s in &self.schemes {
-            check_scheme(s)?;
         }
         self.scenario.validate()?;
         let slope = self.slope_deg.map(|r| r.checked("slope_deg")).transpose()?;
@@ -558,10 +557,6 @@ mod tests {
         let cases: &[(Edit, &str)] = &[
             (|s| s.schemes.clear(), "schemes: must not be empty"),
             (
-                |s| s.schemes = vec!["pid".into()],
-                "controller.scheme: unknown scheme `pid`",
-            ),
-            (
                 |s| s.slope_deg = Some(Range::new(10.0, 5.0)),
                 "slope_deg: must be (lo, hi)",
             ),
@@ -625,5 +620,15 @@ mod tests {
             assert!(!e.contains('\n'));
         }
         spec().validate().unwrap();
+        // A shipped spec names its schemes as text, read at the edge.
+        let mut json = serde_json::to_value(spec()).unwrap();
+        json["schemes"] = serde_json::json!(["pid"]);
+        let e = serde_json::from_value::<SweepSpec>(json)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("controller.scheme: unknown scheme `pid`"),
+            "{e}"
+        );
     }
 }

@@ -1,24 +1,30 @@
-//! A sweep in a few numbers per scheme: how many runs end inside the
-//! ±2-pulse band, the median and 95th percentile of SSE and RMSE, and the
+//! A sweep in a few numbers per scheme: how many runs end with a true
+//! error within a band (the CLI: 2 pulses), the median and 95th percentile of SSE and RMSE, and the
 //! worst run.
 
 use serde::{Deserialize, Serialize};
+use sph_core::SchemeName;
 
 use super::table::SweepTable;
 
 /// The summary of one scheme over a sweep's runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SchemeSummary {
-    /// Scheme name.
-    pub scheme: String,
+    /// The scheme (serialised as its name).
+    #[serde(with = "crate::names::scheme_text")]
+    pub scheme: SchemeName,
     /// Runs.
     pub runs: usize,
     /// Runs that failed (no metrics).
     pub failed: usize,
-    /// Runs whose final error `sse_mm` is within the band.
-    pub in_band: usize,
-    /// `in_band / runs` (a failed run is not in the band; NaN without runs).
-    pub in_band_fraction: f64,
+    /// Runs whose true final error `sse_mm` is within `band_mm` (the CLI:
+    /// 2 pulses of travel); JSON key `in_band`.
+    #[serde(rename = "in_band")]
+    pub sse_within_band: usize,
+    /// `sse_within_band / runs` (a failed run is not within; NaN without
+    /// runs); JSON key `in_band_fraction`.
+    #[serde(rename = "in_band_fraction")]
+    pub sse_within_band_fraction: f64,
     /// Median SSE over the runs that did not fail, mm (NaN if none).
     pub sse_median_mm: f64,
     /// 95th percentile of SSE, mm.
@@ -54,8 +60,8 @@ impl SweepTable {
         self.metrics
             .iter()
             .map(|m| {
-                let sse = self.metric(&m.scheme, "sse_mm").unwrap_or_default();
-                let rmse = self.metric(&m.scheme, "rmse_mm").unwrap_or_default();
+                let sse = self.metric(m.scheme, "sse_mm").unwrap_or_default();
+                let rmse = self.metric(m.scheme, "rmse_mm").unwrap_or_default();
                 let ok = |v: &[f64]| {
                     let mut x: Vec<f64> = v.iter().copied().filter(|x| !x.is_nan()).collect();
                     x.sort_by(f64::total_cmp);
@@ -67,17 +73,17 @@ impl SweepTable {
                     .enumerate()
                     .filter(|(_, x)| !x.is_nan())
                     .max_by(|a, b| a.1.total_cmp(b.1));
-                let in_band = sse.iter().filter(|x| **x <= band_mm).count();
+                let within = sse.iter().filter(|x| **x <= band_mm).count();
                 SchemeSummary {
-                    scheme: m.scheme.clone(),
+                    scheme: m.scheme,
                     runs: self.runs,
                     failed: self
                         .failures
                         .iter()
                         .filter(|f| f.scheme == m.scheme)
                         .count(),
-                    in_band,
-                    in_band_fraction: in_band as f64 / self.runs as f64,
+                    sse_within_band: within,
+                    sse_within_band_fraction: within as f64 / self.runs as f64,
                     sse_median_mm: quantile(&s, 0.5),
                     sse_p95_mm: quantile(&s, 0.95),
                     rmse_median_mm: quantile(&r, 0.5),

@@ -3,9 +3,11 @@
 //! Chunks of one sweep concatenate, in run order, into the whole.
 
 use serde::{Deserialize, Serialize};
+use sph_core::SchemeName;
 
 use crate::error::{Error, Result};
 use crate::metrics::Metrics;
+use crate::names::Run;
 
 /// One parameter of every run: `width` values per run (1, or 4 for the
 /// per-motor quantities, wheels FL, FR, BL, BR), runs after one another.
@@ -26,8 +28,9 @@ pub struct Column {
 /// The numeric metrics of one scheme over the runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SchemeColumns {
-    /// Scheme name.
-    pub scheme: String,
+    /// The scheme (serialised as its name).
+    #[serde(with = "crate::names::scheme_text")]
+    pub scheme: SchemeName,
     /// The friction compensator's in-band rule it ran with (as in
     /// [`Metrics::friction`]).
     pub friction: String,
@@ -41,8 +44,9 @@ pub struct SchemeColumns {
 pub struct Failure {
     /// Run index (in the whole sweep).
     pub run: usize,
-    /// The scheme that failed on it.
-    pub scheme: String,
+    /// The scheme that failed on it (serialised as its name).
+    #[serde(with = "crate::names::scheme_text")]
+    pub scheme: SchemeName,
     /// The reason, one line.
     pub reason: String,
 }
@@ -71,18 +75,18 @@ impl SweepTable {
     }
 
     /// The metric columns of `scheme`.
-    pub fn scheme(&self, scheme: &str) -> Option<&SchemeColumns> {
+    pub fn scheme(&self, scheme: SchemeName) -> Option<&SchemeColumns> {
         self.metrics.iter().find(|m| m.scheme == scheme)
     }
 
     /// The metric `name` (one of [`Metrics::NUMERIC`]) of `scheme`, per run.
-    pub fn metric(&self, scheme: &str, name: &str) -> Option<&[f64]> {
+    pub fn metric(&self, scheme: SchemeName, name: &str) -> Option<&[f64]> {
         let j = Metrics::NUMERIC.iter().position(|m| *m == name)?;
         self.scheme(scheme).map(|s| s.columns[j].as_slice())
     }
 
     /// The failure of (`run`, `scheme`), if it failed.
-    pub fn failure(&self, run: usize, scheme: &str) -> Option<&Failure> {
+    pub fn failure(&self, run: usize, scheme: SchemeName) -> Option<&Failure> {
         self.failures
             .iter()
             .find(|f| f.run == run && f.scheme == scheme)
@@ -90,7 +94,7 @@ impl SweepTable {
 
     /// The metrics of run `run` (index in the whole sweep) under `scheme`,
     /// as [`crate::simulate`] reported them, or `None` if that run failed.
-    pub fn run_metrics(&self, run: usize, scheme: &str) -> Option<Metrics> {
+    pub fn run_metrics(&self, run: usize, scheme: SchemeName) -> Option<Metrics> {
         let k = run.checked_sub(self.first_run).filter(|k| *k < self.runs)?;
         let s = self.scheme(scheme)?;
         if self.failure(run, scheme).is_some() {
@@ -101,7 +105,7 @@ impl SweepTable {
             *x = c[k];
         }
         Some(Metrics::from_numeric(
-            scheme,
+            Run::Scheme(scheme),
             &self.scenario,
             &s.friction,
             v,
@@ -124,9 +128,8 @@ impl SweepTable {
                 .map(|c| (c.name.clone(), c.width))
                 .collect()
         };
-        let schemes = |t: &SweepTable| -> Vec<String> {
-            t.metrics.iter().map(|m| m.scheme.clone()).collect()
-        };
+        let schemes =
+            |t: &SweepTable| -> Vec<SchemeName> { t.metrics.iter().map(|m| m.scheme).collect() };
         if names(self) != names(&next) || schemes(self) != schemes(&next) {
             return Err(mismatch("other parameters or schemes"));
         }

@@ -7,7 +7,7 @@ use sph_sim::{Result, Scenario};
 
 /// The four-motor Mecanum robot on a slope, controlled by sph-core's schemes.
 ///
-/// Without a command: `sph-sim compare paper` — the earlier scheme (sp-pid)
+/// Without a command: `sph-sim compare paper` — sp-pid
 /// and SP-H on the paper's 15° ramp, beside the paper's figures, logged to
 /// paper.mcap.
 #[derive(Parser)]

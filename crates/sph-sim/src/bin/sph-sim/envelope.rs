@@ -9,12 +9,12 @@ use sph_sim::envelope::{
     Envelope, EnvelopeSpec, BAND_ENCODER_PULSES, BAND_TRUE_PULSES, BAND_WHEEL_PULSES,
 };
 use sph_sim::sweep::available_threads;
-use sph_sim::Result;
+use sph_sim::{Result, SchemeName};
 
 use crate::args::EnvelopeArgs;
-use crate::{json_out, progress};
+use crate::{json_out, progress, schemes_or_default};
 
-/// `--json`: the cells, each with the keys first.
+/// `--json`: the cells, the envelope's own keys first.
 #[derive(Serialize)]
 struct Cells<'a> {
     cells: Vec<Cell<'a>>,
@@ -68,7 +68,7 @@ fn replay_line(
     spec: &EnvelopeSpec,
     heading_deg: f64,
     run: usize,
-    scheme: &str,
+    scheme: SchemeName,
 ) -> Result<String> {
     let mut w = vec![
         "sph-sim".to_string(),
@@ -84,7 +84,7 @@ fn replay_line(
         w.push(shell_word(s));
     }
     w.push("--scheme".into());
-    w.push(shell_word(scheme));
+    w.push(shell_word(scheme.as_str()));
     for k in spec.replay_keys(heading_deg, run)? {
         w.push("--set".into());
         w.push(shell_word(&k));
@@ -97,7 +97,7 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
     let mut spec = EnvelopeSpec::new(base, a.runs);
     spec.seed = a.seed;
     if !a.schemes.is_empty() {
-        spec.schemes = a.schemes.clone();
+        spec.schemes = schemes_or_default(&a.schemes)?;
     }
     spec.validate()?;
     let total = spec.runs * spec.headings_deg.len();
@@ -153,11 +153,11 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
             o,
             "{:>7}° {:8} {:16} {:>6} {:>8.2}% {:>8.2}% {:>10.2} {:>12.2} {:>10.2} {:>10.2}",
             c.ascent_heading_deg,
-            c.scheme,
+            c.scheme.as_str(),
             c.friction,
             c.runs,
-            100.0 * c.in_band_fraction,
-            100.0 * c.in_band_chassis,
+            100.0 * c.band_criterion_fraction,
+            100.0 * c.chassis_criterion_fraction,
             c.worst_wheel_encoder_sse_pulses,
             c.worst_encoder_sse_mm,
             c.worst_sse_mm,
@@ -183,7 +183,11 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
                     w.wheel_encoder_sse_pulses,
                     w.encoder_sse_mm,
                     w.sse_mm,
-                    if w.in_band { "" } else { ", outside" }
+                    if w.meets_band_criterion {
+                        ""
+                    } else {
+                        ", outside"
+                    }
                 ),
             };
             let _ = writeln!(
@@ -192,7 +196,7 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
                 c.ascent_heading_deg,
                 c.scheme,
                 w.run,
-                replay_line(&a, &spec, c.ascent_heading_deg, w.run, &c.scheme)?
+                replay_line(&a, &spec, c.ascent_heading_deg, w.run, c.scheme)?
             );
         }
     }
@@ -209,22 +213,22 @@ fn json(o: &mut String, a: &EnvelopeArgs, spec: &EnvelopeSpec, e: &Envelope) -> 
                 encoder_sse_mm: w.encoder_sse_mm,
                 sse_mm: w.sse_mm,
                 rmse_mm: w.rmse_mm,
-                in_band: w.in_band,
+                in_band: w.meets_band_criterion,
                 wheel_encoder_sse_pulses: w.wheel_encoder_sse_pulses,
-                in_band_chassis: w.in_band_chassis,
+                in_band_chassis: w.meets_chassis_criterion,
                 failure: w.failure.as_deref(),
-                replay: replay_line(a, spec, c.ascent_heading_deg, w.run, &c.scheme)?,
+                replay: replay_line(a, spec, c.ascent_heading_deg, w.run, c.scheme)?,
             });
         }
         cells.push(Cell {
             ascent_heading_deg: c.ascent_heading_deg,
-            scheme: &c.scheme,
+            scheme: c.scheme.as_str(),
             runs: c.runs,
-            in_band_fraction: c.in_band_fraction,
+            in_band_fraction: c.band_criterion_fraction,
             worst_encoder_sse_mm: c.worst_encoder_sse_mm,
             worst_sse_mm: c.worst_sse_mm,
             median_rmse_mm: c.median_rmse_mm,
-            in_band_chassis: c.in_band_chassis,
+            in_band_chassis: c.chassis_criterion_fraction,
             worst_wheel_encoder_sse_pulses: c.worst_wheel_encoder_sse_pulses,
             friction: &c.friction,
             failed: c.failed,

@@ -28,9 +28,10 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use sph_sim::names::scheme_names;
+use sph_sim::names::parse_scheme;
 use sph_sim::{
-    Error, InBandChoice, Metrics, Result, RunResult, Scenario, BUILTIN_NAMES, DEFAULT_COMPARE,
+    Error, InBandChoice, Metrics, Result, Run, RunResult, Scenario, SchemeName, BUILTIN_NAMES,
+    DEFAULT_COMPARE,
 };
 
 use args::{Cli, Command, CompareArgs, DefaultArgs, RunArgs, Source};
@@ -98,7 +99,7 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
         }
         Some(Command::Export(a)) => export::export(o, a),
         Some(Command::Schemes) => {
-            for n in scheme_names() {
+            for n in SchemeName::NAMES {
                 let _ = writeln!(o, "{n}");
             }
             Ok(())
@@ -129,7 +130,13 @@ pub(crate) fn json_out(o: &mut String, v: &impl serde::Serialize) -> Result<()> 
 
 fn run(o: &mut String, a: RunArgs) -> Result<()> {
     let s = a.source.load()?;
-    let r = sph_sim::run(&s, a.scheme.as_deref(), a.out.as_deref())?;
+    // `--scheme open-loop` names the open-loop scenario's own run.
+    let scheme = match a.scheme.as_deref().map(str::parse::<Run>).transpose()? {
+        Some(Run::OpenLoop) if s.excitation.enabled => None,
+        Some(Run::OpenLoop) => Some(parse_scheme(sph_sim::OPEN_LOOP)?),
+        asked => asked.and_then(Run::scheme),
+    };
+    let r = sph_sim::run(&s, scheme, a.out.as_deref())?;
     if a.json {
         return json_out(o, &r.metrics);
     }
@@ -171,12 +178,12 @@ fn run(o: &mut String, a: RunArgs) -> Result<()> {
     Ok(())
 }
 
-/// The schemes asked for, or `DEFAULT_COMPARE`.
-pub(crate) fn schemes_or_default(v: &[String]) -> Vec<String> {
+/// The schemes asked for (their names read here), or `DEFAULT_COMPARE`.
+pub(crate) fn schemes_or_default(v: &[String]) -> Result<Vec<SchemeName>> {
     if v.is_empty() {
-        DEFAULT_COMPARE.iter().map(|s| s.to_string()).collect()
+        Ok(DEFAULT_COMPARE.to_vec())
     } else {
-        v.to_vec()
+        v.iter().map(|n| parse_scheme(n)).collect()
     }
 }
 
@@ -195,14 +202,14 @@ pub(crate) fn progress(total: usize) -> Option<ProgressBar> {
 
 /// Runs each (scenario, scheme) job in turn, with a progress bar for a
 /// person watching.
-pub(crate) fn simulate_each(jobs: Vec<(Scenario, String)>) -> Result<Vec<RunResult>> {
+pub(crate) fn simulate_each(jobs: Vec<(Scenario, SchemeName)>) -> Result<Vec<RunResult>> {
     let pb = progress(jobs.len());
     let mut runs = Vec::with_capacity(jobs.len());
     for (sc, scheme) in &jobs {
         if let Some(pb) = &pb {
-            pb.set_message(scheme.clone());
+            pb.set_message(scheme.as_str());
         }
-        runs.push(sph_sim::simulate(sc, Some(scheme))?);
+        runs.push(sph_sim::simulate(sc, Some(*scheme))?);
         if let Some(pb) = &pb {
             pb.inc(1);
         }
@@ -225,34 +232,31 @@ pub(crate) fn log_path(no_log: bool, out: Option<PathBuf>, s: &Scenario) -> Opti
 
 /// One row of `compare`: a scheme and the in-band rule it runs with
 /// (`None`: the scenario's `friction.in_band`).
-type CompareRow = (&'static str, Option<InBandChoice>);
+type CompareRow = (SchemeName, Option<InBandChoice>);
 
 /// The headline of `compare` without `--schemes` (on a scenario whose
-/// `friction.in_band` is left at `auto`): the earlier scheme as the paper
+/// `friction.in_band` is left at `auto`): sp-pid as the paper
 /// ran it (zero in the band), SP-H with sph's default rule
 /// (hold-load-pulse), with the same rule without its pulses (hold-load) and
 /// with eq. 38 as printed (hold-last). A list, so a new rule is one more row.
 pub(crate) const HEADLINE_ROWS: [CompareRow; 4] = [
-    ("sp-pid", Some(InBandChoice::Zero)),
-    ("sp-h", Some(InBandChoice::HoldLoadPulse)),
-    ("sp-h", Some(InBandChoice::HoldLoad)),
-    ("sp-h", Some(InBandChoice::HoldLast)),
+    (SchemeName::SpPid, Some(InBandChoice::Zero)),
+    (SchemeName::SpH, Some(InBandChoice::HoldLoadPulse)),
+    (SchemeName::SpH, Some(InBandChoice::HoldLoad)),
+    (SchemeName::SpH, Some(InBandChoice::HoldLast)),
 ];
 
 /// The rows `compare` runs: the schemes asked for under the scenario's rule,
 /// or [`HEADLINE_ROWS`] (with a compensator and `friction.in_band = auto`),
 /// or `DEFAULT_COMPARE`.
-fn compare_rows(s: &Scenario, asked: &[String]) -> Vec<(String, Option<InBandChoice>)> {
+fn compare_rows(s: &Scenario, asked: &[String]) -> Result<Vec<CompareRow>> {
     if asked.is_empty() && s.friction.enabled && s.friction.in_band == InBandChoice::Auto {
-        return HEADLINE_ROWS
-            .iter()
-            .map(|(n, r)| (n.to_string(), *r))
-            .collect();
+        return Ok(HEADLINE_ROWS.to_vec());
     }
-    schemes_or_default(asked)
+    Ok(schemes_or_default(asked)?
         .into_iter()
         .map(|n| (n, None))
-        .collect()
+        .collect())
 }
 
 fn compare(o: &mut String, a: CompareArgs) -> Result<()> {
@@ -260,7 +264,7 @@ fn compare(o: &mut String, a: CompareArgs) -> Result<()> {
     if let Some(t) = a.tuning {
         return tuned::compare_tuned(o, &s, &a, t);
     }
-    let jobs = compare_rows(&s, &a.schemes)
+    let jobs = compare_rows(&s, &a.schemes)?
         .into_iter()
         .map(|(name, rule)| {
             let mut sc = s.clone();
@@ -293,7 +297,10 @@ fn compare(o: &mut String, a: CompareArgs) -> Result<()> {
     print_header(o, &s);
     let refs: Vec<&RunResult> = runs.iter().collect();
     print_table(o, &s, &refs);
-    if runs.iter().any(|r| r.metrics.scheme == "sp-pid") {
+    if runs
+        .iter()
+        .any(|r| r.metrics.scheme == Run::Scheme(SchemeName::SpPid))
+    {
         print_rest_window(o, &s)?;
     }
     if let Some(p) = &out {

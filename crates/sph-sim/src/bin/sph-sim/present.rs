@@ -61,7 +61,7 @@ pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
                 .map_or("-".to_string(), |x| format!("{x:.1}")),
         );
         if paper {
-            match paper_figure(&m.scheme) {
+            match m.scheme.scheme().and_then(paper_figure) {
                 Some(f) => {
                     let _ = write!(o, " │ {:>9.2} {:>10.2}", f.sse_mm, f.rmse_mm);
                 }
@@ -88,7 +88,7 @@ fn free(p: &Option<String>, v: Option<f64>) -> String {
     }
 }
 
-/// The earlier scheme's rest-state window on `s`
+/// sp-pid's rest-state window on `s`
 /// ([`Scenario::rest_window`]), one line.
 pub(crate) fn print_rest_window(o: &mut String, s: &Scenario) -> sph_sim::Result<()> {
     match s.rest_window()? {

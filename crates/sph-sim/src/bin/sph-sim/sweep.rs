@@ -8,7 +8,7 @@ use std::io::Write as _;
 use std::path::Path;
 
 use sph_sim::sweep::{available_threads, grid, Range, Sampling, SweepSpec, SweepTable, Vary};
-use sph_sim::{Error, Metrics, Result};
+use sph_sim::{Error, Metrics, Result, SchemeName};
 
 use crate::args::{Source, SweepArgs};
 use crate::{json_out, progress, schemes_or_default};
@@ -41,7 +41,7 @@ struct GridRow<'a> {
 
 fn grid_form(o: &mut String, a: &SweepArgs, key: &str) -> Result<()> {
     let base = a.source.load()?;
-    let schemes = schemes_or_default(&a.schemes);
+    let schemes = schemes_or_default(&a.schemes)?;
     let pb = progress(schemes.len() * a.values.len());
     let tick = |done: usize| {
         if let Some(pb) = &pb {
@@ -135,7 +135,7 @@ enum Row {
     },
     Failed {
         run: usize,
-        scheme: String,
+        scheme: &'static str,
         parameters: serde_json::Map<String, serde_json::Value>,
         error: String,
     },
@@ -175,7 +175,7 @@ fn rows(spec: &SweepSpec, t: &SweepTable) -> Vec<Row> {
         let run = t.first_run + k;
         for s in &spec.schemes {
             let parameters = drawn(spec, t, k);
-            out.push(match t.run_metrics(run, s) {
+            out.push(match t.run_metrics(run, *s) {
                 Some(metrics) => Row::Ran {
                     run,
                     parameters,
@@ -183,10 +183,10 @@ fn rows(spec: &SweepSpec, t: &SweepTable) -> Vec<Row> {
                 },
                 None => Row::Failed {
                     run,
-                    scheme: s.clone(),
+                    scheme: s.as_str(),
                     parameters,
                     error: t
-                        .failure(run, s)
+                        .failure(run, *s)
                         .map_or_else(String::new, |f| f.reason.clone()),
                 },
             });
@@ -276,16 +276,16 @@ fn write_rows(path: &Path, spec: &SweepSpec, t: &SweepTable) -> Result<()> {
             for k in 0..t.runs {
                 let run = t.first_run + k;
                 for s in &spec.schemes {
-                    let mut f = vec![run.to_string(), csv_field(s)];
+                    let mut f = vec![run.to_string(), csv_field(s.as_str())];
                     for c in &drawn_cols {
                         for i in 0..c.width {
                             f.push(number(c.values[c.width * k + i]));
                         }
                     }
-                    let sc = t.scheme(s);
+                    let sc = t.scheme(*s);
                     f.push(csv_field(&t.scenario));
                     f.push(sc.map_or_else(String::new, |m| m.friction.clone()));
-                    let failed = t.failure(run, s);
+                    let failed = t.failure(run, *s);
                     for j in 0..Metrics::NUMERIC.len() {
                         let x = sc.map_or(f64::NAN, |m| m.columns[j][k]);
                         f.push(number(x));
@@ -320,7 +320,7 @@ fn shell_word(s: &str) -> String {
 }
 
 /// The `sph-sim run ... --set` line that replays run `run` of `scheme`.
-fn replay_line(src: &Source, spec: &SweepSpec, run: usize, scheme: &str) -> Result<String> {
+fn replay_line(src: &Source, spec: &SweepSpec, run: usize, scheme: SchemeName) -> Result<String> {
     let s = spec.scenario(run)?;
     let keys = sph_sim::scenario::keys(&s)?;
     let mut words = vec![
@@ -337,7 +337,7 @@ fn replay_line(src: &Source, spec: &SweepSpec, run: usize, scheme: &str) -> Resu
         words.push(shell_word(a));
     }
     words.push("--scheme".to_string());
-    words.push(shell_word(scheme));
+    words.push(shell_word(scheme.as_str()));
     let mut done: Vec<&str> = Vec::new();
     for v in &spec.vary {
         let key = v.key.split('[').next().unwrap_or_default();
@@ -356,7 +356,7 @@ fn replay_line(src: &Source, spec: &SweepSpec, run: usize, scheme: &str) -> Resu
 fn random_form(o: &mut String, a: &SweepArgs, runs: usize) -> Result<()> {
     let base = a.source.load()?;
     let mut spec = SweepSpec::new(base, runs);
-    spec.schemes = schemes_or_default(&a.schemes);
+    spec.schemes = schemes_or_default(&a.schemes)?;
     spec.seed = a.seed;
     spec.sampling = a.sampling.parse::<Sampling>()?;
     spec.vary = a
@@ -426,16 +426,16 @@ fn random_form(o: &mut String, a: &SweepArgs, runs: usize) -> Result<()> {
     for s in &summary {
         // Runs whose every wheel ends within ±2 of its encoder's pulses.
         let wheels = t
-            .metric(&s.scheme, "wheel_encoder_sse_pulses")
+            .metric(s.scheme, "wheel_encoder_sse_pulses")
             .unwrap_or_default();
         let wheels = wheels.iter().filter(|e| **e <= 2.0).count() as f64 / s.runs.max(1) as f64;
         let _ = writeln!(
             o,
             "{:8} {:>6} {:>6} {:>9.1}% {:>9.1}% {:>9.2} {:>9.2} {:>10.2} {:>10.2} {:>9.2} {:>6}",
-            s.scheme,
+            s.scheme.as_str(),
             s.runs,
             s.failed,
-            100.0 * s.in_band_fraction,
+            100.0 * s.sse_within_band_fraction,
             100.0 * wheels,
             s.sse_median_mm,
             s.sse_p95_mm,
@@ -453,7 +453,7 @@ fn random_form(o: &mut String, a: &SweepArgs, runs: usize) -> Result<()> {
     );
     for s in &summary {
         if let Some(run) = s.worst_run {
-            let _ = writeln!(o, "  {}", replay_line(&a.source, &spec, run, &s.scheme)?);
+            let _ = writeln!(o, "  {}", replay_line(&a.source, &spec, run, s.scheme)?);
         }
     }
     for f in t.failures.iter().take(5) {

@@ -117,14 +117,14 @@ pub(crate) fn compare_tuned(
                 Some(v)
             }
             ("sp-h", _) => Some(sc.model.lambda_s),
-            ("dsmc-is", _) => match sc.motor_scheme("dsmc-is")? {
+            ("dsmc-is", _) => match sc.motor_scheme(sph_sim::SchemeName::DsmcIs)? {
                 sph_core::AnyScheme::DsmcIs(m) => Some(m.config().compensator.kd),
                 _ => None,
             },
             _ => None,
         };
         used.push(run_value);
-        jobs.push((sc, d.scheme.clone()));
+        jobs.push((sc, sph_sim::names::parse_scheme(&d.scheme)?));
     }
     let runs = simulate_each(jobs)?;
     let out = log_path(a.no_log, a.out.clone(), s);
