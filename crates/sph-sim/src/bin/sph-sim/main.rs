@@ -16,7 +16,7 @@ mod args;
 mod envelope;
 mod export;
 mod identify;
-mod paper;
+mod linear_figures;
 mod present;
 mod sweep;
 mod tuned;
@@ -94,7 +94,7 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
         Some(Command::Envelope(a)) => envelope::envelope(o, a),
         Some(Command::Identify(a)) => identify::identify(o, a),
         Some(Command::Paper(a)) => {
-            o.push_str(&paper::paper(&a)?);
+            o.push_str(&linear_figures::paper(&a)?);
             Ok(())
         }
         Some(Command::Export(a)) => export::export(o, a),
