@@ -343,9 +343,7 @@ pub fn compute(scenario: &Scenario, scheme: Run, series: &Series) -> Result<Metr
         let s = fx.hypot(fy) / (scenario.total_mass_kg() * GRAVITY_M_S2);
         // A scheme without a disturbance estimate (SP) has no slope
         // estimate either: null, not a flat 0°.
-        let estimates = scheme
-            .scheme()
-            .is_none_or(|n| n.has_disturbance_estimate());
+        let estimates = scheme.scheme().is_none_or(|n| n.has_disturbance_estimate());
         if s <= 1.0 && estimates {
             m.slope_estimate_deg = Some(s.asin().to_degrees());
         }

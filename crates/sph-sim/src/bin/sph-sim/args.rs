@@ -81,7 +81,8 @@ pub(crate) enum Command {
     /// The paper's linear figures (Section 6): the Fig. 5/6 tables (nominal
     /// linear loop, step / ramp input disturbance, all six schemes) and the
     /// Fig. 7 robustness margins (J = 4·J0).
-    Paper(PaperArgs),
+    #[command(name = "paper")]
+    LinearFigures(LinearFiguresArgs),
     /// Write the scenario's SP-H and drive as coefficients for a target:
     /// Rust consts (`--rust`) or a C `sph_sph_coeffs_t` initialiser (`--c`),
     /// built there with no f64, division or libm.
@@ -107,7 +108,7 @@ pub(crate) struct ExportArgs {
 
 /// `sph-sim paper <fig5|fig6|fig7>`.
 #[derive(Args)]
-pub(crate) struct PaperArgs {
+pub(crate) struct LinearFiguresArgs {
     /// fig5 (step disturbance), fig6 (ramp disturbance), fig7 (margins) or
     /// summary (the README's comparison tables and rankings, Markdown).
     #[arg(value_enum)]

@@ -6,7 +6,7 @@ use sph_sim::linear::LinearConfig;
 use sph_sim::robustness::{comparison_summary, tuned_fig7, tuned_runs, Tuning};
 use sph_sim::{log, Error, Result};
 
-use crate::args::{Figure, PaperArgs, TuningArg};
+use crate::args::{Figure, LinearFiguresArgs, TuningArg};
 use crate::present::{tuned_linear_table, tuned_margins_table};
 use crate::pretty_json;
 
@@ -17,7 +17,7 @@ use crate::pretty_json;
 /// with `free_parameter`, `free_value` and `min_margin`), ending in a
 /// newline. For Fig. 5/6, `out` also writes the curves as MCAP; Fig. 7 has
 /// no time series, so `out` is refused there.
-pub(crate) fn paper(a: &PaperArgs) -> Result<String> {
+pub(crate) fn linear_figures(a: &LinearFiguresArgs) -> Result<String> {
     let core = |e: sph_core::Error| Error::Core {
         context: "paper".to_string(),
         source: e,

@@ -93,8 +93,8 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
         Some(Command::Sweep(a)) => sweep::sweep(o, a),
         Some(Command::Envelope(a)) => envelope::envelope(o, a),
         Some(Command::Identify(a)) => identify::identify(o, a),
-        Some(Command::Paper(a)) => {
-            o.push_str(&linear_figures::paper(&a)?);
+        Some(Command::LinearFigures(a)) => {
+            o.push_str(&linear_figures::linear_figures(&a)?);
             Ok(())
         }
         Some(Command::Export(a)) => export::export(o, a),
