@@ -4,6 +4,7 @@
 //! cannot silently leave a panel empty).
 
 use serde_json::Value;
+use sph_sim::SchemeName;
 use sph_sim::{compare, read_log, Scenario};
 use sph_tests::{read_repo, scratch_dir};
 
@@ -18,7 +19,7 @@ fn every_panel_of_the_fig9_layout_finds_its_topic_and_field() {
     let s = Scenario::paper()
         .with_assignments(&["trajectory.distance_m=0.1", "trajectory.hold_s=0.5"])
         .unwrap();
-    compare(&s, &["sp-pid", "sp-h"], Some(&path)).unwrap();
+    compare(&s, &[SchemeName::SpPid, SchemeName::SpH], Some(&path)).unwrap();
     let log = read_log(&path).unwrap();
     let channel = |topic: &str| {
         log.runs

@@ -118,7 +118,7 @@ fn identify_scenario_log_recovers_the_robot_and_its_config_tunes_sp_h() {
     let kp = mean("b") * mean("b") / (4.0 * mean("a"));
     assert!((cfg.gains.kp - kp).abs() < 1e-12 * kp);
     // ... and SP-H on the paper's ramp ends inside the ±2-pulse band.
-    let r = sph_sim::simulate(&tuned, Some("sp-h")).unwrap();
+    let r = sph_sim::simulate(&tuned, Some(sph_sim::SchemeName::SpH)).unwrap();
     assert!(r.metrics.sse_mm <= BAND_MM, "SSE {} mm", r.metrics.sse_mm);
     assert!(
         r.metrics.hold_band_mm <= BAND_MM,

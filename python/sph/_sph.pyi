@@ -332,7 +332,7 @@ class SPH(Controller):
 
 @final
 class SPPID(Controller):
-    """The earlier scheme: PID + prefilter + SP + back-calculation antiwindup."""
+    """sp-pid: PID + prefilter + SP + back-calculation antiwindup."""
 
     def __new__(
         cls,

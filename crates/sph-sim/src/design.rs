@@ -8,7 +8,7 @@ use sph_design::tune::{identify_motors, Identified, MotorRecord, NamedIdentifica
 
 use crate::error::{Error, Result};
 use crate::log::{Log, LoggedRun};
-use crate::names::{OPEN_LOOP, WHEEL_NAMES};
+use crate::names::{Run, WHEEL_NAMES};
 use crate::series::Series;
 use crate::Scenario;
 
@@ -28,7 +28,7 @@ impl From<TuneError> for Error {
 /// `InBand::default()`, the C API's presets): set the rule to export
 /// another.
 pub fn export_design(s: &Scenario) -> Result<ExportDesign> {
-    let drive = s.motor_drive("sp-h")?;
+    let drive = s.motor_drive(sph_core::SchemeName::SpH)?;
     Ok(ExportDesign {
         smith: s.smith_config()?,
         friction: drive.friction().map(|f| f.params()),
@@ -59,7 +59,7 @@ pub fn identify_series(series: &Series, pulse_rad: f64) -> Result<Vec<NamedIdent
 pub fn identify_run(run: &LoggedRun) -> Result<Identified> {
     let pulse_rad = run.scenario.encoder()?.rad_per_count();
     let motors = identify_series(&run.series()?, pulse_rad)?;
-    Ok(Identified::new(run.scheme.clone(), pulse_rad, motors))
+    Ok(Identified::new(run.scheme.to_string(), pulse_rad, motors))
 }
 
 /// Identifies the run `scheme` of `log` (default: its only run; with
@@ -71,7 +71,7 @@ pub fn identify_log(log: &Log, scheme: Option<&str>) -> Result<Identified> {
         reason,
     };
     let run = match scheme {
-        Some(s) => log.run(s).ok_or_else(|| {
+        Some(s) => s.parse().ok().and_then(|r| log.run(r)).ok_or_else(|| {
             fail(format!(
                 "no run `{s}` in the log (runs: {})",
                 names.join(", ")
@@ -80,7 +80,7 @@ pub fn identify_log(log: &Log, scheme: Option<&str>) -> Result<Identified> {
         None => match log.runs.as_slice() {
             [] => return Err(fail("the log holds no run".to_string())),
             [only] => only,
-            _ => log.run(OPEN_LOOP).ok_or_else(|| {
+            _ => log.run(Run::OpenLoop).ok_or_else(|| {
                 fail(format!(
                     "the log holds several runs ({}): choose one with --run",
                     names.join(", ")

@@ -16,6 +16,7 @@
 //! assert!(line.starts_with("sph-sim run paper --scheme sp-h --set terrain.slope_deg="));
 //! ```
 
+use sph_core::SchemeName;
 use std::path::PathBuf;
 
 use crate::error::Result;
@@ -63,7 +64,7 @@ impl RunSource {
     /// --scheme SCHEME [--set ASSIGNMENT]...`: the source, then `scheme`,
     /// then `assignments` (`KEY=VALUE`, e.g. from [`sweep_assignments`]),
     /// every word quoted as [`shell_word`] does.
-    pub fn line(&self, scheme: &str, assignments: &[String]) -> String {
+    pub fn line(&self, scheme: SchemeName, assignments: &[String]) -> String {
         let mut w = vec![
             "sph-sim".to_string(),
             "run".to_string(),
@@ -78,7 +79,7 @@ impl RunSource {
             w.push(shell_word(s));
         }
         w.push("--scheme".into());
-        w.push(shell_word(scheme));
+        w.push(shell_word(scheme.as_str()));
         for a in assignments {
             w.push("--set".into());
             w.push(shell_word(a));

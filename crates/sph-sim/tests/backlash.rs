@@ -8,7 +8,7 @@
 use std::f64::consts::FRAC_PI_2;
 
 use sph_sim::physics::{Integrator, Robot, RobotModel};
-use sph_sim::{simulate, Scenario};
+use sph_sim::{simulate, Scenario, SchemeName};
 
 /// One encoder pulse of travel, mm: (π/2 rad)·R/n.
 const PULSE_MM: f64 = FRAC_PI_2 * 38.0 / 75.0;
@@ -298,7 +298,7 @@ fn sp_h_ends_in_band_with_half_a_pulse_of_backlash() {
     let s = Scenario::paper()
         .with_assignments(&["faults.backlash_rad=0.785398"])
         .unwrap();
-    let r = simulate(&s, Some("sp-h")).unwrap();
+    let r = simulate(&s, Some(SchemeName::SpH)).unwrap();
     let m = &r.metrics;
     assert!(
         m.encoder_sse_mm <= 2.0 * PULSE_MM && m.sse_mm <= 3.0 * PULSE_MM,
@@ -350,9 +350,9 @@ fn two_motors_driving_one_diagonal_share_their_contacts_without_chatter() {
         "trajectory.heading_deg=333.5546163070785",
     ];
     let s = Scenario::paper().with_assignments(&keys).unwrap();
-    for scheme in ["sp-h", "sp-pid"] {
+    for scheme in [SchemeName::SpH, SchemeName::SpPid] {
         let r = simulate(&s, Some(scheme)).unwrap();
-        if scheme == "sp-h" {
+        if scheme == SchemeName::SpH {
             let m = &r.metrics;
             assert!(
                 m.encoder_sse_mm <= 2.0 * PULSE_MM && m.sse_mm <= 3.0 * PULSE_MM,
@@ -386,6 +386,6 @@ fn a_rotor_tipping_the_stuck_chassis_past_its_stiction_is_let_go_without_chatter
         "trajectory.heading_deg=148.40249484569696",
     ];
     let s = Scenario::paper().with_assignments(&keys).unwrap();
-    let r = simulate(&s, Some("sp-h")).unwrap();
+    let r = simulate(&s, Some(SchemeName::SpH)).unwrap();
     assert_eq!(r.mode_fallbacks, 0);
 }

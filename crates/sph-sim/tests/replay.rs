@@ -10,6 +10,7 @@ use sph_sim::envelope::{EnvelopeSpec, ONE_SWEEP_ASCENT_HEADING_DEG};
 use sph_sim::replay::{shell_word, sweep_assignments, RunSource};
 use sph_sim::sweep::{Range, SweepSpec, Vary};
 use sph_sim::Scenario;
+use sph_sim::SchemeName;
 
 /// `line` run by `sh -c`, the test's `sph-sim` first on the PATH; stdout.
 fn sh(line: &str) -> String {
@@ -69,7 +70,7 @@ fn replayed(line: &str) -> serde_json::Value {
 }
 
 /// `json`'s final and RMS errors are exactly those of `scheme` run on `s`.
-fn assert_same_run(json: &serde_json::Value, s: &Scenario, scheme: &str, line: &str) {
+fn assert_same_run(json: &serde_json::Value, s: &Scenario, scheme: SchemeName, line: &str) {
     let m = sph_sim::run(s, Some(scheme), None).unwrap().metrics;
     assert_eq!(json["sse_mm"].as_f64(), Some(m.sse_mm), "{line}");
     assert_eq!(json["rmse_mm"].as_f64(), Some(m.rmse_mm), "{line}");
@@ -121,9 +122,9 @@ fn a_sweep_runs_replay_line_run_in_a_shell_is_that_run() {
                 .unwrap(),
             s
         );
-        let line = source.line("sp-h", &keys);
+        let line = source.line(SchemeName::SpH, &keys);
         assert!(line.starts_with("sph-sim run paper --set trajectory.hold_s=0.4 --set 'description=\"a run'\\''s replay\"' --scheme sp-h --set terrain.slope_deg="), "{line}");
-        assert_same_run(&replayed(&line), &s, "sp-h", &line);
+        assert_same_run(&replayed(&line), &s, SchemeName::SpH, &line);
     }
 }
 
@@ -138,9 +139,9 @@ fn an_envelope_runs_replay_line_run_in_a_shell_is_that_run() {
     spec.distance_m = Range::new(0.05, 0.1);
     for heading in [45.0, 270.0] {
         for run in 0..spec.runs {
-            let line = source.line("sp-pid", &spec.replay_keys(heading, run).unwrap());
+            let line = source.line(SchemeName::SpPid, &spec.replay_keys(heading, run).unwrap());
             let s = spec.scenario(heading, run).unwrap();
-            assert_same_run(&replayed(&line), &s, "sp-pid", &line);
+            assert_same_run(&replayed(&line), &s, SchemeName::SpPid, &line);
         }
     }
 }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use sph_sim::design::identify_log;
-use sph_sim::{read_log, Scenario};
+use sph_sim::{read_log, Scenario, SchemeName};
 
 fn scratch_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("sph-sim-tune-{name}-{}", std::process::id()));
@@ -23,7 +23,7 @@ fn unsuitable_logs_and_bad_keys_are_errors() {
     let s = Scenario::paper()
         .with_assignments(&["trajectory.distance_m = 0.05", "trajectory.hold_s = 0.2"])
         .unwrap();
-    sph_sim::run(&s, Some("sp-h"), Some(&p)).unwrap();
+    sph_sim::run(&s, Some(SchemeName::SpH), Some(&p)).unwrap();
     let log = read_log(&p).unwrap();
     let e = identify_log(&log, None).unwrap_err();
     assert!(e.is_input_error(), "{e}");
@@ -51,7 +51,11 @@ fn unsuitable_logs_and_bad_keys_are_errors() {
         assert!(e.to_string().starts_with(want), "{text:?}: {e}");
     }
     // An open-loop scenario runs no scheme.
-    let e = sph_sim::simulate(&Scenario::builtin("identify").unwrap(), Some("sp-h")).unwrap_err();
+    let e = sph_sim::simulate(
+        &Scenario::builtin("identify").unwrap(),
+        Some(SchemeName::SpH),
+    )
+    .unwrap_err();
     assert_eq!(e.key_name(), Some("excitation.enabled"));
     // A --config file may not name a base.
     let c = dir.join("based.toml");

@@ -12,7 +12,7 @@ registry! {
         Sp => "sp",
         /// SP-H ([`SpH`](crate::SpH)).
         SpH => "sp-h",
-        /// The earlier PID scheme of ref. \[12\] ([`SpPid`](crate::SpPid)).
+        /// sp-pid, the SP + PID scheme of ref. \[12\] ([`SpPid`](crate::SpPid)).
         SpPid => "sp-pid",
         /// SP-IMPACT, ref. \[33\] ([`SpImpact`](crate::SpImpact)).
         SpImpact => "sp-impact",

@@ -152,7 +152,7 @@ pub struct LinearRun {
 
 /// Builds scheme `name` (any of [`sph_core::SCHEME_NAMES`]) for the linear
 /// comparison: [`AnyScheme::by_name`] from `controller`, except that the
-/// earlier PID scheme's command limit (8.41 V by default) is raised to
+/// command limit of sp-pid (8.41 V by default) is raised to
 /// `controller.output_limit_v`, so that no scheme saturates.
 pub fn build_scheme(
     name: &str,

@@ -48,7 +48,7 @@ pub fn envelope_in_band<'py>(
     #[pyo3(from_py_with = crate::util::arg::float::pulse_mm)] pulse_mm: f64,
     chassis: bool,
 ) -> PyResult<Bound<'py, numpy::PyArrayDyn<bool>>> {
-    use sph_sim::envelope::{chassis_in_band, wheels_in_band};
+    use sph_sim::envelope::{band_criterion, chassis_criterion};
     if !(pulse_mm.is_finite() && pulse_mm > 0.0) {
         return Err(param_err(
             "pulse_mm",
@@ -79,9 +79,9 @@ pub fn envelope_in_band<'py>(
         ));
     }
     let test = if chassis {
-        chassis_in_band
+        chassis_criterion
     } else {
-        wheels_in_band
+        band_criterion
     };
     let mut out = numpy::ndarray::ArrayD::from_elem(a.raw_dim(), false);
     for ((o, x), s) in out.iter_mut().zip(a.iter()).zip(sse.iter()) {

@@ -48,7 +48,7 @@ pub fn read_log<'py>(py: Python<'py>, path: &Bound<'py, PyAny>) -> PyResult<Boun
     let runs = PyDict::new(py);
     for r in &log.runs {
         let d = PyDict::new(py);
-        d.set_item("scheme", &r.scheme)?;
+        d.set_item("scheme", r.scheme.as_str())?;
         d.set_item(
             "scenario",
             Scenario {
@@ -58,7 +58,7 @@ pub fn read_log<'py>(py: Python<'py>, path: &Bound<'py, PyAny>) -> PyResult<Boun
         d.set_item("metrics", to_py(py, &r.stored_metrics)?)?;
         d.set_item("signals", series_dict(py, &r.series().py()?)?)?;
         d.set_item("channels", channels(&r.channels)?)?;
-        runs.set_item(&r.scheme, d)?;
+        runs.set_item(r.scheme.as_str(), d)?;
     }
     let out = PyDict::new(py);
     out.set_item("runs", runs)?;

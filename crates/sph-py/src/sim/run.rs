@@ -24,7 +24,7 @@ pub(crate) fn series_dict<'py>(py: Python<'py>, s: &Series) -> PyResult<Bound<'p
 /// A run as the raw dict `sph.SimResult` is built from.
 fn run_dict<'py>(py: Python<'py>, r: &RunResult) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("scheme", &r.metrics.scheme)?;
+    d.set_item("scheme", r.metrics.scheme.as_str())?;
     d.set_item(
         "scenario",
         Scenario {
@@ -50,18 +50,21 @@ pub fn simulate<'py>(
     scheme: Option<String>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    if let Some(name) = scheme.as_deref() {
-        crate::util::parse_name::<sph_core::SchemeName>(
-            "scheme",
-            "is not a known scheme",
-            sph_core::SCHEME_NAMES,
-            name,
-        )?;
-    }
+    let scheme = scheme
+        .as_deref()
+        .map(|name| {
+            crate::util::parse_name::<sph_core::SchemeName>(
+                "scheme",
+                "is not a known scheme",
+                sph_core::SCHEME_NAMES,
+                name,
+            )
+        })
+        .transpose()?;
     let s = Scenario::from_any(scenario)?;
     let out = out.map(|o| path_arg("out", o)).transpose()?;
     let r = py
-        .detach(move || sph_sim::run(&s, scheme.as_deref(), out.as_deref()))
+        .detach(move || sph_sim::run(&s, scheme, out.as_deref()))
         .py()?;
     run_dict(py, &r)
 }

@@ -241,8 +241,8 @@ impl Scenario {
 
     /// The scheme it runs by default (`controller.scheme`).
     #[getter]
-    fn scheme(&self) -> &str {
-        &self.inner.controller.scheme
+    fn scheme(&self) -> &'static str {
+        self.inner.controller.scheme.as_str()
     }
 
     /// Robot plus payload, kg.

@@ -55,8 +55,8 @@ impl PySweepSpec {
 
     /// The schemes run on every draw.
     #[getter]
-    fn schemes(&self) -> Vec<String> {
-        self.inner.schemes.clone()
+    fn schemes(&self) -> Vec<&'static str> {
+        self.inner.schemes.iter().map(|s| s.as_str()).collect()
     }
 
     /// The scenario every run starts from.
@@ -102,7 +102,10 @@ impl PySweepSpec {
     fn __repr__(&self) -> String {
         format!(
             "<SweepSpec {:?}: {} runs, seed {}, schemes {:?}>",
-            self.inner.scenario.name, self.inner.runs, self.inner.seed, self.inner.schemes
+            self.inner.scenario.name,
+            self.inner.runs,
+            self.inner.seed,
+            self.schemes()
         )
     }
 
@@ -171,7 +174,11 @@ pub fn sweep_spec(
     let mut spec = SweepSpec::new(Scenario::from_any(scenario)?, n);
     spec.seed = seed;
     if let Some(s) = schemes {
-        spec.schemes = s;
+        spec.schemes = s
+            .iter()
+            .map(|n| sph_sim::names::parse_scheme(n))
+            .collect::<sph_sim::Result<_>>()
+            .py()?;
     }
     spec.slope_deg = slope_deg.map(|(lo, hi)| Range::new(lo, hi));
     spec.payload_kg = payload_kg.map(|(lo, hi)| Range::new(lo, hi));

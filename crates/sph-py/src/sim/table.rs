@@ -37,11 +37,11 @@ pub(crate) fn table_dict<'py>(py: Python<'py>, t: &SweepTable) -> PyResult<Bound
         for (name, col) in Metrics::NUMERIC.iter().zip(&m.columns) {
             d.set_item(name, PyArray1::from_slice(py, col))?;
         }
-        metrics.set_item(&m.scheme, d)?;
+        metrics.set_item(m.scheme.as_str(), d)?;
     }
     let failures = PyList::empty(py);
     for f in &t.failures {
-        failures.append((f.run, &f.scheme, &f.reason))?;
+        failures.append((f.run, f.scheme.as_str(), &f.reason))?;
     }
     let out = PyDict::new(py);
     out.set_item("first_run", t.first_run)?;
