@@ -5,7 +5,7 @@
 //! payload, heading and per-motor spread: the closed loop (encoders,
 //! controllers, friction compensator) must give the same run.
 //!
-//! Tolerances (issue 13): the end position within 0.01 pulse of travel
+//! Tolerances: the end position within 0.01 pulse of travel
 //! (and every motor's final angle within 0.01 pulse), the RMSE within
 //! 0.01 mm, and every stick/slip transition at the same control sample.
 

@@ -34,7 +34,7 @@ use sph_core::{Drive, Signals, Tracker};
 
 use crate::{Controller, DELAY_LINE};
 
-/// The state budget of issue 6, bytes.
+/// The state budget of the firmware check (scripts/firmware), bytes.
 pub const STATE_BUDGET_BYTES: usize = 128;
 
 /// Sizes on the running platform, bytes.

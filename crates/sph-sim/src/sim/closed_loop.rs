@@ -28,7 +28,7 @@ use sph_core::{Actuation, FaultKind, Held, Scheme};
 
 use super::faults::{EdgeFaults, MissChain};
 use super::reference::ReferencePose;
-use super::RunResult;
+use super::result::RunResult;
 use crate::error::{Error, Result};
 use crate::metrics;
 use crate::names::{Run, WHEEL_NAMES};

@@ -9,14 +9,17 @@
 //! | `faults` | the random faults' processes: bursts of missed ticks, lost and extra encoder edges |
 //! | `open_loop` | the excitation protocol, no controller |
 //! | `reference` | the world-frame reference pose |
+//! | `result` | [`RunResult`]: what a finished run holds |
 
 mod closed_loop;
 mod faults;
 mod open_loop;
 mod reference;
+mod result;
 
 use closed_loop::{simulate_closed_loop, Record};
 pub use open_loop::simulate_open_loop;
+pub use result::RunResult;
 
 use sph_core::SchemeName;
 
@@ -24,29 +27,6 @@ use crate::error::{Error, Result};
 use crate::metrics::Metrics;
 use crate::scenario::Scenario;
 use crate::series::Series;
-
-/// A finished run: the scenario exactly as run (its `controller.scheme`
-/// set to the scheme used), its metrics and its time series.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunResult {
-    /// The scenario as run; running it again gives the same result.
-    pub scenario: Scenario,
-    /// Metrics.
-    pub metrics: Metrics,
-    /// Time series.
-    pub series: Series,
-    /// Stick/slip events the plant went through.
-    pub stick_slip_events: u64,
-    /// Encoder edges the decoder lost (`faults.encoder_drop_rate`), per
-    /// wheel (FL, FR, BL, BR).
-    pub encoder_edges_lost: [u64; 4],
-    /// Encoder edges the decoder counted twice (`faults.encoder_extra_rate`),
-    /// per wheel.
-    pub encoder_edges_added: [u64; 4],
-    /// Friction-mode resolutions that found no self-consistent assignment
-    /// (the least inconsistent was used); 0 in every scenario tried.
-    pub mode_fallbacks: u64,
-}
 
 /// Runs `scheme` (default: `controller.scheme`) on `scenario`, without a log.
 /// With `excitation.enabled` it runs the open-loop step tests instead (see

@@ -4,7 +4,7 @@
 //! sample, reaching the motor `L_i` later); the encoders are read at `t_k`
 //! before the command.
 
-use super::RunResult;
+use super::result::RunResult;
 use crate::error::Result;
 use crate::metrics;
 use crate::names::Run;

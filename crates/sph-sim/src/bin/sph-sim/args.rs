@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
-use sph_sim::{Result, Scenario};
+use sph_sim::names::parse_scheme;
+use sph_sim::{Result, Scenario, SchemeName, DEFAULT_COMPARE};
 
 /// The four-motor Mecanum robot on a slope, controlled by sph-core's schemes.
 ///
@@ -317,4 +318,13 @@ pub(crate) struct EnvelopeArgs {
     /// Print {"cells": [...]}.
     #[arg(long)]
     pub(crate) json: bool,
+}
+
+/// The schemes asked for (their names read here), or `DEFAULT_COMPARE`.
+pub(crate) fn schemes_or_default(v: &[String]) -> Result<Vec<SchemeName>> {
+    if v.is_empty() {
+        Ok(DEFAULT_COMPARE.to_vec())
+    } else {
+        v.iter().map(|n| parse_scheme(n)).collect()
+    }
 }

@@ -11,8 +11,9 @@ use sph_sim::envelope::{
 use sph_sim::sweep::available_threads;
 use sph_sim::{Result, SchemeName};
 
+use crate::args::schemes_or_default;
 use crate::args::EnvelopeArgs;
-use crate::{json_out, progress, schemes_or_default};
+use crate::present::{json_out, progress};
 
 /// `--json`: the cells, the envelope's own keys first.
 #[derive(Serialize)]

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use sph_sim::{Error, Result, Scenario};
 
 use crate::args::IdentifyArgs;
-use crate::json_out;
+use crate::present::json_out;
 
 /// Runs `identify`, printing into `o`.
 pub(crate) fn identify(o: &mut String, a: IdentifyArgs) -> Result<()> {

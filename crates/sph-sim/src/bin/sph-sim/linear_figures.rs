@@ -7,8 +7,8 @@ use sph_design::robustness::{comparison_summary, tuned_fig7, tuned_runs, Tuning}
 use sph_sim::{log, Error, Result};
 
 use crate::args::{Figure, LinearFiguresArgs, TuningArg};
+use crate::present::pretty_json;
 use crate::present::{tuned_linear_table, tuned_margins_table};
-use crate::pretty_json;
 
 /// What `sph-sim paper` prints: the Fig. 5 or Fig. 6 table or the Fig. 7
 /// margins (`sph_design::robustness::tuned_runs`, `tuned_fig7`) under the

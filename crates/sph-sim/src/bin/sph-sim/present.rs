@@ -1,10 +1,13 @@
-//! The text the commands print: headers and tables.
+//! What the commands print: headers, tables, JSON, the progress bar.
 
 use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::PathBuf;
 
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sph_design::robustness::{chosen_root, Branch, MatchedRoot, TunedMargins, TunedTable};
 use sph_sim::metrics::paper_figure;
-use sph_sim::{RunResult, Scenario};
+use sph_sim::{Error, Result, RunResult, Scenario};
 
 /// True if `s` is the paper's physical setup (whatever its controller).
 fn is_paper_setup(s: &Scenario) -> bool {
@@ -227,4 +230,32 @@ pub(crate) fn tuned_margins_table(t: &TunedMargins) -> String {
         .collect();
     roots_block(&mut s, &rows);
     s
+}
+
+/// `v` as pretty JSON.
+pub(crate) fn pretty_json(v: &impl serde::Serialize) -> Result<String> {
+    serde_json::to_string_pretty(v).map_err(|e| Error::Log {
+        path: PathBuf::from("<stdout>"),
+        reason: e.to_string(),
+    })
+}
+
+/// Prints `v` as pretty JSON and a newline.
+pub(crate) fn json_out(o: &mut String, v: &impl serde::Serialize) -> Result<()> {
+    let text = pretty_json(v)?;
+    let _ = writeln!(o, "{text}");
+    Ok(())
+}
+
+/// A progress bar on stderr for `total` runs, when a person is watching.
+pub(crate) fn progress(total: usize) -> Option<ProgressBar> {
+    // Only long work, and only for a person watching.
+    if total < 4 || !std::io::stdout().is_terminal() {
+        return None;
+    }
+    let pb = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {msg}") {
+        pb.set_style(style);
+    }
+    Some(pb)
 }

@@ -10,8 +10,9 @@ use std::path::Path;
 use sph_sim::sweep::{available_threads, grid, Range, Sampling, SweepSpec, SweepTable, Vary};
 use sph_sim::{Error, Metrics, Result, SchemeName};
 
+use crate::args::schemes_or_default;
 use crate::args::{Source, SweepArgs};
-use crate::{json_out, progress, schemes_or_default};
+use crate::present::{json_out, progress};
 
 /// Runs `sweep`, printing into `o`.
 pub(crate) fn sweep(o: &mut String, a: SweepArgs) -> Result<()> {

@@ -10,8 +10,9 @@ use sph_design::robustness::{tuned_designs, Tuning, DEFAULT_INERTIA_FACTOR};
 use sph_sim::{Error, InBandChoice, Metrics, Result, RunResult, Scenario};
 
 use crate::args::{CompareArgs, TuningArg};
+use crate::present::json_out;
 use crate::present::{print_header, print_table};
-use crate::{json_out, log_path, simulate_each};
+use crate::runs::{log_path, simulate_each};
 
 /// The schemes `--tuning` runs without `--schemes`.
 pub(crate) const TUNED_SCHEMES: [&str; 5] = ["sp-pid", "sp-h", "sp-f", "sp-impact", "dsmc-is"];
