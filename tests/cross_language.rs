@@ -23,9 +23,9 @@
 //! through `sph.SPH` gives the same `f64` bits. The sequence and both
 //! builds' outputs are committed in `tests/data/cross_language.txt` (this
 //! test checks it is current; `SPH_BLESS=1` rewrites it), which the Python
-//! suite's `test_cross_language.py` replays through `sph`; this test runs
-//! that Python leg too when it finds a virtual environment with `sph`
-//! installed (`$SPH_VENV`, else `target/py-venv`).
+//! suite's `test_cross_language.py` replays through `sph` (the test command
+//! runs it with the rest of the Python suite, against the `sph` it has just
+//! built).
 
 use std::fmt::Write as _;
 use std::process::Command;
@@ -215,22 +215,6 @@ fn vectors(inputs: &[Input], f32_out: &[Output], f64_out: &[[u64; 5]]) -> String
     t
 }
 
-/// The Python interpreter of a virtual environment with `sph` and pytest
-/// installed, if there is one (`$SPH_VENV`, else `target/py-venv`).
-fn python_with_sph() -> Option<std::path::PathBuf> {
-    let venv = std::env::var_os("SPH_VENV")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| repo("target/py-venv"));
-    let python = venv.join("bin").join("python");
-    let ok = Command::new(&python)
-        .args(["-c", "import sph, pytest"])
-        .current_dir(std::env::temp_dir())
-        .env_remove("PYTHONPATH")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    ok.then_some(python)
-}
-
 /// The C leg: `tests/c/cross_language.c` against sph-capi and the C record.
 fn c_run(inputs: &[Input]) -> Vec<Output> {
     let dir = scratch_dir("cross-language-c");
@@ -322,21 +306,4 @@ fn rust_c_and_the_firmware_twin_give_the_same_bits() {
         read_repo(rel) == text,
         "{rel} is stale: run `SPH_BLESS=1 cargo test -p sph-tests -- cross_language`"
     );
-
-    // The Python leg, when a built environment is at hand.
-    if let Some(python) = python_with_sph() {
-        let out = Command::new(python)
-            .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
-            .arg(repo("tests/python/test_cross_language.py"))
-            .current_dir(std::env::temp_dir())
-            .env_remove("PYTHONPATH")
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "the Python leg (sph as installed in the venv; reinstall it with \
-             `pip install --no-deps .` if it is older than the source):\n{}",
-            String::from_utf8_lossy(&out.stdout)
-        );
-    }
 }

@@ -8,11 +8,11 @@
 //! ```
 //! use sph_sim::replay::{sweep_assignments, RunSource};
 //! use sph_sim::sweep::{Range, SweepSpec, Vary};
-//! use sph_sim::Scenario;
+//! use sph_sim::{Scenario, SchemeName};
 //! let mut spec = SweepSpec::new(Scenario::paper(), 2);
 //! spec.vary.push(Vary { key: "terrain.slope_deg".into(), range: Range::new(0.0, 10.0) });
 //! let keys = sweep_assignments(&spec, 1).unwrap();
-//! let line = RunSource::new("paper").line("sp-h", &keys);
+//! let line = RunSource::new("paper").line(SchemeName::SpH, &keys);
 //! assert!(line.starts_with("sph-sim run paper --scheme sp-h --set terrain.slope_deg="));
 //! ```
 
