@@ -3,11 +3,13 @@
 //! metrics of the error after the disturbance on a fine grid.
 
 use serde::{Deserialize, Serialize};
-use sph_core::{AnyScheme, Error, Plant, Reason, Scheme, SmithConfig, SpPid, SpPidConfig};
+use sph_core::{AnyScheme, Error, Plant, Reason, Result, Scheme, SmithConfig, SpPid, SpPidConfig};
 
 use super::disturbance::Disturbance;
 use super::plant::{ExactPlant, IntervalCache};
-use super::{Result, DELAY_CAPACITY};
+
+/// Capacity of the predictors' delay line, samples (200 ms at 25 ms).
+pub const DELAY_CAPACITY: usize = 8;
 
 /// One linear experiment.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,9 +2,7 @@
 //! rectangular pulse.
 
 use serde::{Deserialize, Serialize};
-use sph_core::{Error, Reason};
-
-use super::Result;
+use sph_core::{Error, Reason, Result};
 
 /// The input disturbance `d(t)` (V, plant driven by `u + d`), starting at
 /// [`LinearConfig::disturbance_time_s`](super::LinearConfig::disturbance_time_s).

@@ -45,17 +45,10 @@ mod tables;
 
 pub use closed_loop::{
     build_scheme, settling_band_rad, simulate_linear, simulate_scheme, simulate_scheme_noisy,
-    LinearConfig, LinearMetrics, LinearRun,
+    LinearConfig, LinearMetrics, LinearRun, DELAY_CAPACITY,
 };
 pub use disturbance::Disturbance;
-pub use plant::ExactPlant;
-pub use tables::{fig5, fig5_runs, fig6, fig6_runs, runs, table, LinearTable, PAPER_SCHEMES};
-
+pub use plant::{ExactPlant, PULSE_RAD};
 /// Result alias (errors are sph-core's: the parameter at fault and why).
-pub type Result<T> = core::result::Result<T, sph_core::Error>;
-
-/// Capacity of the predictors' delay line, samples (200 ms at 25 ms).
-pub const DELAY_CAPACITY: usize = 8;
-
-/// One encoder pulse at the motor shaft, rad (4 pulses per turn).
-pub const PULSE_RAD: f64 = core::f64::consts::FRAC_PI_2;
+pub use sph_core::Result;
+pub use tables::{fig5, fig5_runs, fig6, fig6_runs, runs, table, LinearTable, PAPER_SCHEMES};

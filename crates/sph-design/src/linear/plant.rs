@@ -1,6 +1,9 @@
 //! The plant `θ(s) = A/(s(s+B))` in continuous time, advanced in closed
 //! form under an input `u0 + ρ·t` (see the module table in [`super`]).
 
+/// One encoder pulse at the motor shaft, rad (4 pulses per turn).
+pub const PULSE_RAD: f64 = core::f64::consts::FRAC_PI_2;
+
 /// `g_k(x) = Σ_j (−x)^j/(j+k)!` for `k = 1, 2, 3`, accurate for all `x ≥ 0`.
 fn g(k: u32, x: f64) -> f64 {
     if x < 1.0 {

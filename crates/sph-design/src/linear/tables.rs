@@ -2,9 +2,9 @@
 //! configuration.
 
 use serde::{Deserialize, Serialize};
+use sph_core::Result;
 
 use super::closed_loop::{simulate_linear, LinearConfig, LinearMetrics, LinearRun};
-use super::Result;
 
 /// A table of runs, serialised as `{"runs": [...]}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -6,8 +6,12 @@ use sph_core::Plant;
 use sph_core::SmithConfig;
 
 use super::phi::{delta, inertia_mismatch, phi, FrequencyGrid};
-use super::ROBUST_SCHEMES;
 use crate::linear::Result;
+
+/// The schemes Fig. 7 plots (SP + P, SP + PID of ref. \[12\], SP-H + P).
+pub const FIG7_SCHEMES: [&str; 3] = ["sp", "sp-pid", "sp-h"];
+/// Every scheme Φ is defined for, in table order.
+pub const ROBUST_SCHEMES: [&str; 6] = ["sp", "sp-pid", "sp-h", "sp-f", "sp-impact", "dsmc-is"];
 
 /// Φ and |Δ| of one scheme over a grid, with the smallest margin.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use sph_core::{AnyScheme, DsmcIs, DsmcIsConfig, Error, Plant, Reason, SmithConfig};
 
 use super::discrete::discrete_stability_of;
-use super::margins::{curve_with, margin_curve, MarginCurve};
+use super::margins::{curve_with, margin_curve, MarginCurve, ROBUST_SCHEMES};
 use super::noise::{noise_sensitivity_of, NoiseSensitivity};
 use super::phi::{inertia_mismatch, phi_dsmc_is, FrequencyGrid};
 use crate::linear::{
@@ -29,13 +29,10 @@ pub enum Tuning {
     Lambda,
 }
 
-impl Tuning {
-    /// `matched` or `lambda`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Tuning::Matched => "matched",
-            Tuning::Lambda => "lambda",
-        }
+sph_core::registry! {
+    impl Tuning as "tuning" {
+        Matched => "matched",
+        Lambda => "lambda",
     }
 }
 
@@ -506,14 +503,14 @@ pub fn tuned_runs(
     ))
 }
 
-/// The Fig. 7 table (every scheme of [`ROBUST_SCHEMES`](super::ROBUST_SCHEMES),
+/// The Fig. 7 table (every scheme of [`ROBUST_SCHEMES`],
 /// nominal design) under `tuning` at `J = inertia_factor·J0`.
 pub fn tuned_fig7(tuning: Tuning, inertia_factor: f64) -> Result<TunedMargins> {
     Ok(TunedMargins {
         tuning,
         inertia_factor,
         curves: tuned_designs(
-            &super::ROBUST_SCHEMES,
+            &ROBUST_SCHEMES,
             &SmithConfig::paper_exact(),
             tuning,
             inertia_factor,

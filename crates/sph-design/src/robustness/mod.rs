@@ -63,7 +63,10 @@ pub use against::{margin_against, MarginAgainst};
 pub use design::design_of;
 pub use discrete::{discrete_stability, discrete_stability_of, era_poles, DiscreteStability};
 pub use lambda::{smallest_lambda, LambdaChoice};
-pub use margins::{fig7, fig7_curves, margin_curve, MarginCurve, MarginSummary, RobustnessTable};
+pub use margins::{
+    fig7, fig7_curves, margin_curve, MarginCurve, MarginSummary, RobustnessTable, FIG7_SCHEMES,
+    ROBUST_SCHEMES,
+};
 pub use matched::{
     chosen_root, free_parameter, free_range, margin_with, match_margin, match_roots, scheme_with,
     tuned_designs, tuned_fig7, tuned_runs, Branch, MatchRoot, MatchedRoot, TunedDesign,
@@ -75,8 +78,3 @@ pub use noise::{
 };
 pub use phi::{delta, inertia_mismatch, phi, phi_dsmc_is, FrequencyGrid};
 pub use summary::{comparison_summary, embedded_summary, SUMMARY_BEGIN, SUMMARY_END};
-
-/// The schemes Fig. 7 plots (SP + P, SP + PID of ref. \[12\], SP-H + P).
-pub const FIG7_SCHEMES: [&str; 3] = ["sp", "sp-pid", "sp-h"];
-/// Every scheme Φ is defined for, in table order.
-pub const ROBUST_SCHEMES: [&str; 6] = ["sp", "sp-pid", "sp-h", "sp-f", "sp-impact", "dsmc-is"];

@@ -159,7 +159,7 @@ pub(crate) fn tuned_linear_table(t: &TunedTable) -> String {
     let mut s = format!(
         "tuning {}, margins and |z|max (the sampled loop's largest pole) at J = {}·J0; noise: measurement to command, nominal loop\n\
          scheme       sse_rad   peak_error_rad  iae_rad_s  settling_s  drift_rad_s  min_margin  |z|max  noise V/rad  noise rms V  free parameter\n",
-        t.tuning.name(),
+        t.tuning.as_str(),
         t.inertia_factor
     );
     for row in &t.runs {
@@ -204,7 +204,7 @@ pub(crate) fn tuned_margins_table(t: &TunedMargins) -> String {
     let mut s = format!(
         "tuning {}, J = {}·J0 (sampled |z|max: the Ts = 25 ms loop's largest pole on it; noise: measurement to command, nominal loop)\n\
          scheme      min_margin  omega_at_min_rad_s  sampled |z|max  noise V/rad  noise rms V  free parameter\n",
-        t.tuning.name(),
+        t.tuning.as_str(),
         t.inertia_factor
     );
     for c in &t.curves {

@@ -136,7 +136,7 @@ pub(crate) fn compare_tuned(
         return json_out(
             o,
             &TunedRobotRuns {
-                tuning: tuning.name(),
+                tuning: tuning.as_str(),
                 inertia_factor: DEFAULT_INERTIA_FACTOR,
                 in_band: rule.to_string(),
                 runs: designs
@@ -161,8 +161,8 @@ pub(crate) fn compare_tuned(
         o,
         "tuning {}: free parameters as `sph-sim paper --tuning {}` sets them on this scenario's model \
          (margins at J = {}·J0); in-band rule {} for every scheme (--set friction.in_band=… to change)",
-        tuning.name(),
-        tuning.name(),
+        tuning.as_str(),
+        tuning.as_str(),
         DEFAULT_INERTIA_FACTOR,
         rule
     );
