@@ -103,7 +103,7 @@ impl DiscreteModel {
 #[pyfunction]
 #[pyo3(signature = (plant, ts = 0.025))]
 pub fn discretise(
-    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
     #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
 ) -> PyResult<DiscreteModel> {
     Ok(DiscreteModel {

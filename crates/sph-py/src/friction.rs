@@ -121,7 +121,7 @@ impl FrictionCompensator {
     #[staticmethod]
     #[pyo3(signature = (plant, ts = 0.025, *, min_v = None, band_rad = None, coulomb_v = 0.2898, in_band = None), text_signature = "(plant, ts=0.025, *, min_v=None, band_rad=None, coulomb_v=0.2898, in_band=None)")]
     fn for_plant(
-        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: crate::plant::Plant,
+        #[pyo3(from_py_with = crate::plant::arg::plant)] plant: crate::plant::Plant,
         #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
         #[pyo3(from_py_with = crate::util::arg::opt_float::min_v)] min_v: Option<f64>,
         #[pyo3(from_py_with = crate::util::arg::opt_float::band_rad)] band_rad: Option<f64>,
@@ -277,5 +277,23 @@ impl FrictionCompensator {
         )
             .into_pyobject(py)?;
         PyTuple::new(py, [slf.get_type().into_any(), args.into_any()])
+    }
+}
+
+/// The `from_py_with` converter of the `friction` argument (see
+/// `crate::util::arg`).
+pub(crate) mod arg {
+    use pyo3::prelude::*;
+
+    use super::FrictionCompensator;
+    use crate::util::instance;
+
+    /// Argument `friction`: a FrictionCompensator (copied) or None.
+    pub(crate) fn opt_friction(obj: &Bound<'_, PyAny>) -> PyResult<Option<FrictionCompensator>> {
+        if obj.is_none() {
+            Ok(None)
+        } else {
+            instance("friction", "an sph.FrictionCompensator or None", obj).map(Some)
+        }
     }
 }

@@ -37,8 +37,8 @@ const DISTURBANCES: [&str; 4] = ["step", "ramp", "pulse", "none"];
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_linear<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'py, Controller>,
-    #[pyo3(from_py_with = crate::util::arg::plant::opt_plant)] plant: Option<Plant>,
+    #[pyo3(from_py_with = crate::controllers::arg::controller)] controller: PyRef<'py, Controller>,
+    #[pyo3(from_py_with = crate::plant::arg::opt_plant)] plant: Option<Plant>,
     #[pyo3(from_py_with = crate::util::arg::float::t_end_s)] t_end_s: f64,
     #[pyo3(from_py_with = crate::util::arg::float::reference_rad)] reference_rad: f64,
     #[pyo3(from_py_with = crate::util::arg::text::disturbance)] disturbance: String,
@@ -146,8 +146,8 @@ pub fn simulate_linear<'py>(
 #[pyo3(signature = (controller, plant = None))]
 pub fn sampled_stability(
     py: Python<'_>,
-    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'_, Controller>,
-    #[pyo3(from_py_with = crate::util::arg::plant::opt_plant)] plant: Option<Plant>,
+    #[pyo3(from_py_with = crate::controllers::arg::controller)] controller: PyRef<'_, Controller>,
+    #[pyo3(from_py_with = crate::plant::arg::opt_plant)] plant: Option<Plant>,
 ) -> PyResult<(f64, bool)> {
     let (model, ts) = controller.model_ts()?;
     let mut scheme = *controller.scheme();
@@ -191,8 +191,8 @@ fn design_err(controller: &Controller, e: sph_core::Error) -> PyErr {
 #[pyo3(signature = (controller, true_plant, *, omega_min_rad_s = 0.01, omega_max_rad_s = 1000.0, points = 4001, **kwargs), text_signature = "(controller, true_plant, *, omega_min_rad_s=0.01, omega_max_rad_s=1000.0, points=4001)")]
 pub fn margin<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'py, Controller>,
-    #[pyo3(from_py_with = crate::util::arg::plant::true_plant)] true_plant: Plant,
+    #[pyo3(from_py_with = crate::controllers::arg::controller)] controller: PyRef<'py, Controller>,
+    #[pyo3(from_py_with = crate::plant::arg::true_plant)] true_plant: Plant,
     #[pyo3(from_py_with = crate::util::arg::float::omega_min_rad_s)] omega_min_rad_s: f64,
     #[pyo3(from_py_with = crate::util::arg::float::omega_max_rad_s)] omega_max_rad_s: f64,
     #[pyo3(from_py_with = crate::util::arg::int::points)] points: i64,
@@ -262,7 +262,7 @@ fn omegas(
 #[pyfunction]
 pub fn phi<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'py, Controller>,
+    #[pyo3(from_py_with = crate::controllers::arg::controller)] controller: PyRef<'py, Controller>,
     #[pyo3(from_py_with = crate::util::arg::omega)] omega: PyArrayLikeDyn<
         'py,
         f64,
@@ -290,8 +290,8 @@ pub fn phi<'py>(
 #[pyfunction]
 pub fn delta<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
-    #[pyo3(from_py_with = crate::util::arg::plant::model)] model: Plant,
+    #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::plant::arg::model)] model: Plant,
     #[pyo3(from_py_with = crate::util::arg::omega)] omega: PyArrayLikeDyn<
         'py,
         f64,
@@ -307,7 +307,7 @@ pub fn delta<'py>(
 /// delay: Fig. 7's mismatch is `inertia_mismatch(Plant.paper(), 4.0)`.
 #[pyfunction]
 pub fn inertia_mismatch(
-    #[pyo3(from_py_with = crate::util::arg::plant::model)] model: Plant,
+    #[pyo3(from_py_with = crate::plant::arg::model)] model: Plant,
     #[pyo3(from_py_with = crate::util::arg::float::factor)] factor: f64,
 ) -> PyResult<Plant> {
     Ok(Plant::from_core(
@@ -343,24 +343,24 @@ pub fn tuned_designs<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::util::arg::text::tuning)] tuning: String,
     #[pyo3(from_py_with = crate::util::arg::float::inertia_factor)] inertia_factor: f64,
-    #[pyo3(from_py_with = crate::util::arg::plant::opt_plant)] plant: Option<Plant>,
+    #[pyo3(from_py_with = crate::plant::arg::opt_plant)] plant: Option<Plant>,
     #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
     #[pyo3(from_py_with = crate::util::arg::opt_names::schemes)] schemes: Option<Vec<String>>,
     kwargs: Option<&Bound<'_, pyo3::types::PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     crate::error::fn_keywords("tuned_designs", kwargs)?;
-    let tuning = match tuning.as_str() {
-        "matched" => robustness::Tuning::Matched,
-        "lambda" => robustness::Tuning::Lambda,
-        other => {
-            return Err(param_err(
-                "tuning",
-                "is not a known tuning",
-                other,
-                format!("tuning = {other:?} is not one of \"matched\", \"lambda\""),
-            ))
-        }
-    };
+    let tuning: robustness::Tuning = tuning.parse().map_err(|_| {
+        let names: Vec<String> = robustness::Tuning::NAMES
+            .iter()
+            .map(|n| format!("{n:?}"))
+            .collect();
+        param_err(
+            "tuning",
+            "is not a known tuning",
+            tuning.as_str(),
+            format!("tuning = {tuning:?} is not one of {}", names.join(", ")),
+        )
+    })?;
     let model = plant.map_or_else(sph_core::Plant::paper, |p| p.inner);
     let mut cfg = sph_core::SmithConfig::exact(model, ts).py()?;
     cfg.output_limit_v = sph_core::PAPER_SATURATION_V;

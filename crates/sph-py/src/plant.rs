@@ -105,7 +105,7 @@ impl Plant {
     fn for_mass(
         #[pyo3(from_py_with = crate::util::arg::float::mass_kg)] mass_kg: f64,
         #[pyo3(from_py_with = crate::util::arg::float::delay_s)] delay_s: f64,
-        #[pyo3(from_py_with = crate::util::arg::opt_physics)] physics: Option<MotorPhysics>,
+        #[pyo3(from_py_with = crate::plant::arg::opt_physics)] physics: Option<MotorPhysics>,
     ) -> PyResult<Self> {
         let m = physics.map_or_else(sph_core::MotorPhysics::paper, |p| p.inner);
         Ok(Plant {
@@ -375,5 +375,47 @@ impl MotorPhysics {
             ],
         )?;
         PyTuple::new(slf.py(), [slf.get_type().into_any(), args.into_any()])
+    }
+}
+
+/// `from_py_with` converters of the `Plant` and `MotorPhysics` arguments,
+/// each naming its argument (see `crate::util::arg`).
+pub(crate) mod arg {
+    use pyo3::prelude::*;
+
+    use super::{MotorPhysics, Plant};
+    use crate::util::instance;
+
+    /// Argument `plant`.
+    pub(crate) fn plant(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
+        instance("plant", "an sph.Plant", obj)
+    }
+
+    /// Argument `true_plant`.
+    pub(crate) fn true_plant(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
+        instance("true_plant", "an sph.Plant", obj)
+    }
+
+    /// Argument `model`.
+    pub(crate) fn model(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
+        instance("model", "an sph.Plant", obj)
+    }
+
+    /// Optional argument `plant` (None stays None).
+    pub(crate) fn opt_plant(obj: &Bound<'_, PyAny>) -> PyResult<Option<Plant>> {
+        if obj.is_none() {
+            Ok(None)
+        } else {
+            plant(obj).map(Some)
+        }
+    }
+
+    /// Optional argument `physics`: a MotorPhysics (copied) or None.
+    pub(crate) fn opt_physics(obj: &Bound<'_, PyAny>) -> PyResult<Option<MotorPhysics>> {
+        if obj.is_none() {
+            Ok(None)
+        } else {
+            instance("physics", "an sph.MotorPhysics or None", obj).map(Some)
+        }
     }
 }

@@ -83,7 +83,7 @@ pub(crate) fn parse_poles(
 #[pyfunction]
 #[pyo3(signature = (plant, poles = None))]
 pub fn pd_from_poles(
-    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
     poles: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<(f64, f64)> {
     let poles = parse_poles(&plant.inner, poles)?;
@@ -98,7 +98,7 @@ pub fn pd_from_poles(
 #[pyfunction]
 #[pyo3(signature = (plant, kp = None, delay_s = None))]
 pub fn h_gain(
-    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
     #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
     #[pyo3(from_py_with = crate::util::arg::opt_float::delay_s)] delay_s: Option<f64>,
 ) -> PyResult<f64> {
@@ -125,7 +125,7 @@ pub fn h_gain(
 #[pyfunction]
 #[pyo3(signature = (plant, kp, delay_s = None))]
 pub fn disturbance_scale(
-    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
     #[pyo3(from_py_with = crate::util::arg::float::kp)] kp: f64,
     #[pyo3(from_py_with = crate::util::arg::opt_float::delay_s)] delay_s: Option<f64>,
 ) -> PyResult<f64> {
@@ -146,7 +146,7 @@ pub fn disturbance_scale(
 #[pyfunction]
 #[pyo3(signature = (plant, pole_rad_s = None, tf = None))]
 pub fn pid_pole_placement(
-    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
     #[pyo3(from_py_with = crate::util::arg::opt_float::pole_rad_s)] pole_rad_s: Option<f64>,
     #[pyo3(from_py_with = crate::util::arg::opt_float::tf)] tf: Option<f64>,
 ) -> PyResult<(f64, f64, f64, f64)> {

@@ -1,5 +1,7 @@
 //! Small conversions shared by the bindings.
 
+use std::path::PathBuf;
+
 use numpy::{AllowTypeChange, PyArrayLike1};
 use pyo3::prelude::*;
 use pyo3::types::PyFloat;
@@ -215,6 +217,17 @@ pub(crate) fn instance<T: pyo3::PyClass + Copy>(
     }
 }
 
+/// A path argument (str or os.PathLike).
+pub(crate) fn path_arg(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
+    obj.extract::<PathBuf>().map_err(|_| {
+        BindError::type_msg(
+            param,
+            format!("{param}: a path must be a str or os.PathLike"),
+        )
+        .into()
+    })
+}
+
 /// `from_py_with` converters that name their argument: `arg::KIND::NAME`
 /// converts argument `NAME` with [`KIND`](self) and names it in every
 /// error. The attribute and the parameter carry the same name:
@@ -232,7 +245,7 @@ pub(crate) mod arg {
                     #[doc = concat!("Argument `", stringify!($name), "`.")]
                     #[inline]
                     pub(crate) fn $name(obj: &Bound<'_, PyAny>) -> PyResult<$ty> {
-                        super::super::$kind(stringify!($name), obj)
+                        $crate::util::$kind(stringify!($name), obj)
                     }
                 )*
             }
@@ -258,75 +271,8 @@ pub(crate) mod arg {
     named!(opt_names -> Option<Vec<String>>: schemes);
     named!(opt_range -> Option<(f64, f64)>: slope_deg, payload_kg);
 
-    /// Optional argument `physics`: a MotorPhysics (copied) or None.
-    pub(crate) fn opt_physics(
-        obj: &Bound<'_, PyAny>,
-    ) -> PyResult<Option<crate::plant::MotorPhysics>> {
-        if obj.is_none() {
-            Ok(None)
-        } else {
-            super::instance("physics", "an sph.MotorPhysics or None", obj).map(Some)
-        }
-    }
     named!(text -> String: h_method, in_band, kick_model_input, disturbance, tuning, method,
         sampling);
-
-    /// Named `Plant` converters.
-    pub(crate) mod plant {
-        use pyo3::prelude::*;
-
-        use crate::plant::Plant;
-
-        /// Argument `plant`.
-        pub(crate) fn plant(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
-            super::super::instance("plant", "an sph.Plant", obj)
-        }
-
-        /// Argument `true_plant`.
-        pub(crate) fn true_plant(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
-            super::super::instance("true_plant", "an sph.Plant", obj)
-        }
-
-        /// Argument `model`.
-        pub(crate) fn model(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
-            super::super::instance("model", "an sph.Plant", obj)
-        }
-
-        /// Optional argument `plant` (None stays None).
-        pub(crate) fn opt_plant(obj: &Bound<'_, PyAny>) -> PyResult<Option<Plant>> {
-            if obj.is_none() {
-                Ok(None)
-            } else {
-                plant(obj).map(Some)
-            }
-        }
-    }
-
-    /// Argument `friction`: a FrictionCompensator (copied) or None.
-    pub(crate) fn opt_friction(
-        obj: &Bound<'_, PyAny>,
-    ) -> PyResult<Option<crate::friction::FrictionCompensator>> {
-        if obj.is_none() {
-            Ok(None)
-        } else {
-            super::instance("friction", "an sph.FrictionCompensator or None", obj).map(Some)
-        }
-    }
-
-    /// Argument `controller`.
-    pub(crate) fn controller<'py>(
-        obj: &Bound<'py, PyAny>,
-    ) -> PyResult<PyRef<'py, crate::controllers::Controller>> {
-        match obj.cast::<crate::controllers::Controller>() {
-            Ok(c) => Ok(c.borrow()),
-            Err(_) => Err(crate::error::BindError::wrong_type(
-                "controller",
-                "an sph controller (SP, SPH, SPPID, ...)",
-                obj,
-            )
-            .into()),
-        }
-    }
 
     /// Argument `omega`.
     pub(crate) fn omega<'py>(

@@ -11,8 +11,8 @@ use pyo3::types::PyDict;
 use sph_core::{Actuator, Drive, FaultKind, FrictionParams, Saturation, Scheme, Signals};
 
 use super::args::friction_obj;
+use super::inner::Inner;
 use super::rollback::{Journaled, Replay};
-use super::{each_class, Inner};
 use crate::error::{check_finite, param_err, BindError, IntoPy};
 use crate::friction::FrictionCompensator;
 use crate::plant::Plant;
@@ -185,6 +185,21 @@ pub struct Controller {
     /// Saturation of the drive (SP-PID's `saturation_v`; the output limit
     /// otherwise).
     saturation_v: f64,
+    /// Makes a Python object of this controller's class from a base (set
+    /// by the class's constructors through [`Controller::in_class`]).
+    class: Option<Wrap>,
+}
+
+/// Makes a new Python object of one scheme class from its base.
+pub(crate) type Wrap = fn(Python<'_>, Controller) -> PyResult<Py<PyAny>>;
+
+/// The error for a controller whose scheme is not the one its class wraps
+/// (cannot happen through the public constructors).
+pub(crate) fn wrong_scheme() -> pyo3::PyErr {
+    crate::error::BindError::internal(
+        "internal error: controller holds another scheme than its class",
+    )
+    .into()
 }
 
 impl Controller {
@@ -213,6 +228,7 @@ impl Controller {
             state: Journaled::new(state),
             friction: params,
             saturation_v,
+            class: None,
         })
     }
 
@@ -243,7 +259,7 @@ impl Controller {
 
     /// The model inside the predictor and the sample time.
     pub(crate) fn model_ts(&self) -> PyResult<(sph_core::Plant, f64)> {
-        each_class!(self.scheme(), s, _class => Ok((s.config().model, s.config().ts_s)))
+        Ok(with_scheme!(self.scheme(), s => (s.config().model, s.config().ts_s)))
     }
 
     /// A new Python object of the right subclass with the state of `self`.
@@ -252,10 +268,17 @@ impl Controller {
             state: Journaled::new(*self.state.get()),
             ..*self
         };
-        let init = PyClassInitializer::from(base);
-        each_class!(self.scheme(), _s, class => {
-            Ok(Py::new(py, init.add_subclass(class))?.into_any())
-        })
+        let wrap = self.class.ok_or_else(wrong_scheme)?;
+        wrap(py, base)
+    }
+
+    /// `self` as the base of the Python class whose `wrap` makes a new
+    /// object of it (the class's constructors call this).
+    pub(crate) fn in_class(self, wrap: Wrap) -> Self {
+        Controller {
+            class: Some(wrap),
+            ..self
+        }
     }
 
     /// The signals of the last step, as reported: a disturbance estimate
@@ -593,5 +616,27 @@ impl Controller {
     #[getter]
     fn linear_v(&self) -> f64 {
         self.sig().linear_v
+    }
+}
+
+/// The `from_py_with` converter of the `controller` argument (see
+/// `crate::util::arg`).
+pub(crate) mod arg {
+    use pyo3::prelude::*;
+
+    use super::Controller;
+    use crate::error::BindError;
+
+    /// Argument `controller`.
+    pub(crate) fn controller<'py>(obj: &Bound<'py, PyAny>) -> PyResult<PyRef<'py, Controller>> {
+        match obj.cast::<Controller>() {
+            Ok(c) => Ok(c.borrow()),
+            Err(_) => Err(BindError::wrong_type(
+                "controller",
+                "an sph controller (SP, SPH, SPPID, ...)",
+                obj,
+            )
+            .into()),
+        }
     }
 }

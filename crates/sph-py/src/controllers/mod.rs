@@ -12,62 +12,12 @@
 
 mod args;
 mod base;
+mod inner;
 mod rollback;
 mod schemes;
 
 pub(crate) use args::h_method_from;
+pub(crate) use base::arg;
 pub use base::Controller;
+pub use inner::CAPACITY;
 pub use schemes::{DsmcIs, Sp, SpF, SpH, SpImpact, SpPid};
-
-/// Capacity of every controller's delay line, samples: the model delay may
-/// be at most `CAPACITY·ts`.
-pub const CAPACITY: usize = 512;
-
-/// The scheme type every binding holds.
-pub(crate) type Inner = sph_core::AnyScheme<f64, CAPACITY>;
-
-/// `match` over the six schemes: `$s` is the sph-core scheme and `$cls` the
-/// value of the Python class that wraps it, in `$e`. The one place that
-/// lists which class wraps which variant.
-macro_rules! each_class {
-    ($inner:expr, $s:ident, $cls:ident => $e:expr) => {
-        match $inner {
-            sph_core::AnyScheme::Sp($s) => {
-                let $cls = $crate::controllers::Sp;
-                $e
-            }
-            sph_core::AnyScheme::SpH($s) => {
-                let $cls = $crate::controllers::SpH;
-                $e
-            }
-            sph_core::AnyScheme::SpPid($s) => {
-                let $cls = $crate::controllers::SpPid;
-                $e
-            }
-            sph_core::AnyScheme::SpF($s) => {
-                let $cls = $crate::controllers::SpF;
-                $e
-            }
-            sph_core::AnyScheme::SpImpact($s) => {
-                let $cls = $crate::controllers::SpImpact;
-                $e
-            }
-            sph_core::AnyScheme::DsmcIs($s) => {
-                let $cls = $crate::controllers::DsmcIs;
-                $e
-            }
-            #[allow(unreachable_patterns)]
-            _ => Err($crate::controllers::wrong_scheme()),
-        }
-    };
-}
-pub(crate) use each_class;
-
-/// The error for a controller whose scheme is not the one its class wraps
-/// (cannot happen through the public constructors).
-pub(crate) fn wrong_scheme() -> pyo3::PyErr {
-    crate::error::BindError::internal(
-        "internal error: controller holds another scheme than its class",
-    )
-    .into()
-}

@@ -7,7 +7,8 @@ use pyo3::types::{PyDict, PyTuple};
 use sph_core::{AnyScheme, DsmcIsConfig, SmithConfig, SpFConfig, SpImpactConfig, SpPidConfig};
 
 use super::args::{ctor_reduce, ctor_repr, h_method_name, smith_config, Arg};
-use super::{wrong_scheme, Controller, CAPACITY};
+use super::base::{wrong_scheme, Controller};
+use super::inner::CAPACITY;
 use crate::error::{check_finite, param_err, IntoPy};
 use crate::friction::FrictionCompensator;
 use crate::plant::Plant;
@@ -60,6 +61,11 @@ macro_rules! scheme_class {
                 }
             }
 
+            /// `base` as a new Python object of this class.
+            fn wrap(py: Python<'_>, base: Controller) -> PyResult<Py<PyAny>> {
+                Ok(Py::new(py, PyClassInitializer::from(base).add_subclass($cls))?.into_any())
+            }
+
             /// The constructor arguments that rebuild `slf`.
             #[allow(unused_variables)]
             fn ctor_args(slf: &PyRef<'_, Self>) -> PyResult<Vec<Arg>> {
@@ -73,7 +79,7 @@ macro_rules! scheme_class {
             $(#[$new_attr])*
             fn new($($param)*) -> PyResult<PyClassInitializer<Self>> {
                 let base: PyResult<Controller> = $new_body;
-                Ok(PyClassInitializer::from(base?).add_subclass($cls))
+                Ok(PyClassInitializer::from(base?.in_class(Self::wrap)).add_subclass($cls))
             }
 
             $(
@@ -81,7 +87,7 @@ macro_rules! scheme_class {
                 #[staticmethod]
                 fn paper(py: Python<'_>) -> PyResult<Py<Self>> {
                     let base: PyResult<Controller> = $paper_body;
-                    Py::new(py, PyClassInitializer::from(base?).add_subclass($cls))
+                    Py::new(py, PyClassInitializer::from(base?.in_class(Self::wrap)).add_subclass($cls))
                 }
             )?
 
@@ -132,13 +138,13 @@ scheme_class! {
     #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, tf = 0.0, output_limit_v = 8.7, friction = None, poles = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, kd=0.0, tf=0.0, output_limit_v=8.7, friction=None, poles=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
         #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
         #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
         #[pyo3(from_py_with = crate::util::arg::float::kd)] kd: f64,
         #[pyo3(from_py_with = crate::util::arg::float::tf)] tf: f64,
         #[pyo3(from_py_with = crate::util::arg::float::output_limit_v)] output_limit_v: f64,
-        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
+        #[pyo3(from_py_with = crate::friction::arg::opt_friction)] friction: Option<FrictionCompensator>,
         poles: Option<&Bound<'_, PyAny>>,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) {
@@ -201,7 +207,7 @@ scheme_class! {
     #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, lam = 0.05, tf = 0.0, h_method = "tustin".to_string(), output_limit_v = 8.7, friction = None, poles = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, kd=0.0, lam=0.05, tf=0.0, h_method='tustin', output_limit_v=8.7, friction=None, poles=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
         #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
         #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
         #[pyo3(from_py_with = crate::util::arg::float::kd)] kd: f64,
@@ -209,7 +215,7 @@ scheme_class! {
         #[pyo3(from_py_with = crate::util::arg::float::tf)] tf: f64,
         #[pyo3(from_py_with = crate::util::arg::text::h_method)] h_method: String,
         #[pyo3(from_py_with = crate::util::arg::float::output_limit_v)] output_limit_v: f64,
-        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
+        #[pyo3(from_py_with = crate::friction::arg::opt_friction)] friction: Option<FrictionCompensator>,
         poles: Option<&Bound<'_, PyAny>>,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) {
@@ -290,7 +296,7 @@ scheme_class! {
     #[pyo3(signature = (plant, ts = 0.025, kp = None, ki = None, kd = None, tf = None, pole_rad_s = None, tracking_time_s = None, command_limit_v = None, saturation_v = 8.7, friction = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, ki=None, kd=None, tf=None, pole_rad_s=None, tracking_time_s=None, command_limit_v=None, saturation_v=8.7, friction=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
         #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
         #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
         #[pyo3(from_py_with = crate::util::arg::opt_float::ki)] ki: Option<f64>,
@@ -300,7 +306,7 @@ scheme_class! {
         #[pyo3(from_py_with = crate::util::arg::opt_float::tracking_time_s)] tracking_time_s: Option<f64>,
         #[pyo3(from_py_with = crate::util::arg::opt_float::command_limit_v)] command_limit_v: Option<f64>,
         #[pyo3(from_py_with = crate::util::arg::float::saturation_v)] saturation_v: f64,
-        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
+        #[pyo3(from_py_with = crate::friction::arg::opt_friction)] friction: Option<FrictionCompensator>,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) {
         crate::error::class_keywords::<Self>(kwargs)?;
@@ -439,14 +445,14 @@ scheme_class! {
     #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, tf = 0.0, filter_s = 0.05, output_limit_v = 8.7, friction = None, poles = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, kd=0.0, tf=0.0, filter_s=0.05, output_limit_v=8.7, friction=None, poles=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
         #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
         #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
         #[pyo3(from_py_with = crate::util::arg::float::kd)] kd: f64,
         #[pyo3(from_py_with = crate::util::arg::float::tf)] tf: f64,
         #[pyo3(from_py_with = crate::util::arg::float::filter_s)] filter_s: f64,
         #[pyo3(from_py_with = crate::util::arg::float::output_limit_v)] output_limit_v: f64,
-        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
+        #[pyo3(from_py_with = crate::friction::arg::opt_friction)] friction: Option<FrictionCompensator>,
         poles: Option<&Bound<'_, PyAny>>,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) {
@@ -501,14 +507,14 @@ scheme_class! {
     #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, tf = 0.0, t0_s = 0.05, output_limit_v = 8.7, friction = None, poles = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, kd=0.0, tf=0.0, t0_s=0.05, output_limit_v=8.7, friction=None, poles=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
         #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
         #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
         #[pyo3(from_py_with = crate::util::arg::float::kd)] kd: f64,
         #[pyo3(from_py_with = crate::util::arg::float::tf)] tf: f64,
         #[pyo3(from_py_with = crate::util::arg::float::t0_s)] t0_s: f64,
         #[pyo3(from_py_with = crate::util::arg::float::output_limit_v)] output_limit_v: f64,
-        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
+        #[pyo3(from_py_with = crate::friction::arg::opt_friction)] friction: Option<FrictionCompensator>,
         poles: Option<&Bound<'_, PyAny>>,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) {
@@ -577,7 +583,7 @@ scheme_class! {
     #[pyo3(signature = (plant, ts = 0.025, kp = None, kd = 0.0, lambda1_per_s = None, lambda0_per_s2 = None, switching_gain_v = None, boundary_rad_s = None, kc = None, compensator_kd = None, td_s = None, output_limit_v = 8.7, friction = None, **kwargs), text_signature = "(plant, ts=0.025, kp=None, kd=0.0, lambda1_per_s=None, lambda0_per_s2=None, switching_gain_v=None, boundary_rad_s=None, kc=None, compensator_kd=None, td_s=None, output_limit_v=8.7, friction=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
+        #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
         #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
         #[pyo3(from_py_with = crate::util::arg::opt_float::kp)] kp: Option<f64>,
         #[pyo3(from_py_with = crate::util::arg::float::kd)] kd: f64,
@@ -589,7 +595,7 @@ scheme_class! {
         #[pyo3(from_py_with = crate::util::arg::opt_float::compensator_kd)] compensator_kd: Option<f64>,
         #[pyo3(from_py_with = crate::util::arg::opt_float::td_s)] td_s: Option<f64>,
         #[pyo3(from_py_with = crate::util::arg::float::output_limit_v)] output_limit_v: f64,
-        #[pyo3(from_py_with = crate::util::arg::opt_friction)] friction: Option<FrictionCompensator>,
+        #[pyo3(from_py_with = crate::friction::arg::opt_friction)] friction: Option<FrictionCompensator>,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) {
         crate::error::class_keywords::<Self>(kwargs)?;

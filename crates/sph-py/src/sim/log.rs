@@ -2,27 +2,15 @@
 //! out=...)`, `sph-sim run --out`), read by sph-sim's reader with the GIL
 //! released, as plain dicts of numpy arrays.
 
-use std::path::PathBuf;
-
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::error::{BindError, IntoPy};
+use crate::error::IntoPy;
 use crate::json::to_py;
 use crate::sim::run::series_dict;
 use crate::sim::scenario::Scenario;
-
-/// A path argument (str or os.PathLike).
-pub(crate) fn path_arg(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
-    obj.extract::<PathBuf>().map_err(|_| {
-        BindError::type_msg(
-            param,
-            format!("{param}: a path must be a str or os.PathLike"),
-        )
-        .into()
-    })
-}
+use crate::util::path_arg;
 
 /// Reads an MCAP log written by sph-sim: `{"runs": {scheme: {"scheme",
 /// "scenario", "metrics" (as stored), "signals" (the run's series, flat

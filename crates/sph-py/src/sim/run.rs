@@ -9,8 +9,8 @@ use sph_sim::{RunResult, Series};
 
 use crate::error::IntoPy;
 use crate::json::to_py;
-use crate::sim::log::path_arg;
 use crate::sim::scenario::Scenario;
+use crate::util::path_arg;
 
 /// Every signal of a run as `{flat name: array}`.
 pub(crate) fn series_dict<'py>(py: Python<'py>, s: &Series) -> PyResult<Bound<'py, PyDict>> {
