@@ -193,8 +193,9 @@ pub struct Controller {
 /// Makes a new Python object of one scheme class from its base.
 pub(crate) type Wrap = fn(Python<'_>, Controller) -> PyResult<Py<PyAny>>;
 
-/// The error for a controller whose scheme is not the one its class wraps
-/// (cannot happen through the public constructors).
+/// The error for a controller whose scheme is not the one its class wraps,
+/// or that no class constructor made (neither happens through the public
+/// constructors).
 pub(crate) fn wrong_scheme() -> pyo3::PyErr {
     crate::error::BindError::internal(
         "internal error: controller holds another scheme than its class",

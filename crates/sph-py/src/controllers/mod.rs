@@ -5,10 +5,10 @@
 //! arguments ([`schemes`]). [`args`] turns Python arguments into sph-core
 //! configurations and back (reprs, pickling).
 //!
-//! Each controller wraps `sph_core::AnyScheme<f64, CAPACITY>` and, when a
-//! friction compensator is given, an `sph_core::Drive` (eq. 38 +
-//! saturation) through which `step` actuates; otherwise the scheme's own
-//! output limit applies.
+//! Each controller wraps `sph_core::AnyScheme<f64, CAPACITY>` ([`inner`])
+//! and, when a friction compensator is given, an `sph_core::Drive`
+//! (eq. 38 + saturation) through which `step` actuates; otherwise the
+//! scheme's own output limit applies.
 
 mod args;
 mod base;
