@@ -9,7 +9,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use sph_sim::{simulate, Scenario};
+use sph_sim::{simulate, Scenario, SchemeName};
 
 /// Numbers a fault key is tried with: zeros, small, edges of the ranges
 /// (`Ts` = 25 ms), beyond them, not finite.
@@ -24,12 +24,18 @@ const FAULT_KEYS: [(&str, Option<&[&str]>); 13] = [
     ("faults.sample_jitter_s", None),
     ("faults.missed_sample_rate", None),
     ("faults.missed_sample_burst", None),
-    ("faults.overrun_mode", Some(&["told", "late", "lost", "fast"])),
+    (
+        "faults.overrun_mode",
+        Some(&["told", "late", "lost", "fast"]),
+    ),
     ("faults.compute_latency_s", None),
     ("faults.encoder_glitch_rate", None),
     ("faults.encoder_drop_rate", None),
     ("faults.encoder_extra_rate", None),
-    ("faults.stall_wheel", Some(&["none", "fl", "fr", "bl", "br", "x"])),
+    (
+        "faults.stall_wheel",
+        Some(&["none", "fl", "fr", "bl", "br", "x"]),
+    ),
     ("faults.stall_from_s", None),
     ("faults.stall_to_s", None),
     ("faults.extra_delay_s", None),
@@ -49,7 +55,10 @@ fn check_text(text: &str) {
 }
 
 fn one_line(msg: &str) {
-    assert!(!msg.is_empty() && !msg.contains('\n'), "one-line error: {msg:?}");
+    assert!(
+        !msg.is_empty() && !msg.contains('\n'),
+        "one-line error: {msg:?}"
+    );
 }
 
 fuzz_target!(|data: &[u8]| {
@@ -83,7 +92,8 @@ fuzz_target!(|data: &[u8]| {
     match Scenario::paper().with_assignments(&sets) {
         Ok(s) => {
             s.validate().expect("an accepted scenario is valid");
-            let scheme = ["sp-h", "sp-pid", "sp"][usize::from(head[n]) % 3];
+            let scheme =
+                [SchemeName::SpH, SchemeName::SpPid, SchemeName::Sp][usize::from(head[n]) % 3];
             if let Err(e) = simulate(&s, Some(scheme)) {
                 one_line(&e.to_string());
             }
