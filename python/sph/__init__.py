@@ -61,6 +61,7 @@ from sph._sph import (
     delta,
     envelope_draws,
     envelope_in_band,
+    envelope_spec,
     h_coefficients,
     h_gain,
     identify,
@@ -248,7 +249,7 @@ def margin(
     (rad/s), with ``omega_at_min_rad_s``; beside it the sampled loop's
     ``spectral_radius`` and ``stable``. Φ is the continuous-time loop's and
     is evaluated past the Nyquist frequency π/Ts (``nyquist_rad_s``): trust
-    ``stable`` for the sampled loop. Computed in Rust (sph-sim's
+    ``stable`` for the sampled loop. Computed in Rust (sph-design's
     robustness module).
     """
     return Margin._from_raw(
@@ -289,6 +290,7 @@ __all__ = [
     "delta",
     "envelope_draws",
     "envelope_in_band",
+    "envelope_spec",
     "h_coefficients",
     "h_gain",
     "identify",

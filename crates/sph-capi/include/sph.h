@@ -65,7 +65,7 @@ extern "C" {
 #define SPH_H_MATCHED_POLE 2
 
 /* sph_config_t.friction_in_band: compensator output inside |e| <= e_min. */
-#define SPH_IN_BAND_ZERO 0      /* zero (the earlier scheme) */
+#define SPH_IN_BAND_ZERO 0      /* zero (sp-pid) */
 #define SPH_IN_BAND_HOLD_LAST 1 /* hold the last output (eq. 38 as printed) */
 #define SPH_IN_BAND_HOLD_LOAD 2 /* hold the load voltage -d_hat */
 #define SPH_IN_BAND_HOLD_LOAD_PULSE 3 /* hold -d_hat; pulse out of stiction (default) */

@@ -1,16 +1,15 @@
-//! The nominal linear loop of the paper's Fig. 5/6 (`sph_sim::linear`,
+//! The nominal linear loop of the paper's Fig. 5/6 (`sph_design::linear`,
 //! plant integrated exactly) and the robustness functions Φ (eq. 25) and Δ
-//! (eq. 24) of `sph_sim::robustness`, vectorised over numpy arrays.
+//! (eq. 24) of `sph_design::robustness`, vectorised over numpy arrays.
 
 use numpy::{AllowTypeChange, Complex64, IntoPyArray, PyArrayDyn, PyArrayLikeDyn};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sph_sim::linear::{simulate_scheme, Disturbance, LinearConfig};
-use sph_sim::robustness;
+use sph_design::linear::{simulate_scheme, Disturbance, LinearConfig};
+use sph_design::robustness;
 
 use crate::controllers::Controller;
-use crate::error::{core_err, param_err, IntoPy};
+use crate::error::{core_err, param_err, BindError, IntoPy};
 use crate::plant::Plant;
 
 /// Names of the disturbance shapes, as Python spells them.
@@ -38,8 +37,8 @@ const DISTURBANCES: [&str; 4] = ["step", "ramp", "pulse", "none"];
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_linear<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'py, Controller>,
-    #[pyo3(from_py_with = crate::util::arg::plant::opt_plant)] plant: Option<Plant>,
+    #[pyo3(from_py_with = crate::controllers::arg::controller)] controller: PyRef<'py, Controller>,
+    #[pyo3(from_py_with = crate::plant::arg::opt_plant)] plant: Option<Plant>,
     #[pyo3(from_py_with = crate::util::arg::float::t_end_s)] t_end_s: f64,
     #[pyo3(from_py_with = crate::util::arg::float::reference_rad)] reference_rad: f64,
     #[pyo3(from_py_with = crate::util::arg::text::disturbance)] disturbance: String,
@@ -141,14 +140,14 @@ pub fn simulate_linear<'py>(
 /// The sampled loop's stability: `(spectral_radius, stable)`, the largest
 /// closed-loop pole |z| of `controller` (a copy, reset) at its ts on
 /// `plant` (default: its model), from the loop's 1-V pulse response
-/// (Ho–Kalman realisation; sph_sim::robustness::discrete_stability_of),
+/// (Ho–Kalman realisation; sph_design::robustness::discrete_stability_of),
 /// and `spectral_radius < 1`. The scheme's own output limit applies.
 #[pyfunction]
 #[pyo3(signature = (controller, plant = None))]
 pub fn sampled_stability(
     py: Python<'_>,
-    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'_, Controller>,
-    #[pyo3(from_py_with = crate::util::arg::plant::opt_plant)] plant: Option<Plant>,
+    #[pyo3(from_py_with = crate::controllers::arg::controller)] controller: PyRef<'_, Controller>,
+    #[pyo3(from_py_with = crate::plant::arg::opt_plant)] plant: Option<Plant>,
 ) -> PyResult<(f64, bool)> {
     let (model, ts) = controller.model_ts()?;
     let mut scheme = *controller.scheme();
@@ -171,11 +170,12 @@ fn design_err(controller: &Controller, e: sph_core::Error) -> PyErr {
         "compensator" => "the sliding-mode or inner-PD parameters",
         _ => return core_err(e),
     };
-    PyValueError::new_err(format!(
+    BindError::value(format!(
         "{}: {what} differ from the default tuning, which is the only one \
-         sph-sim's robustness functions rebuild for this scheme",
+         sph-design's robustness functions rebuild for this scheme",
         sph_core::Scheme::name(controller.scheme())
     ))
+    .into()
 }
 
 /// The robustness of `controller`'s design against the true plant
@@ -191,8 +191,8 @@ fn design_err(controller: &Controller, e: sph_core::Error) -> PyErr {
 #[pyo3(signature = (controller, true_plant, *, omega_min_rad_s = 0.01, omega_max_rad_s = 1000.0, points = 4001, **kwargs), text_signature = "(controller, true_plant, *, omega_min_rad_s=0.01, omega_max_rad_s=1000.0, points=4001)")]
 pub fn margin<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'py, Controller>,
-    #[pyo3(from_py_with = crate::util::arg::plant::true_plant)] true_plant: Plant,
+    #[pyo3(from_py_with = crate::controllers::arg::controller)] controller: PyRef<'py, Controller>,
+    #[pyo3(from_py_with = crate::plant::arg::true_plant)] true_plant: Plant,
     #[pyo3(from_py_with = crate::util::arg::float::omega_min_rad_s)] omega_min_rad_s: f64,
     #[pyo3(from_py_with = crate::util::arg::float::omega_max_rad_s)] omega_max_rad_s: f64,
     #[pyo3(from_py_with = crate::util::arg::int::points)] points: i64,
@@ -255,14 +255,14 @@ fn omegas(
     Ok(a)
 }
 
-/// Φ(ω) of eq. 25 (SP-H; each scheme's counterpart, see sph_sim::robustness)
+/// Φ(ω) of eq. 25 (SP-H; each scheme's counterpart, see sph_design::robustness)
 /// for the design of `controller`, at every frequency of `omega` (rad/s, any
 /// shape; a scalar gives a 0-d array). The loop is robustly stable against
 /// a mismatch Δ if Φ(ω) > |Δ(jω)| for every ω (eq. 23).
 #[pyfunction]
 pub fn phi<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::util::arg::controller)] controller: PyRef<'py, Controller>,
+    #[pyo3(from_py_with = crate::controllers::arg::controller)] controller: PyRef<'py, Controller>,
     #[pyo3(from_py_with = crate::util::arg::omega)] omega: PyArrayLikeDyn<
         'py,
         f64,
@@ -290,8 +290,8 @@ pub fn phi<'py>(
 #[pyfunction]
 pub fn delta<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = crate::util::arg::plant::plant)] plant: Plant,
-    #[pyo3(from_py_with = crate::util::arg::plant::model)] model: Plant,
+    #[pyo3(from_py_with = crate::plant::arg::plant)] plant: Plant,
+    #[pyo3(from_py_with = crate::plant::arg::model)] model: Plant,
     #[pyo3(from_py_with = crate::util::arg::omega)] omega: PyArrayLikeDyn<
         'py,
         f64,
@@ -307,7 +307,7 @@ pub fn delta<'py>(
 /// delay: Fig. 7's mismatch is `inertia_mismatch(Plant.paper(), 4.0)`.
 #[pyfunction]
 pub fn inertia_mismatch(
-    #[pyo3(from_py_with = crate::util::arg::plant::model)] model: Plant,
+    #[pyo3(from_py_with = crate::plant::arg::model)] model: Plant,
     #[pyo3(from_py_with = crate::util::arg::float::factor)] factor: f64,
 ) -> PyResult<Plant> {
     Ok(Plant::from_core(
@@ -343,42 +343,42 @@ pub fn tuned_designs<'py>(
     py: Python<'py>,
     #[pyo3(from_py_with = crate::util::arg::text::tuning)] tuning: String,
     #[pyo3(from_py_with = crate::util::arg::float::inertia_factor)] inertia_factor: f64,
-    #[pyo3(from_py_with = crate::util::arg::plant::opt_plant)] plant: Option<Plant>,
+    #[pyo3(from_py_with = crate::plant::arg::opt_plant)] plant: Option<Plant>,
     #[pyo3(from_py_with = crate::util::arg::float::ts)] ts: f64,
     #[pyo3(from_py_with = crate::util::arg::opt_names::schemes)] schemes: Option<Vec<String>>,
     kwargs: Option<&Bound<'_, pyo3::types::PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     crate::error::fn_keywords("tuned_designs", kwargs)?;
-    let tuning = match tuning.as_str() {
-        "matched" => robustness::Tuning::Matched,
-        "lambda" => robustness::Tuning::Lambda,
-        other => {
-            return Err(param_err(
-                "tuning",
-                "is not a known tuning",
-                other,
-                format!("tuning = {other:?} is not one of \"matched\", \"lambda\""),
-            ))
-        }
-    };
+    let tuning: robustness::Tuning = tuning.parse().map_err(|_| {
+        let names: Vec<String> = robustness::Tuning::NAMES
+            .iter()
+            .map(|n| format!("{n:?}"))
+            .collect();
+        param_err(
+            "tuning",
+            "is not a known tuning",
+            tuning.as_str(),
+            format!("tuning = {tuning:?} is not one of {}", names.join(", ")),
+        )
+    })?;
     let model = plant.map_or_else(sph_core::Plant::paper, |p| p.inner);
     let mut cfg = sph_core::SmithConfig::exact(model, ts).py()?;
     cfg.output_limit_v = sph_core::PAPER_SATURATION_V;
     let names: Vec<String> = schemes.unwrap_or_else(|| {
-        sph_sim::linear::PAPER_SCHEMES
+        sph_design::linear::PAPER_SCHEMES
             .iter()
             .map(|s| s.to_string())
             .collect()
     });
     for n in &names {
-        if !sph_sim::linear::PAPER_SCHEMES.contains(&n.as_str()) {
+        if !sph_design::linear::PAPER_SCHEMES.contains(&n.as_str()) {
             return Err(param_err(
                 "schemes",
                 "is not a scheme of the comparison",
                 f64::NAN,
                 format!(
                     "schemes: {n:?} is not one of {}",
-                    sph_sim::linear::PAPER_SCHEMES.join(", ")
+                    sph_design::linear::PAPER_SCHEMES.join(", ")
                 ),
             ));
         }
@@ -395,5 +395,5 @@ pub fn tuned_designs<'py>(
             *p = crate::error::python_name(p).to_string();
         }
     }
-    crate::sim::to_py(py, &designs)
+    crate::json::to_py(py, &designs)
 }

@@ -1,10 +1,12 @@
 //! Small conversions shared by the bindings.
 
+use std::path::PathBuf;
+
 use numpy::{AllowTypeChange, PyArrayLike1};
 use pyo3::prelude::*;
 use pyo3::types::PyFloat;
 
-use crate::error::{param_err, ArgError};
+use crate::error::{param_err, BindError};
 
 /// `name` as a value of one of sph-core's name sets (`FromStr`, spellings
 /// `names`), or a `ParameterError` on `param` with reason `reason` that
@@ -49,7 +51,7 @@ fn conversion_err(param: &str, expected: &str, obj: &Bound<'_, PyAny>, e: PyErr)
             format!("{param} = {shown} is too large: {expected} is needed"),
         )
     } else {
-        ArgError::wrong_type(param, expected, obj).into()
+        BindError::wrong_type(param, expected, obj).into()
     }
 }
 
@@ -161,7 +163,7 @@ pub(crate) fn array_dyn<'py>(
 /// A string argument `param`.
 pub(crate) fn text(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<String> {
     obj.extract::<String>()
-        .map_err(|_| ArgError::wrong_type(param, "a str", obj).into())
+        .map_err(|_| BindError::wrong_type(param, "a str", obj).into())
 }
 
 /// An optional string argument `param` (None stays None).
@@ -186,11 +188,11 @@ pub(crate) fn opt_names(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<
     }
     // A str is a sequence of one-letter names: refused.
     if obj.is_instance_of::<pyo3::types::PyString>() {
-        return Err(ArgError::wrong_type(param, "a list of names", obj).into());
+        return Err(BindError::wrong_type(param, "a list of names", obj).into());
     }
     obj.extract::<Vec<String>>()
         .map(Some)
-        .map_err(|_| ArgError::wrong_type(param, "a list of names", obj).into())
+        .map_err(|_| BindError::wrong_type(param, "a list of names", obj).into())
 }
 
 /// An optional `(lo, hi)` pair of floats `param` (None stays None).
@@ -200,7 +202,7 @@ pub(crate) fn opt_range(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<
     }
     obj.extract::<(f64, f64)>()
         .map(Some)
-        .map_err(|_| ArgError::wrong_type(param, "a (lo, hi) pair of numbers", obj).into())
+        .map_err(|_| BindError::wrong_type(param, "a (lo, hi) pair of numbers", obj).into())
 }
 
 /// An instance of the pyclass `T` for argument `param`, copied out.
@@ -211,8 +213,19 @@ pub(crate) fn instance<T: pyo3::PyClass + Copy>(
 ) -> PyResult<T> {
     match obj.cast::<T>() {
         Ok(b) => Ok(*b.borrow()),
-        Err(_) => Err(ArgError::wrong_type(param, expected, obj).into()),
+        Err(_) => Err(BindError::wrong_type(param, expected, obj).into()),
     }
+}
+
+/// A path argument (str or os.PathLike).
+pub(crate) fn path_arg(param: &str, obj: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
+    obj.extract::<PathBuf>().map_err(|_| {
+        BindError::type_msg(
+            param,
+            format!("{param}: a path must be a str or os.PathLike"),
+        )
+        .into()
+    })
 }
 
 /// `from_py_with` converters that name their argument: `arg::KIND::NAME`
@@ -232,7 +245,7 @@ pub(crate) mod arg {
                     #[doc = concat!("Argument `", stringify!($name), "`.")]
                     #[inline]
                     pub(crate) fn $name(obj: &Bound<'_, PyAny>) -> PyResult<$ty> {
-                        super::super::$kind(stringify!($name), obj)
+                        $crate::util::$kind(stringify!($name), obj)
                     }
                 )*
             }
@@ -258,75 +271,8 @@ pub(crate) mod arg {
     named!(opt_names -> Option<Vec<String>>: schemes);
     named!(opt_range -> Option<(f64, f64)>: slope_deg, payload_kg);
 
-    /// Optional argument `physics`: a MotorPhysics (copied) or None.
-    pub(crate) fn opt_physics(
-        obj: &Bound<'_, PyAny>,
-    ) -> PyResult<Option<crate::plant::MotorPhysics>> {
-        if obj.is_none() {
-            Ok(None)
-        } else {
-            super::instance("physics", "an sph.MotorPhysics or None", obj).map(Some)
-        }
-    }
     named!(text -> String: h_method, in_band, kick_model_input, disturbance, tuning, method,
         sampling);
-
-    /// Named `Plant` converters.
-    pub(crate) mod plant {
-        use pyo3::prelude::*;
-
-        use crate::plant::Plant;
-
-        /// Argument `plant`.
-        pub(crate) fn plant(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
-            super::super::instance("plant", "an sph.Plant", obj)
-        }
-
-        /// Argument `true_plant`.
-        pub(crate) fn true_plant(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
-            super::super::instance("true_plant", "an sph.Plant", obj)
-        }
-
-        /// Argument `model`.
-        pub(crate) fn model(obj: &Bound<'_, PyAny>) -> PyResult<Plant> {
-            super::super::instance("model", "an sph.Plant", obj)
-        }
-
-        /// Optional argument `plant` (None stays None).
-        pub(crate) fn opt_plant(obj: &Bound<'_, PyAny>) -> PyResult<Option<Plant>> {
-            if obj.is_none() {
-                Ok(None)
-            } else {
-                plant(obj).map(Some)
-            }
-        }
-    }
-
-    /// Argument `friction`: a FrictionCompensator (copied) or None.
-    pub(crate) fn opt_friction(
-        obj: &Bound<'_, PyAny>,
-    ) -> PyResult<Option<crate::friction::FrictionCompensator>> {
-        if obj.is_none() {
-            Ok(None)
-        } else {
-            super::instance("friction", "an sph.FrictionCompensator or None", obj).map(Some)
-        }
-    }
-
-    /// Argument `controller`.
-    pub(crate) fn controller<'py>(
-        obj: &Bound<'py, PyAny>,
-    ) -> PyResult<PyRef<'py, crate::controllers::Controller>> {
-        match obj.cast::<crate::controllers::Controller>() {
-            Ok(c) => Ok(c.borrow()),
-            Err(_) => Err(crate::error::ArgError::wrong_type(
-                "controller",
-                "an sph controller (SP, SPH, SPPID, ...)",
-                obj,
-            )
-            .into()),
-        }
-    }
 
     /// Argument `omega`.
     pub(crate) fn omega<'py>(

@@ -6,15 +6,14 @@
 //! as it was and raises `ValueError`.
 
 use numpy::{IntoPyArray, PyArray1};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sph_core::{Actuator, Drive, FaultKind, FrictionParams, Saturation, Scheme, Signals};
 
 use super::args::friction_obj;
+use super::inner::Inner;
 use super::rollback::{Journaled, Replay};
-use super::{each_class, Inner};
-use crate::error::{check_finite, param_err, IntoPy};
+use crate::error::{check_finite, param_err, BindError, IntoPy};
 use crate::friction::FrictionCompensator;
 use crate::plant::Plant;
 use crate::util::{finite_vec, same_len};
@@ -43,35 +42,21 @@ fn fault_name(k: FaultKind) -> &'static str {
 
 /// The error raised when a step would leave a non-finite state.
 fn overflow_err(what: &str) -> PyErr {
-    PyValueError::new_err(format!(
+    BindError::value(format!(
         "{what}: the inputs drive the controller's state out of the finite f64 range; \
          nothing was changed"
     ))
+    .into()
 }
 
 /// True if the last step overflowed the state (the core then re-initialised
-/// the scheme and output 0 V).
-///
-/// Also true if a reported signal is not finite: the model error is a
-/// diagnostic accumulator the core's finiteness check does not cover, and it
-/// can reach ±inf for angles near the f64 limit.
+/// the scheme and output 0 V), or if a reported signal is not finite (the
+/// core's [`Signals::probe`](sph_core::Signals::probe): the model error is a
+/// diagnostic accumulator the fault guard does not cover).
 #[inline(always)]
 fn overflowed<S: Scheme<f64>>(scheme: &S) -> bool {
     let f = scheme.fault_status();
-    let s = scheme.signals();
-    // `x·0` is 0 exactly when x is finite (NaN otherwise), and a sum of
-    // zeros cannot overflow: one compare checks all nine signals.
-    let z = |x: f64| x * 0.0;
-    let probe = z(s.reference_rad)
-        + z(s.measured_rad)
-        + z(s.prediction_rad)
-        + z(s.model_error_rad)
-        + z(s.h_v)
-        + z(s.command_v)
-        + z(s.applied_v)
-        + z(s.linear_v)
-        + z(s.disturbance_estimate_v);
-    (f.active && f.last == Some(FaultKind::NonFiniteState)) || probe != 0.0
+    (f.active && f.last == Some(FaultKind::NonFiniteState)) || !scheme.signals().is_finite()
 }
 
 /// `$e` with `$s` bound to the concrete sph-core scheme inside `$inner`
@@ -200,6 +185,22 @@ pub struct Controller {
     /// Saturation of the drive (SP-PID's `saturation_v`; the output limit
     /// otherwise).
     saturation_v: f64,
+    /// Makes a Python object of this controller's class from a base (set
+    /// by the class's constructors through [`Controller::in_class`]).
+    class: Option<Wrap>,
+}
+
+/// Makes a new Python object of one scheme class from its base.
+pub(crate) type Wrap = fn(Python<'_>, Controller) -> PyResult<Py<PyAny>>;
+
+/// The error for a controller whose scheme is not the one its class wraps,
+/// or that no class constructor made (neither happens through the public
+/// constructors).
+pub(crate) fn wrong_scheme() -> pyo3::PyErr {
+    crate::error::BindError::internal(
+        "internal error: controller holds another scheme than its class",
+    )
+    .into()
 }
 
 impl Controller {
@@ -228,6 +229,7 @@ impl Controller {
             state: Journaled::new(state),
             friction: params,
             saturation_v,
+            class: None,
         })
     }
 
@@ -258,7 +260,7 @@ impl Controller {
 
     /// The model inside the predictor and the sample time.
     pub(crate) fn model_ts(&self) -> PyResult<(sph_core::Plant, f64)> {
-        each_class!(self.scheme(), s, _class => Ok((s.config().model, s.config().ts_s)))
+        Ok(with_scheme!(self.scheme(), s => (s.config().model, s.config().ts_s)))
     }
 
     /// A new Python object of the right subclass with the state of `self`.
@@ -267,10 +269,17 @@ impl Controller {
             state: Journaled::new(*self.state.get()),
             ..*self
         };
-        let init = PyClassInitializer::from(base);
-        each_class!(self.scheme(), _s, class => {
-            Ok(Py::new(py, init.add_subclass(class))?.into_any())
-        })
+        let wrap = self.class.ok_or_else(wrong_scheme)?;
+        wrap(py, base)
+    }
+
+    /// `self` as the base of the Python class whose `wrap` makes a new
+    /// object of it (the class's constructors call this).
+    pub(crate) fn in_class(self, wrap: Wrap) -> Self {
+        Controller {
+            class: Some(wrap),
+            ..self
+        }
     }
 
     /// The signals of the last step, as reported: a disturbance estimate
@@ -608,5 +617,27 @@ impl Controller {
     #[getter]
     fn linear_v(&self) -> f64 {
         self.sig().linear_v
+    }
+}
+
+/// The `from_py_with` converter of the `controller` argument (see
+/// `crate::util::arg`).
+pub(crate) mod arg {
+    use pyo3::prelude::*;
+
+    use super::Controller;
+    use crate::error::BindError;
+
+    /// Argument `controller`.
+    pub(crate) fn controller<'py>(obj: &Bound<'py, PyAny>) -> PyResult<PyRef<'py, Controller>> {
+        match obj.cast::<Controller>() {
+            Ok(c) => Ok(c.borrow()),
+            Err(_) => Err(BindError::wrong_type(
+                "controller",
+                "an sph controller (SP, SPH, SPPID, ...)",
+                obj,
+            )
+            .into()),
+        }
     }
 }

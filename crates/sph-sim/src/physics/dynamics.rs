@@ -6,55 +6,28 @@
 // Small dense matrices are clearest with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use super::friction::WheelMode;
 use super::linalg::{inf_norm, mat_mul, mat_vec, solve, M3, V3};
 use super::model::RobotModel;
-use super::robot::Robot;
+use super::state::{stuck_mask, State, WheelMode};
 use super::trig;
 use sph_core::GRAVITY_M_S2;
+use std::sync::Arc;
 
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub(super) struct State {
-    /// World pose x (m), y (m), yaw (rad).
-    pub(super) pose: [f64; 3],
-    /// Body velocity u (m/s), w (m/s), r (rad/s).
-    pub(super) vel: [f64; 3],
-    /// Motor-shaft angles, rad.
-    pub(super) theta: [f64; 4],
-}
+/// The holding torque of a wheel blocked by an obstacle, N·m at the motor
+/// shaft: finite (the mode rules divide by it), and far beyond anything a
+/// motor or the chassis' weight can exert.
+pub(super) const BLOCKED_NM: f64 = 1e9;
 
-impl State {
-    pub(super) fn add_scaled(&self, d: &State, h: f64) -> State {
-        let mut s = *self;
-        for i in 0..3 {
-            s.pose[i] += h * d.pose[i];
-            s.vel[i] += h * d.vel[i];
-        }
-        for i in 0..4 {
-            s.theta[i] += h * d.theta[i];
-        }
-        s
-    }
+/// Share of its stiction a stuck wheel loses while the event that found it
+/// past its limit is resolved. The event is located where the load crosses
+/// the limit; removing the wheel's residual speed there (`project`) moves
+/// the load by rounding, and without a margin it can fall back just under
+/// the limit: the wheel stays stuck, the next step finds it past the limit
+/// again at the same instant, and the integration stalls.
+const BREAK_MARGIN: f64 = 1e-7;
 
-    pub(super) fn is_finite(&self) -> bool {
-        self.pose
-            .iter()
-            .chain(&self.vel)
-            .chain(&self.theta)
-            .all(|x| x.is_finite())
-    }
-}
-
-/// The bit mask of the stuck wheels (bit `i` for wheel `i`).
-pub(super) fn stuck_mask(modes: &[WheelMode; 4]) -> usize {
-    let mut m = 0;
-    for (i, w) in modes.iter().enumerate() {
-        if *w == WheelMode::Stuck {
-            m |= 1 << i;
-        }
-    }
-    m
-}
+/// Null vector of `Kᵀ`: the internal "twist" of the four wheels.
+pub(super) const NULL_TWIST: [f64; 4] = [1.0, 1.0, -1.0, -1.0];
 
 /// The constrained dynamics of one set of stuck wheels (at most two: three
 /// stuck wheels fix the chassis).
@@ -74,12 +47,15 @@ pub(super) struct StuckSet {
     pub(super) ok: bool,
 }
 
-/// What the robot's parameters fix once: `K`, the mass matrix, one
+/// What the robot's parameters fix once for one set of motors engaged with
+/// their wheels (all four without backlash): `K`, the mass matrix, one
 /// [`StuckSet`] per set of stuck wheels, the rest-friction map.
 #[derive(Debug, Clone)]
 pub(super) struct Dynamics {
     /// The wheel matrix `K`.
     pub(super) k: [[f64; 3]; 4],
+    /// `M_b = M_rb + Σ_engaged K_iᵀ·J_m,i·K_i`.
+    pub(super) mb: M3,
     /// `M_b⁻¹`.
     pub(super) mb_inv: M3,
     /// Indexed by [`stuck_mask`]; sets of three or four are unused.
@@ -111,9 +87,11 @@ fn unit_solves(a: &[[f64; 5]; 5], n: usize) -> Option<[[f64; 3]; 5]> {
 }
 
 impl Dynamics {
-    /// Factorises everything for `model`; `None` if the mass matrix is
-    /// singular.
-    pub(super) fn new(model: &RobotModel) -> Option<Self> {
+    /// Factorises everything for `model` with the motors in the bit mask
+    /// `engaged` in contact with their wheels (the others add neither
+    /// inertia nor viscous loss to the chassis); `None` if the mass matrix
+    /// is singular.
+    pub(super) fn new(model: &RobotModel, engaged: usize) -> Option<Self> {
         let k = model.wheel_matrix();
         let mut mb = [[0.0; 3]; 3];
         mb[0][0] = model.mass_kg;
@@ -121,6 +99,9 @@ impl Dynamics {
         mb[2][2] = model.yaw_inertia_kg_m2;
         let mut d = [[0.0; 3]; 3];
         for (i, row) in k.iter().enumerate() {
+            if engaged & (1 << i) == 0 {
+                continue;
+            }
             let j_m = model.motors[i].rotor_inertia_kg_m2;
             let nu = model.motors[i].viscous_nm_s_per_rad;
             for a in 0..3 {
@@ -189,6 +170,7 @@ impl Dynamics {
         };
         Some(Dynamics {
             k,
+            mb,
             mb_inv,
             sets,
             rest_pinv,
@@ -251,7 +233,105 @@ impl Gravity {
     }
 }
 
-impl Robot {
+/// The plant in its present inputs: the parameters, their factorisation,
+/// the state, the voltages at the terminals, the blocked wheels; and the
+/// forces, accelerations and static friction in given wheel modes. The
+/// integrators and the mode resolution are functions of it.
+#[derive(Debug, Clone)]
+pub(super) struct Plant {
+    pub(super) model: RobotModel,
+    pub(super) dynamics: Dynamics,
+    /// Gravity and the yaw's sine and cosine at the current yaw.
+    pub(super) gravity: Gravity,
+    pub(super) x: State,
+    pub(super) modes: [WheelMode; 4],
+    /// Simulated time, s.
+    pub(super) t_s: f64,
+    /// Voltages at the terminals, V.
+    pub(super) volts: [f64; 4],
+    /// Stick/slip events so far.
+    pub(super) events: u64,
+    /// Mode resolutions without a consistent assignment so far.
+    pub(super) fallbacks: u64,
+    /// Wheels blocked by an obstacle: stuck, held whatever the torque.
+    pub(super) blocked: [bool; 4],
+    /// Stuck wheels found past their limit at the event being resolved
+    /// (`integrate::take_event`): while it is resolved they keep only
+    /// `1 − BREAK_MARGIN` of their stiction.
+    pub(super) breaking: [bool; 4],
+    /// Half of each motor's backlash, rad (0: rigidly geared).
+    pub(super) half_gap: [f64; 4],
+    /// The motors in contact with their wheels (all, without backlash).
+    pub(super) engaged: [bool; 4],
+    /// With backlash, the dynamics of each set of engaged motors (indexed
+    /// by its bit mask), shared by copies of the plant; `None` without.
+    pub(super) by_engaged: Option<Arc<[Dynamics]>>,
+}
+
+impl Plant {
+    /// At rest at the origin, all voltages zero, every wheel stuck (the
+    /// modes not yet resolved); `None` if the mass matrix is singular.
+    pub(super) fn new(model: RobotModel) -> Option<Self> {
+        let dynamics = Dynamics::new(&model, 0b1111)?;
+        let gravity = Gravity::at(&model, dynamics.slope_n, 0.0);
+        let half_gap = model.motors.map(|m| 0.5 * m.backlash_rad);
+        let by_engaged = if half_gap.iter().any(|&h| h > 0.0) {
+            let mut sets = Vec::with_capacity(16);
+            for mask in 0..16 {
+                sets.push(Dynamics::new(&model, mask)?);
+            }
+            Some(Arc::from(sets))
+        } else {
+            None
+        };
+        let mut plant = Plant {
+            model,
+            dynamics,
+            gravity,
+            x: State::default(),
+            modes: [WheelMode::Stuck; 4],
+            t_s: 0.0,
+            volts: [0.0; 4],
+            events: 0,
+            fallbacks: 0,
+            blocked: [false; 4],
+            breaking: [false; 4],
+            half_gap,
+            engaged: [true; 4],
+            by_engaged,
+        };
+        // Each rotor with backlash starts in the middle of its gap.
+        let rigid = (0..4)
+            .filter(|&i| half_gap[i] == 0.0)
+            .fold(0, |m, i| m | (1 << i));
+        plant.set_engaged(rigid);
+        Some(plant)
+    }
+
+    /// True if some motor has backlash.
+    pub(super) fn has_backlash(&self) -> bool {
+        self.by_engaged.is_some()
+    }
+
+    /// The bit mask of the engaged motors.
+    pub(super) fn engaged_mask(&self) -> usize {
+        (0..4)
+            .filter(|&i| self.engaged[i])
+            .fold(0, |m, i| m | (1 << i))
+    }
+
+    /// Puts the motors of the bit mask `mask` in contact with their wheels,
+    /// the others out, and takes that set's dynamics (with backlash; without,
+    /// every motor is always engaged).
+    pub(super) fn set_engaged(&mut self, mask: usize) {
+        if let Some(sets) = &self.by_engaged {
+            for i in 0..4 {
+                self.engaged[i] = mask & (1 << i) != 0;
+            }
+            self.dynamics = sets[mask].clone();
+        }
+    }
+
     pub(super) fn wheel_speeds(&self, v: &V3) -> [f64; 4] {
         self.dynamics.wheel_speeds(v)
     }
@@ -273,12 +353,16 @@ impl Robot {
     }
 
     /// The part of each wheel's torque that does not depend on the motion
-    /// (drive and kinetic friction), N·m.
+    /// (drive, if its motor is engaged, and kinetic friction), N·m.
     pub(super) fn wheel_drive(&self, modes: &[WheelMode; 4]) -> [f64; 4] {
         let mut tau = [0.0; 4];
         for i in 0..4 {
             let m = &self.model.motors[i];
-            tau[i] = m.torque_constant_nm_per_v * self.volts[i] - m.coulomb_nm * modes[i].sign();
+            tau[i] = if self.engaged[i] {
+                m.torque_constant_nm_per_v * self.volts[i] - m.coulomb_nm * modes[i].sign()
+            } else {
+                -m.coulomb_nm * modes[i].sign()
+            };
         }
         tau
     }
@@ -290,9 +374,13 @@ impl Robot {
         let mut q = self.gravity(x.pose[2]).body_n;
         for i in 0..4 {
             let m = &self.model.motors[i];
-            let tau = m.torque_constant_nm_per_v * self.volts[i]
-                - m.viscous_nm_s_per_rad * w[i]
-                - m.coulomb_nm * modes[i].sign();
+            let tau = if self.engaged[i] {
+                m.torque_constant_nm_per_v * self.volts[i]
+                    - m.viscous_nm_s_per_rad * w[i]
+                    - m.coulomb_nm * modes[i].sign()
+            } else {
+                -m.coulomb_nm * modes[i].sign()
+            };
             for (j, qj) in q.iter_mut().enumerate() {
                 *qj += self.dynamics.k[i][j] * tau;
             }
@@ -310,7 +398,7 @@ impl Robot {
         self.accel_under(&q, modes)
     }
 
-    /// [`accel`](Robot::accel) for a given free force `q`.
+    /// [`accel`](Plant::accel) for a given free force `q`.
     pub(super) fn accel_under(&self, q: &V3, modes: &[WheelMode; 4]) -> (V3, [f64; 4]) {
         let mask = stuck_mask(modes);
         if mask.count_ones() >= 3 {
@@ -343,11 +431,73 @@ impl Robot {
                 *t = 0.0;
             }
         }
+        let mut rotor = [0.0; 4];
+        let mut gap = [0.0; 4];
+        for i in 0..4 {
+            if !self.engaged[i] {
+                // Out of contact: the rotor turns on its own, the encoder
+                // with it, and the gap takes the difference.
+                let m = &self.model.motors[i];
+                rotor[i] = (m.torque_constant_nm_per_v * self.volts[i]
+                    - m.viscous_nm_s_per_rad * x.rotor[i])
+                    / m.rotor_inertia_kg_m2;
+                gap[i] = x.rotor[i] - theta[i];
+                theta[i] = x.rotor[i];
+            }
+        }
         State {
             pose: [u * c - w * s, u * s + w * c, r],
             vel: acc,
             theta,
+            rotor,
+            gap,
         }
+    }
+
+    /// The friction limit a stuck wheel may use (with a relative tolerance
+    /// so that a just-accepted mode is not rejected by rounding).
+    pub(super) fn stiction_bound(&self, i: usize) -> f64 {
+        if self.blocked[i] {
+            return BLOCKED_NM;
+        }
+        if self.breaking[i] {
+            return self.model.motors[i].stiction_nm * (1.0 - BREAK_MARGIN);
+        }
+        self.model.motors[i].stiction_nm * (1.0 + 1e-9) + 1e-15
+    }
+
+    /// Static friction holding the chassis at rest under `q`, and whether it
+    /// is admissible: `Kᵀf = q`, `f = f_p + t·(1,1,−1,−1)`, choosing the
+    /// admissible `t` nearest the minimum-norm solution.
+    pub(super) fn rest_friction(&self, q: &[f64; 3]) -> ([f64; 4], bool) {
+        if !self.dynamics.rest_ok {
+            return ([f64::NAN; 4], false);
+        }
+        let mut fp = [0.0; 4];
+        for (fi, p) in fp.iter_mut().zip(&self.dynamics.rest_pinv) {
+            *fi = p[0] * q[0] + p[1] * q[1] + p[2] * q[2];
+        }
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for i in 0..4 {
+            let s = self.stiction_bound(i);
+            let (mut t0, mut t1) = ((-s - fp[i]) / NULL_TWIST[i], (s - fp[i]) / NULL_TWIST[i]);
+            if t0 > t1 {
+                std::mem::swap(&mut t0, &mut t1);
+            }
+            lo = lo.max(t0);
+            hi = hi.min(t1);
+        }
+        let ok = lo <= hi;
+        let t = if ok {
+            0.0f64.clamp(lo, hi)
+        } else {
+            0.5 * (lo + hi)
+        };
+        let mut f = fp;
+        for i in 0..4 {
+            f[i] += t * NULL_TWIST[i];
+        }
+        (f, ok)
     }
 }
 
@@ -368,6 +518,7 @@ mod tests {
             coulomb_nm: 5e-4,
             saturation_v: 8.7,
             delay_s: 0.05,
+            backlash_rad: 0.0,
         };
         let kin = Mecanum::new(0.1, 0.1, 0.038, 75.0).unwrap();
         for (slope, beta) in [
@@ -378,7 +529,7 @@ mod tests {
             (0.2, -2.0),
         ] {
             let model = RobotModel::new(7.08, 0.05, kin, [motor; 4], slope, beta).unwrap();
-            let d = Dynamics::new(&model).unwrap();
+            let d = Dynamics::new(&model, 0b1111).unwrap();
             // Yaws of every size and sign, and the zeros.
             let mut yaws = vec![0.0, -0.0, 1e-300, -1e-12, 3.0, -3.0, 100.0];
             let mut y = 1e-9f64;

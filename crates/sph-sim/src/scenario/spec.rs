@@ -4,9 +4,7 @@
 //! `derived`).
 
 use serde::{Deserialize, Serialize};
-use sph_core::{InBand, KickModelInput, MotorPhysics};
-
-use crate::names::name_set;
+use sph_core::{InBand, KickModelInput, MotorPhysics, SchemeName};
 
 /// The terrain: an inclined plane.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -131,21 +129,27 @@ pub enum ModelPreset {
     /// The model delay is the motor's `delay_s` exactly (fractional part by
     /// the modified z-transform): sph's default.
     Exact,
-    /// A 2-sample model delay, as eq. 37's printed H implies.
-    Paper,
+    /// A 2-sample model delay, as eq. 37's printed H implies (spelled
+    /// `paper`: the paper's printed design).
+    #[serde(rename = "paper")]
+    TwoSampleDelay,
 }
 
-name_set!(ModelPreset, "controller.model", {
-    Exact => "exact",
-    Paper => "paper",
-});
+sph_core::registry! {
+    impl ModelPreset as "controller.model" {
+        Exact => "exact",
+        TwoSampleDelay => "paper",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// The controller each motor runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerSpec {
-    /// Scheme name, one of `sph_core::SCHEME_NAMES` (`sp`, `sp-h`, `sp-pid`, ...).
-    pub scheme: String,
+    /// The scheme (`sp`, `sp-h`, `sp-pid`, ...: [`SchemeName::NAMES`]).
+    #[serde(with = "crate::names::scheme_text")]
+    pub scheme: SchemeName,
     /// Sample time, s (25 ms).
     pub ts_s: f64,
     /// Model delay preset.
@@ -161,7 +165,7 @@ pub struct ControllerSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum InBandChoice {
-    /// Per scheme: `zero` for the earlier scheme `sp-pid` (as the paper ran
+    /// Per scheme: `zero` for sp-pid (as the paper ran
     /// it), `hold-load-pulse` for SP-H (`sp-h`: inside its band over the
     /// whole operating envelope, docs/envelope.md), `hold-load` for every
     /// other.
@@ -174,16 +178,16 @@ pub enum InBandChoice {
     HoldLoadPulse,
     /// Hold the last voltage: eq. 38 as printed (hunts, docs/in-band-rules.md).
     HoldLast,
-    /// Zero inside the band: the earlier scheme's compensator.
+    /// Zero inside the band: sp-pid's compensator.
     Zero,
 }
 
 impl InBandChoice {
     /// The rule used for `scheme`.
-    pub fn resolve(self, scheme: &str) -> InBand {
+    pub fn resolve(self, scheme: SchemeName) -> InBand {
         match self {
-            InBandChoice::Auto if scheme == "sp-pid" => InBand::Zero,
-            InBandChoice::Auto if scheme == "sp-h" => InBand::HoldLoadPulse,
+            InBandChoice::Auto if scheme == SchemeName::SpPid => InBand::Zero,
+            InBandChoice::Auto if scheme == SchemeName::SpH => InBand::HoldLoadPulse,
             InBandChoice::Auto | InBandChoice::HoldLoad => InBand::HoldLoad,
             InBandChoice::HoldLoadPulse => InBand::HoldLoadPulse,
             InBandChoice::HoldLast => InBand::HoldLast,
@@ -192,13 +196,16 @@ impl InBandChoice {
     }
 }
 
-name_set!(InBandChoice, "friction.in_band", {
-    Auto => "auto",
-    HoldLoad => "hold-load",
-    HoldLoadPulse => "hold-load-pulse",
-    HoldLast => "hold-last",
-    Zero => "zero",
-});
+sph_core::registry! {
+    impl InBandChoice as "friction.in_band" {
+        Auto => "auto",
+        HoldLoad => "hold-load",
+        HoldLoadPulse => "hold-load-pulse",
+        HoldLast => "hold-last",
+        Zero => "zero",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// What drives the predictor's models in eq. 38's minimum-kick row
 /// (`sph_core::KickModelInput`, docs/model-inputs.md).
@@ -222,10 +229,13 @@ impl KickModelChoice {
     }
 }
 
-name_set!(KickModelChoice, "friction.kick_model_input", {
-    Command => "command",
-    Plant => "plant",
-});
+sph_core::registry! {
+    impl KickModelChoice as "friction.kick_model_input" {
+        Command => "command",
+        Plant => "plant",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// The friction compensator of eq. 38 in front of each motor.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -257,10 +267,13 @@ pub enum ModelSource {
     Identified,
 }
 
-name_set!(ModelSource, "model.source", {
-    Physics => "physics",
-    Identified => "identified",
-});
+sph_core::registry! {
+    impl ModelSource as "model.source" {
+        Physics => "physics",
+        Identified => "identified",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// The model inside each motor's predictor, and the tuning built on it.
 /// The gains follow the paper's rules from whichever model is used: P
@@ -328,10 +341,13 @@ pub enum IntegratorChoice {
     Rk4,
 }
 
-name_set!(IntegratorChoice, "sim.integrator", {
-    Exponential => "exponential",
-    Rk4 => "rk4",
-});
+sph_core::registry! {
+    impl IntegratorChoice as "sim.integrator" {
+        Exponential => "exponential",
+        Rk4 => "rk4",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// Integration settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -363,8 +379,8 @@ pub enum StallWheel {
 }
 
 impl StallWheel {
-    /// The wheel's index (FL, FR, BL, BR), or `None`.
-    pub fn index(self) -> Option<usize> {
+    /// The index of the stalled wheel (FL, FR, BL, BR: 0 to 3), or `None`.
+    pub fn wheel_index(self) -> Option<usize> {
         match self {
             StallWheel::None => None,
             StallWheel::Fl => Some(0),
@@ -375,13 +391,16 @@ impl StallWheel {
     }
 }
 
-name_set!(StallWheel, "faults.stall_wheel", {
-    None => "none",
-    Fl => "fl",
-    Fr => "fr",
-    Bl => "bl",
-    Br => "br",
-});
+sph_core::registry! {
+    impl StallWheel as "faults.stall_wheel" {
+        None => "none",
+        Fl => "fl",
+        Fr => "fr",
+        Bl => "bl",
+        Br => "br",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// What a missed control tick (`faults.missed_sample_rate`) does: how an
 /// overrun of the control task meets the controller.
@@ -406,11 +425,14 @@ pub enum OverrunMode {
     Lost,
 }
 
-name_set!(OverrunMode, "faults.overrun_mode", {
-    Told => "told",
-    Late => "late",
-    Lost => "lost",
-});
+sph_core::registry! {
+    impl OverrunMode as "faults.overrun_mode" {
+        Told => "told",
+        Late => "late",
+        Lost => "lost",
+    }
+    unknown: crate::error::Error = crate::names::unknown_name;
+}
 
 /// Real-world faults (docs/envelope.md), all off by default. The random
 /// ones are drawn from the run's own stream: a function of the whole
@@ -459,6 +481,11 @@ pub struct FaultSpec {
     /// The true delay of every motor exceeds the model's by this much, s
     /// (`[0, 1]`).
     pub extra_delay_s: f64,
+    /// Backlash of every motor's gear: the total width of the dead zone
+    /// between the motor shaft (where the encoder is) and its wheel,
+    /// motor-shaft rad (`[0, 2π]`; 0: rigid). Each rotor starts in the
+    /// middle of its gap.
+    pub backlash_rad: f64,
 }
 
 impl FaultSpec {
@@ -488,6 +515,7 @@ impl Default for FaultSpec {
             stall_from_s: 0.0,
             stall_to_s: 0.0,
             extra_delay_s: 0.0,
+            backlash_rad: 0.0,
         }
     }
 }
@@ -598,7 +626,7 @@ impl Default for TrajectorySpec {
 impl Default for ControllerSpec {
     fn default() -> Self {
         ControllerSpec {
-            scheme: "sp-h".to_string(),
+            scheme: SchemeName::SpH,
             ts_s: 0.025,
             model: ModelPreset::Exact,
             model_mass_kg: MotorPhysics::PAPER_ROBOT_MASS_KG,

@@ -11,16 +11,17 @@ use super::{
     Scenario, StallWheel,
 };
 use crate::error::{Error, Result};
+use crate::names::parse_scheme;
 
 /// String-valued keys with a fixed set of values.
 const ENUM_KEYS: &[(&str, &[&str])] = &[
-    (ModelPreset::KEY, ModelPreset::NAMES),
-    (ModelSource::KEY, ModelSource::NAMES),
-    (InBandChoice::KEY, InBandChoice::NAMES),
-    (KickModelChoice::KEY, KickModelChoice::NAMES),
-    (IntegratorChoice::KEY, IntegratorChoice::NAMES),
-    (StallWheel::KEY, StallWheel::NAMES),
-    (OverrunMode::KEY, OverrunMode::NAMES),
+    (ModelPreset::KEY, &ModelPreset::NAMES),
+    (ModelSource::KEY, &ModelSource::NAMES),
+    (InBandChoice::KEY, &InBandChoice::NAMES),
+    (KickModelChoice::KEY, &KickModelChoice::NAMES),
+    (IntegratorChoice::KEY, &IntegratorChoice::NAMES),
+    (StallWheel::KEY, &StallWheel::NAMES),
+    (OverrunMode::KEY, &OverrunMode::NAMES),
 ];
 
 impl Scenario {
@@ -84,6 +85,9 @@ impl Scenario {
                     ));
                 }
             }
+        }
+        if let Some(toml::Value::String(v)) = lookup(&base, "controller.scheme") {
+            parse_scheme(v)?;
         }
         let s = Scenario::from_table(base)?;
         // A key given by the user that another key implies must agree with it.

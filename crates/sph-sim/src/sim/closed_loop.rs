@@ -28,14 +28,14 @@ use sph_core::{Actuation, FaultKind, Held, Scheme};
 
 use super::faults::{EdgeFaults, MissChain};
 use super::reference::ReferencePose;
-use super::RunResult;
+use super::result::RunResult;
 use crate::error::{Error, Result};
 use crate::metrics;
-use crate::names::WHEEL_NAMES;
+use crate::names::{Run, WHEEL_NAMES};
 use crate::physics::{Robot, WheelMode};
+use crate::random::unit;
 use crate::scenario::{OverrunMode, Scenario};
 use crate::series::{MotorSample, Series};
-use crate::sweep::stream::unit;
 
 /// A reference angle as firmware holds it: whole pulses (toward −∞) and
 /// the fraction of a pulse in `[0, 1)`.
@@ -95,7 +95,7 @@ pub(crate) fn simulate_closed_loop(
 ) -> Result<RunResult> {
     scenario.validate()?;
     let s = &scenario;
-    let scheme = s.controller.scheme.as_str();
+    let scheme = s.controller.scheme;
     let mv = s.body_move()?;
     let kin = s.kinematics()?;
     let enc = s.encoder()?;
@@ -116,7 +116,7 @@ pub(crate) fn simulate_closed_loop(
     let draw = |k: usize, dim: u64| unit(seed, k as u64, dim);
     let stall = faults
         .stall_wheel
-        .index()
+        .wheel_index()
         .filter(|_| faults.stall_to_s > faults.stall_from_s);
     let (mut stall_on, mut stall_done) = (false, false);
     let mut misses = MissChain::new(faults.missed_sample_rate, faults.missed_sample_burst);
@@ -287,7 +287,7 @@ pub(crate) fn simulate_closed_loop(
             f.resize(n, f64::NAN);
         }
     }
-    let metrics = metrics::compute(s, scheme, &series)?;
+    let metrics = metrics::compute(s, Run::Scheme(scheme), &series)?;
     Ok(RunResult {
         stick_slip_events: robot.event_count(),
         encoder_edges_lost: edges.dropped,

@@ -1,7 +1,7 @@
 //! Monte Carlo sweeps, one engine for the CLI and the Python bindings:
 //! [`SweepSpec`] says what is drawn (slope, payload, motor spread, delay
 //! spread, any numeric scenario key; uniform or Latin hypercube), every
-//! draw a function of (seed, run index) alone; [`SweepSpec::run_chunk`]
+//! draw a function of (seed, run index) alone ([`crate::random`]); [`SweepSpec::run_chunk`]
 //! runs any contiguous chunk of runs on the threads of this process; the
 //! [`SweepTable`]s of a sweep's chunks concatenate in run order into the
 //! same table, bit for bit, however the runs were split.
@@ -27,18 +27,18 @@
 //! | `spec` | what is drawn, its checks, one run's draw |
 //! | `runner` | the runs of a chunk on threads |
 //! | `table` | the columnar result; chunks concatenated |
-//! | `summary` | per scheme: in-band fraction, median and p95, worst run |
+//! | `summary` | per scheme: share of runs with the true error within a band, median and p95, worst run |
 //! | `grid` | one key over a list of values |
 
 mod grid;
 mod runner;
 mod spec;
-pub mod stream;
 mod summary;
 mod table;
 
 pub use grid::grid;
 pub use runner::{available_threads, parallel_map};
+pub(crate) use spec::SCALE_KEYS;
 pub use spec::{Range, Sampling, SweepSpec, Vary};
 pub use summary::{quantile, SchemeSummary};
 pub use table::{Column, Failure, SchemeColumns, SweepTable};

@@ -3,11 +3,12 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
-use sph_sim::{Result, Scenario};
+use sph_sim::names::parse_scheme;
+use sph_sim::{Result, Scenario, SchemeName, DEFAULT_COMPARE};
 
 /// The four-motor Mecanum robot on a slope, controlled by sph-core's schemes.
 ///
-/// Without a command: `sph-sim compare paper` — the earlier scheme (sp-pid)
+/// Without a command: `sph-sim compare paper` — sp-pid
 /// and SP-H on the paper's 15° ramp, beside the paper's figures, logged to
 /// paper.mcap.
 #[derive(Parser)]
@@ -81,7 +82,8 @@ pub(crate) enum Command {
     /// The paper's linear figures (Section 6): the Fig. 5/6 tables (nominal
     /// linear loop, step / ramp input disturbance, all six schemes) and the
     /// Fig. 7 robustness margins (J = 4·J0).
-    Paper(PaperArgs),
+    #[command(name = "paper")]
+    LinearFigures(LinearFiguresArgs),
     /// Write the scenario's SP-H and drive as coefficients for a target:
     /// Rust consts (`--rust`) or a C `sph_sph_coeffs_t` initialiser (`--c`),
     /// built there with no f64, division or libm.
@@ -107,7 +109,7 @@ pub(crate) struct ExportArgs {
 
 /// `sph-sim paper <fig5|fig6|fig7>`.
 #[derive(Args)]
-pub(crate) struct PaperArgs {
+pub(crate) struct LinearFiguresArgs {
     /// fig5 (step disturbance), fig6 (ramp disturbance), fig7 (margins) or
     /// summary (the README's comparison tables and rankings, Markdown).
     #[arg(value_enum)]
@@ -168,6 +170,15 @@ pub(crate) struct Source {
 }
 
 impl Source {
+    /// The source as a replayed run's `sph-sim run` line starts.
+    pub(crate) fn run_source(&self) -> sph_sim::replay::RunSource {
+        sph_sim::replay::RunSource {
+            scenario: self.scenario.clone(),
+            config: self.config.clone(),
+            set: self.set.clone(),
+        }
+    }
+
     pub(crate) fn load(&self) -> Result<Scenario> {
         let mut s = Scenario::load(&self.scenario)?;
         for c in &self.config {
@@ -307,4 +318,13 @@ pub(crate) struct EnvelopeArgs {
     /// Print {"cells": [...]}.
     #[arg(long)]
     pub(crate) json: bool,
+}
+
+/// The schemes asked for (their names read here), or `DEFAULT_COMPARE`.
+pub(crate) fn schemes_or_default(v: &[String]) -> Result<Vec<SchemeName>> {
+    if v.is_empty() {
+        Ok(DEFAULT_COMPARE.to_vec())
+    } else {
+        v.iter().map(|n| parse_scheme(n)).collect()
+    }
 }

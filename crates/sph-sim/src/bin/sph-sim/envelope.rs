@@ -9,12 +9,13 @@ use sph_sim::envelope::{
     Envelope, EnvelopeSpec, BAND_ENCODER_PULSES, BAND_TRUE_PULSES, BAND_WHEEL_PULSES,
 };
 use sph_sim::sweep::available_threads;
-use sph_sim::Result;
+use sph_sim::{Result, SchemeName};
 
+use crate::args::schemes_or_default;
 use crate::args::EnvelopeArgs;
-use crate::{json_out, progress};
+use crate::present::{json_out, progress};
 
-/// `--json`: the cells, each with the keys first.
+/// `--json`: the cells, the envelope's own keys first.
 #[derive(Serialize)]
 struct Cells<'a> {
     cells: Vec<Cell<'a>>,
@@ -50,46 +51,17 @@ struct Worst<'a> {
     replay: String,
 }
 
-/// A shell word: quoted unless it is plain.
-fn shell_word(s: &str) -> String {
-    let plain = s
-        .chars()
-        .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%[]".contains(c));
-    if plain && !s.is_empty() {
-        s.to_string()
-    } else {
-        format!("'{}'", s.replace('\'', "'\\''"))
-    }
-}
-
 /// The `sph-sim run ... --set` line that replays `run` of `scheme` at `heading_deg`.
 fn replay_line(
     a: &EnvelopeArgs,
     spec: &EnvelopeSpec,
     heading_deg: f64,
     run: usize,
-    scheme: &str,
+    scheme: SchemeName,
 ) -> Result<String> {
-    let mut w = vec![
-        "sph-sim".to_string(),
-        "run".to_string(),
-        shell_word(&a.source.scenario),
-    ];
-    for c in &a.source.config {
-        w.push("--config".into());
-        w.push(shell_word(&c.display().to_string()));
-    }
-    for s in &a.source.set {
-        w.push("--set".into());
-        w.push(shell_word(s));
-    }
-    w.push("--scheme".into());
-    w.push(shell_word(scheme));
-    for k in spec.replay_keys(heading_deg, run)? {
-        w.push("--set".into());
-        w.push(shell_word(&k));
-    }
-    Ok(w.join(" "))
+    Ok(a.source
+        .run_source()
+        .line(scheme, &spec.replay_keys(heading_deg, run)?))
 }
 
 pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
@@ -97,7 +69,7 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
     let mut spec = EnvelopeSpec::new(base, a.runs);
     spec.seed = a.seed;
     if !a.schemes.is_empty() {
-        spec.schemes = a.schemes.clone();
+        spec.schemes = schemes_or_default(&a.schemes)?;
     }
     spec.validate()?;
     let total = spec.runs * spec.headings_deg.len();
@@ -153,11 +125,11 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
             o,
             "{:>7}° {:8} {:16} {:>6} {:>8.2}% {:>8.2}% {:>10.2} {:>12.2} {:>10.2} {:>10.2}",
             c.ascent_heading_deg,
-            c.scheme,
+            c.scheme.as_str(),
             c.friction,
             c.runs,
-            100.0 * c.in_band_fraction,
-            100.0 * c.in_band_chassis,
+            100.0 * c.band_criterion_fraction,
+            100.0 * c.chassis_criterion_fraction,
             c.worst_wheel_encoder_sse_pulses,
             c.worst_encoder_sse_mm,
             c.worst_sse_mm,
@@ -183,7 +155,11 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
                     w.wheel_encoder_sse_pulses,
                     w.encoder_sse_mm,
                     w.sse_mm,
-                    if w.in_band { "" } else { ", outside" }
+                    if w.meets_band_criterion {
+                        ""
+                    } else {
+                        ", outside"
+                    }
                 ),
             };
             let _ = writeln!(
@@ -192,7 +168,7 @@ pub(crate) fn envelope(o: &mut String, a: EnvelopeArgs) -> Result<()> {
                 c.ascent_heading_deg,
                 c.scheme,
                 w.run,
-                replay_line(&a, &spec, c.ascent_heading_deg, w.run, &c.scheme)?
+                replay_line(&a, &spec, c.ascent_heading_deg, w.run, c.scheme)?
             );
         }
     }
@@ -209,22 +185,22 @@ fn json(o: &mut String, a: &EnvelopeArgs, spec: &EnvelopeSpec, e: &Envelope) -> 
                 encoder_sse_mm: w.encoder_sse_mm,
                 sse_mm: w.sse_mm,
                 rmse_mm: w.rmse_mm,
-                in_band: w.in_band,
+                in_band: w.meets_band_criterion,
                 wheel_encoder_sse_pulses: w.wheel_encoder_sse_pulses,
-                in_band_chassis: w.in_band_chassis,
+                in_band_chassis: w.meets_chassis_criterion,
                 failure: w.failure.as_deref(),
-                replay: replay_line(a, spec, c.ascent_heading_deg, w.run, &c.scheme)?,
+                replay: replay_line(a, spec, c.ascent_heading_deg, w.run, c.scheme)?,
             });
         }
         cells.push(Cell {
             ascent_heading_deg: c.ascent_heading_deg,
-            scheme: &c.scheme,
+            scheme: c.scheme.as_str(),
             runs: c.runs,
-            in_band_fraction: c.in_band_fraction,
+            in_band_fraction: c.band_criterion_fraction,
             worst_encoder_sse_mm: c.worst_encoder_sse_mm,
             worst_sse_mm: c.worst_sse_mm,
             median_rmse_mm: c.median_rmse_mm,
-            in_band_chassis: c.in_band_chassis,
+            in_band_chassis: c.chassis_criterion_fraction,
             worst_wheel_encoder_sse_pulses: c.worst_wheel_encoder_sse_pulses,
             friction: &c.friction,
             failed: c.failed,

@@ -1,10 +1,13 @@
-//! The text the commands print: headers and tables.
+//! What the commands print: headers, tables, JSON, the progress bar.
 
 use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::PathBuf;
 
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use sph_design::robustness::{chosen_root, Branch, MatchedRoot, TunedMargins, TunedTable};
 use sph_sim::metrics::paper_figure;
-use sph_sim::robustness::{chosen_root, Branch, MatchedRoot, TunedMargins, TunedTable};
-use sph_sim::{RunResult, Scenario};
+use sph_sim::{Error, Result, RunResult, Scenario};
 
 /// True if `s` is the paper's physical setup (whatever its controller).
 fn is_paper_setup(s: &Scenario) -> bool {
@@ -61,7 +64,7 @@ pub(crate) fn print_table(o: &mut String, s: &Scenario, runs: &[&RunResult]) {
                 .map_or("-".to_string(), |x| format!("{x:.1}")),
         );
         if paper {
-            match paper_figure(&m.scheme) {
+            match m.scheme.scheme().and_then(paper_figure) {
                 Some(f) => {
                     let _ = write!(o, " │ {:>9.2} {:>10.2}", f.sse_mm, f.rmse_mm);
                 }
@@ -88,7 +91,7 @@ fn free(p: &Option<String>, v: Option<f64>) -> String {
     }
 }
 
-/// The earlier scheme's rest-state window on `s`
+/// sp-pid's rest-state window on `s`
 /// ([`Scenario::rest_window`]), one line.
 pub(crate) fn print_rest_window(o: &mut String, s: &Scenario) -> sph_sim::Result<()> {
     match s.rest_window()? {
@@ -159,7 +162,7 @@ pub(crate) fn tuned_linear_table(t: &TunedTable) -> String {
     let mut s = format!(
         "tuning {}, margins and |z|max (the sampled loop's largest pole) at J = {}·J0; noise: measurement to command, nominal loop\n\
          scheme       sse_rad   peak_error_rad  iae_rad_s  settling_s  drift_rad_s  min_margin  |z|max  noise V/rad  noise rms V  free parameter\n",
-        t.tuning.name(),
+        t.tuning.as_str(),
         t.inertia_factor
     );
     for row in &t.runs {
@@ -204,7 +207,7 @@ pub(crate) fn tuned_margins_table(t: &TunedMargins) -> String {
     let mut s = format!(
         "tuning {}, J = {}·J0 (sampled |z|max: the Ts = 25 ms loop's largest pole on it; noise: measurement to command, nominal loop)\n\
          scheme      min_margin  omega_at_min_rad_s  sampled |z|max  noise V/rad  noise rms V  free parameter\n",
-        t.tuning.name(),
+        t.tuning.as_str(),
         t.inertia_factor
     );
     for c in &t.curves {
@@ -227,4 +230,32 @@ pub(crate) fn tuned_margins_table(t: &TunedMargins) -> String {
         .collect();
     roots_block(&mut s, &rows);
     s
+}
+
+/// `v` as pretty JSON.
+pub(crate) fn pretty_json(v: &impl serde::Serialize) -> Result<String> {
+    serde_json::to_string_pretty(v).map_err(|e| Error::Log {
+        path: PathBuf::from("<stdout>"),
+        reason: e.to_string(),
+    })
+}
+
+/// Prints `v` as pretty JSON and a newline.
+pub(crate) fn json_out(o: &mut String, v: &impl serde::Serialize) -> Result<()> {
+    let text = pretty_json(v)?;
+    let _ = writeln!(o, "{text}");
+    Ok(())
+}
+
+/// A progress bar on stderr for `total` runs, when a person is watching.
+pub(crate) fn progress(total: usize) -> Option<ProgressBar> {
+    // Only long work, and only for a person watching.
+    if total < 4 || !std::io::stdout().is_terminal() {
+        return None;
+    }
+    let pb = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {msg}") {
+        pb.set_style(style);
+    }
+    Some(pb)
 }

@@ -8,10 +8,11 @@ use std::io::Write as _;
 use std::path::Path;
 
 use sph_sim::sweep::{available_threads, grid, Range, Sampling, SweepSpec, SweepTable, Vary};
-use sph_sim::{Error, Metrics, Result};
+use sph_sim::{Error, Metrics, Result, SchemeName};
 
+use crate::args::schemes_or_default;
 use crate::args::{Source, SweepArgs};
-use crate::{json_out, progress, schemes_or_default};
+use crate::present::{json_out, progress};
 
 /// Runs `sweep`, printing into `o`.
 pub(crate) fn sweep(o: &mut String, a: SweepArgs) -> Result<()> {
@@ -41,7 +42,7 @@ struct GridRow<'a> {
 
 fn grid_form(o: &mut String, a: &SweepArgs, key: &str) -> Result<()> {
     let base = a.source.load()?;
-    let schemes = schemes_or_default(&a.schemes);
+    let schemes = schemes_or_default(&a.schemes)?;
     let pb = progress(schemes.len() * a.values.len());
     let tick = |done: usize| {
         if let Some(pb) = &pb {
@@ -135,7 +136,7 @@ enum Row {
     },
     Failed {
         run: usize,
-        scheme: String,
+        scheme: &'static str,
         parameters: serde_json::Map<String, serde_json::Value>,
         error: String,
     },
@@ -175,7 +176,7 @@ fn rows(spec: &SweepSpec, t: &SweepTable) -> Vec<Row> {
         let run = t.first_run + k;
         for s in &spec.schemes {
             let parameters = drawn(spec, t, k);
-            out.push(match t.run_metrics(run, s) {
+            out.push(match t.run_metrics(run, *s) {
                 Some(metrics) => Row::Ran {
                     run,
                     parameters,
@@ -183,10 +184,10 @@ fn rows(spec: &SweepSpec, t: &SweepTable) -> Vec<Row> {
                 },
                 None => Row::Failed {
                     run,
-                    scheme: s.clone(),
+                    scheme: s.as_str(),
                     parameters,
                     error: t
-                        .failure(run, s)
+                        .failure(run, *s)
                         .map_or_else(String::new, |f| f.reason.clone()),
                 },
             });
@@ -276,16 +277,16 @@ fn write_rows(path: &Path, spec: &SweepSpec, t: &SweepTable) -> Result<()> {
             for k in 0..t.runs {
                 let run = t.first_run + k;
                 for s in &spec.schemes {
-                    let mut f = vec![run.to_string(), csv_field(s)];
+                    let mut f = vec![run.to_string(), csv_field(s.as_str())];
                     for c in &drawn_cols {
                         for i in 0..c.width {
                             f.push(number(c.values[c.width * k + i]));
                         }
                     }
-                    let sc = t.scheme(s);
+                    let sc = t.scheme(*s);
                     f.push(csv_field(&t.scenario));
                     f.push(sc.map_or_else(String::new, |m| m.friction.clone()));
-                    let failed = t.failure(run, s);
+                    let failed = t.failure(run, *s);
                     for j in 0..Metrics::NUMERIC.len() {
                         let x = sc.map_or(f64::NAN, |m| m.columns[j][k]);
                         f.push(number(x));
@@ -307,56 +308,17 @@ fn write_rows(path: &Path, spec: &SweepSpec, t: &SweepTable) -> Result<()> {
     Ok(())
 }
 
-/// A shell word: quoted unless it is plain.
-fn shell_word(s: &str) -> String {
-    let plain = s
-        .chars()
-        .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c));
-    if plain && !s.is_empty() {
-        s.to_string()
-    } else {
-        format!("'{}'", s.replace('\'', "'\\''"))
-    }
-}
-
 /// The `sph-sim run ... --set` line that replays run `run` of `scheme`.
-fn replay_line(src: &Source, spec: &SweepSpec, run: usize, scheme: &str) -> Result<String> {
-    let s = spec.scenario(run)?;
-    let keys = sph_sim::scenario::keys(&s)?;
-    let mut words = vec![
-        "sph-sim".to_string(),
-        "run".to_string(),
-        shell_word(&src.scenario),
-    ];
-    for c in &src.config {
-        words.push("--config".to_string());
-        words.push(shell_word(&c.display().to_string()));
-    }
-    for a in &src.set {
-        words.push("--set".to_string());
-        words.push(shell_word(a));
-    }
-    words.push("--scheme".to_string());
-    words.push(shell_word(scheme));
-    let mut done: Vec<&str> = Vec::new();
-    for v in &spec.vary {
-        let key = v.key.split('[').next().unwrap_or_default();
-        if done.contains(&key) {
-            continue;
-        }
-        done.push(key);
-        if let Some(value) = keys.get(key) {
-            words.push("--set".to_string());
-            words.push(shell_word(&format!("{key}={value}")));
-        }
-    }
-    Ok(words.join(" "))
+fn replay_line(src: &Source, spec: &SweepSpec, run: usize, scheme: SchemeName) -> Result<String> {
+    Ok(src
+        .run_source()
+        .line(scheme, &sph_sim::replay::sweep_assignments(spec, run)?))
 }
 
 fn random_form(o: &mut String, a: &SweepArgs, runs: usize) -> Result<()> {
     let base = a.source.load()?;
     let mut spec = SweepSpec::new(base, runs);
-    spec.schemes = schemes_or_default(&a.schemes);
+    spec.schemes = schemes_or_default(&a.schemes)?;
     spec.seed = a.seed;
     spec.sampling = a.sampling.parse::<Sampling>()?;
     spec.vary = a
@@ -426,16 +388,16 @@ fn random_form(o: &mut String, a: &SweepArgs, runs: usize) -> Result<()> {
     for s in &summary {
         // Runs whose every wheel ends within ±2 of its encoder's pulses.
         let wheels = t
-            .metric(&s.scheme, "wheel_encoder_sse_pulses")
+            .metric(s.scheme, "wheel_encoder_sse_pulses")
             .unwrap_or_default();
         let wheels = wheels.iter().filter(|e| **e <= 2.0).count() as f64 / s.runs.max(1) as f64;
         let _ = writeln!(
             o,
             "{:8} {:>6} {:>6} {:>9.1}% {:>9.1}% {:>9.2} {:>9.2} {:>10.2} {:>10.2} {:>9.2} {:>6}",
-            s.scheme,
+            s.scheme.as_str(),
             s.runs,
             s.failed,
-            100.0 * s.in_band_fraction,
+            100.0 * s.sse_within_band_fraction,
             100.0 * wheels,
             s.sse_median_mm,
             s.sse_p95_mm,
@@ -453,7 +415,7 @@ fn random_form(o: &mut String, a: &SweepArgs, runs: usize) -> Result<()> {
     );
     for s in &summary {
         if let Some(run) = s.worst_run {
-            let _ = writeln!(o, "  {}", replay_line(&a.source, &spec, run, &s.scheme)?);
+            let _ = writeln!(o, "  {}", replay_line(&a.source, &spec, run, s.scheme)?);
         }
     }
     for f in t.failures.iter().take(5) {

@@ -5,13 +5,14 @@
 
 use std::fmt::Write as _;
 
-use sph_sim::linear::PAPER_SCHEMES;
-use sph_sim::robustness::{tuned_designs, Tuning, DEFAULT_INERTIA_FACTOR};
+use sph_design::linear::PAPER_SCHEMES;
+use sph_design::robustness::{tuned_designs, Tuning, DEFAULT_INERTIA_FACTOR};
 use sph_sim::{Error, InBandChoice, Metrics, Result, RunResult, Scenario};
 
 use crate::args::{CompareArgs, TuningArg};
+use crate::present::json_out;
 use crate::present::{print_header, print_table};
-use crate::{json_out, log_path, simulate_each};
+use crate::runs::{log_path, simulate_each};
 
 /// The schemes `--tuning` runs without `--schemes`.
 pub(crate) const TUNED_SCHEMES: [&str; 5] = ["sp-pid", "sp-h", "sp-f", "sp-impact", "dsmc-is"];
@@ -117,14 +118,14 @@ pub(crate) fn compare_tuned(
                 Some(v)
             }
             ("sp-h", _) => Some(sc.model.lambda_s),
-            ("dsmc-is", _) => match sc.motor_scheme("dsmc-is")? {
+            ("dsmc-is", _) => match sc.motor_scheme(sph_sim::SchemeName::DsmcIs)? {
                 sph_core::AnyScheme::DsmcIs(m) => Some(m.config().compensator.kd),
                 _ => None,
             },
             _ => None,
         };
         used.push(run_value);
-        jobs.push((sc, d.scheme.clone()));
+        jobs.push((sc, sph_sim::names::parse_scheme(&d.scheme)?));
     }
     let runs = simulate_each(jobs)?;
     let out = log_path(a.no_log, a.out.clone(), s);
@@ -136,7 +137,7 @@ pub(crate) fn compare_tuned(
         return json_out(
             o,
             &TunedRobotRuns {
-                tuning: tuning.name(),
+                tuning: tuning.as_str(),
                 inertia_factor: DEFAULT_INERTIA_FACTOR,
                 in_band: rule.to_string(),
                 runs: designs
@@ -161,8 +162,8 @@ pub(crate) fn compare_tuned(
         o,
         "tuning {}: free parameters as `sph-sim paper --tuning {}` sets them on this scenario's model \
          (margins at J = {}·J0); in-band rule {} for every scheme (--set friction.in_band=… to change)",
-        tuning.name(),
-        tuning.name(),
+        tuning.as_str(),
+        tuning.as_str(),
         DEFAULT_INERTIA_FACTOR,
         rule
     );
