@@ -41,5 +41,6 @@
 pub mod export;
 pub mod identify;
 pub mod linear;
+pub mod realise;
 pub mod robustness;
 pub mod tune;
