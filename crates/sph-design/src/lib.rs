@@ -12,6 +12,7 @@
 //! |---|---|
 //! | [`linear`] | the nominal linear loop of Fig. 5/6: every scheme on the exact delayed plant, metrics and curves |
 //! | [`robustness`] | robust stability (Section 5.3, Fig. 7): Φ(ω), Δ(jω), margins, the sampled loop's poles, matched tuning of the comparison schemes, the README's comparison summary |
+//! | [`realise`] | state-space realisations for other control libraries: the exact sampled plant with its delay states, the Padé plant, every scheme's linear part |
 //! | [`identify`] | A, B, L and the friction voltages of one motor from a voltage/encoder record |
 //! | [`tune`] | every motor of a record identified, their mean, and the tuned SP-H configuration (TOML) |
 //! | [`export`] | SP-H and its drive as `f32` coefficient records: Rust `const`s or a C `sph_sph_coeffs_t` initialiser |

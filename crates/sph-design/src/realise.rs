@@ -120,13 +120,14 @@ pub fn continuous_plant(plant: &Plant, pade_order: usize) -> Result<StateSpace> 
     for k in 1..=np {
         ck[k] = ck[k - 1] * ((np - k + 1) as f64) / (((2 * np - k + 1) * k) as f64);
     }
-    let lead = ck[np] * l.powi(np as i32);
-    // Monic denominator a_k and numerator b_k (coefficients of s^k).
-    let den: Vec<f64> = (0..=np).map(|k| ck[k] * l.powi(k as i32) / lead).collect();
-    let num: Vec<f64> = (0..=np)
-        .map(|k| ck[k] * (-l).powi(k as i32) / lead)
-        .collect();
+    // Realised in p = L·s (companion form of the monic P(p), coefficients
+    // c_k/c_N), then s = p/L: the Padé block's A and B scale by 1/L, which
+    // keeps the matrix entries of the order of (2N)!/N!/L instead of L^−N.
+    let den: Vec<f64> = (0..=np).map(|k| ck[k] / ck[np]).collect();
+    let sign = |k: usize| if k % 2 == 0 { 1.0 } else { -1.0 };
+    let num: Vec<f64> = (0..=np).map(|k| sign(k) * ck[k] / ck[np]).collect();
     let dp = num[np];
+    let inv_l = if np > 0 { 1.0 / l } else { 0.0 };
     let n = 2 + np;
     let mut a = DMatrix::zeros(n, n);
     let mut b = DMatrix::zeros(n, 1);
@@ -137,12 +138,12 @@ pub fn continuous_plant(plant: &Plant, pade_order: usize) -> Result<StateSpace> 
     for i in 0..np {
         a[(1, 2 + i)] = plant.a * (num[i] - dp * den[i]);
         if i + 1 < np {
-            a[(2 + i, 3 + i)] = 1.0;
+            a[(2 + i, 3 + i)] = inv_l;
         }
-        a[(1 + np, 2 + i)] = -den[i];
+        a[(1 + np, 2 + i)] = -den[i] * inv_l;
     }
     if np > 0 {
-        b[(1 + np, 0)] = 1.0;
+        b[(1 + np, 0)] = inv_l;
     }
     let mut c = DMatrix::zeros(1, n);
     c[(0, 0)] = 1.0;

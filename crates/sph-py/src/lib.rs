@@ -23,6 +23,7 @@ mod identify;
 mod json;
 mod linear;
 mod plant;
+mod realise;
 mod sim;
 mod tuning;
 mod util;

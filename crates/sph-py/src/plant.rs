@@ -172,6 +172,48 @@ impl Plant {
         self.inner.velocity_gain()
     }
 
+    /// The plant as a state-space model `(A, B, C, D, ts)` (numpy arrays),
+    /// input u (V), output θ (rad). With `ts` (s): the exact ZOH model at
+    /// ts, its fractional delay by the modified z-transform, states θ, ω and
+    /// the ⌈L/ts⌉ past commands. Without: continuous, `A/(s(s+B))` in series
+    /// with the [N/N] Padé approximant of e^(−Ls), N = `pade_order` (0..=10;
+    /// 0 leaves the delay out), and ts None.
+    #[pyo3(signature = (ts = None, pade_order = 5))]
+    fn state_space<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::ts)] ts: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::int::pade_order)] pade_order: i64,
+    ) -> PyResult<crate::realise::Matrices<'py>> {
+        crate::realise::plant(py, &self.inner, ts, pade_order)
+    }
+
+    /// The plant as a python-control `StateSpace`: see `state_space`
+    /// (discrete with dt = ts, or continuous). Needs the extra `sph[control]`.
+    #[pyo3(signature = (ts = None, pade_order = 5))]
+    fn to_control<'py>(
+        slf: &Bound<'py, Self>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::ts)] ts: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::int::pade_order)] pade_order: i64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let args = (slf, ts, pade_order).into_pyobject(py)?;
+        crate::realise::wrap(py, "plant_to_control", args)
+    }
+
+    /// The plant as `scipy.signal.dlti` (with `ts`) or `lti`: see
+    /// `state_space`. Needs scipy (the extra `sph[control]`).
+    #[pyo3(signature = (ts = None, pade_order = 5))]
+    fn to_scipy<'py>(
+        slf: &Bound<'py, Self>,
+        #[pyo3(from_py_with = crate::util::arg::opt_float::ts)] ts: Option<f64>,
+        #[pyo3(from_py_with = crate::util::arg::int::pade_order)] pade_order: i64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let args = (slf, ts, pade_order).into_pyobject(py)?;
+        crate::realise::wrap(py, "plant_to_scipy", args)
+    }
+
     fn __hash__(&self) -> u64 {
         use std::hash::{Hash, Hasher};
         let mut h = std::collections::hash_map::DefaultHasher::new();

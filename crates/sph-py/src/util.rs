@@ -247,9 +247,9 @@ pub(crate) mod arg {
         ts, max_increment_rad, viscous_nm_s_per_rad, wheel_radius_m);
     named!(opt_float -> Option<f64>: boundary_rad_s, command_limit_v, compensator_kd, delay_s,
         kc, kd, ki, kp, lambda0_per_s2, lambda1_per_s, pole_rad_s, switching_gain_v, td_s, tf,
-        tracking_time_s, width_s, rad_per_count, min_v, band_rad);
+        tracking_time_s, ts, width_s, rad_per_count, min_v, band_rad);
     named!(opt_int -> Option<i64>: counts_per_turn);
-    named!(int -> i64: measured_counts, reference_counts, substeps, points);
+    named!(int -> i64: measured_counts, pade_order, reference_counts, substeps, points);
     named!(array -> Vec<f64>: angle_rad, command_v, error_rad, measured_rad, reference_rad,
         time_s, voltage_v);
     named!(opt_array -> Option<Vec<f64>>: disturbance_v);

@@ -290,6 +290,31 @@ impl Controller {
 
 #[pymethods]
 impl Controller {
+    /// The linear part of the controller as a discrete state-space model at
+    /// its ts: `(A, B, C, D, ts)` (numpy arrays, ts in s) from
+    /// `(reference_rad, measured_rad)` to `command_v`, the model's delay
+    /// line included as delay states (sph_design::realise). Left out: the
+    /// output limit, the friction compensator and DSMC's switching law
+    /// beyond its boundary layer.
+    fn state_space<'py>(&self, py: Python<'py>) -> PyResult<crate::realise::Matrices<'py>> {
+        let (_, ts) = self.model_ts()?;
+        crate::realise::scheme(py, *self.scheme(), ts)
+    }
+
+    /// The linear part as a python-control `StateSpace` (dt = ts); see
+    /// `state_space`. Needs the extra `sph[control]`.
+    fn to_control<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let args = pyo3::types::PyTuple::new(slf.py(), [slf.as_any()])?;
+        crate::realise::wrap(slf.py(), "controller_to_control", args)
+    }
+
+    /// The linear part as a `scipy.signal.dlti` (dt = ts); see
+    /// `state_space`. Needs scipy (the extra `sph[control]`).
+    fn to_scipy<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let args = pyo3::types::PyTuple::new(slf.py(), [slf.as_any()])?;
+        crate::realise::wrap(slf.py(), "controller_to_scipy", args)
+    }
+
     /// One sample: the reference θ* and the measured angle θ (motor-shaft
     /// rad) in, the voltage to apply (V) out. Goes through the friction
     /// compensator if the controller has one, and always through the
