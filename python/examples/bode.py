@@ -30,7 +30,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     plant = sph.Plant.paper()
     ctl = sph.SPH(plant)
     k = ctl.to_control()
-    loop = -k[0, 1] * plant.to_control(ts=ctl.ts)
+    # K_y's pole-zero cancellations removed (the realisation is joint over
+    # both inputs).
+    k_y = control.minreal(control.tf(k[0, 1]), tol=1e-8, verbose=False)
+    loop = -k_y * control.tf(plant.to_control(ts=ctl.ts))
     gm, pm, _, wpc, wgc, _ = control.stability_margins(loop)
     print(
         f"sp-h loop: gain margin {20 * np.log10(gm):.2f} dB at {wpc:.2f} rad/s, "
@@ -39,7 +42,8 @@ def main(argv: Optional[List[str]] = None) -> int:
 
     omega = np.logspace(-1, np.log10(np.pi / ctl.ts), 600)
     fig = plt.figure(figsize=(11, 5.5))
-    control.bode_plot(loop, omega, display_margins=True, ax=np.array([[fig.add_subplot(2, 2, 1)], [fig.add_subplot(2, 2, 3)]]))
+    bode_axes = np.array([[fig.add_subplot(2, 2, 1)], [fig.add_subplot(2, 2, 3)]])
+    control.bode_plot(loop, omega, display_margins=True, ax=bode_axes)
     ax_n = fig.add_subplot(1, 2, 2)
     control.nyquist_plot(loop, omega, ax=ax_n)
     ax_n.set_xlim(-3, 1)

@@ -173,3 +173,25 @@ def test_missing_extra_names_it(monkeypatch: pytest.MonkeyPatch) -> None:
         sph.SPH.paper().to_control()
     with pytest.raises(ImportError, match=r"sph\[control\]"):
         PLANT.to_scipy(ts=0.025)
+
+
+def test_bode_example_runs(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    pytest.importorskip("matplotlib")
+    import importlib.util
+    from pathlib import Path
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    path = Path(__file__).resolve().parents[2] / "python" / "examples" / "bode.py"
+    spec = importlib.util.spec_from_file_location("bode_example", path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = tmp_path / "bode.png"
+    assert mod.main(["--out", str(out)]) == 0
+    assert out.stat().st_size > 10_000
+    printed = capsys.readouterr().out
+    # The printed margins are python-control's of the same loop.
+    gm, pm, _, wpc, wgc, _ = control.stability_margins(loop_gain(sph.SPH(PLANT), PLANT))
+    assert f"gain margin {20 * math.log10(gm):.2f} dB" in printed
