@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 from typing import List, Optional
 
-import control
+import control  # type: ignore[import-untyped, unused-ignore]
 import matplotlib.pyplot as plt
 import numpy as np
 

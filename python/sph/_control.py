@@ -18,7 +18,7 @@ PLANT_OUTPUTS = ["measured_rad"]
 
 def _control() -> Any:
     try:
-        import control
+        import control  # type: ignore[import-untyped, unused-ignore]
     except ImportError as e:
         raise ImportError(
             "to_control() needs python-control: pip install 'sph[control]'"
@@ -28,7 +28,7 @@ def _control() -> Any:
 
 def _signal() -> Any:
     try:
-        from scipy import signal
+        from scipy import signal  # type: ignore[import-untyped, unused-ignore]
     except ImportError as e:
         raise ImportError("to_scipy() needs scipy: pip install 'sph[control]'") from e
     return signal

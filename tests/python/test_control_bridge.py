@@ -145,6 +145,11 @@ def test_pade_plant_frequency_response() -> None:
     assert isinstance(lti, signal.lti)
     with pytest.raises(ValueError, match="pade_order"):
         PLANT.to_control(pade_order=11)
+    with pytest.raises(ValueError, match="pade_order"):
+        PLANT.state_space(pade_order=-1)
+    with pytest.raises(ValueError) as ei:
+        PLANT.to_control(ts=-0.025)
+    assert ei.value.param == "ts"
 
 
 def test_controller_scipy_twin_equals_control() -> None:
