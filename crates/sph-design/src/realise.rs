@@ -15,7 +15,11 @@
 //!   inside every output limit and DSMC's boundary layer), then checked
 //!   against further Markov parameters the Hankel matrix did not use; a
 //!   scheme whose response is not reproduced to `1e-9` is refused. The
-//!   predictor's delay line appears as (minimal) delay states. Left out:
+//!   predictor's delay line appears as (minimal) delay states. The
+//!   realisation starts from the state after one sample at zero: a scheme
+//!   that reads the reference's increment (SP-PID's prefilter) takes its
+//!   first reference after a reset as its starting point, a zero increment,
+//!   where the realisation sees a step. Left out:
 //!   the output limit, friction compensation, and any nonlinear law outside
 //!   its linear regime (DSMC's `sat(σ/δ)` beyond the boundary layer).
 
