@@ -187,6 +187,10 @@ def stage_of_the_test_command(line: str) -> str | None:
         return "scripts/python-tests"
     if words[:3] == ["pip", "install", "."]:
         return "pip install ."
+    if words == ["scripts/dist"]:
+        return "scripts/dist"
+    if words[:2] == ["pip", "install"] and words[2:3] and words[2].startswith("target/dist/"):
+        return "pip install the wheel"
     return None
 
 
@@ -197,9 +201,18 @@ def check_stage(stage: str) -> None:
     if stage == "scripts/python-tests":
         assert "scripts/python-tests" in test.read_text(encoding="utf-8")
         assert os.access(ROOT / "scripts" / "python-tests", os.X_OK)
+    python_tests = (ROOT / "scripts" / "python-tests").read_text(encoding="utf-8")
+    dist = (ROOT / "scripts" / "dist").read_text(encoding="utf-8")
     if stage == "pip install .":
-        text = (ROOT / "scripts" / "python-tests").read_text(encoding="utf-8")
-        assert re.search(r'pip install (--\S+ )*"?\.', text), "scripts/python-tests installs no ."
+        # What `pip install .` runs (pyproject's maturin backend on this
+        # tree), the test command runs as scripts/dist, installing its wheel.
+        assert 'build-backend = "maturin"' in (ROOT / "pyproject.toml").read_text(encoding="utf-8")
+        assert "scripts/dist" in python_tests, "scripts/python-tests builds no wheel of ."
+        assert "maturin build" in dist and 'cd "$(dirname "$0")/.."' in dist
+    if stage == "scripts/dist":
+        assert "scripts/dist" in python_tests and os.access(ROOT / "scripts" / "dist", os.X_OK)
+    if stage == "pip install the wheel":
+        assert re.search(r'pip install (--\S+ )*"\$wheel', python_tests), "scripts/python-tests installs no wheel"
 
 
 @pytest.mark.parametrize("rel", of("sh"))
