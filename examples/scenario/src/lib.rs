@@ -37,6 +37,7 @@
 
 pub mod footprint;
 pub mod four_motor;
+pub mod pil;
 
 use core::fmt::{self, Write};
 use sph_core::{
