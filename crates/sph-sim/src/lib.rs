@@ -57,6 +57,7 @@ pub mod log;
 pub mod metrics;
 pub mod names;
 pub mod physics;
+pub mod pil;
 pub mod random;
 pub mod replay;
 pub mod rest_window;
@@ -75,7 +76,7 @@ pub use scenario::{
     ModelSpec, Scenario, BUILTIN_NAMES,
 };
 pub use series::{ChassisSeries, MotorSeries, Series};
-pub use sim::{simulate, RunResult};
+pub use sim::{simulate, simulate_with, RunResult};
 pub use sph_core::SchemeName;
 
 /// Runs `scheme` (default: the scenario's `controller.scheme`) on
@@ -85,10 +86,20 @@ pub fn run(
     scheme: Option<SchemeName>,
     log: Option<&Path>,
 ) -> Result<RunResult> {
+    run_with(scenario, scheme, pil::ControllerKind::Host, log)
+}
+
+/// [`run`] with the controllers of `controller` (see [`pil`]).
+pub fn run_with(
+    scenario: &Scenario,
+    scheme: Option<SchemeName>,
+    controller: pil::ControllerKind,
+    log: Option<&Path>,
+) -> Result<RunResult> {
     match log {
         // The log written while the run goes on.
-        Some(path) => log::run_logged(scenario, scheme, path),
-        None => simulate(scenario, scheme),
+        Some(path) => log::run_logged(scenario, scheme, controller, path),
+        None => sim::simulate_with(scenario, scheme, controller),
     }
 }
 

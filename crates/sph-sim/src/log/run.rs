@@ -272,6 +272,7 @@ pub fn write_log(path: &Path, runs: &[&RunResult]) -> Result<()> {
 pub(crate) fn run_logged(
     scenario: &Scenario,
     scheme: Option<sph_core::SchemeName>,
+    controller: crate::pil::ControllerKind,
     path: &Path,
 ) -> Result<RunResult> {
     if scenario.excitation.enabled {
@@ -287,7 +288,7 @@ pub(crate) fn run_logged(
         let ch = add_channels(f, &ids, name)?;
         let run = f.pipeline(|out| {
             let mut k = 0;
-            simulate_observed(scenario, scheme, &mut |s: &Series| {
+            simulate_observed(scenario, scheme, controller, &mut |s: &Series| {
                 if !out.stopped() {
                     encode_sample(out.batch(), &ch, s, k);
                     out.end_item();
@@ -466,7 +467,7 @@ mod tests {
         let (p1, p2) = (dir.join("live.mcap"), dir.join("after.mcap"));
         let s = short();
         let sph = Some(sph_core::SchemeName::SpH);
-        let r = run_logged(&s, sph, &p1).unwrap();
+        let r = run_logged(&s, sph, crate::pil::ControllerKind::Host, &p1).unwrap();
         assert_eq!(r, simulate(&s, sph).unwrap());
         write_log(&p2, &[&r]).unwrap();
         let (b1, b2) = (std::fs::read(&p1).unwrap(), std::fs::read(&p2).unwrap());
@@ -478,7 +479,7 @@ mod tests {
         assert_eq!(md[0].0, RUN_METADATA);
         assert_eq!(md, metadata(&b2));
         // The default scheme (the scenario's own) names the topics too.
-        let r = run_logged(&s, None, &p1).unwrap();
+        let r = run_logged(&s, None, crate::pil::ControllerKind::Host, &p1).unwrap();
         assert_eq!(r.metrics.scheme, Run::Scheme(s.controller.scheme));
         let topic = format!("/{}/chassis/state", s.controller.scheme);
         let m1 = messages(&std::fs::read(&p1).unwrap());
@@ -498,7 +499,14 @@ mod tests {
         let path = dir.join("run.mcap");
         let tmp = temp_path(&path).unwrap();
         std::os::unix::fs::symlink("/dev/full", &tmp).unwrap();
-        match run_logged(&short(), Some(sph_core::SchemeName::SpH), &path).unwrap_err() {
+        match run_logged(
+            &short(),
+            Some(sph_core::SchemeName::SpH),
+            crate::pil::ControllerKind::Host,
+            &path,
+        )
+        .unwrap_err()
+        {
             Error::Io { path: p, source } => {
                 assert_eq!(p, path);
                 assert_eq!(source.raw_os_error(), Some(28), "{source}"); // ENOSPC

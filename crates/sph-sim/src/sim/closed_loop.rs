@@ -10,7 +10,7 @@
 //! `k·Ts`: its clock is the sample counter). Missed ticks come from a
 //! two-state chain ([`MissChain`]: a rate and a mean burst length) and meet
 //! the controller as `faults.overrun_mode` says: `told`, the last voltages
-//! stay applied and each controller is stepped through [`Held`] on its last
+//! stay applied and each controller is stepped through [`sph_core::Held`] on its last
 //! reading (its models advance one sample under the voltage the motor really
 //! kept); `late`, the task samples and actuates when the overrun ends, later
 //! in the same period; `lost`, nothing happens at the tick, and the next
@@ -24,7 +24,7 @@
 //! delay, not to the model's. The random faults are drawn from a stream
 //! keyed by the scenario itself ([`fault_seed`]).
 
-use sph_core::{Actuation, FaultKind, Held, Scheme};
+use sph_core::{Actuation, FaultKind};
 
 use super::faults::{EdgeFaults, MissChain};
 use super::reference::ReferencePose;
@@ -33,6 +33,7 @@ use crate::error::{Error, Result};
 use crate::metrics;
 use crate::names::{Run, WHEEL_NAMES};
 use crate::physics::{Robot, WheelMode};
+use crate::pil::{ControllerKind, Controllers, StepOut};
 use crate::random::unit;
 use crate::scenario::{OverrunMode, Scenario};
 use crate::series::{MotorSample, Series};
@@ -85,11 +86,12 @@ pub(crate) enum Record {
     Metrics,
 }
 
-/// Runs `scenario.controller.scheme` on `scenario` (validated first),
-/// recording `record`; `on_sample` sees the series after each sample is
-/// appended.
+/// Runs `scenario.controller.scheme` on `scenario` (validated first) with
+/// the controllers of `controller`, recording `record`; `on_sample` sees
+/// the series after each sample is appended.
 pub(crate) fn simulate_closed_loop(
     scenario: Scenario,
+    controller: ControllerKind,
     record: Record,
     on_sample: &mut dyn FnMut(&Series),
 ) -> Result<RunResult> {
@@ -126,10 +128,9 @@ pub(crate) fn simulate_closed_loop(
     let mut lost_from: Option<usize> = None;
     let mut last_act = [Actuation::<f64>::default(); 4];
     let mut last_counts = [0i64; 4];
-    let one = s.motor_scheme(scheme)?;
-    let mut schemes = [one, one, one, one];
-    let mut drives = [s.motor_drive(scheme)?; 4];
+    let mut ctls = Controllers::new(controller, s, scheme)?;
 
+    let mut last_out = [StepOut::at_rest(); 4];
     let n = ((mv.total_s() / ts) - 1e-9).ceil().max(0.0) as usize;
     let mut series = Series::default();
     series.reserve(n + 1);
@@ -185,21 +186,20 @@ pub(crate) fn simulate_closed_loop(
                 };
             }
             let (ref_counts, ref_frac) = reference_counts(refs[i], rad_per_count);
-            let ctl = &mut schemes[i];
-            let act = if !ran && mode == OverrunMode::Lost {
+            let out = if !ran && mode == OverrunMode::Lost {
                 // Lost: nothing runs; the motor keeps its voltage.
-                last_act[i]
+                None
             } else if !ran {
                 // Told: the task did not run: the motor keeps its voltage,
                 // and the controller steps once under it on its last reading.
-                let mut held = Held(last_act[i]);
-                ctl.step_counts(
+                Some(ctls.step(
+                    i,
                     ref_counts,
                     ref_frac,
                     last_counts[i],
                     rad_per_count,
-                    &mut held,
-                )
+                    Some(last_act[i]),
+                )?)
             } else {
                 if let Some(from) = catch_up {
                     // The ticks lost since the last that ran, each under the
@@ -207,15 +207,21 @@ pub(crate) fn simulate_closed_loop(
                     for j in from..k {
                         let r = mv.motor_angles_rad(&kin, j as f64 * ts);
                         let (rc, rf) = reference_counts(r[i], rad_per_count);
-                        let mut held = Held(last_act[i]);
-                        ctl.step_counts(rc, rf, counts, rad_per_count, &mut held);
+                        ctls.step(i, rc, rf, counts, rad_per_count, Some(last_act[i]))?;
                     }
                 }
                 last_counts[i] = counts;
-                ctl.step_counts(ref_counts, ref_frac, counts, rad_per_count, &mut drives[i])
+                Some(ctls.step(i, ref_counts, ref_frac, counts, rad_per_count, None)?)
             };
+            // A lost tick leaves the controller (its signals and faults)
+            // as its last step left it.
+            if let Some(o) = out {
+                last_out[i] = o;
+            }
+            let act = out.map_or(last_act[i], |o| o.act);
             last_act[i] = act;
-            let fault = drives[i].fault_status(ctl.fault_status());
+            let sig = last_out[i];
+            let fault = sig.fault;
             if fault.active && fault.last == Some(FaultKind::NonFiniteState) {
                 return Err(Error::Simulation {
                     t_s: t,
@@ -223,7 +229,6 @@ pub(crate) fn simulate_closed_loop(
                 });
             }
             applied[i] = act.applied_v;
-            let sig = ctl.signals();
             let stuck = modes[i] == WheelMode::Stuck;
             if record == Record::Metrics {
                 let m = &mut series.motors[i];
@@ -287,6 +292,7 @@ pub(crate) fn simulate_closed_loop(
             f.resize(n, f64::NAN);
         }
     }
+    ctls.finish()?;
     let metrics = metrics::compute(s, Run::Scheme(scheme), &series)?;
     Ok(RunResult {
         stick_slip_events: robot.event_count(),

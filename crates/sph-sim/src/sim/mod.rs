@@ -22,6 +22,7 @@ use sph_core::SchemeName;
 
 use crate::error::{Error, Result};
 use crate::metrics::Metrics;
+use crate::pil::ControllerKind;
 use crate::scenario::Scenario;
 use crate::series::Series;
 
@@ -52,7 +53,17 @@ pub struct RunResult {
 /// With `excitation.enabled` it runs the open-loop step tests instead (see
 /// [`simulate_open_loop`]; `scheme` must then be `None`: no scheme runs).
 pub fn simulate(scenario: &Scenario, scheme: Option<SchemeName>) -> Result<RunResult> {
-    simulate_observed(scenario, scheme, &mut |_| {})
+    simulate_observed(scenario, scheme, ControllerKind::Host, &mut |_| {})
+}
+
+/// [`simulate`] with the controllers of `controller` (the simulator's, the
+/// board's `f32` twin, or the PIL image under QEMU; see [`crate::pil`]).
+pub fn simulate_with(
+    scenario: &Scenario,
+    scheme: Option<SchemeName>,
+    controller: ControllerKind,
+) -> Result<RunResult> {
+    simulate_observed(scenario, scheme, controller, &mut |_| {})
 }
 
 /// [`simulate`], calling `on_sample` with the series after each controller
@@ -61,6 +72,7 @@ pub fn simulate(scenario: &Scenario, scheme: Option<SchemeName>) -> Result<RunRe
 pub(crate) fn simulate_observed(
     scenario: &Scenario,
     scheme: Option<SchemeName>,
+    controller: ControllerKind,
     on_sample: &mut dyn FnMut(&Series),
 ) -> Result<RunResult> {
     if scenario.excitation.enabled {
@@ -79,12 +91,16 @@ pub(crate) fn simulate_observed(
     if let Some(name) = scheme {
         s.controller.scheme = name;
     }
-    simulate_closed_loop(s, Record::All, on_sample)
+    simulate_closed_loop(s, controller, Record::All, on_sample)
 }
 
 /// The metrics of [`simulate`]'s run, without recording the signals the
 /// metrics do not read (what a sweep keeps of a run).
-pub(crate) fn simulate_metrics(scenario: &Scenario, scheme: Option<SchemeName>) -> Result<Metrics> {
+pub(crate) fn simulate_metrics(
+    scenario: &Scenario,
+    scheme: Option<SchemeName>,
+    controller: ControllerKind,
+) -> Result<Metrics> {
     if scenario.excitation.enabled {
         return simulate(scenario, scheme).map(|r| r.metrics);
     }
@@ -92,12 +108,12 @@ pub(crate) fn simulate_metrics(scenario: &Scenario, scheme: Option<SchemeName>) 
     if let Some(name) = scheme {
         s.controller.scheme = name;
     }
-    simulate_closed_loop(s, Record::Metrics, &mut |_| {}).map(|r| r.metrics)
+    simulate_closed_loop(s, controller, Record::Metrics, &mut |_| {}).map(|r| r.metrics)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{simulate, simulate_metrics, SchemeName};
+    use super::{simulate, simulate_metrics, ControllerKind, SchemeName};
     use crate::scenario::Scenario;
 
     #[test]
@@ -139,7 +155,7 @@ mod tests {
         for (s, scheme) in cases {
             let scheme = (!s.excitation.enabled).then_some(scheme);
             let full = simulate(&s, scheme).unwrap().metrics;
-            let only = simulate_metrics(&s, scheme).unwrap();
+            let only = simulate_metrics(&s, scheme, ControllerKind::Host).unwrap();
             let bits = |m: &crate::Metrics| m.numeric().map(f64::to_bits);
             assert_eq!(bits(&only), bits(&full), "{} {scheme:?}", s.name);
             assert_eq!(only, full, "{} {scheme:?}", s.name);

@@ -33,7 +33,11 @@ pub fn grid(
     }
     let m = schemes.len();
     parallel_map(scenarios.len() * m, threads, progress, |j| {
-        simulate_metrics(&scenarios[j / m], Some(schemes[j % m]))
+        simulate_metrics(
+            &scenarios[j / m],
+            Some(schemes[j % m]),
+            crate::pil::ControllerKind::Host,
+        )
     })
     .into_iter()
     .enumerate()

@@ -134,7 +134,7 @@ impl SweepSpec {
                     .schemes
                     .iter()
                     .map(|name| {
-                        simulate_metrics(&s, Some(*name))
+                        simulate_metrics(&s, Some(*name), crate::pil::ControllerKind::Host)
                             .map(|m| m.numeric())
                             .map_err(|e| e.to_string())
                     })

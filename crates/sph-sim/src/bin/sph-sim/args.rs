@@ -219,6 +219,11 @@ pub(crate) struct RunArgs {
     /// Write the run to this MCAP file.
     #[arg(long, value_name = "FILE.mcap")]
     pub(crate) out: Option<PathBuf>,
+    /// Controller: host (the simulator's, f64), host-f32 (the board's twin
+    /// on the host) or qemu (the PIL image under qemu-system-arm; image:
+    /// SPH_PIL_IMAGE or examples/firmware's release build).
+    #[arg(long, value_name = "host|host-f32|qemu", default_value = "host")]
+    pub(crate) controller: String,
     /// Print one JSON object.
     #[arg(long)]
     pub(crate) json: bool,

@@ -136,7 +136,8 @@ fn run(o: &mut String, a: RunArgs) -> Result<()> {
         Some(Run::OpenLoop) => Some(parse_scheme(sph_sim::OPEN_LOOP)?),
         asked => asked.and_then(Run::scheme),
     };
-    let r = sph_sim::run(&s, scheme, a.out.as_deref())?;
+    let controller = sph_sim::pil::ControllerKind::parse("--controller", &a.controller)?;
+    let r = sph_sim::run_with(&s, scheme, controller, a.out.as_deref())?;
     if a.json {
         return json_out(o, &r.metrics);
     }
