@@ -13,4 +13,5 @@ mod firmware_guide;
 mod foxglove_layout;
 mod identify_cli;
 mod motor_config;
+mod pil;
 mod summary_current;
