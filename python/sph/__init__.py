@@ -102,15 +102,19 @@ def simulate(
     scenario: _ScenarioLike = "paper",
     scheme: _Optional[str] = None,
     out: _Optional[_Union[str, "_os.PathLike[str]"]] = None,
+    controller: str = "host",
 ) -> SimResult:
     """Runs the four-motor robot of sph-sim in Rust (the GIL released).
 
     ``scenario`` is a built-in name (``Scenario.BUILTIN_NAMES``), a TOML
     path, a dict of the same keys, or a :class:`Scenario`; ``scheme`` one of
     "sp", "sp-h", "sp-pid", ... (default: the scenario's); with ``out`` the
-    run is also written to that MCAP log.
+    run is also written to that MCAP log. ``controller`` drives the robot:
+    "host" (the simulator's f64 controllers), "host-f32" (the board's f32
+    twin) or "qemu" (the processor-in-the-loop image under
+    ``qemu-system-arm``; docs/firmware.md); "host-f32" and "qemu" run sp-h.
     """
-    return SimResult._from_raw(_sph.simulate(scenario, scheme, out))
+    return SimResult._from_raw(_sph.simulate(scenario, scheme, out, controller))
 
 
 @_keywords_listed

@@ -41,15 +41,20 @@ fn run_dict<'py>(py: Python<'py>, r: &RunResult) -> PyResult<Bound<'py, PyDict>>
 /// Runs `scheme` (default: the scenario's `controller.scheme`) on the robot
 /// scenario `scenario` (a built-in name, a TOML path, a dict or a
 /// Scenario) in Rust with the GIL released; with `out` (a path), writes
-/// the run to that MCAP log. Returns the raw dict of `sph.SimResult`.
+/// the run to that MCAP log. `controller`: `"host"` (the simulator's),
+/// `"host-f32"` (the board's f32 twin) or `"qemu"` (the PIL image under
+/// QEMU). Returns the raw dict of `sph.SimResult`.
 #[pyfunction]
-#[pyo3(signature = (scenario, scheme = None, out = None))]
+#[pyo3(signature = (scenario, scheme = None, out = None, controller = "host"))]
 pub fn simulate<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
     scheme: Option<String>,
     out: Option<&Bound<'py, PyAny>>,
+    controller: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let controller = sph_sim::pil::ControllerKind::parse("controller", controller)
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
     let scheme = scheme
         .as_deref()
         .map(|name| {
@@ -64,7 +69,7 @@ pub fn simulate<'py>(
     let s = Scenario::from_any(scenario)?;
     let out = out.map(|o| path_arg("out", o)).transpose()?;
     let r = py
-        .detach(move || sph_sim::run(&s, scheme, out.as_deref()))
+        .detach(move || sph_sim::run_with(&s, scheme, controller, out.as_deref()))
         .py()?;
     run_dict(py, &r)
 }

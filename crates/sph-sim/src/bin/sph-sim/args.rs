@@ -250,6 +250,10 @@ pub(crate) struct CompareArgs {
     /// sp-pid,sp-h,sp-f,sp-impact,dsmc-is].
     #[arg(long, value_enum, value_name = "matched|lambda")]
     pub(crate) tuning: Option<TuningArg>,
+    /// Controller: host, host-f32 or qemu (as for `run`; the board runs
+    /// sp-h only, so host-f32 and qemu need --schemes sp-h).
+    #[arg(long, value_name = "host|host-f32|qemu", default_value = "host")]
+    pub(crate) controller: String,
     /// Print {"runs": [...]}.
     #[arg(long)]
     pub(crate) json: bool,

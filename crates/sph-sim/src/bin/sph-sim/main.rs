@@ -73,6 +73,7 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
                 out: d.out,
                 no_log: d.no_log,
                 tuning: d.tuning,
+                controller: sph_sim::pil::ControllerKind::Host.as_str().to_string(),
                 json: d.json,
             },
         ),
@@ -204,13 +205,21 @@ pub(crate) fn progress(total: usize) -> Option<ProgressBar> {
 /// Runs each (scenario, scheme) job in turn, with a progress bar for a
 /// person watching.
 pub(crate) fn simulate_each(jobs: Vec<(Scenario, SchemeName)>) -> Result<Vec<RunResult>> {
+    simulate_each_with(jobs, sph_sim::pil::ControllerKind::Host)
+}
+
+/// [`simulate_each`] with the controllers of `controller`.
+pub(crate) fn simulate_each_with(
+    jobs: Vec<(Scenario, SchemeName)>,
+    controller: sph_sim::pil::ControllerKind,
+) -> Result<Vec<RunResult>> {
     let pb = progress(jobs.len());
     let mut runs = Vec::with_capacity(jobs.len());
     for (sc, scheme) in &jobs {
         if let Some(pb) = &pb {
             pb.set_message(scheme.as_str());
         }
-        runs.push(sph_sim::simulate(sc, Some(*scheme))?);
+        runs.push(sph_sim::simulate_with(sc, Some(*scheme), controller)?);
         if let Some(pb) = &pb {
             pb.inc(1);
         }
@@ -275,7 +284,8 @@ fn compare(o: &mut String, a: CompareArgs) -> Result<()> {
             (sc, name)
         })
         .collect();
-    let runs = simulate_each(jobs)?;
+    let controller = sph_sim::pil::ControllerKind::parse("--controller", &a.controller)?;
+    let runs = simulate_each_with(jobs, controller)?;
     let out = log_path(a.no_log, a.out, &s);
     // The log's topics are per scheme: the first run of each scheme is logged.
     let mut logged: Vec<&RunResult> = Vec::new();
