@@ -122,3 +122,23 @@ fn refused_with_image(image: &str) -> (Option<i32>, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+#[test]
+fn the_image_under_qemu_gives_the_board_twins_bits_on_envelope_draws() {
+    if image().is_none() {
+        return;
+    }
+    // Two draws of the shipped envelope (seed 0): slope, payload, motor and
+    // delay spreads, travel and heading all drawn; the controller's record
+    // is the scenario's design, which the draws leave unchanged.
+    let spec = sph_sim::envelope::EnvelopeSpec::new(Scenario::paper(), 2);
+    for (heading_deg, run) in [(45.0, 0), (225.0, 1)] {
+        let s = spec.scenario(heading_deg, run).unwrap();
+        let qemu = simulate_with(&s, Some(sph_sim::SchemeName::SpH), ControllerKind::Qemu)
+            .unwrap_or_else(|e| panic!("draw {heading_deg}/{run}: {e}"));
+        let twin =
+            simulate_with(&s, Some(sph_sim::SchemeName::SpH), ControllerKind::HostF32).unwrap();
+        assert_eq!(qemu.series, twin.series, "draw {heading_deg}/{run}");
+        assert_eq!(format!("{:?}", qemu.metrics), format!("{:?}", twin.metrics));
+    }
+}
