@@ -1,6 +1,6 @@
 //! The processor-in-the-loop image: the board example's four controllers
 //! (`sph_scenario::pil`, the exported record with its in-band rule) stepped
-//! by the host simulator over QEMU's semihosting console, one request and
+//! by the host simulator over UART0 (QEMU's `-serial stdio`), one request and
 //! one reply per controller step (protocol: `sph_scenario::pil`). Run by
 //! `sph-sim run --controller qemu`, never by hand.
 #![no_std]
