@@ -68,6 +68,7 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
                 out: d.out,
                 no_log: d.no_log,
                 tuning: d.tuning,
+                controller: sph_sim::pil::ControllerKind::Host.as_str().to_string(),
                 json: d.json,
             },
         ),
