@@ -41,7 +41,7 @@ pub(crate) fn matrices<'py>(py: Python<'py>, ss: &StateSpace) -> PyResult<Matric
 /// A scheme's linear part at `ts_s` (see `sph_design::realise`).
 pub(crate) fn scheme<'py>(
     py: Python<'py>,
-    scheme: crate::controllers::Inner,
+    scheme: crate::controllers::inner::Inner,
     ts_s: f64,
 ) -> PyResult<Matrices<'py>> {
     let ss = py

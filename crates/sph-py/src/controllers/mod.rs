@@ -12,7 +12,7 @@
 
 mod args;
 mod base;
-mod inner;
+pub(crate) mod inner;
 mod rollback;
 mod schemes;
 
