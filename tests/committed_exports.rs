@@ -5,7 +5,6 @@
 //! `SPH_BLESS=1 cargo test -p sph-tests -- committed_exports` rewrites them.
 
 use sph_design::export::{c_initialiser, rust_const, ExportDesign};
-use sph_sim::design::export_design;
 use sph_sim::Scenario;
 use sph_tests::repo;
 
@@ -13,7 +12,7 @@ use sph_tests::repo;
 fn committed_exports_are_current() {
     let d = ExportDesign::paper();
     let motor = Scenario::from_path(&repo("examples/template/motor.toml")).unwrap();
-    let m = export_design(&motor).unwrap();
+    let m = motor.export_design().unwrap();
     for (rel, text) in [
         (
             "examples/template/src/controller_coeffs.rs",

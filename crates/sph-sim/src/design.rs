@@ -1,16 +1,13 @@
-//! sph-design's inputs from the simulator's scenarios and logs: the export
-//! design a scenario configures, and the identification of a logged run.
-//! The work is sph-design's ([`sph_design::export`], [`sph_design::tune`]);
-//! this module only reads the scenario and the log.
+//! sph-design's identification of the simulator's logged runs: the work is
+//! [`sph_design::tune`]'s; this module only reads the log. (The export
+//! design a scenario configures is [`crate::Scenario::export_design`].)
 
-use sph_design::export::ExportDesign;
 use sph_design::tune::{identify_motors, Identified, MotorRecord, NamedIdentification, TuneError};
 
 use crate::error::{Error, Result};
 use crate::log::{Log, LoggedRun};
 use crate::names::{Run, WHEEL_NAMES};
 use crate::series::Series;
-use crate::Scenario;
 
 impl From<TuneError> for Error {
     fn from(e: TuneError) -> Self {
@@ -19,22 +16,6 @@ impl From<TuneError> for Error {
             TuneError::Core { context, source } => Error::core(context, source),
         }
     }
-}
-
-/// SP-H as scenario `s` configures it and its drive (friction compensator
-/// and saturation, as for `sp-h`), with the scenario's encoder. With
-/// `friction.in_band = "auto"` the record gets SP-H's rule,
-/// `hold-load-pulse`, as the simulator runs it (sph-core's
-/// `InBand::default()`, the C API's presets): set the rule to export
-/// another.
-pub fn export_design(s: &Scenario) -> Result<ExportDesign> {
-    let drive = s.motor_drive(sph_core::SchemeName::SpH)?;
-    Ok(ExportDesign {
-        smith: s.smith_config()?,
-        friction: drive.friction().map(|f| f.params()),
-        drive_limit_v: drive.saturation().limit_v(),
-        rad_per_count: s.encoder()?.rad_per_count(),
-    })
 }
 
 /// Identifies the four motors of `series` (applied voltage and measured

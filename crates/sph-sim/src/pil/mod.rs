@@ -134,7 +134,7 @@ fn board_record(
             ),
         ));
     }
-    let (sph, drive, _) = crate::design::export_design(s)?
+    let (sph, drive, _) = s.export_design()?
         .coeffs()
         .map_err(|e| Error::core("controller", e))?;
     let rad_per_count = s.encoder()?.rad_per_count() as f32;

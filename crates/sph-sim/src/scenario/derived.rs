@@ -10,6 +10,7 @@ use sph_core::{BodyMove, Trapezoid};
 
 use super::{ModelPreset, ModelSource, Scenario};
 use crate::error::{Error, Result};
+use sph_design::export::ExportDesign;
 
 /// Capacity of each controller's delay line, samples (`⌈L0/Ts⌉ ≤ 8`: down
 /// to `Ts = 6.8 ms` with the paper's delay).
@@ -19,6 +20,23 @@ pub const DELAY_LINE: usize = 8;
 pub type MotorScheme = AnyScheme<f64, DELAY_LINE>;
 
 impl Scenario {
+    /// SP-H as this scenario configures it and its drive (friction compensator
+    /// and saturation, as for `sp-h`), with the scenario's encoder. With
+    /// `friction.in_band = "auto"` the record gets SP-H's rule,
+    /// `hold-load-pulse`, as the simulator runs it (sph-core's
+    /// `InBand::default()`, the C API's presets): set the rule to export
+    /// another.
+    pub fn export_design(&self) -> Result<ExportDesign> {
+            let s = self;
+        let drive = s.motor_drive(sph_core::SchemeName::SpH)?;
+        Ok(ExportDesign {
+            smith: s.smith_config()?,
+            friction: drive.friction().map(|f| f.params()),
+            drive_limit_v: drive.saturation().limit_v(),
+            rad_per_count: s.encoder()?.rad_per_count(),
+        })
+    }
+
     /// Total robot mass (robot + payload), kg.
     pub fn total_mass_kg(&self) -> f64 {
         self.robot.mass_kg + self.robot.payload_kg

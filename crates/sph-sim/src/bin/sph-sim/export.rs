@@ -10,7 +10,7 @@ use crate::args::ExportArgs;
 
 /// Writes the exported record to `--out` or appends it to `o`.
 pub(crate) fn export(o: &mut String, a: ExportArgs) -> Result<()> {
-    let design = sph_sim::design::export_design(&a.source.load()?)?;
+    let design = a.source.load()?.export_design()?;
     let text = if a.rust {
         sph_design::export::rust_const(&design, "CONTROLLER")
     } else {
