@@ -11,8 +11,10 @@
 //! own trajectory generator does not run (docs/firmware.md).
 
 mod qemu;
+mod step;
 
 pub use qemu::{Qemu, QemuError, DEFAULT_IMAGE, STEP_TIMEOUT};
+pub(crate) use step::StepOut;
 
 use sph_core::{Actuation, Drive, FaultStatus, Held, Scheme, SchemeName, SpH};
 
@@ -64,34 +66,6 @@ impl std::fmt::Display for ControllerKind {
     }
 }
 
-/// What one controller step gives the loop (all in `f64`; the `f32`
-/// controllers' values are exact in it).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct StepOut {
-    pub act: Actuation<f64>,
-    pub prediction_rad: f64,
-    pub model_error_rad: f64,
-    pub h_v: f64,
-    pub command_v: f64,
-    pub disturbance_estimate_v: f64,
-    pub fault: FaultStatus,
-}
-
-impl StepOut {
-    /// A controller that has not stepped yet: zero signals, no fault.
-    pub(crate) fn at_rest() -> Self {
-        StepOut {
-            act: Actuation::default(),
-            prediction_rad: 0.0,
-            model_error_rad: 0.0,
-            h_v: 0.0,
-            command_v: 0.0,
-            disturbance_estimate_v: 0.0,
-            fault: FaultStatus::default(),
-        }
-    }
-}
-
 /// The board's controller on the host.
 type BoardSph = SpH<f32, BOARD_DELAY_LINE, ()>;
 
@@ -134,7 +108,8 @@ fn board_record(
             ),
         ));
     }
-    let (sph, drive, _) = s.export_design()?
+    let (sph, drive, _) = s
+        .export_design()?
         .coeffs()
         .map_err(|e| Error::core("controller", e))?;
     let rad_per_count = s.encoder()?.rad_per_count() as f32;

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use sph_core::{Actuation, FaultKind, FaultStatus};
 
-use super::StepOut;
+use super::step::StepOut;
 
 /// The image `cargo build --release --bin sph-firmware-pil` builds in
 /// `examples/firmware` (override: environment variable `SPH_PIL_IMAGE`).

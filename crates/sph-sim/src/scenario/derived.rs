@@ -27,7 +27,7 @@ impl Scenario {
     /// `InBand::default()`, the C API's presets): set the rule to export
     /// another.
     pub fn export_design(&self) -> Result<ExportDesign> {
-            let s = self;
+        let s = self;
         let drive = s.motor_drive(sph_core::SchemeName::SpH)?;
         Ok(ExportDesign {
             smith: s.smith_config()?,
