@@ -16,7 +16,7 @@ mod step;
 pub use qemu::{Qemu, QemuError, DEFAULT_IMAGE, STEP_TIMEOUT};
 pub(crate) use step::StepOut;
 
-use sph_core::{Actuation, Drive, FaultStatus, Held, Scheme, SchemeName, SpH};
+use sph_core::{Actuation, Drive, Held, Scheme, SchemeName, SpH};
 
 use crate::error::{Error, Result};
 use crate::scenario::{MotorScheme, Scenario};
