@@ -67,7 +67,7 @@ pub mod sim;
 pub mod sweep;
 
 pub use error::{Error, Result};
-pub use log::{read_log, Channel, Log, LoggedRun};
+pub use log::{read_log, Channel, Log, LogFormat, LoggedRun};
 pub use metrics::{Metrics, PaperFigure, PAPER_FIGURES};
 pub use names::{Run, OPEN_LOOP, WHEEL_NAMES};
 pub use scenario::{
@@ -85,9 +85,19 @@ pub fn run(
     scheme: Option<SchemeName>,
     log: Option<&Path>,
 ) -> Result<RunResult> {
+    run_as(scenario, scheme, log, LogFormat::Json)
+}
+
+/// [`run`] with the log (if any) in the encoding `format`.
+pub fn run_as(
+    scenario: &Scenario,
+    scheme: Option<SchemeName>,
+    log: Option<&Path>,
+    format: LogFormat,
+) -> Result<RunResult> {
     match log {
         // The log written while the run goes on.
-        Some(path) => log::run_logged(scenario, scheme, path),
+        Some(path) => log::run_logged(scenario, scheme, path, format),
         None => simulate(scenario, scheme),
     }
 }
@@ -99,13 +109,23 @@ pub fn compare(
     schemes: &[SchemeName],
     log: Option<&Path>,
 ) -> Result<Vec<RunResult>> {
+    compare_as(scenario, schemes, log, LogFormat::Json)
+}
+
+/// [`compare`] with the log (if any) in the encoding `format`.
+pub fn compare_as(
+    scenario: &Scenario,
+    schemes: &[SchemeName],
+    log: Option<&Path>,
+    format: LogFormat,
+) -> Result<Vec<RunResult>> {
     let mut out = Vec::with_capacity(schemes.len());
     for s in schemes {
         out.push(simulate(scenario, Some(*s))?);
     }
     if let Some(path) = log {
         let refs: Vec<&RunResult> = out.iter().collect();
-        log::write_log(path, &refs)?;
+        log::write_log_as(path, &refs, format)?;
     }
     Ok(out)
 }

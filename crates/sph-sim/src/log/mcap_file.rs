@@ -88,7 +88,19 @@ impl Batch {
 
     /// Appends `msg` (its own JSON text) on `channel` at simulated time `t_s`.
     pub(crate) fn push<T: WriteJson>(&mut self, channel: u16, sequence: u32, t_s: f64, msg: &T) {
-        msg.write_json(&mut self.bytes);
+        self.push_with(channel, sequence, t_s, |out| msg.write_json(out));
+    }
+
+    /// Appends the message `encode` writes (in any encoding) on `channel`
+    /// at simulated time `t_s`.
+    pub(crate) fn push_with(
+        &mut self,
+        channel: u16,
+        sequence: u32,
+        t_s: f64,
+        encode: impl FnOnce(&mut Vec<u8>),
+    ) {
+        encode(&mut self.bytes);
         self.msgs.push(Entry {
             channel,
             sequence,
@@ -183,9 +195,41 @@ impl McapFile {
 
     /// Adds a JSON channel on `topic` with schema `schema`; returns its id.
     pub(crate) fn channel(&mut self, schema: u16, topic: &str) -> Result<u16> {
+        self.channel_as(schema, topic, "json")
+    }
+
+    /// Adds a schema of `encoding` (`jsonschema`, `ros2msg`); returns its id.
+    pub(crate) fn schema_as(&mut self, name: &str, encoding: &str, data: &[u8]) -> Result<u16> {
         self.w
-            .add_channel(schema, topic, "json", &self.none)
+            .add_schema(name, encoding, data)
             .map_err(|e| self.mcap_err(e))
+    }
+
+    /// Adds a channel of `message_encoding` (`json`, `cdr`) on `topic`
+    /// with schema `schema`; returns its id.
+    pub(crate) fn channel_as(
+        &mut self,
+        schema: u16,
+        topic: &str,
+        message_encoding: &str,
+    ) -> Result<u16> {
+        self.w
+            .add_channel(schema, topic, message_encoding, &self.none)
+            .map_err(|e| self.mcap_err(e))
+    }
+
+    /// Writes the message `encode` writes on `channel` at simulated time
+    /// `t_s`.
+    pub(crate) fn encoded(
+        &mut self,
+        channel: u16,
+        sequence: u32,
+        t_s: f64,
+        encode: impl FnOnce(&mut Vec<u8>),
+    ) -> Result<()> {
+        self.buf.clear();
+        encode(&mut self.buf);
+        self.write_buf(channel, sequence, t_s)
     }
 
     /// Writes `msg`, as JSON by serde, on `channel` at simulated time `t_s`.
@@ -358,8 +402,18 @@ pub(crate) fn write_atomically(
     path: &Path,
     body: impl FnOnce(&mut McapFile) -> Result<()>,
 ) -> Result<()> {
+    write_profiled(path, "", body)
+}
+
+/// [`write_atomically`] with the header's `profile` (`ros2` for a log of
+/// CDR messages: ROS 2 readers check it).
+pub(crate) fn write_profiled(
+    path: &Path,
+    profile: &str,
+    body: impl FnOnce(&mut McapFile) -> Result<()>,
+) -> Result<()> {
     let tmp = temp_path(path)?;
-    let result = write_to(&tmp, path, body)
+    let result = write_to(&tmp, path, profile, body)
         .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
@@ -385,14 +439,19 @@ pub(crate) fn temp_path(path: &Path) -> Result<PathBuf> {
     Ok(dir.join(format!(".{file_name}.partial-{}", std::process::id())))
 }
 
-fn write_to(tmp: &Path, path: &Path, body: impl FnOnce(&mut McapFile) -> Result<()>) -> Result<()> {
+fn write_to(
+    tmp: &Path,
+    path: &Path,
+    profile: &str,
+    body: impl FnOnce(&mut McapFile) -> Result<()>,
+) -> Result<()> {
     let file = File::create(tmp).map_err(|e| Error::io(path, e))?;
     let w = WriteOptions::new()
         .compression(Some(Compression::Zstd))
         .compression_level(ZSTD_LEVEL)
         .compression_threads(0)
         .chunk_size(Some(CHUNK_SIZE))
-        .profile("")
+        .profile(profile)
         .library(format!("sph-sim {}", env!("CARGO_PKG_VERSION")))
         .create(Cursor::new(Vec::with_capacity(FILE_CAPACITY)))
         .map_err(|source| mcap_error(path, source))?;

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use super::cdr::Definitions;
 use super::run::RUN_METADATA;
 use crate::error::{Error, Result};
 use crate::metrics::{self, Metrics};
@@ -20,9 +21,11 @@ fn mcap_err(path: &Path) -> impl Fn(mcap::McapError) -> Error + '_ {
     }
 }
 
-/// One channel read back: every numeric leaf of its JSON messages as an
-/// array (nested keys joined by `.`, e.g. `pose.position.x`; booleans 0/1;
-/// strings skipped; a missing value is NaN).
+/// One channel read back: every numeric leaf of its messages (JSON, or
+/// CDR decoded by the channel's `ros2msg` schema) as an array (nested keys
+/// joined by `.`, e.g. `pose.position.x`; array elements as `position.0`,
+/// `position.1`, ...; booleans 0/1; strings skipped; a missing value is
+/// NaN).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Channel {
     /// Topic.
@@ -97,7 +100,10 @@ impl LoggedRun {
         let st = self.channel("chassis/state")?;
         let vel = self.channel("chassis/velocity")?;
         for (name, dst) in CHASSIS_FIELDS.iter().zip(s.chassis.fields_mut()) {
-            let ch = if name.starts_with('v') || name.starts_with("yaw_rate") {
+            // A `ros2` log's state message holds the velocities too.
+            let ch = if st.fields.contains_key(*name) {
+                st
+            } else if name.starts_with('v') || name.starts_with("yaw_rate") {
                 vel
             } else {
                 st
@@ -191,9 +197,28 @@ pub fn read_log(path: &Path) -> Result<Log> {
     }
     let mut channels: BTreeMap<String, Channel> = BTreeMap::new();
     let mut flat = Vec::new();
+    // The parsed `ros2msg` definitions of the CDR channels, by channel id.
+    let mut cdr_defs: BTreeMap<u16, Definitions> = BTreeMap::new();
     for msg in mcap::MessageStream::new(&buf).map_err(&me)? {
         let msg = msg.map_err(&me)?;
         let topic = &msg.channel.topic;
+        if msg.channel.message_encoding == "cdr" {
+            if let std::collections::btree_map::Entry::Vacant(slot) = cdr_defs.entry(msg.channel.id)
+            {
+                let schema = msg
+                    .channel
+                    .schema
+                    .as_ref()
+                    .filter(|s| s.encoding == "ros2msg")
+                    .ok_or_else(|| bad(format!("{topic}: CDR without a `ros2msg` schema")))?;
+                let text = std::str::from_utf8(&schema.data)
+                    .map_err(|e| bad(format!("{topic}: schema `{}`: {e}", schema.name)))?;
+                let defs = Definitions::parse(&schema.name, text)
+                    .map_err(|e| bad(format!("{topic}: schema `{}`: {e}", schema.name)))?;
+                slot.insert(defs);
+            }
+        }
+        let defs = cdr_defs.get(&msg.channel.id);
         let ch = channels.entry(topic.clone()).or_insert_with(|| Channel {
             topic: topic.clone(),
             schema: msg
@@ -204,10 +229,17 @@ pub fn read_log(path: &Path) -> Result<Log> {
                 .unwrap_or_default(),
             ..Channel::default()
         });
-        let value: Value = serde_json::from_slice(&msg.data)
-            .map_err(|e| bad(format!("{topic}: message {}: {e}", ch.len())))?;
         flat.clear();
-        flatten("", &value, &mut flat);
+        match defs {
+            Some(defs) => defs
+                .decode(&msg.data, &mut flat)
+                .map_err(|e| bad(format!("{topic}: message {}: {e}", ch.len())))?,
+            None => {
+                let value: Value = serde_json::from_slice(&msg.data)
+                    .map_err(|e| bad(format!("{topic}: message {}: {e}", ch.len())))?;
+                flatten("", &value, &mut flat);
+            }
+        }
         let k = ch.len();
         for (name, x) in flat.drain(..) {
             let col = ch.fields.entry(name).or_default();

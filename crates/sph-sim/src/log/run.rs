@@ -9,8 +9,10 @@ use serde::Serialize;
 
 use super::json::{Obj, WriteJson};
 
-use super::mcap_file::{ns, write_atomically, Batch, McapFile};
+use super::mcap_file::{ns, write_profiled, Batch, McapFile};
+use super::ros2::{self, Ros2Schemas};
 use super::schemas;
+use super::LogFormat;
 use crate::error::{Error, Result};
 use crate::names::{Run, WHEEL_NAMES};
 use crate::scenario::{Scenario, Terrain};
@@ -202,7 +204,40 @@ struct Schemas {
     state: u16,
 }
 
-fn add_schemas(f: &mut McapFile) -> Result<Schemas> {
+/// The schema ids of a `ros2` run log.
+struct Ros2Ids {
+    controller: u16,
+    joints: u16,
+    pose: u16,
+    twist: u16,
+    chassis: u16,
+    tf: u16,
+}
+
+/// The schema ids of a log in either encoding.
+enum Ids {
+    Json(Schemas),
+    Ros2(Ros2Ids),
+}
+
+fn add_schemas(f: &mut McapFile, format: LogFormat) -> Result<Ids> {
+    match format {
+        LogFormat::Json => Ok(Ids::Json(add_json_schemas(f)?)),
+        LogFormat::Ros2 => {
+            let mut add = |(name, text): (&str, Vec<u8>)| f.schema_as(name, "ros2msg", &text);
+            Ok(Ids::Ros2(Ros2Ids {
+                controller: add(Ros2Schemas::controller_state())?,
+                joints: add(Ros2Schemas::joint_state())?,
+                pose: add(Ros2Schemas::pose_stamped())?,
+                twist: add(Ros2Schemas::twist_stamped())?,
+                chassis: add(Ros2Schemas::chassis_state())?,
+                tf: add(Ros2Schemas::tf_message())?,
+            }))
+        }
+    }
+}
+
+fn add_json_schemas(f: &mut McapFile) -> Result<Schemas> {
     Ok(Schemas {
         motor: f.schema("sph.MotorSample", &schemas::motor_schema())?,
         pose: f.schema("foxglove.PoseInFrame", &schemas::pose_schema())?,
@@ -213,13 +248,23 @@ fn add_schemas(f: &mut McapFile) -> Result<Schemas> {
 }
 
 /// `/tf`: the tilted plane of `terrain`, once, at t = 0.
-fn write_tf(f: &mut McapFile, ids: &Schemas, terrain: &Terrain) -> Result<()> {
-    let ch = f.channel(ids.transform, "/tf")?;
+fn write_tf(f: &mut McapFile, ids: &Ids, terrain: &Terrain) -> Result<()> {
     let (a, b) = (
         terrain.slope_deg.to_radians(),
         terrain.ascent_heading_deg.to_radians(),
     );
     let (sa, ca) = (0.5 * a).sin_cos();
+    let ids = match ids {
+        Ids::Json(ids) => ids,
+        Ids::Ros2(ids) => {
+            let ch = f.channel_as(ids.tf, "/tf", "cdr")?;
+            let q = [b.sin() * sa, -b.cos() * sa, 0.0, ca];
+            return f.encoded(ch, 0, 0.0, |out| {
+                ros2::tf_message(out, 0, "world", "slope", q)
+            });
+        }
+    };
+    let ch = f.channel(ids.transform, "/tf")?;
     let msg = FrameTransform {
         timestamp: stamp(0.0),
         parent_frame_id: "world",
@@ -240,13 +285,19 @@ fn write_tf(f: &mut McapFile, ids: &Schemas, terrain: &Terrain) -> Result<()> {
 }
 
 /// Writes `runs` to one MCAP file at `path` (atomically: temporary name,
-/// then rename).
+/// then rename), in the `json` encoding.
 pub fn write_log(path: &Path, runs: &[&RunResult]) -> Result<()> {
+    write_log_as(path, runs, LogFormat::Json)
+}
+
+/// Writes `runs` to one MCAP file at `path` in the encoding `format`
+/// (atomically: temporary name, then rename).
+pub fn write_log_as(path: &Path, runs: &[&RunResult], format: LogFormat) -> Result<()> {
     for r in runs {
         r.series.check()?;
     }
-    write_atomically(path, |f| {
-        let ids = add_schemas(f)?;
+    write_profiled(path, format.profile(), |f| {
+        let ids = add_schemas(f, format)?;
         // The tilted plane: the first run's terrain.
         if let Some(first) = runs.first() {
             write_tf(f, &ids, &first.scenario.terrain)?;
@@ -273,16 +324,17 @@ pub(crate) fn run_logged(
     scenario: &Scenario,
     scheme: Option<sph_core::SchemeName>,
     path: &Path,
+    format: LogFormat,
 ) -> Result<RunResult> {
     if scenario.excitation.enabled {
         let r = simulate(scenario, scheme)?;
-        write_log(path, &[&r])?;
+        write_log_as(path, &[&r], format)?;
         return Ok(r);
     }
     let name = Run::Scheme(scheme.unwrap_or(scenario.controller.scheme));
     let mut done = None;
-    write_atomically(path, |f| {
-        let ids = add_schemas(f)?;
+    write_profiled(path, format.profile(), |f| {
+        let ids = add_schemas(f, format)?;
         write_tf(f, &ids, &scenario.terrain)?;
         let ch = add_channels(f, &ids, name)?;
         let run = f.pipeline(|out| {
@@ -340,8 +392,111 @@ struct RunChannels {
     state: u16,
 }
 
+/// The channel ids of one run's topics in the `ros2` encoding.
+struct Ros2Channels {
+    motor: [u16; 4],
+    joints: u16,
+    pose: u16,
+    reference: u16,
+    velocity: u16,
+    state: u16,
+}
+
+/// The channel ids of one run in either encoding.
+enum Channels {
+    Json(RunChannels),
+    Ros2(Ros2Channels),
+}
+
 /// Adds the channels of the run of `scheme` (under `/<scheme>/`).
-fn add_channels(f: &mut McapFile, ids: &Schemas, scheme: Run) -> Result<RunChannels> {
+fn add_channels(f: &mut McapFile, ids: &Ids, scheme: Run) -> Result<Channels> {
+    let ids = match ids {
+        Ids::Json(ids) => return Ok(Channels::Json(add_json_channels(f, ids, scheme)?)),
+        Ids::Ros2(ids) => ids,
+    };
+    let prefix = format!("/{scheme}");
+    let mut motor = [0u16; 4];
+    for (i, wname) in WHEEL_NAMES.iter().enumerate() {
+        motor[i] = f.channel_as(ids.controller, &format!("{prefix}/motor/{wname}"), "cdr")?;
+    }
+    Ok(Channels::Ros2(Ros2Channels {
+        motor,
+        joints: f.channel_as(ids.joints, &format!("{prefix}/joint_states"), "cdr")?,
+        pose: f.channel_as(ids.pose, &format!("{prefix}/chassis/pose"), "cdr")?,
+        reference: f.channel_as(ids.pose, &format!("{prefix}/chassis/reference_pose"), "cdr")?,
+        velocity: f.channel_as(ids.twist, &format!("{prefix}/chassis/velocity"), "cdr")?,
+        state: f.channel_as(ids.chassis, &format!("{prefix}/chassis/state"), "cdr")?,
+    }))
+}
+
+/// Appends sample `k`'s messages to `b`.
+fn encode_sample(b: &mut Batch, ch: &Channels, s: &Series, k: usize) {
+    match ch {
+        Channels::Json(ch) => encode_json_sample(b, ch, s, k),
+        Channels::Ros2(ch) => encode_ros2_sample(b, ch, s, k),
+    }
+}
+
+/// The wheels' joint names in `JointState` messages.
+const JOINT_NAMES: [&str; 4] = ["fl", "fr", "bl", "br"];
+
+/// Appends sample `k`'s nine CDR messages to `b`.
+fn encode_ros2_sample(b: &mut Batch, ch: &Ros2Channels, s: &Series, k: usize) {
+    let c = &s.chassis;
+    let t = s.time_s[k];
+    let n = ns(t);
+    let seq = k as u32;
+    for ((&channel, m), w) in ch.motor.iter().zip(&s.motors).zip(WHEEL_NAMES) {
+        let m = m.fields();
+        let values: [f64; MOTOR_FIELDS.len()] = std::array::from_fn(|j| m[j][k]);
+        b.push_with(channel, seq, t, |out| {
+            ros2::controller_state(out, n, w, t, &values)
+        });
+    }
+    let position: [f64; 4] = std::array::from_fn(|i| s.motors[i].measured_rad[k]);
+    let velocity: [f64; 4] = std::array::from_fn(|i| s.motors[i].speed_rad_s[k]);
+    let effort: [f64; 4] = std::array::from_fn(|i| s.motors[i].applied_v[k]);
+    b.push_with(ch.joints, seq, t, |out| {
+        ros2::joint_state(out, n, &JOINT_NAMES, &position, &velocity, &effort)
+    });
+    b.push_with(ch.pose, seq, t, |out| {
+        ros2::pose_stamped(out, n, "slope", c.x_m[k], c.y_m[k], c.yaw_rad[k])
+    });
+    b.push_with(ch.reference, seq, t, |out| {
+        ros2::pose_stamped(
+            out,
+            n,
+            "slope",
+            c.ref_x_m[k],
+            c.ref_y_m[k],
+            c.ref_yaw_rad[k],
+        )
+    });
+    b.push_with(ch.velocity, seq, t, |out| {
+        ros2::twist_stamped(
+            out,
+            n,
+            "base_link",
+            c.vx_m_s[k],
+            c.vy_m_s[k],
+            c.yaw_rate_rad_s[k],
+        )
+    });
+    let error_mm = 1e3 * (c.ref_x_m[k] - c.x_m[k]).hypot(c.ref_y_m[k] - c.y_m[k]);
+    let cf = c.fields();
+    let mut values = [0.0; 2 + 9];
+    values[0] = t;
+    for (j, col) in cf.iter().enumerate() {
+        values[1 + j] = col[k];
+    }
+    values[10] = error_mm;
+    b.push_with(ch.state, seq, t, |out| {
+        ros2::chassis_state(out, n, "slope", &values)
+    });
+}
+
+/// Adds the JSON channels of the run of `scheme` (under `/<scheme>/`).
+fn add_json_channels(f: &mut McapFile, ids: &Schemas, scheme: Run) -> Result<RunChannels> {
     let prefix = format!("/{scheme}");
     let mut motor = [0u16; 4];
     for (i, wname) in WHEEL_NAMES.iter().enumerate() {
@@ -356,8 +511,8 @@ fn add_channels(f: &mut McapFile, ids: &Schemas, scheme: Run) -> Result<RunChann
     })
 }
 
-/// Appends sample `k`'s eight messages to `b`.
-fn encode_sample(b: &mut Batch, ch: &RunChannels, s: &Series, k: usize) {
+/// Appends sample `k`'s eight JSON messages to `b`.
+fn encode_json_sample(b: &mut Batch, ch: &RunChannels, s: &Series, k: usize) {
     let c = &s.chassis;
     let t = s.time_s[k];
     let seq = k as u32;
@@ -466,7 +621,7 @@ mod tests {
         let (p1, p2) = (dir.join("live.mcap"), dir.join("after.mcap"));
         let s = short();
         let sph = Some(sph_core::SchemeName::SpH);
-        let r = run_logged(&s, sph, &p1).unwrap();
+        let r = run_logged(&s, sph, &p1, LogFormat::Json).unwrap();
         assert_eq!(r, simulate(&s, sph).unwrap());
         write_log(&p2, &[&r]).unwrap();
         let (b1, b2) = (std::fs::read(&p1).unwrap(), std::fs::read(&p2).unwrap());
@@ -478,11 +633,53 @@ mod tests {
         assert_eq!(md[0].0, RUN_METADATA);
         assert_eq!(md, metadata(&b2));
         // The default scheme (the scenario's own) names the topics too.
-        let r = run_logged(&s, None, &p1).unwrap();
+        let r = run_logged(&s, None, &p1, LogFormat::Json).unwrap();
         assert_eq!(r.metrics.scheme, Run::Scheme(s.controller.scheme));
         let topic = format!("/{}/chassis/state", s.controller.scheme);
         let m1 = messages(&std::fs::read(&p1).unwrap());
         assert_eq!(m1.iter().filter(|m| m.0 == topic).count(), r.series.len());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A `ros2` log read back gives the run's series exactly and the
+    /// metrics the JSON log gives; its JointState and PoseStamped carry
+    /// the same values as the series.
+    #[test]
+    fn a_ros2_log_reads_back_as_the_run() {
+        let dir = scratch_dir("ros2");
+        let (pj, pr) = (dir.join("run.mcap"), dir.join("run-ros2.mcap"));
+        let s = short();
+        let sph = Some(sph_core::SchemeName::SpH);
+        let r = run_logged(&s, sph, &pr, LogFormat::Ros2).unwrap();
+        assert_eq!(r, simulate(&s, sph).unwrap());
+        write_log(&pj, &[&r]).unwrap();
+        let (lj, lr) = (crate::read_log(&pj).unwrap(), crate::read_log(&pr).unwrap());
+        let (rj, rr) = (&lj.runs[0], &lr.runs[0]);
+        assert_eq!(rr.series().unwrap(), r.series);
+        assert_eq!(rr.series().unwrap(), rj.series().unwrap());
+        assert_eq!(rr.metrics().unwrap(), rj.metrics().unwrap());
+        assert_eq!(rr.stored_metrics, r.metrics);
+        let js = rr.channel("joint_states").unwrap();
+        for (i, m) in r.series.motors.iter().enumerate() {
+            assert_eq!(js.field(&format!("position.{i}")).unwrap(), &m.measured_rad);
+            assert_eq!(js.field(&format!("velocity.{i}")).unwrap(), &m.speed_rad_s);
+            assert_eq!(js.field(&format!("effort.{i}")).unwrap(), &m.applied_v);
+        }
+        let pose = rr.channel("chassis/pose").unwrap();
+        assert_eq!(
+            pose.field("pose.position.x").unwrap(),
+            &r.series.chassis.x_m
+        );
+        assert_eq!(pose.schema, "geometry_msgs/msg/PoseStamped");
+        let tf = &lr.other_channels["/tf"];
+        let tfj = &lj.other_channels["/tf"];
+        assert_eq!(
+            tf.field("transforms.0.transform.rotation.y").unwrap(),
+            tfj.field("rotation.y").unwrap()
+        );
+        let bytes = std::fs::read(&pr).unwrap();
+        assert_eq!(messages(&bytes).len(), 1 + 9 * r.series.len());
+        assert_eq!(metadata(&bytes), metadata(&std::fs::read(&pj).unwrap()));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -498,7 +695,14 @@ mod tests {
         let path = dir.join("run.mcap");
         let tmp = temp_path(&path).unwrap();
         std::os::unix::fs::symlink("/dev/full", &tmp).unwrap();
-        match run_logged(&short(), Some(sph_core::SchemeName::SpH), &path).unwrap_err() {
+        match run_logged(
+            &short(),
+            Some(sph_core::SchemeName::SpH),
+            &path,
+            LogFormat::Json,
+        )
+        .unwrap_err()
+        {
             Error::Io { path: p, source } => {
                 assert_eq!(p, path);
                 assert_eq!(source.raw_os_error(), Some(28), "{source}"); // ENOSPC

@@ -37,6 +37,11 @@ pub(crate) struct DefaultArgs {
     /// Write no log.
     #[arg(long, conflicts_with = "out")]
     pub(crate) no_log: bool,
+    /// Encoding of the log's messages: json (JSON-Schema, the Foxglove
+    /// layout docs/foxglove/sph.json) or ros2 (ros2msg schemas, CDR:
+    /// ROS 2 tools, docs/foxglove/sph-ros2.json).
+    #[arg(long, value_name = "json|ros2", default_value = "json")]
+    pub(crate) log_format: sph_sim::LogFormat,
     /// Run the comparison schemes with their free parameters tuned as
     /// `sph-sim paper --tuning` sets them (matched to SP-H's margin at
     /// J = 4·J0 on this scenario's model, or lambda), one in-band rule for
@@ -219,6 +224,11 @@ pub(crate) struct RunArgs {
     /// Write the run to this MCAP file.
     #[arg(long, value_name = "FILE.mcap")]
     pub(crate) out: Option<PathBuf>,
+    /// Encoding of the log's messages: json (JSON-Schema, the Foxglove
+    /// layout docs/foxglove/sph.json) or ros2 (ros2msg schemas, CDR:
+    /// ROS 2 tools, docs/foxglove/sph-ros2.json).
+    #[arg(long, value_name = "json|ros2", default_value = "json")]
+    pub(crate) log_format: sph_sim::LogFormat,
     /// Print one JSON object.
     #[arg(long)]
     pub(crate) json: bool,
@@ -237,6 +247,11 @@ pub(crate) struct CompareArgs {
     /// Write no log.
     #[arg(long, conflicts_with = "out")]
     pub(crate) no_log: bool,
+    /// Encoding of the log's messages: json (JSON-Schema, the Foxglove
+    /// layout docs/foxglove/sph.json) or ros2 (ros2msg schemas, CDR:
+    /// ROS 2 tools, docs/foxglove/sph-ros2.json).
+    #[arg(long, value_name = "json|ros2", default_value = "json")]
+    pub(crate) log_format: sph_sim::LogFormat,
     /// Run the comparison schemes with their free parameters tuned as
     /// `sph-sim paper --tuning` sets them (matched to SP-H's margin at
     /// J = 4·J0 on this scenario's model, or lambda), one in-band rule for

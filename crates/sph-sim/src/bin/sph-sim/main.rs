@@ -72,6 +72,7 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
                 schemes: d.schemes,
                 out: d.out,
                 no_log: d.no_log,
+                log_format: d.log_format,
                 tuning: d.tuning,
                 json: d.json,
             },
@@ -136,7 +137,7 @@ fn run(o: &mut String, a: RunArgs) -> Result<()> {
         Some(Run::OpenLoop) => Some(parse_scheme(sph_sim::OPEN_LOOP)?),
         asked => asked.and_then(Run::scheme),
     };
-    let r = sph_sim::run(&s, scheme, a.out.as_deref())?;
+    let r = sph_sim::run_as(&s, scheme, a.out.as_deref(), a.log_format)?;
     if a.json {
         return json_out(o, &r.metrics);
     }
@@ -284,7 +285,7 @@ fn compare(o: &mut String, a: CompareArgs) -> Result<()> {
         }
     }
     if let Some(p) = &out {
-        sph_sim::log::write_log(p, &logged)?;
+        sph_sim::log::write_log_as(p, &logged, a.log_format)?;
     }
     if a.json {
         return json_out(

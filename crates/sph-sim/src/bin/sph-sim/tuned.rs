@@ -130,7 +130,7 @@ pub(crate) fn compare_tuned(
     let out = log_path(a.no_log, a.out.clone(), s);
     if let Some(p) = &out {
         let refs: Vec<&RunResult> = runs.iter().collect();
-        sph_sim::log::write_log(p, &refs)?;
+        sph_sim::log::write_log_as(p, &refs, a.log_format)?;
     }
     if a.json {
         return json_out(
