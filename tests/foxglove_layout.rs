@@ -1,11 +1,13 @@
 //! The Foxglove layout shipped in `docs/foxglove/sph-fig9.json` opens a
 //! `sph-sim compare` log: every plotted `/topic.field` path and every 3-D
 //! topic exists in a log the simulator writes (so a renamed field or topic
-//! cannot silently leave a panel empty).
+//! cannot silently leave a panel empty), in either encoding: the `ros2` log
+//! has the same topics and fields (standard ROS 2 types where the JSON log
+//! has Foxglove's), so one layout opens both.
 
 use serde_json::Value;
 use sph_sim::SchemeName;
-use sph_sim::{compare, read_log, Scenario};
+use sph_sim::{compare_as, read_log, LogFormat, Scenario};
 use sph_tests::{read_repo, scratch_dir};
 
 fn layout() -> Value {
@@ -14,12 +16,35 @@ fn layout() -> Value {
 
 #[test]
 fn every_panel_of_the_fig9_layout_finds_its_topic_and_field() {
-    let dir = scratch_dir("foxglove");
+    check_layout(
+        LogFormat::Json,
+        "foxglove.PoseInFrame",
+        "foxglove.FrameTransform",
+    );
+}
+
+#[test]
+fn every_panel_of_the_fig9_layout_finds_its_topic_and_field_in_a_ros2_log() {
+    check_layout(
+        LogFormat::Ros2,
+        "geometry_msgs/msg/PoseStamped",
+        "tf2_msgs/msg/TFMessage",
+    );
+}
+
+fn check_layout(format: LogFormat, pose_schema: &str, tf_schema: &str) {
+    let dir = scratch_dir(&format!("foxglove-{format}"));
     let path = dir.join("short.mcap");
     let s = Scenario::paper()
         .with_assignments(&["trajectory.distance_m=0.1", "trajectory.hold_s=0.5"])
         .unwrap();
-    compare(&s, &[SchemeName::SpPid, SchemeName::SpH], Some(&path)).unwrap();
+    compare_as(
+        &s,
+        &[SchemeName::SpPid, SchemeName::SpH],
+        Some(&path),
+        format,
+    )
+    .unwrap();
     let log = read_log(&path).unwrap();
     let channel = |topic: &str| {
         log.runs
@@ -49,7 +74,7 @@ fn every_panel_of_the_fig9_layout_finds_its_topic_and_field() {
         } else if id.starts_with("3D!") {
             assert_eq!(cfg["followTf"], "slope");
             for topic in cfg["topics"].as_object().expect("topics").keys() {
-                assert_eq!(channel(topic).schema, "foxglove.PoseInFrame");
+                assert_eq!(channel(topic).schema, pose_schema);
                 drawn += 1;
             }
         }
@@ -59,6 +84,6 @@ fn every_panel_of_the_fig9_layout_finds_its_topic_and_field() {
         "{plotted} plotted, {drawn} drawn"
     );
     // The 3-D panel follows the frame the log's one transform defines.
-    assert_eq!(log.other_channels["/tf"].schema, "foxglove.FrameTransform");
+    assert_eq!(log.other_channels["/tf"].schema, tf_schema);
     std::fs::remove_dir_all(&dir).ok();
 }

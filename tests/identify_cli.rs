@@ -127,3 +127,37 @@ fn identify_scenario_log_recovers_the_robot_and_its_config_tunes_sp_h() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--log-format ros2` writes the same run in the `ros2` encoding (profile
+/// `ros2`, CDR messages), and `identify` reads it to the same parameters,
+/// digit for digit, as from the JSON log; a format that is not one is
+/// refused, naming the flag.
+#[test]
+fn identify_reads_a_ros2_log_as_the_json_log() {
+    let dir = scratch_dir("identify-ros2");
+    let (pj, pr) = (dir.join("id.mcap"), dir.join("id-ros2.mcap"));
+    let (pj_s, pr_s) = (pj.to_str().unwrap(), pr.to_str().unwrap());
+    sph_tests::stdout(&["run", "identify", "--out", pj_s]);
+    sph_tests::stdout(&["run", "identify", "--out", pr_s, "--log-format", "ros2"]);
+    let bytes = std::fs::read(&pr).unwrap();
+    let stream: Vec<_> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .collect();
+    assert!(stream.iter().all(|m| m.channel.message_encoding == "cdr"));
+    assert!(stream.iter().any(|m| m
+        .channel
+        .schema
+        .as_ref()
+        .is_some_and(|s| s.name == "sensor_msgs/msg/JointState" && s.encoding == "ros2msg")));
+    let (lj, lr) = (read_log(&pj).unwrap(), read_log(&pr).unwrap());
+    assert_eq!(lr.runs[0].series().unwrap(), lj.runs[0].series().unwrap());
+    let a = sph_tests::json(&["identify", pj_s, "--json"]);
+    let b = sph_tests::json(&["identify", pr_s, "--json"]);
+    assert_eq!(a, b);
+    let (code, err) =
+        sph_tests::refused(&["run", "identify", "--out", pr_s, "--log-format", "bag"]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("--log-format"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,7 +1,8 @@
 //! The `paper` robot run (sph-sim's `Scenario::paper()`: four motors, the
 //! whole 1 m trajectory up the ramp and the hold, SP-H) with and without
-//! MCAP logging: wall time per run (criterion) and, printed after the
-//! group, simulated seconds per wall second (and per thread-CPU second).
+//! MCAP logging (JSON messages and the `ros2` encoding, CDR): wall time per
+//! run (criterion) and, printed after the group, simulated seconds per wall
+//! second (and per thread-CPU second) and each log's size.
 //! The run is timed with the default plant integrator (exponential, exact
 //! between events) and, beside it, with the RK4 reference at the step the
 //! simulator used before (`Ts/50`). Also the Fig. 5 linear loop
@@ -23,7 +24,7 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, criterion_main, Criterion};
 use sph_design::linear::{simulate_linear, LinearConfig};
 use sph_sim::sweep::{Range, SweepSpec};
-use sph_sim::{run, IntegratorChoice, Scenario, SchemeName};
+use sph_sim::{run_as, IntegratorChoice, LogFormat, Scenario, SchemeName};
 
 const SCHEME: SchemeName = SchemeName::SpH;
 
@@ -32,8 +33,12 @@ fn log_path() -> PathBuf {
     std::env::temp_dir().join(format!("sph-bench-paper-{}.mcap", std::process::id()))
 }
 
-fn one_run(s: &Scenario, log: Option<&Path>) {
-    let r = run(black_box(s), Some(SCHEME), log).expect("paper run");
+fn one_run(s: &Scenario, log: Option<(&Path, LogFormat)>) {
+    let (path, format) = match log {
+        Some((p, f)) => (Some(p), f),
+        None => (None, LogFormat::Json),
+    };
+    let r = run_as(black_box(s), Some(SCHEME), path, format).expect("paper run");
     black_box(r.metrics.rmse_mm);
 }
 
@@ -44,7 +49,7 @@ fn thread_cpu_s() -> f64 {
 }
 
 /// Median wall time and median thread CPU time of `n` runs, s.
-fn median_s(s: &Scenario, log: Option<&Path>, n: usize) -> (f64, f64) {
+fn median_s(s: &Scenario, log: Option<(&Path, LogFormat)>, n: usize) -> (f64, f64) {
     let mut wall = Vec::with_capacity(n);
     let mut cpu = Vec::with_capacity(n);
     for _ in 0..n {
@@ -75,7 +80,10 @@ fn paper_run(c: &mut Criterion) {
     let mut g = c.benchmark_group("paper_run");
     g.bench_function("sp-h/no-log", |b| b.iter(|| one_run(&s, None)));
     g.bench_function("sp-h/no-log/rk4-ts50", |b| b.iter(|| one_run(&s_rk4, None)));
-    g.bench_function("sp-h/mcap-log", |b| b.iter(|| one_run(&s, Some(&log))));
+    let json = Some((log.as_path(), LogFormat::Json));
+    let ros2 = Some((log.as_path(), LogFormat::Ros2));
+    g.bench_function("sp-h/mcap-log", |b| b.iter(|| one_run(&s, json)));
+    g.bench_function("sp-h/mcap-log-ros2", |b| b.iter(|| one_run(&s, ros2)));
     g.finish();
 
     // The ratio, from a plain median of its own runs (criterion does not
@@ -85,13 +93,18 @@ fn paper_run(c: &mut Criterion) {
     for (name, sc, l) in [
         ("no log", &s, None),
         ("no log, RK4 at Ts/50", &s_rk4, None),
-        ("MCAP log", &s, Some(log.as_path())),
+        ("MCAP log", &s, json),
+        ("MCAP log, ros2", &s, ros2),
     ] {
         let (wall, cpu) = median_s(sc, l, n);
+        let size = match l {
+            Some((p, _)) => std::fs::metadata(p).map_or(0, |m| m.len()),
+            None => 0,
+        };
         println!(
             "paper run ({SCHEME}, 4 motors, {simulated_s:.2} s simulated, {name}): \
              {:.3} ms wall, {:.3} ms thread CPU (medians of {n}), {:.0}× real time \
-             ({:.0}× per CPU second)",
+             ({:.0}× per CPU second), log {size} bytes",
             wall * 1e3,
             cpu * 1e3,
             simulated_s / wall,

@@ -4,12 +4,14 @@
 //! temporary directory); prints the median and best wall time per write
 //! and the writing thread's CPU time. With `run` as third argument, `n`
 //! whole logged runs instead (`sph_sim::run` with the path: the log
-//! written as the run goes, all in).
+//! written as the run goes, all in). With `ros2` as fourth argument, the
+//! log in the `ros2` encoding (CDR) instead of JSON.
 //!
 //! ```text
 //! cargo build --release -p sph-benches --example profile_log
 //! target/release/examples/profile_log 50 /dev/shm/x.mcap
 //! target/release/examples/profile_log 50 /dev/shm/x.mcap run
+//! target/release/examples/profile_log 50 /dev/shm/x.mcap run ros2
 //! # per thread; (I3 - I1)/2 of each thread is one log write's share:
 //! valgrind --tool=callgrind --separate-threads=yes target/release/examples/profile_log 1 /dev/shm/x.mcap
 //! valgrind --tool=callgrind --separate-threads=yes target/release/examples/profile_log 3 /dev/shm/x.mcap
@@ -36,15 +38,20 @@ fn main() {
     // `run`: the whole logged run (`sph_sim::run` with the path, the log
     // written as the run goes) instead of the log of a finished run.
     let live = args.next().as_deref() == Some("run");
+    let format = match args.next().as_deref() {
+        Some("ros2") => sph_sim::LogFormat::Ros2,
+        _ => sph_sim::LogFormat::Json,
+    };
     let paper = sph_sim::Scenario::paper();
     let r = sph_sim::run(&paper, Some(sph_sim::SchemeName::SpH), None).expect("run");
     let (mut wall, mut cpu) = (Vec::with_capacity(n), Vec::with_capacity(n));
     for _ in 0..n {
         let (t0, c0) = (Instant::now(), thread_cpu_s());
         if live {
-            sph_sim::run(&paper, Some(sph_sim::SchemeName::SpH), Some(&path)).expect("logged run");
+            sph_sim::run_as(&paper, Some(sph_sim::SchemeName::SpH), Some(&path), format)
+                .expect("logged run");
         } else {
-            sph_sim::log::write_log(&path, &[&r]).expect("log");
+            sph_sim::log::write_log_as(&path, &[&r], format).expect("log");
         }
         wall.push(t0.elapsed().as_secs_f64());
         cpu.push(thread_cpu_s() - c0);
@@ -53,7 +60,7 @@ fn main() {
     cpu.sort_by(f64::total_cmp);
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     println!(
-        "{n} {} of the paper run: median {:.3} ms, best {:.3} ms wall; \
+        "{n} {} ({format}) of the paper run: median {:.3} ms, best {:.3} ms wall; \
          this (the writing) thread on a CPU: median {:.3} ms; {bytes} bytes",
         if live { "logged runs" } else { "log writes" },
         wall[n / 2] * 1e3,

@@ -102,21 +102,25 @@ def simulate(
     scenario: _ScenarioLike = "paper",
     scheme: _Optional[str] = None,
     out: _Optional[_Union[str, "_os.PathLike[str]"]] = None,
+    log_format: str = "json",
 ) -> SimResult:
     """Runs the four-motor robot of sph-sim in Rust (the GIL released).
 
     ``scenario`` is a built-in name (``Scenario.BUILTIN_NAMES``), a TOML
     path, a dict of the same keys, or a :class:`Scenario`; ``scheme`` one of
     "sp", "sp-h", "sp-pid", ... (default: the scenario's); with ``out`` the
-    run is also written to that MCAP log.
+    run is also written to that MCAP log, its messages in ``log_format``:
+    ``"json"`` (JSON-Schema, the Foxglove layout) or ``"ros2"`` (ros2msg
+    schemas, CDR: ROS 2 tools; docs/ros2.md).
     """
-    return SimResult._from_raw(_sph.simulate(scenario, scheme, out))
+    return SimResult._from_raw(_sph.simulate(scenario, scheme, out, log_format))
 
 
 @_keywords_listed
 def read_log(path: _Union[str, "_os.PathLike[str]"]) -> Log:
-    """Reads an MCAP log written by sph-sim (or :func:`simulate`): every
-    run's scenario, metrics and signals, and every channel, as numpy arrays."""
+    """Reads an MCAP log written by sph-sim (or :func:`simulate`), in
+    either encoding (``json`` or ``ros2``): every run's scenario, metrics
+    and signals, and every channel, as numpy arrays."""
     return Log._from_raw(_sph.read_log(path))
 
 

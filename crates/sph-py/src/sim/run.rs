@@ -41,15 +41,23 @@ fn run_dict<'py>(py: Python<'py>, r: &RunResult) -> PyResult<Bound<'py, PyDict>>
 /// Runs `scheme` (default: the scenario's `controller.scheme`) on the robot
 /// scenario `scenario` (a built-in name, a TOML path, a dict or a
 /// Scenario) in Rust with the GIL released; with `out` (a path), writes
-/// the run to that MCAP log. Returns the raw dict of `sph.SimResult`.
+/// the run to that MCAP log, its messages in `log_format` (`json` or
+/// `ros2`). Returns the raw dict of `sph.SimResult`.
 #[pyfunction]
-#[pyo3(signature = (scenario, scheme = None, out = None))]
+#[pyo3(signature = (scenario, scheme = None, out = None, log_format = "json"))]
 pub fn simulate<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
     scheme: Option<String>,
     out: Option<&Bound<'py, PyAny>>,
+    log_format: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let format = crate::util::parse_name::<sph_sim::LogFormat>(
+        "log_format",
+        "is not a log format",
+        &sph_sim::LogFormat::NAMES,
+        log_format,
+    )?;
     let scheme = scheme
         .as_deref()
         .map(|name| {
@@ -64,7 +72,7 @@ pub fn simulate<'py>(
     let s = Scenario::from_any(scenario)?;
     let out = out.map(|o| path_arg("out", o)).transpose()?;
     let r = py
-        .detach(move || sph_sim::run(&s, scheme, out.as_deref()))
+        .detach(move || sph_sim::run_as(&s, scheme, out.as_deref(), format))
         .py()?;
     run_dict(py, &r)
 }

@@ -37,9 +37,9 @@ pub(crate) struct DefaultArgs {
     /// Write no log.
     #[arg(long, conflicts_with = "out")]
     pub(crate) no_log: bool,
-    /// Encoding of the log's messages: json (JSON-Schema, the Foxglove
-    /// layout docs/foxglove/sph.json) or ros2 (ros2msg schemas, CDR:
-    /// ROS 2 tools, docs/foxglove/sph-ros2.json).
+    /// Encoding of the log's messages: json (JSON-Schema) or ros2
+    /// (ros2msg schemas, CDR: ROS 2 tools); the same topics and fields, the
+    /// Foxglove layout docs/foxglove/sph-fig9.json opens either.
     #[arg(long, value_name = "json|ros2", default_value = "json")]
     pub(crate) log_format: sph_sim::LogFormat,
     /// Run the comparison schemes with their free parameters tuned as
@@ -224,9 +224,9 @@ pub(crate) struct RunArgs {
     /// Write the run to this MCAP file.
     #[arg(long, value_name = "FILE.mcap")]
     pub(crate) out: Option<PathBuf>,
-    /// Encoding of the log's messages: json (JSON-Schema, the Foxglove
-    /// layout docs/foxglove/sph.json) or ros2 (ros2msg schemas, CDR:
-    /// ROS 2 tools, docs/foxglove/sph-ros2.json).
+    /// Encoding of the log's messages: json (JSON-Schema) or ros2
+    /// (ros2msg schemas, CDR: ROS 2 tools); the same topics and fields, the
+    /// Foxglove layout docs/foxglove/sph-fig9.json opens either.
     #[arg(long, value_name = "json|ros2", default_value = "json")]
     pub(crate) log_format: sph_sim::LogFormat,
     /// Print one JSON object.
@@ -247,9 +247,9 @@ pub(crate) struct CompareArgs {
     /// Write no log.
     #[arg(long, conflicts_with = "out")]
     pub(crate) no_log: bool,
-    /// Encoding of the log's messages: json (JSON-Schema, the Foxglove
-    /// layout docs/foxglove/sph.json) or ros2 (ros2msg schemas, CDR:
-    /// ROS 2 tools, docs/foxglove/sph-ros2.json).
+    /// Encoding of the log's messages: json (JSON-Schema) or ros2
+    /// (ros2msg schemas, CDR: ROS 2 tools); the same topics and fields, the
+    /// Foxglove layout docs/foxglove/sph-fig9.json opens either.
     #[arg(long, value_name = "json|ros2", default_value = "json")]
     pub(crate) log_format: sph_sim::LogFormat,
     /// Run the comparison schemes with their free parameters tuned as
