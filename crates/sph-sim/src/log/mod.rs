@@ -29,6 +29,14 @@
 //! metadata record then follows the messages (readers find it by its
 //! index). [`write_log`] of finished runs encodes on a second thread too.
 //!
+//! **The `ros2` encoding** ([`LogFormat::Ros2`]): the same topics and
+//! fields as `ros2msg` schemas and CDR messages (profile `ros2`), standard
+//! ROS 2 types where they fit (`sensor_msgs/msg/JointState` on
+//! `/<scheme>/joint_states`, `geometry_msgs/msg/PoseStamped`,
+//! `geometry_msgs/msg/TwistStamped`, `tf2_msgs/msg/TFMessage`) and sph's
+//! own `sph_msgs/msg/SphControllerState` and `SphChassisState`
+//! (`crates/sph-sim/msg/`); [`read_log`] decodes CDR by the schema.
+//!
 //! The linear figures' curves (`sph-sim paper fig5 --out`) go through the
 //! same writer: [`write_linear_log`].
 //!
@@ -39,6 +47,8 @@
 //! | `schemas` | the JSON Schemas of the messages |
 //! | `run` | robot runs as MCAP |
 //! | `linear` | the linear loop's curves as MCAP |
+//! | `ros2` | the `ros2` encoding's message types and schemas |
+//! | `cdr` | CDR: written in place, decoded by a `ros2msg` definition |
 //! | `read` | reading a log back |
 
 mod cdr;
