@@ -67,6 +67,7 @@ fn dispatch(o: &mut String, command: Option<Command>, d: DefaultArgs) -> Result<
                 schemes: d.schemes,
                 out: d.out,
                 no_log: d.no_log,
+                log_format: d.log_format,
                 tuning: d.tuning,
                 controller: sph_sim::pil::ControllerKind::Host.as_str().to_string(),
                 json: d.json,

@@ -25,7 +25,7 @@ pub(crate) fn run(o: &mut String, a: RunArgs) -> Result<()> {
         asked => asked.and_then(Run::scheme),
     };
     let controller = sph_sim::pil::ControllerKind::parse("--controller", &a.controller)?;
-    let r = sph_sim::run_with(&s, scheme, controller, a.out.as_deref())?;
+    let r = sph_sim::run_with(&s, scheme, controller, a.out.as_deref(), a.log_format)?;
     if a.json {
         return json_out(o, &r.metrics);
     }
@@ -158,7 +158,7 @@ pub(crate) fn compare(o: &mut String, s: &Scenario, a: CompareArgs) -> Result<()
         }
     }
     if let Some(p) = &out {
-        sph_sim::log::write_log(p, &logged)?;
+        sph_sim::log::write_log_as(p, &logged, a.log_format)?;
     }
     if a.json {
         return json_out(
