@@ -665,7 +665,14 @@ mod tests {
         let (pj, pr) = (dir.join("run.mcap"), dir.join("run-ros2.mcap"));
         let s = short();
         let sph = Some(sph_core::SchemeName::SpH);
-        let r = run_logged(&s, sph, crate::pil::ControllerKind::Host, &pr, LogFormat::Ros2).unwrap();
+        let r = run_logged(
+            &s,
+            sph,
+            crate::pil::ControllerKind::Host,
+            &pr,
+            LogFormat::Ros2,
+        )
+        .unwrap();
         assert_eq!(r, simulate(&s, sph).unwrap());
         write_log(&pj, &[&r]).unwrap();
         let (lj, lr) = (crate::read_log(&pj).unwrap(), crate::read_log(&pr).unwrap());
