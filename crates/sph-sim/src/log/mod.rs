@@ -52,6 +52,7 @@
 //! | `read` | reading a log back |
 
 mod cdr;
+mod format;
 mod json;
 mod linear;
 mod mcap_file;
@@ -60,61 +61,8 @@ mod ros2;
 mod run;
 mod schemas;
 
+pub use format::LogFormat;
 pub use linear::write_linear_log;
 pub use read::{read_log, Channel, Log, LoggedRun};
 pub(crate) use run::run_logged;
 pub use run::{run_topics, write_log, write_log_as, RUN_METADATA};
-
-/// The encoding of a run log's messages.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum LogFormat {
-    /// JSON messages with JSON-Schema schemas (the Foxglove layout's
-    /// `sph.*` and `foxglove.*` types).
-    #[default]
-    Json,
-    /// The `ros2` profile: `ros2msg` schemas, CDR messages (ROS 2 tools,
-    /// rosbag2, `rosbags`).
-    Ros2,
-}
-
-impl LogFormat {
-    /// Every format's name, as `--log-format` and `log_format=` take it.
-    pub const NAMES: [&'static str; 2] = ["json", "ros2"];
-
-    /// The MCAP header's profile of a log in this format.
-    pub(crate) fn profile(self) -> &'static str {
-        match self {
-            LogFormat::Json => "",
-            LogFormat::Ros2 => "ros2",
-        }
-    }
-
-    /// The format's name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            LogFormat::Json => "json",
-            LogFormat::Ros2 => "ros2",
-        }
-    }
-}
-
-impl std::fmt::Display for LogFormat {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-impl std::str::FromStr for LogFormat {
-    type Err = crate::Error;
-
-    fn from_str(s: &str) -> crate::Result<Self> {
-        match s {
-            "json" => Ok(LogFormat::Json),
-            "ros2" => Ok(LogFormat::Ros2),
-            other => Err(crate::Error::Log {
-                path: std::path::PathBuf::from("log_format"),
-                reason: format!("`{other}` is not a log format (json, ros2)"),
-            }),
-        }
-    }
-}

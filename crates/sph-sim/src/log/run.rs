@@ -9,10 +9,10 @@ use serde::Serialize;
 
 use super::json::{Obj, WriteJson};
 
+use super::format::LogFormat;
 use super::mcap_file::{ns, write_profiled, Batch, McapFile};
 use super::ros2::{self, Ros2Schemas};
 use super::schemas;
-use super::LogFormat;
 use crate::error::{Error, Result};
 use crate::names::{Run, WHEEL_NAMES};
 use crate::scenario::{Scenario, Terrain};
