@@ -13,4 +13,6 @@ mod firmware_guide;
 mod foxglove_layout;
 mod identify_cli;
 mod motor_config;
+mod pil;
+mod publish_metadata;
 mod summary_current;

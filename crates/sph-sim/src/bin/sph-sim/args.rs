@@ -38,6 +38,11 @@ pub(crate) struct DefaultArgs {
     /// Write no log.
     #[arg(long, conflicts_with = "out")]
     pub(crate) no_log: bool,
+    /// Encoding of the log's messages: json (JSON-Schema) or ros2
+    /// (ros2msg schemas, CDR: ROS 2 tools); the same topics and fields, the
+    /// Foxglove layout docs/foxglove/sph-fig9.json opens either.
+    #[arg(long, value_name = "json|ros2", default_value = "json")]
+    pub(crate) log_format: sph_sim::LogFormat,
     /// Run the comparison schemes with their free parameters tuned as
     /// `sph-sim paper --tuning` sets them (matched to SP-H's margin at
     /// J = 4·J0 on this scenario's model, or lambda), one in-band rule for
@@ -220,6 +225,16 @@ pub(crate) struct RunArgs {
     /// Write the run to this MCAP file.
     #[arg(long, value_name = "FILE.mcap")]
     pub(crate) out: Option<PathBuf>,
+    /// Controller: host (the simulator's, f64), host-f32 (the board's twin
+    /// on the host) or qemu (the PIL image under qemu-system-arm; image:
+    /// SPH_PIL_IMAGE or examples/firmware's release build).
+    #[arg(long, value_name = "host|host-f32|qemu", default_value = "host")]
+    pub(crate) controller: String,
+    /// Encoding of the log's messages: json (JSON-Schema) or ros2
+    /// (ros2msg schemas, CDR: ROS 2 tools); the same topics and fields, the
+    /// Foxglove layout docs/foxglove/sph-fig9.json opens either.
+    #[arg(long, value_name = "json|ros2", default_value = "json")]
+    pub(crate) log_format: sph_sim::LogFormat,
     /// Print one JSON object.
     #[arg(long)]
     pub(crate) json: bool,
@@ -238,6 +253,11 @@ pub(crate) struct CompareArgs {
     /// Write no log.
     #[arg(long, conflicts_with = "out")]
     pub(crate) no_log: bool,
+    /// Encoding of the log's messages: json (JSON-Schema) or ros2
+    /// (ros2msg schemas, CDR: ROS 2 tools); the same topics and fields, the
+    /// Foxglove layout docs/foxglove/sph-fig9.json opens either.
+    #[arg(long, value_name = "json|ros2", default_value = "json")]
+    pub(crate) log_format: sph_sim::LogFormat,
     /// Run the comparison schemes with their free parameters tuned as
     /// `sph-sim paper --tuning` sets them (matched to SP-H's margin at
     /// J = 4·J0 on this scenario's model, or lambda), one in-band rule for
@@ -246,6 +266,10 @@ pub(crate) struct CompareArgs {
     /// sp-pid,sp-h,sp-f,sp-impact,dsmc-is].
     #[arg(long, value_enum, value_name = "matched|lambda")]
     pub(crate) tuning: Option<TuningArg>,
+    /// Controller: host, host-f32 or qemu (as for `run`; the board runs
+    /// sp-h only, so host-f32 and qemu need --schemes sp-h).
+    #[arg(long, value_name = "host|host-f32|qemu", default_value = "host")]
+    pub(crate) controller: String,
     /// Print {"runs": [...]}.
     #[arg(long)]
     pub(crate) json: bool,

@@ -24,7 +24,8 @@ pub(crate) fn run(o: &mut String, a: RunArgs) -> Result<()> {
         Some(Run::OpenLoop) => Some(parse_scheme(sph_sim::OPEN_LOOP)?),
         asked => asked.and_then(Run::scheme),
     };
-    let r = sph_sim::run(&s, scheme, a.out.as_deref())?;
+    let controller = sph_sim::pil::ControllerKind::parse("--controller", &a.controller)?;
+    let r = sph_sim::run_with(&s, scheme, controller, a.out.as_deref(), a.log_format)?;
     if a.json {
         return json_out(o, &r.metrics);
     }
@@ -69,13 +70,21 @@ pub(crate) fn run(o: &mut String, a: RunArgs) -> Result<()> {
 /// Runs each (scenario, scheme) job in turn, with a progress bar for a
 /// person watching.
 pub(crate) fn simulate_each(jobs: Vec<(Scenario, SchemeName)>) -> Result<Vec<RunResult>> {
+    simulate_each_with(jobs, sph_sim::pil::ControllerKind::Host)
+}
+
+/// [`simulate_each`] with the controllers of `controller`.
+pub(crate) fn simulate_each_with(
+    jobs: Vec<(Scenario, SchemeName)>,
+    controller: sph_sim::pil::ControllerKind,
+) -> Result<Vec<RunResult>> {
     let pb = progress(jobs.len());
     let mut runs = Vec::with_capacity(jobs.len());
     for (sc, scheme) in &jobs {
         if let Some(pb) = &pb {
             pb.set_message(scheme.as_str());
         }
-        runs.push(sph_sim::simulate(sc, Some(*scheme))?);
+        runs.push(sph_sim::simulate_with(sc, Some(*scheme), controller)?);
         if let Some(pb) = &pb {
             pb.inc(1);
         }
@@ -138,7 +147,8 @@ pub(crate) fn compare(o: &mut String, s: &Scenario, a: CompareArgs) -> Result<()
             (sc, name)
         })
         .collect();
-    let runs = simulate_each(jobs)?;
+    let controller = sph_sim::pil::ControllerKind::parse("--controller", &a.controller)?;
+    let runs = simulate_each_with(jobs, controller)?;
     let out = log_path(a.no_log, a.out, s);
     // The log's topics are per scheme: the first run of each scheme is logged.
     let mut logged: Vec<&RunResult> = Vec::new();
@@ -148,7 +158,7 @@ pub(crate) fn compare(o: &mut String, s: &Scenario, a: CompareArgs) -> Result<()
         }
     }
     if let Some(p) = &out {
-        sph_sim::log::write_log(p, &logged)?;
+        sph_sim::log::write_log_as(p, &logged, a.log_format)?;
     }
     if a.json {
         return json_out(
